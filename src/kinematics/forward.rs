@@ -1,0 +1,97 @@
+//! Forward kinematics: the tool pose `base_from_tool(q)`, by the chain's local transforms and
+//! by the product of exponentials `g_st(θ) = e^{ξ̂₁θ₁} ⋯ e^{ξ̂ₙθₙ} g_st(0)`, plus the joint axes in
+//! the base frame that the singularity patterns and the renderer use.
+
+use nalgebra::{Translation3, Unit, UnitQuaternion, Vector3};
+
+use super::KinematicsError;
+use super::chain::{Chain, Joint, JointKind};
+use super::se3::Transform;
+
+/// A joint axis at the current configuration, in base coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointAxis {
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// Unit direction `zᵢ₋₁` of the axis.
+    pub direction: Vector3<f64>,
+    /// A point `oᵢ₋₁` on the axis (the joint frame's origin).
+    pub point: Vector3<f64>,
+}
+
+impl Chain {
+    /// The tool pose `base_from_tool(q)` (Spong's `T⁰ₙ`), by composing the local transforms.
+    ///
+    /// ```
+    /// use jaclab::robots::builtin;
+    /// let chain = builtin::planar2r(1.0, 1.0).unwrap();
+    /// let base_from_tool = chain.base_from_tool(&[std::f64::consts::FRAC_PI_2, 0.0]).unwrap();
+    /// let p = base_from_tool.translation.vector;
+    /// assert!(p.x.abs() < 1e-15 && (p.y - 2.0).abs() < 1e-15);
+    /// ```
+    pub fn base_from_tool(&self, q: &[f64]) -> Result<Transform, KinematicsError> {
+        self.check_q(q)?;
+        let mut base_from_frame = Transform::identity();
+        for joint in self.joints() {
+            base_from_frame = base_from_frame * joint.parent_from_joint * joint.motion(joint.drive.value(q));
+        }
+        Ok(base_from_frame * self.last_joint_from_tool())
+    }
+
+    /// The tool pose by the product of exponentials of the seed note,
+    /// `g_st(θ) = e^{ξ̂₁θ₁} ⋯ e^{ξ̂ₙθₙ} g_st(0)`. Equal to [`Chain::base_from_tool`] up to rounding.
+    pub fn base_from_tool_poe(&self, q: &[f64]) -> Result<Transform, KinematicsError> {
+        self.check_q(q)?;
+        let mut g = Transform::identity();
+        for (i, joint) in self.joints().iter().enumerate() {
+            g *= self.joint_exponential(i, joint.drive.value(q));
+        }
+        Ok(g * self.home_base_from_tool())
+    }
+
+    /// `e^{ξ̂ᵢθ}` for joint `i`, from the stored axis point (cheaper than the general formula).
+    #[inline]
+    pub(crate) fn joint_exponential(&self, i: usize, theta: f64) -> Transform {
+        let twist = &self.home_twists()[i];
+        match self.joints()[i].kind {
+            JointKind::Revolute => {
+                let axis = Unit::new_unchecked(twist.fixed_rows::<3>(3).into_owned());
+                let rotation = UnitQuaternion::from_axis_angle(&axis, theta);
+                let point = self.home_axis_points()[i];
+                Transform::from_parts(Translation3::from(point - rotation * point), rotation)
+            }
+            JointKind::Prismatic => Transform::from_parts(
+                Translation3::from(twist.fixed_rows::<3>(0).into_owned() * theta),
+                UnitQuaternion::identity(),
+            ),
+        }
+    }
+
+    /// `base_from_joint` for every joint at configuration `q`: the joint's frame before its own
+    /// motion, whose origin lies on the joint axis (Spong's frame `i − 1` for joint `i`).
+    pub fn joint_frames(&self, q: &[f64]) -> Result<Vec<Transform>, KinematicsError> {
+        self.check_q(q)?;
+        let mut frames = Vec::with_capacity(self.joints().len());
+        let mut base_from_frame = Transform::identity();
+        for joint in self.joints() {
+            let base_from_joint = base_from_frame * joint.parent_from_joint;
+            frames.push(base_from_joint);
+            base_from_frame = base_from_joint * joint.motion(joint.drive.value(q));
+        }
+        Ok(frames)
+    }
+
+    /// Every joint's axis in base coordinates at configuration `q`.
+    pub fn joint_axes(&self, q: &[f64]) -> Result<Vec<JointAxis>, KinematicsError> {
+        let frames = self.joint_frames(q)?;
+        Ok(frames
+            .iter()
+            .zip(self.joints())
+            .map(|(base_from_joint, joint): (&Transform, &Joint)| JointAxis {
+                kind: joint.kind,
+                direction: base_from_joint.rotation * joint.axis.into_inner(),
+                point: base_from_joint.translation.vector,
+            })
+            .collect())
+    }
+}

@@ -1,0 +1,440 @@
+//! Singularity analysis of the geometric Jacobian: SVD, rank at an explicit tolerance,
+//! manipulability, condition number, lost end-effector directions, null-space joint motions,
+//! the seed note's geometric singularity patterns and spherical-wrist decoupling.
+//!
+//! Tolerances are always arguments ([`AnalysisOptions`]): `rank_tolerance` is an absolute bound
+//! on singular values; `geometry_tolerance` bounds `|a × b|` for unit axis directions and
+//! distances between axes in metres.
+
+use std::collections::BTreeSet;
+
+use nalgebra::{DMatrix, Matrix3, SVD, Vector3};
+
+use super::chain::{Chain, JointKind};
+use super::ellipsoid::{Ellipsoids, ellipsoids};
+use super::forward::JointAxis;
+use super::jacobian::TWIST_ROWS;
+use super::{DEFAULT_GEOMETRY_TOLERANCE, DEFAULT_RANK_TOLERANCE, KinematicsError};
+
+/// Which rows of the geometric Jacobian to analyse.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum RowSet {
+    /// All six rows `[v; ω]`.
+    #[default]
+    All,
+    /// The linear rows `v` (position-only tasks).
+    Linear,
+    /// The angular rows `ω` (orientation-only tasks).
+    Angular,
+}
+
+impl RowSet {
+    /// `all`, `linear` or `angular`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RowSet::All => "all",
+            RowSet::Linear => "linear",
+            RowSet::Angular => "angular",
+        }
+    }
+
+    /// First row and row count in `[v; ω]`.
+    pub fn range(self) -> (usize, usize) {
+        match self {
+            RowSet::All => (0, 6),
+            RowSet::Linear => (0, 3),
+            RowSet::Angular => (3, 3),
+        }
+    }
+
+    /// The labels of the selected rows.
+    pub fn labels(self) -> &'static [&'static str] {
+        let (start, count) = self.range();
+        &TWIST_ROWS[start..start + count]
+    }
+}
+
+/// Options of [`Chain::analyze`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnalysisOptions {
+    /// Rows of the geometric Jacobian to analyse.
+    pub rows: RowSet,
+    /// A singular value `σ ≤ rank_tolerance` counts as zero.
+    pub rank_tolerance: f64,
+    /// Tolerance of the geometric pattern tests (unit-vector cross products, metres).
+    pub geometry_tolerance: f64,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        Self {
+            rows: RowSet::All,
+            rank_tolerance: DEFAULT_RANK_TOLERANCE,
+            geometry_tolerance: DEFAULT_GEOMETRY_TOLERANCE,
+        }
+    }
+}
+
+/// A full singular value decomposition `J = U Σ Vᵀ` of an m × n matrix: `u` is m × m, `v` is
+/// n × n, `singular_values` holds the min(m, n) values in descending order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FullSvd {
+    /// Left singular vectors (columns), m × m.
+    pub u: DMatrix<f64>,
+    /// The min(m, n) singular values, descending.
+    pub singular_values: Vec<f64>,
+    /// Right singular vectors (columns), n × n.
+    pub v: DMatrix<f64>,
+}
+
+fn sorted_svd(matrix: DMatrix<f64>) -> Result<SVD<f64, nalgebra::Dyn, nalgebra::Dyn>, KinematicsError> {
+    SVD::try_new(matrix, true, true, f64::EPSILON, 0).ok_or(KinematicsError::SvdFailed)
+}
+
+/// The full SVD of `j`. nalgebra's SVD is thin, so the missing singular vectors come from
+/// padding with zero columns (for `U`) or zero rows (for `V`): `[J 0][J 0]ᵀ = J Jᵀ` and
+/// `[J; 0]ᵀ[J; 0] = Jᵀ J`, so the padded factors are exact.
+pub fn full_svd(j: &DMatrix<f64>) -> Result<FullSvd, KinematicsError> {
+    if !j.iter().all(|x| x.is_finite()) {
+        return Err(KinematicsError::NonFiniteInput { what: "the matrix to decompose" });
+    }
+    let (m, n) = j.shape();
+    let k = m.max(n);
+    let thin = sorted_svd(j.clone())?;
+    let singular_values: Vec<f64> = thin.singular_values.iter().copied().collect();
+    let u = if n >= m {
+        thin.u.clone().ok_or(KinematicsError::SvdFailed)?
+    } else {
+        let mut padded = DMatrix::zeros(m, k);
+        padded.view_mut((0, 0), (m, n)).copy_from(j);
+        sorted_svd(padded)?.u.ok_or(KinematicsError::SvdFailed)?
+    };
+    let v = if m >= n {
+        thin.v_t.ok_or(KinematicsError::SvdFailed)?.transpose()
+    } else {
+        let mut padded = DMatrix::zeros(k, n);
+        padded.view_mut((0, 0), (m, n)).copy_from(j);
+        sorted_svd(padded)?.v_t.ok_or(KinematicsError::SvdFailed)?.transpose()
+    };
+    Ok(FullSvd { u, singular_values, v })
+}
+
+/// Makes a basis vector's sign canonical (largest-magnitude component positive) so output is
+/// reproducible.
+fn canonical_sign(v: Vec<f64>) -> Vec<f64> {
+    let mut best = 0.0f64;
+    for &x in &v {
+        if x.abs() > best.abs() + 1e-12 {
+            best = x;
+        }
+    }
+    if best < 0.0 { v.into_iter().map(|x| -x).collect() } else { v }
+}
+
+/// The note's singularity patterns (plus four parallel axes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum PatternKind {
+    /// Two (or more) revolute axes on one line.
+    CollinearRevolute,
+    /// Three (or more) parallel revolute axes in one plane.
+    ParallelCoplanar,
+    /// Four (or more) revolute axes through one point.
+    FourIntersecting,
+    /// Four (or more) parallel revolute axes.
+    FourParallel,
+}
+
+impl PatternKind {
+    /// `collinear-revolute`, `parallel-coplanar`, `four-intersecting`, `four-parallel`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PatternKind::CollinearRevolute => "collinear-revolute",
+            PatternKind::ParallelCoplanar => "parallel-coplanar",
+            PatternKind::FourIntersecting => "four-intersecting",
+            PatternKind::FourParallel => "four-parallel",
+        }
+    }
+}
+
+/// A detected pattern and the (physical, zero-based) joints taking part.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SingularityPattern {
+    /// Which pattern.
+    pub kind: PatternKind,
+    /// Indices into [`Chain::joints`], ascending.
+    pub joints: Vec<usize>,
+}
+
+fn parallel(a: &JointAxis, b: &JointAxis, tol: f64) -> bool {
+    a.direction.cross(&b.direction).norm() <= tol
+}
+
+fn distance_to_line(point: &Vector3<f64>, line: &JointAxis) -> f64 {
+    (point - line.point).cross(&line.direction).norm()
+}
+
+fn collinear(a: &JointAxis, b: &JointAxis, tol: f64) -> bool {
+    parallel(a, b, tol) && distance_to_line(&b.point, a) <= tol
+}
+
+/// The least-squares common point of some lines, if every line passes within `tol` of it.
+fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64>> {
+    let mut a = Matrix3::zeros();
+    let mut b = Vector3::zeros();
+    for line in lines {
+        let projector = Matrix3::identity() - line.direction * line.direction.transpose();
+        a += projector;
+        b += projector * line.point;
+    }
+    let x = a.try_svd(true, true, f64::EPSILON, 0)?.solve(&b, tol).ok()?;
+    lines.iter().all(|line| distance_to_line(&x, line) <= tol).then_some(x)
+}
+
+/// Detects the seed note's patterns among the revolute axes (prismatic axes take no part).
+///
+/// Each pattern is reported once with all joints that satisfy it (maximal sets). A parallel
+/// triple that contains a collinear pair is left to the collinear pattern that explains it.
+pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> {
+    let revolute: Vec<usize> = (0..axes.len()).filter(|&i| axes[i].kind == JointKind::Revolute).collect();
+    let mut found: BTreeSet<SingularityPattern> = BTreeSet::new();
+    let add = |found: &mut BTreeSet<SingularityPattern>, kind, mut joints: Vec<usize>| {
+        joints.sort_unstable();
+        found.insert(SingularityPattern { kind, joints });
+    };
+
+    for (ai, &i) in revolute.iter().enumerate() {
+        for &j in &revolute[ai + 1..] {
+            if collinear(&axes[i], &axes[j], tol) {
+                let set = revolute.iter().copied().filter(|&k| collinear(&axes[i], &axes[k], tol)).collect();
+                add(&mut found, PatternKind::CollinearRevolute, set);
+            }
+        }
+    }
+
+    // Parallel classes.
+    let mut classes: Vec<Vec<usize>> = Vec::new();
+    for &i in &revolute {
+        match classes.iter_mut().find(|c| parallel(&axes[c[0]], &axes[i], tol)) {
+            Some(class) => class.push(i),
+            None => classes.push(vec![i]),
+        }
+    }
+    for class in &classes {
+        if class.len() >= 4 {
+            add(&mut found, PatternKind::FourParallel, class.clone());
+        }
+        let d = axes[class[0]].direction;
+        // Points projected onto the plane normal to the common direction: coplanar parallel
+        // lines project onto one straight line.
+        let flat = |k: usize| {
+            let p = axes[k].point;
+            p - d * d.dot(&p)
+        };
+        for (x, &a) in class.iter().enumerate() {
+            for (y, &b) in class.iter().enumerate().skip(x + 1) {
+                let e = flat(b) - flat(a);
+                if e.norm() <= tol {
+                    continue; // collinear pair
+                }
+                let e = e.normalize();
+                let in_plane = |k: usize| (flat(k) - flat(a)).cross(&e).norm() <= tol;
+                for &c in class.iter().skip(y + 1) {
+                    let pair_free = (flat(c) - flat(a)).norm() > tol && (flat(c) - flat(b)).norm() > tol;
+                    if pair_free && in_plane(c) {
+                        let set = class.iter().copied().filter(|&k| in_plane(k)).collect();
+                        add(&mut found, PatternKind::ParallelCoplanar, set);
+                    }
+                }
+            }
+        }
+    }
+
+    // Four axes through one point.
+    let n = revolute.len();
+    for a in 0..n {
+        for b in a + 1..n {
+            for c in b + 1..n {
+                for d in c + 1..n {
+                    let quad = [&axes[revolute[a]], &axes[revolute[b]], &axes[revolute[c]], &axes[revolute[d]]];
+                    if let Some(x) = common_point(&quad, tol) {
+                        let set = revolute.iter().copied().filter(|&k| distance_to_line(&x, &axes[k]) <= tol).collect();
+                        add(&mut found, PatternKind::FourIntersecting, set);
+                    }
+                }
+            }
+        }
+    }
+    found.into_iter().collect()
+}
+
+/// Arm/wrist decoupling for a 6-joint chain whose last three revolute axes meet at a point
+/// (a spherical wrist): `det J = det J₁₁ · det J₂₂`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WristDecoupling {
+    /// The wrist centre `o` in base coordinates.
+    pub centre: Vector3<f64>,
+    /// The wrist joints (zero-based indices).
+    pub joints: [usize; 3],
+    /// `det J₁₁`, columns `zᵢ₋₁ × (o − oᵢ₋₁)` (revolute) or `zᵢ₋₁` (prismatic) of joints 1–3:
+    /// zero at an arm singularity.
+    pub det_j11: f64,
+    /// `det J₂₂ = det [z₃ z₄ z₅]`: zero at a wrist singularity.
+    pub det_j22: f64,
+    /// `det J` of the 6 × 6 geometric Jacobian.
+    pub det_j: f64,
+}
+
+/// The decoupling, if the chain has a spherical wrist at this configuration.
+pub fn wrist_decoupling(
+    chain: &Chain,
+    axes: &[JointAxis],
+    geometric: &DMatrix<f64>,
+    tol: f64,
+) -> Option<WristDecoupling> {
+    if chain.dof_count() != 6 || axes.len() != 6 || !chain.is_one_to_one() {
+        return None;
+    }
+    if axes[3..].iter().any(|a| a.kind != JointKind::Revolute) {
+        return None;
+    }
+    let centre = common_point(&[&axes[3], &axes[4], &axes[5]], tol)?;
+    let mut j11 = Matrix3::zeros();
+    for (i, axis) in axes[..3].iter().enumerate() {
+        let column = match axis.kind {
+            JointKind::Revolute => axis.direction.cross(&(centre - axis.point)),
+            JointKind::Prismatic => axis.direction,
+        };
+        j11.set_column(i, &column);
+    }
+    let j22 = Matrix3::from_columns(&[axes[3].direction, axes[4].direction, axes[5].direction]);
+    Some(WristDecoupling {
+        centre,
+        joints: [3, 4, 5],
+        det_j11: j11.determinant(),
+        det_j22: j22.determinant(),
+        det_j: geometric.determinant(),
+    })
+}
+
+/// The result of [`Chain::analyze`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SingularityAnalysis {
+    /// The rows analysed.
+    pub rows: RowSet,
+    /// The rank tolerance used.
+    pub tolerance: f64,
+    /// The geometry tolerance used for patterns and the wrist.
+    pub geometry_tolerance: f64,
+    /// The min(m, n) singular values, descending.
+    pub singular_values: Vec<f64>,
+    /// Number of singular values above the tolerance.
+    pub rank: usize,
+    /// Product of the min(m, n) singular values.
+    pub manipulability: f64,
+    /// `σ_max / σ_min`, infinite when singular.
+    pub condition_number: f64,
+    /// `rank < min(m, n)`.
+    pub singular: bool,
+    /// Unit task-space directions (over `rows`) the tool cannot move in: the left null space.
+    pub lost_directions: Vec<Vec<f64>>,
+    /// Unit joint-space motions that do not move the tool (over `rows`): the null space.
+    pub null_space: Vec<Vec<f64>>,
+    /// Geometric patterns found among the joint axes.
+    pub patterns: Vec<SingularityPattern>,
+    /// Arm/wrist decoupling, for 6-joint chains with a spherical wrist.
+    pub wrist: Option<WristDecoupling>,
+    /// Velocity and force ellipsoids at the tool (from all six rows).
+    pub ellipsoids: Ellipsoids,
+}
+
+/// SVD read-outs of any m × n matrix at `tolerance`, as in [`SingularityAnalysis`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RankReport {
+    /// Singular values, descending.
+    pub singular_values: Vec<f64>,
+    /// `#{σ > tolerance}`.
+    pub rank: usize,
+    /// Product of the singular values.
+    pub manipulability: f64,
+    /// `σ_max / σ_min`, infinite when rank-deficient.
+    pub condition_number: f64,
+    /// Left null space (columns of `U` with `σ ≤ tolerance`, and those beyond n).
+    pub lost_directions: Vec<Vec<f64>>,
+    /// Null space (columns of `V` with `σ ≤ tolerance`, and those beyond m).
+    pub null_space: Vec<Vec<f64>>,
+}
+
+/// Rank, manipulability, condition number and null spaces of `j` at an explicit `tolerance`.
+///
+/// ```
+/// use jaclab::kinematics::singularity::rank_report;
+/// use nalgebra::DMatrix;
+/// let j = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 4.0]);
+/// let r = rank_report(&j, 1e-9).unwrap();
+/// assert_eq!(r.rank, 1);
+/// assert!(r.condition_number.is_infinite());
+/// assert_eq!(r.null_space.len(), 1);
+/// ```
+pub fn rank_report(j: &DMatrix<f64>, tolerance: f64) -> Result<RankReport, KinematicsError> {
+    if !(tolerance.is_finite() && tolerance > 0.0) {
+        return Err(KinematicsError::BadTolerance { what: "the rank tolerance", value: tolerance });
+    }
+    let (m, n) = j.shape();
+    let svd = full_svd(j)?;
+    let rank = svd.singular_values.iter().filter(|&&s| s > tolerance).count();
+    let min_mn = m.min(n);
+    let manipulability = svd.singular_values.iter().product();
+    let condition_number = if rank < min_mn || min_mn == 0 {
+        f64::INFINITY
+    } else {
+        svd.singular_values[0] / svd.singular_values[min_mn - 1]
+    };
+    let column = |mat: &DMatrix<f64>, c: usize| canonical_sign(mat.column(c).iter().copied().collect());
+    let lost_directions = (rank..m).map(|c| column(&svd.u, c)).collect();
+    let null_space = (rank..n).map(|c| column(&svd.v, c)).collect();
+    Ok(RankReport {
+        singular_values: svd.singular_values,
+        rank,
+        manipulability,
+        condition_number,
+        lost_directions,
+        null_space,
+    })
+}
+
+impl Chain {
+    /// Full singularity analysis of the geometric Jacobian at `q`.
+    pub fn analyze(&self, q: &[f64], options: &AnalysisOptions) -> Result<SingularityAnalysis, KinematicsError> {
+        if !(options.geometry_tolerance.is_finite() && options.geometry_tolerance > 0.0) {
+            return Err(KinematicsError::BadTolerance {
+                what: "the geometry tolerance",
+                value: options.geometry_tolerance,
+            });
+        }
+        let mut j = super::Jacobian::zeros(self.dof_count());
+        let base_from_tool = self.geometric_jacobian_into(q, &mut j)?;
+        let full = DMatrix::from_iterator(6, self.dof_count(), j.iter().copied());
+        let (start, count) = options.rows.range();
+        let selected = full.rows(start, count).into_owned();
+        let report = rank_report(&selected, options.rank_tolerance)?;
+        let axes = self.joint_axes(q)?;
+        let patterns = detect_patterns(&axes, options.geometry_tolerance);
+        let wrist = wrist_decoupling(self, &axes, &full, options.geometry_tolerance);
+        let ellipsoids = ellipsoids(&full, &base_from_tool.translation.vector, options.rank_tolerance)?;
+        Ok(SingularityAnalysis {
+            rows: options.rows,
+            tolerance: options.rank_tolerance,
+            geometry_tolerance: options.geometry_tolerance,
+            singular: report.rank < count.min(self.dof_count()),
+            singular_values: report.singular_values,
+            rank: report.rank,
+            manipulability: report.manipulability,
+            condition_number: report.condition_number,
+            lost_directions: report.lost_directions,
+            null_space: report.null_space,
+            patterns,
+            wrist,
+            ellipsoids,
+        })
+    }
+}

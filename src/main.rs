@@ -1,0 +1,5 @@
+//! The `jaclab` binary: see `jaclab --help`.
+
+fn main() -> std::process::ExitCode {
+    jaclab::cli::main()
+}
