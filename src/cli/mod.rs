@@ -121,7 +121,7 @@ struct JacobianArgs {
     #[arg(long, value_enum, default_value_t = MatrixFormat::Table)]
     format: MatrixFormat,
     /// Analytical kinds: refuse where |det B(α)| is at most this.
-    #[arg(long, default_value_t = DEFAULT_REPRESENTATION_TOLERANCE)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_REPRESENTATION_TOLERANCE)]
     tol: f64,
 }
 
@@ -133,10 +133,10 @@ struct AnalyzeArgs {
     #[arg(long, value_enum, default_value_t = RowsArg::All)]
     rows: RowsArg,
     /// Rank tolerance: singular values at most this count as zero.
-    #[arg(long, default_value_t = DEFAULT_RANK_TOLERANCE)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_RANK_TOLERANCE)]
     tol: f64,
     /// Tolerance of the geometric pattern tests (axis parallelism, distances in metres).
-    #[arg(long, default_value_t = DEFAULT_GEOMETRY_TOLERANCE)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_GEOMETRY_TOLERANCE)]
     geometry_tol: f64,
     /// Output format.
     #[arg(long, value_enum, default_value_t = ListFormat::Table)]
