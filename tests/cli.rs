@@ -1,5 +1,6 @@
 //! The `jaclab` binary: output formats carry the library's exact numbers, and every class of
 //! bad input exits non-zero with one line on stderr and nothing on stdout.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 mod common;
 
@@ -16,11 +17,7 @@ fn data(name: &str) -> String {
 
 fn run(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(BIN).args(args).output().unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    (out.status.code().unwrap_or(-1), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
 }
 
 fn ok(args: &[&str]) -> String {
@@ -65,9 +62,29 @@ fn jacobian_json_has_the_documented_keys_and_exact_numbers() {
 
 #[test]
 fn analytical_rows_are_named_by_angle() {
-    let v = json(&["jacobian", "--robot", "ur5", "--q", "0.1,-1,1,0.4,0.5,0.2", "--kind", "analytical-zyz", "--format", "json"]);
+    let v = json(&[
+        "jacobian",
+        "--robot",
+        "ur5",
+        "--q",
+        "0.1,-1,1,0.4,0.5,0.2",
+        "--kind",
+        "analytical-zyz",
+        "--format",
+        "json",
+    ]);
     assert_eq!(v["rows"], serde_json::json!(["x", "y", "z", "phi", "theta", "psi"]));
-    let v = json(&["jacobian", "--robot", "ur5", "--q", "0.1,-1,1,0.4,0.5,0.2", "--kind", "analytical-rpy", "--format", "json"]);
+    let v = json(&[
+        "jacobian",
+        "--robot",
+        "ur5",
+        "--q",
+        "0.1,-1,1,0.4,0.5,0.2",
+        "--kind",
+        "analytical-rpy",
+        "--format",
+        "json",
+    ]);
     assert_eq!(v["rows"], serde_json::json!(["x", "y", "z", "roll", "pitch", "yaw"]));
 }
 
@@ -95,12 +112,23 @@ fn csv_latex_and_table_formats() {
 
 #[test]
 fn frame_and_point_options_change_the_geometric_jacobian() {
-    let base = json(&["jacobian", "--robot", "ur5", "--q", "0.1,-1,1,0.4,0.5,0.2", "--kind", "geometric", "--format", "json"]);
+    let base =
+        json(&["jacobian", "--robot", "ur5", "--q", "0.1,-1,1,0.4,0.5,0.2", "--kind", "geometric", "--format", "json"]);
     let tool = json(&[
-        "jacobian", "--robot", "ur5", "--q", "0.1,-1,1,0.4,0.5,0.2", "--kind", "geometric", "--frame", "tool", "--format",
+        "jacobian",
+        "--robot",
+        "ur5",
+        "--q",
+        "0.1,-1,1,0.4,0.5,0.2",
+        "--kind",
+        "geometric",
+        "--frame",
+        "tool",
+        "--format",
         "json",
     ]);
-    let body = json(&["jacobian", "--robot", "ur5", "--q", "0.1,-1,1,0.4,0.5,0.2", "--kind", "body", "--format", "json"]);
+    let body =
+        json(&["jacobian", "--robot", "ur5", "--q", "0.1,-1,1,0.4,0.5,0.2", "--kind", "body", "--format", "json"]);
     assert_eq!(tool["frame"], "tool");
     assert_ne!(base["jacobian"], tool["jacobian"]);
     let (a, b) = (tool["jacobian"].as_array().unwrap(), body["jacobian"].as_array().unwrap());
@@ -110,8 +138,17 @@ fn frame_and_point_options_change_the_geometric_jacobian() {
         }
     }
     let point = json(&[
-        "jacobian", "--robot", "ur5", "--q", "0.1,-1,1,0.4,0.5,0.2", "--kind", "geometric", "--point", "0,0,0.1",
-        "--format", "json",
+        "jacobian",
+        "--robot",
+        "ur5",
+        "--q",
+        "0.1,-1,1,0.4,0.5,0.2",
+        "--kind",
+        "geometric",
+        "--point",
+        "0,0,0.1",
+        "--format",
+        "json",
     ]);
     assert_eq!(point["point_in_tool"], serde_json::json!([0.0, 0.0, 0.1]));
     assert_ne!(point["jacobian"], base["jacobian"]);
@@ -167,11 +204,31 @@ fn robots_lists_every_builtin() {
 
 #[test]
 fn urdf_robots_work_from_the_command_line() {
-    let v = json(&["jacobian", "--robot", &data("ur5_dh.urdf"), "--q", "0,0,0,0,0,0", "--kind", "geometric", "--format", "json"]);
+    let v = json(&[
+        "jacobian",
+        "--robot",
+        &data("ur5_dh.urdf"),
+        "--q",
+        "0,0,0,0,0,0",
+        "--kind",
+        "geometric",
+        "--format",
+        "json",
+    ]);
     assert_eq!(v["robot"], "ur5_dh");
     assert_eq!(v["joints"][0], "shoulder_pan_joint");
     let v = json(&[
-        "jacobian", "--robot", &data("features.urdf"), "--tip", "tool", "--q", "0,0,0,0", "--kind", "body", "--format", "json",
+        "jacobian",
+        "--robot",
+        &data("features.urdf"),
+        "--tip",
+        "tool",
+        "--q",
+        "0,0,0,0",
+        "--kind",
+        "body",
+        "--format",
+        "json",
     ]);
     assert_eq!(v["joints"], serde_json::json!(["j1", "j2", "slide", "wrist"]));
 }

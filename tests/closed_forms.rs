@@ -1,4 +1,5 @@
 //! The seed note's closed forms and Spong's textbook results, at random lengths and poses.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 mod common;
 

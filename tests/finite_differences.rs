@@ -1,5 +1,6 @@
 //! Every Jacobian kind of every built-in robot against finite differences of forward
 //! kinematics (which knows nothing of twists or adjoints).
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 mod common;
 
@@ -58,9 +59,10 @@ fn analytical_kinds_match_differences_of_euler_angles() {
         while checked < POSES {
             let q = rng.pose(&chain);
             let r = chain.base_from_tool(&q).unwrap().rotation.to_rotation_matrix().into_inner();
-            for (kind, convention) in
-                [(JacobianKind::AnalyticalZyz, EulerConvention::Zyz), (JacobianKind::AnalyticalRpy, EulerConvention::Rpy)]
-            {
+            for (kind, convention) in [
+                (JacobianKind::AnalyticalZyz, EulerConvention::Zyz),
+                (JacobianKind::AnalyticalRpy, EulerConvention::Rpy),
+            ] {
                 let alpha = euler_angles(&r, convention);
                 // Stay clear of the representation singularity and of the ±π branch cut.
                 let clear = euler_rate_matrix(&alpha, convention).determinant().abs() > 0.2

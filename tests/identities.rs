@@ -1,6 +1,7 @@
 //! Identities that tie the independent computations together: `Jˢ = Ad(g) Jᵇ`, the
 //! reference-point shift between spatial and geometric, body = geometric in tool axes,
 //! local-frame and PoE forward kinematics, and spherical-wrist decoupling.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 mod common;
 

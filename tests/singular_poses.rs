@@ -1,5 +1,6 @@
 //! `analyze` on known singular poses, and the resolved-rate controller driving a tool along a
 //! straight line without inverse kinematics.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 mod common;
 

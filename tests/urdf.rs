@@ -1,5 +1,6 @@
 //! URDF chains from the files in `tests/data/`: every loader rule, agreement with the DH
 //! built-ins, and one test per kind of bad file.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 mod common;
 
@@ -151,10 +152,16 @@ fn dh_and_urdf_versions_of_the_ur5_agree() {
     }
 }
 
+/// One standard-DH row: (a, α, d, θ, prismatic?).
+type DhRow = (f64, f64, f64, f64, bool);
+
+/// Which error a bad file must give.
+type Expect = fn(&RobotError) -> bool;
+
 /// Writes a standard-DH table (a, α, d, θ, prismatic?) as URDF: joint i's origin is
 /// `Tz(d) Tx(a) Rx(α)` of row i − 1 (d omitted for a prismatic row) times `Rz(θ)` for a
 /// prismatic row.
-fn dh_as_urdf(rows: &[(f64, f64, f64, f64, bool)]) -> String {
+fn dh_as_urdf(rows: &[DhRow]) -> String {
     let mut text = String::from("<robot name=\"generated\">\n");
     for i in 0..=rows.len() {
         text.push_str(&format!("  <link name=\"link{i}\"/>\n"));
@@ -162,7 +169,8 @@ fn dh_as_urdf(rows: &[(f64, f64, f64, f64, bool)]) -> String {
     let mut previous = Transform::identity();
     for (i, &(a, alpha, d, theta, prismatic)) in rows.iter().enumerate() {
         let joint_origin = if prismatic {
-            previous * Transform::from_parts(Translation3::identity(), UnitQuaternion::from_euler_angles(0.0, 0.0, theta))
+            previous
+                * Transform::from_parts(Translation3::identity(), UnitQuaternion::from_euler_angles(0.0, 0.0, theta))
         } else {
             previous
         };
@@ -199,7 +207,7 @@ fn dh_as_urdf(rows: &[(f64, f64, f64, f64, bool)]) -> String {
 #[test]
 fn dh_and_urdf_versions_of_puma_elbow_and_stanford_agree() {
     use std::f64::consts::FRAC_PI_2 as R;
-    let tables: [(&str, Vec<(f64, f64, f64, f64, bool)>); 3] = [
+    let tables: [(&str, Vec<DhRow>); 3] = [
         (
             "puma560",
             vec![
@@ -252,7 +260,7 @@ fn dh_and_urdf_versions_of_puma_elbow_and_stanford_agree() {
 
 #[test]
 fn bad_files_give_typed_errors() {
-    let cases: [(&str, fn(&RobotError) -> bool); 7] = [
+    let cases: [(&str, Expect); 7] = [
         ("bad/malformed.urdf", |e| matches!(e, RobotError::Parse { .. })),
         ("bad/zero_axis.urdf", |e| matches!(e, RobotError::ZeroAxis { .. })),
         ("bad/floating_on_chain.urdf", |e| matches!(e, RobotError::UnsupportedJoint { kind: "floating", .. })),

@@ -7,10 +7,10 @@
 //! `ξᵢ` in the base frame at joint values zero and the home pose `g_st(0)`, so the seed's PoE
 //! formulas can be evaluated directly.
 
-use nalgebra::{Unit, Vector3};
+use nalgebra::{Matrix3, Unit, Vector3};
 
 use super::KinematicsError;
-use super::se3::{Transform, Twist, prismatic_twist, revolute_twist, twist_angular, twist_linear};
+use super::se3::{Transform, Twist, prismatic_twist, revolute_twist, skew, twist_angular, twist_linear};
 
 /// The type of a movable joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
@@ -125,8 +125,42 @@ pub struct Chain {
     /// True when joint i is driven by dof i with multiplier 1 for every i.
     one_to_one: bool,
     home_twists: Vec<Twist>,
-    home_axis_points: Vec<Vector3<f64>>,
+    poe: Vec<PoeJoint>,
     home_base_from_tool: Transform,
+}
+
+/// Per-joint constants of the product of exponentials, precomputed so that
+/// `e^{ξ̂θ} = (I + sin θ ω̂ + (1 − cos θ) ω̂², −sin θ a − (1 − cos θ) b)` costs a `sin_cos` and a few
+/// multiply-adds (Rodrigues; `a = ω × q`, `b = ω × (ω × q)` for the axis point `q`).
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PoeJoint {
+    pub kind: JointKind,
+    /// `ω` (revolute) or `v` (prismatic), unit, base frame at home.
+    pub axis: Vector3<f64>,
+    /// The point of the axis nearest the base origin (revolute).
+    pub point: Vector3<f64>,
+    /// `v = −ω × q` (revolute) or the slide direction (prismatic).
+    pub linear: Vector3<f64>,
+    pub hat: Matrix3<f64>,
+    pub hat2: Matrix3<f64>,
+    pub a: Vector3<f64>,
+    pub b: Vector3<f64>,
+    pub drive: JointDrive,
+}
+
+impl PoeJoint {
+    /// `e^{ξ̂θ}` as a rotation matrix and a translation.
+    #[inline]
+    pub fn exp(&self, theta: f64) -> (Matrix3<f64>, Vector3<f64>) {
+        match self.kind {
+            JointKind::Revolute => {
+                let (s, c) = theta.sin_cos();
+                let k = 1.0 - c;
+                (Matrix3::identity() + self.hat * s + self.hat2 * k, -(self.a * s + self.b * k))
+            }
+            JointKind::Prismatic => (Matrix3::identity(), self.axis * theta),
+        }
+    }
 }
 
 /// The product-of-exponentials description of one joint, for [`Chain::from_screws`].
@@ -191,7 +225,7 @@ impl Chain {
         // The PoE form at joint values zero (not q = 0: DH offsets are part of the drive).
         let mut base_from_joint = Transform::identity();
         let mut home_twists = Vec::with_capacity(joints.len());
-        let mut home_axis_points = Vec::with_capacity(joints.len());
+        let mut poe = Vec::with_capacity(joints.len());
         for joint in &joints {
             base_from_joint *= joint.parent_from_joint;
             let axis = base_from_joint.rotation * joint.axis.into_inner();
@@ -201,7 +235,23 @@ impl Chain {
                 JointKind::Prismatic => prismatic_twist(&axis),
             });
             // The point on the axis closest to the base origin, used by the exponentials.
-            home_axis_points.push(point - axis * axis.dot(&point));
+            let nearest = point - axis * axis.dot(&point);
+            let hat = skew(&axis);
+            let a = axis.cross(&nearest);
+            poe.push(PoeJoint {
+                kind: joint.kind,
+                axis,
+                point: nearest,
+                linear: match joint.kind {
+                    JointKind::Revolute => -a,
+                    JointKind::Prismatic => axis,
+                },
+                hat,
+                hat2: hat * hat,
+                a,
+                b: axis.cross(&a),
+                drive: joint.drive,
+            });
         }
         let home_base_from_tool = base_from_joint * last_joint_from_tool;
         Ok(Self {
@@ -211,7 +261,7 @@ impl Chain {
             last_joint_from_tool,
             one_to_one,
             home_twists,
-            home_axis_points,
+            poe,
             home_base_from_tool,
         })
     }
@@ -329,8 +379,8 @@ impl Chain {
         &self.home_base_from_tool
     }
 
-    pub(crate) fn home_axis_points(&self) -> &[Vector3<f64>] {
-        &self.home_axis_points
+    pub(crate) fn poe_joints(&self) -> &[PoeJoint] {
+        &self.poe
     }
 
     /// Checks that `q` has one finite value per degree of freedom.

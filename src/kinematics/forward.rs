@@ -2,7 +2,7 @@
 //! by the product of exponentials `g_st(θ) = e^{ξ̂₁θ₁} ⋯ e^{ξ̂ₙθₙ} g_st(0)`, plus the joint axes in
 //! the base frame that the singularity patterns and the renderer use.
 
-use nalgebra::{Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::KinematicsError;
 use super::chain::{Chain, Joint, JointKind};
@@ -49,22 +49,11 @@ impl Chain {
         Ok(g * self.home_base_from_tool())
     }
 
-    /// `e^{ξ̂ᵢθ}` for joint `i`, from the stored axis point (cheaper than the general formula).
+    /// `e^{ξ̂ᵢθ}` for joint `i` (Rodrigues with precomputed constants).
     #[inline]
     pub(crate) fn joint_exponential(&self, i: usize, theta: f64) -> Transform {
-        let twist = &self.home_twists()[i];
-        match self.joints()[i].kind {
-            JointKind::Revolute => {
-                let axis = Unit::new_unchecked(twist.fixed_rows::<3>(3).into_owned());
-                let rotation = UnitQuaternion::from_axis_angle(&axis, theta);
-                let point = self.home_axis_points()[i];
-                Transform::from_parts(Translation3::from(point - rotation * point), rotation)
-            }
-            JointKind::Prismatic => Transform::from_parts(
-                Translation3::from(twist.fixed_rows::<3>(0).into_owned() * theta),
-                UnitQuaternion::identity(),
-            ),
-        }
+        let (r, p) = self.poe_joints()[i].exp(theta);
+        transform_from_matrix(&r, &p)
     }
 
     /// `base_from_joint` for every joint at configuration `q`: the joint's frame before its own
@@ -94,4 +83,11 @@ impl Chain {
             })
             .collect())
     }
+}
+
+/// A transform from a rotation matrix (orthonormal up to rounding) and a translation.
+#[inline]
+pub(crate) fn transform_from_matrix(r: &Matrix3<f64>, p: &Vector3<f64>) -> Transform {
+    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(*r));
+    Transform::from_parts(Translation3::from(*p), rotation)
 }

@@ -18,7 +18,8 @@ use nalgebra::{Matrix3, Matrix6xX, Vector3};
 use super::KinematicsError;
 use super::analytical::{EulerConvention, analytical_from_geometric};
 use super::chain::{Chain, JointKind};
-use super::se3::{Transform, apply_adjoint, apply_adjoint_inverse, twist_from_parts};
+use super::forward::transform_from_matrix;
+use super::se3::{Transform, twist_from_parts};
 
 /// A 6×n Jacobian; rows are `[v; ω]` (or `[ḋ; α̇]` for the analytical kinds).
 pub type Jacobian = Matrix6xX<f64>;
@@ -152,20 +153,31 @@ impl Chain {
     pub fn spatial_jacobian_into(&self, q: &[f64], out: &mut Jacobian) -> Result<Transform, KinematicsError> {
         self.check_q(q)?;
         check_columns(self, out)?;
-        let mut g = Transform::identity();
-        if self.is_one_to_one() {
-            for (i, (joint, twist)) in self.joints().iter().zip(self.home_twists()).enumerate() {
-                out.set_column(i, &apply_adjoint(&g, twist));
-                g *= self.joint_exponential(i, joint.drive.value(q));
-            }
-        } else {
+        if !self.is_one_to_one() {
             out.fill(0.0);
-            for (i, (joint, twist)) in self.joints().iter().zip(self.home_twists()).enumerate() {
-                accumulate(out, joint.drive.dof, joint.drive.multiplier, &apply_adjoint(&g, twist));
-                g *= self.joint_exponential(i, joint.drive.value(q));
-            }
         }
-        Ok(g * self.home_base_from_tool())
+        // g = e^{ξ̂₁θ₁} ⋯ e^{ξ̂ᵢ₋₁θᵢ₋₁} as (R, p); column i = Ad_g ξᵢ = [R v + p × R ω; R ω].
+        let mut r = Matrix3::identity();
+        let mut p = Vector3::zeros();
+        for (i, joint) in self.poe_joints().iter().enumerate() {
+            let theta = joint.drive.value(q);
+            let column = match joint.kind {
+                JointKind::Revolute => {
+                    let w = r * joint.axis;
+                    twist_from_parts(&(r * joint.linear + p.cross(&w)), &w)
+                }
+                JointKind::Prismatic => twist_from_parts(&(r * joint.axis), &Vector3::zeros()),
+            };
+            if self.is_one_to_one() {
+                out.set_column(i, &column);
+            } else {
+                accumulate(out, joint.drive.dof, joint.drive.multiplier, &column);
+            }
+            let (re, pe) = joint.exp(theta);
+            p += r * pe;
+            r *= re;
+        }
+        Ok(transform_from_matrix(&r, &p) * self.home_base_from_tool())
     }
 
     /// The spatial Jacobian `Jˢ(q)` (6 × n).
@@ -189,20 +201,30 @@ impl Chain {
     pub fn body_jacobian_into(&self, q: &[f64], out: &mut Jacobian) -> Result<Transform, KinematicsError> {
         self.check_q(q)?;
         check_columns(self, out)?;
-        let mut g = *self.home_base_from_tool();
         if !self.is_one_to_one() {
             out.fill(0.0);
         }
-        for (i, (joint, twist)) in self.joints().iter().zip(self.home_twists()).enumerate().rev() {
-            g = self.joint_exponential(i, joint.drive.value(q)) * g;
-            let column = apply_adjoint_inverse(&g, twist);
+        // G = e^{ξ̂ᵢθᵢ} ⋯ e^{ξ̂ₙθₙ} g_st(0) as (R, p); column i = Ad_G⁻¹ ξᵢ = [Rᵀ(v − p × ω); Rᵀ ω].
+        let home = self.home_base_from_tool();
+        let mut r = home.rotation.to_rotation_matrix().into_inner();
+        let mut p = home.translation.vector;
+        for (i, joint) in self.poe_joints().iter().enumerate().rev() {
+            let (re, pe) = joint.exp(joint.drive.value(q));
+            p = re * p + pe;
+            r = re * r;
+            let column = match joint.kind {
+                JointKind::Revolute => {
+                    twist_from_parts(&r.tr_mul(&(joint.linear - p.cross(&joint.axis))), &r.tr_mul(&joint.axis))
+                }
+                JointKind::Prismatic => twist_from_parts(&r.tr_mul(&joint.axis), &Vector3::zeros()),
+            };
             if self.is_one_to_one() {
                 out.set_column(i, &column);
             } else {
                 accumulate(out, joint.drive.dof, joint.drive.multiplier, &column);
             }
         }
-        Ok(g)
+        Ok(transform_from_matrix(&r, &p))
     }
 
     /// The body Jacobian `Jᵇ(q)` (6 × n).
