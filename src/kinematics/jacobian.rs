@@ -17,7 +17,7 @@ use nalgebra::{Matrix3, Matrix6xX, Vector3};
 
 use super::KinematicsError;
 use super::analytical::{EulerConvention, analytical_from_geometric};
-use super::chain::{Chain, JointKind};
+use super::chain::{Chain, JointDrive, JointKind};
 use super::forward::transform_from_matrix;
 use super::se3::{Transform, twist_from_parts};
 
@@ -147,6 +147,17 @@ fn accumulate(out: &mut Jacobian, dof: Option<usize>, multiplier: f64, column: &
     }
 }
 
+/// Writes joint `i`'s column: directly when joints and dofs are one-to-one, else by the chain
+/// rule into its dof's column (which the caller zeroed).
+#[inline]
+fn store(out: &mut Jacobian, one_to_one: bool, i: usize, drive: &JointDrive, column: &nalgebra::Vector6<f64>) {
+    if one_to_one {
+        out.set_column(i, column);
+    } else {
+        accumulate(out, drive.dof, drive.multiplier, column);
+    }
+}
+
 impl Chain {
     /// The spatial Jacobian `Jˢ(q)` by the product-of-exponentials formula, written into `out`
     /// (6 × n); returns `base_from_tool(q)`. Allocates nothing.
@@ -168,11 +179,7 @@ impl Chain {
                 }
                 JointKind::Prismatic => twist_from_parts(&(r * joint.axis), &Vector3::zeros()),
             };
-            if self.is_one_to_one() {
-                out.set_column(i, &column);
-            } else {
-                accumulate(out, joint.drive.dof, joint.drive.multiplier, &column);
-            }
+            store(out, self.is_one_to_one(), i, &joint.drive, &column);
             let (re, pe) = joint.exp(theta);
             p += r * pe;
             r *= re;
@@ -218,11 +225,7 @@ impl Chain {
                 }
                 JointKind::Prismatic => twist_from_parts(&r.tr_mul(&joint.axis), &Vector3::zeros()),
             };
-            if self.is_one_to_one() {
-                out.set_column(i, &column);
-            } else {
-                accumulate(out, joint.drive.dof, joint.drive.multiplier, &column);
-            }
+            store(out, self.is_one_to_one(), i, &joint.drive, &column);
         }
         Ok(transform_from_matrix(&r, &p))
     }
