@@ -53,6 +53,21 @@ pub enum CliError {
         /// The entry.
         text: String,
     },
+    /// Drawing failed.
+    #[error(transparent)]
+    Render(#[from] crate::render::RenderError),
+    /// `--show twist` without `--qdot`.
+    #[error("--show twist needs joint rates: add --qdot D1,D2,...")]
+    MissingQdot,
+    /// An output file could not be written.
+    #[error("cannot write '{path}': {source}")]
+    WriteFile {
+        /// The file.
+        path: std::path::PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
     /// Writing the output failed.
     #[error("cannot write output: {0}")]
     Output(#[from] std::io::Error),
@@ -83,6 +98,38 @@ enum Command {
     Jacobian(JacobianArgs),
     /// Singularity analysis of the geometric Jacobian at a configuration.
     Analyze(AnalyzeArgs),
+    /// Render the robot to a PNG (headless GPU).
+    Render(RenderArgs),
+}
+
+#[derive(Args, Debug)]
+struct RenderArgs {
+    #[command(flatten)]
+    robot: RobotArgs,
+    /// The PNG file to write.
+    #[arg(long)]
+    out: std::path::PathBuf,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 1024)]
+    width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 768)]
+    height: u32,
+    /// Camera yaw,pitch,distance (radians, metres; default: frame the robot).
+    #[arg(long, allow_hyphen_values = true)]
+    camera: Option<String>,
+    /// Overlays: arm, axes, frames, link-frames, screws, ellipsoids, force-ellipsoid, twist.
+    #[arg(long, default_value = "arm,axes")]
+    show: String,
+    /// Joint rates for the twist arrows, comma separated.
+    #[arg(long, allow_hyphen_values = true)]
+    qdot: Option<String>,
+    /// Glow the joint axis and screw of this Jacobian column (0-based).
+    #[arg(long)]
+    highlight_column: Option<usize>,
+    /// Multisampling: 1 (exact pixels, for snapshots) or 4.
+    #[arg(long, default_value_t = 4)]
+    msaa: u32,
 }
 
 #[derive(Args, Debug)]
@@ -255,6 +302,50 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<String, CliError> {
     })
 }
 
+fn run_render(args: &RenderArgs) -> Result<String, CliError> {
+    use crate::render::{HeadlessRenderer, ImageRequest, scene::SceneOptions, scene::Show};
+    let params = parse_params(&args.robot.param)?;
+    let robot = robots::load_robot(&args.robot.robot, &params, args.robot.base.as_deref(), args.robot.tip.as_deref())?;
+    let q = parse_vector("--q", &args.robot.q, None)?;
+    robot.chain.check_q(&q)?;
+    let camera = match &args.camera {
+        Some(text) => {
+            let c = parse_vector("--camera", text, Some(3))?;
+            if c[2] <= 0.0 {
+                return Err(CliError::BadNumber { what: "--camera distance", text: text.clone() });
+            }
+            Some((c[0], c[1], c[2]))
+        }
+        None => None,
+    };
+    let qdot = match &args.qdot {
+        Some(text) => Some(parse_vector("--qdot", text, Some(robot.chain.dof_count()))?),
+        None => None,
+    };
+    let show = Show::parse(&args.show)?;
+    if show.twist && qdot.is_none() {
+        return Err(CliError::MissingQdot);
+    }
+    // Joints of detected singularity patterns glow.
+    let analysis = robot.chain.analyze(&q, &AnalysisOptions::default())?;
+    let highlight_joints = analysis.patterns.iter().flat_map(|p| p.joints.iter().copied()).collect();
+    if let Some(column) = args.highlight_column
+        && column >= robot.chain.dof_count()
+    {
+        return Err(CliError::WrongLength { what: "--highlight-column", expected: robot.chain.dof_count(), got: column });
+    }
+    let options = SceneOptions { show, qdot, highlight_joints, highlight_column: args.highlight_column, ..Default::default() };
+    let request = ImageRequest { width: args.width, height: args.height, camera, sample_count: args.msaa };
+    let mut renderer = HeadlessRenderer::new()?;
+    let image = renderer.render(&robot, &q, &options, &request)?;
+    let png = image.png()?;
+    std::fs::write(&args.out, png).map_err(|source| CliError::WriteFile { path: args.out.clone(), source })?;
+    for missing in &image.missing_meshes {
+        eprintln!("warning: mesh not found or unreadable, drawn as primitives: {missing}");
+    }
+    Ok(String::new())
+}
+
 fn run(cli: &Cli) -> Result<String, CliError> {
     match &cli.command {
         Command::Robots { format } => Ok(match format {
@@ -263,6 +354,7 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         }),
         Command::Jacobian(args) => run_jacobian(args),
         Command::Analyze(args) => run_analyze(args),
+        Command::Render(args) => run_render(args),
     }
 }
 

@@ -70,6 +70,19 @@ impl Chain {
         Ok(frames)
     }
 
+    /// `base_from_link` for every joint's child link at `q`: the joint frame after its own motion
+    /// (what a URDF calls the child link's frame).
+    pub fn link_frames(&self, q: &[f64]) -> Result<Vec<Transform>, KinematicsError> {
+        self.check_q(q)?;
+        let mut frames = Vec::with_capacity(self.joints().len());
+        let mut base_from_frame = Transform::identity();
+        for joint in self.joints() {
+            base_from_frame = base_from_frame * joint.parent_from_joint * joint.motion(joint.drive.value(q));
+            frames.push(base_from_frame);
+        }
+        Ok(frames)
+    }
+
     /// Every joint's axis in base coordinates at configuration `q`.
     pub fn joint_axes(&self, q: &[f64]) -> Result<Vec<JointAxis>, KinematicsError> {
         let frames = self.joint_frames(q)?;

@@ -4,10 +4,12 @@
 pub mod builtin;
 pub mod dh;
 pub mod urdf;
+pub mod visual;
 
 use std::path::PathBuf;
 
 use crate::kinematics::{Chain, KinematicsError};
+pub use visual::Robot;
 
 /// Everything that can go wrong while choosing or loading a robot.
 #[derive(Debug, thiserror::Error)]
@@ -208,4 +210,15 @@ pub fn load(spec: &str, params: &[(String, f64)], base: Option<&str>, tip: Optio
         return Err(RobotError::ParamsOnUrdf { path });
     }
     urdf::load_file(&path, base, tip)
+}
+
+/// Like [`load`], with the URDF's visual geometry (for drawing).
+pub fn load_robot(spec: &str, params: &[(String, f64)], base: Option<&str>, tip: Option<&str>) -> Result<Robot, RobotError> {
+    if builtin::find(spec).is_none() && params.is_empty() {
+        let path = PathBuf::from(spec);
+        if path.is_file() {
+            return urdf::load_robot_file(&path, base, tip);
+        }
+    }
+    Ok(Robot { chain: load(spec, params, base, tip)?, visuals: None })
 }

@@ -15,6 +15,7 @@ use nalgebra::{Translation3, Unit, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
 use super::RobotError;
+use super::visual::{Attachment, Geometry, LinkVisuals, Robot, RobotVisuals, Visual, resolve_mesh_path};
 use crate::kinematics::chain::{Chain, Dof, Joint, JointDrive, JointKind, JointLimits};
 use crate::kinematics::{KinematicsError, Transform};
 
@@ -183,6 +184,19 @@ fn origin(joint: &urdf_rs::Joint) -> Result<Transform, RobotError> {
 
 /// Builds the chain from `base` (default: root) to `tip` (default: see [`Tree::default_tip`]).
 pub fn chain_from_robot(robot: &urdf_rs::Robot, base: Option<&str>, tip: Option<&str>) -> Result<Chain, RobotError> {
+    Ok(extract(robot, base, tip)?.chain)
+}
+
+/// A chain and how it sits in the URDF tree.
+struct Extraction<'a> {
+    chain: Chain,
+    tree: Tree<'a>,
+    base: String,
+    /// URDF joint index → chain joint index, for the movable joints on the path.
+    chain_joint: HashMap<usize, usize>,
+}
+
+fn extract<'a>(robot: &'a urdf_rs::Robot, base: Option<&str>, tip: Option<&str>) -> Result<Extraction<'a>, RobotError> {
     let tree = Tree::new(robot)?;
     let base = match base {
         Some(b) => {
@@ -232,6 +246,7 @@ pub fn chain_from_robot(robot: &urdf_rs::Robot, base: Option<&str>, tip: Option<
     let by_name: HashMap<&str, &urdf_rs::Joint> = robot.joints.iter().map(|j| (j.name.as_str(), j)).collect();
 
     let mut joints = Vec::new();
+    let mut chain_joint = HashMap::new();
     let mut pending = Transform::identity();
     for &j in &path {
         let joint = &robot.joints[j];
@@ -240,6 +255,7 @@ pub fn chain_from_robot(robot: &urdf_rs::Robot, base: Option<&str>, tip: Option<
             pending *= joint_origin;
             continue;
         }
+        chain_joint.insert(j, joints.len());
         let axis = finite3(&joint.axis.xyz.0, &joint.name, "axis")?;
         let axis = Unit::try_new(axis, 0.0).ok_or_else(|| RobotError::ZeroAxis { joint: joint.name.clone() })?;
         let drive = drive_of(joint, &by_name, &dof_of_joint)?;
@@ -250,10 +266,98 @@ pub fn chain_from_robot(robot: &urdf_rs::Robot, base: Option<&str>, tip: Option<
     if dofs.is_empty() {
         return Err(RobotError::ZeroDofChain { base: base.to_owned(), tip: tip.to_owned() });
     }
-    Chain::new(robot.name.clone(), joints, dofs, pending).map_err(|e| match e {
+    let chain = Chain::new(robot.name.clone(), joints, dofs, pending).map_err(|e| match e {
         KinematicsError::ZeroDof => RobotError::ZeroDofChain { base: base.to_owned(), tip: tip.to_owned() },
         other => RobotError::Kinematics(other),
-    })
+    })?;
+    Ok(Extraction { chain, base: base.to_owned(), tree, chain_joint })
+}
+
+/// Loads a URDF file with its visual geometry (meshes resolved against the file's folder).
+pub fn load_robot_file(path: &Path, base: Option<&str>, tip: Option<&str>) -> Result<Robot, RobotError> {
+    let io = |source| RobotError::Io { path: path.to_owned(), source };
+    let size = std::fs::metadata(path).map_err(io)?.len();
+    if size > MAX_URDF_BYTES {
+        return Err(RobotError::TooLarge { path: path.to_owned(), size, limit: MAX_URDF_BYTES });
+    }
+    let text = std::fs::read_to_string(path).map_err(io)?;
+    let robot = urdf_rs::read_from_string(&text).map_err(|e| RobotError::Parse { path: path.to_owned(), source: e })?;
+    let extraction = extract(&robot, base, tip)?;
+    let dir = path.parent().map(Path::to_owned).unwrap_or_default();
+    let visuals = visuals(&robot, &extraction, &dir)?;
+    Ok(Robot { chain: extraction.chain, visuals: Some(visuals) })
+}
+
+fn geometry(g: &urdf_rs::Geometry, dir: &Path, missing: &mut Vec<String>) -> Geometry {
+    match g {
+        urdf_rs::Geometry::Box { size } => Geometry::Box { size: size.0 },
+        urdf_rs::Geometry::Cylinder { radius, length } | urdf_rs::Geometry::Capsule { radius, length } => {
+            Geometry::Cylinder { radius: *radius, length: *length }
+        }
+        urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
+        urdf_rs::Geometry::Mesh { filename, scale } => {
+            let path = resolve_mesh_path(filename, dir);
+            if path.is_none() && !missing.contains(filename) {
+                missing.push(filename.clone());
+            }
+            Geometry::Mesh { uri: filename.clone(), path, scale: scale.map(|s| s.0).unwrap_or([1.0; 3]) }
+        }
+    }
+}
+
+/// Every link's visuals and attachment: links move with the chain joint above them, joints off
+/// the chain are held at zero, links above the base hang from it by the inverse path.
+fn visuals(robot: &urdf_rs::Robot, extraction: &Extraction<'_>, dir: &Path) -> Result<RobotVisuals, RobotError> {
+    let tree = &extraction.tree;
+    let named_colors: HashMap<&str, [f64; 4]> =
+        robot.materials.iter().filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), c.rgba.0))).collect();
+    // base_from_root with every joint between them at zero.
+    let mut root_from_base = Transform::identity();
+    for j in tree.path(tree.root(), &extraction.base)? {
+        root_from_base *= origin(&robot.joints[j])?;
+    }
+    let mut attach: HashMap<&str, (Attachment, Transform)> = HashMap::new();
+    let mut stack = vec![(tree.root(), Attachment::Base, root_from_base.inverse())];
+    while let Some((link, frame, offset)) = stack.pop() {
+        attach.insert(link, (frame, offset));
+        for &j in tree.child_joints.get(link).map(Vec::as_slice).unwrap_or(&[]) {
+            let joint = &robot.joints[j];
+            let child = joint.child.link.as_str();
+            match extraction.chain_joint.get(&j) {
+                Some(&i) => stack.push((child, Attachment::Joint(i), Transform::identity())),
+                None => stack.push((child, frame, offset * origin(joint)?)),
+            }
+        }
+    }
+    let mut missing = Vec::new();
+    let mut links = Vec::new();
+    for link in &robot.links {
+        if link.visual.is_empty() {
+            continue;
+        }
+        let Some(&(attachment, frame_from_link)) = attach.get(link.name.as_str()) else { continue };
+        let mut shapes = Vec::new();
+        for visual in &link.visual {
+            let xyz = visual.origin.xyz.0;
+            let rpy = visual.origin.rpy.0;
+            if !xyz.iter().chain(rpy.iter()).all(|x| x.is_finite()) {
+                return Err(RobotError::NonFinite { joint: link.name.clone(), what: "visual origin" });
+            }
+            let color = visual.material.as_ref().and_then(|m| {
+                m.color.as_ref().map(|c| c.rgba.0).or_else(|| named_colors.get(m.name.as_str()).copied())
+            });
+            shapes.push(Visual {
+                link_from_visual: Transform::from_parts(
+                    Translation3::new(xyz[0], xyz[1], xyz[2]),
+                    UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+                ),
+                geometry: geometry(&visual.geometry, dir, &mut missing),
+                color,
+            });
+        }
+        links.push(LinkVisuals { link: link.name.clone(), attachment, frame_from_link, visuals: shapes });
+    }
+    Ok(RobotVisuals { links, missing_meshes: missing })
 }
 
 /// The drive of a movable joint on the path: its own dof, or a mimic of a leader (following

@@ -1,0 +1,218 @@
+//! The renderer: the arm, joint axes, frames, screw axes, ellipsoids and twist arrows, in wgpu.
+//!
+//! Structure (after rerun's `re_renderer`): [`scene::build_scene`] turns the kinematic state
+//! into per-frame draw data (CPU, `f64`); [`renderer::SceneRenderer`] is long-lived, owns the
+//! pipelines and meshes, uploads a scene (the one `f64 → f32` boundary is
+//! [`gpu_types`]) and records draws into any render pass; [`target::OffscreenTarget`] is the
+//! one offscreen target used both for PNGs and by the app's egui callback. Nothing here knows
+//! about egui. WGSL lives in `shaders/`.
+
+pub mod camera;
+pub mod gpu;
+pub mod gpu_types;
+pub mod mesh;
+pub mod renderer;
+pub mod scene;
+pub mod target;
+
+use std::path::PathBuf;
+
+use crate::kinematics::KinematicsError;
+use crate::robots::Robot;
+use camera::OrbitCamera;
+use gpu::GpuContext;
+use renderer::{BACKGROUND, SceneRenderer};
+use scene::{MeshLibrary, Scene, SceneOptions, build_scene};
+use target::{COLOR_FORMAT, OffscreenTarget};
+
+/// Everything that can go wrong while drawing.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// No GPU adapter (no driver).
+    #[error(
+        "no GPU adapter found ({reason}); install a Vulkan driver, e.g. `apt-get install mesa-vulkan-drivers libvulkan1` (software rendering works), or try WGPU_BACKEND=gl"
+    )]
+    NoAdapter {
+        /// wgpu's reason.
+        reason: String,
+    },
+    /// The adapter refused the device.
+    #[error("the GPU refused to open a device: {reason}")]
+    Device {
+        /// wgpu's reason.
+        reason: String,
+    },
+    /// A zero or too large image size.
+    #[error("image size {width}×{height} is not between 1 and {max} pixels per side")]
+    BadSize {
+        /// Width.
+        width: u32,
+        /// Height.
+        height: u32,
+        /// The device's limit.
+        max: u32,
+    },
+    /// MSAA other than 1 or 4.
+    #[error("sample count {sample_count} is not supported (use 1 or 4)")]
+    BadSampleCount {
+        /// The count asked for.
+        sample_count: u32,
+    },
+    /// Reading the image back failed.
+    #[error("reading the image back from the GPU failed: {reason}")]
+    Readback {
+        /// Why.
+        reason: String,
+    },
+    /// An unknown `--show` name.
+    #[error("unknown overlay '{name}' (overlays: {known})")]
+    UnknownOverlay {
+        /// The name given.
+        name: String,
+        /// The known names.
+        known: String,
+    },
+    /// `q̇` of the wrong length or not finite.
+    #[error("--qdot needs {expected} finite joint rates, got {got} values")]
+    BadQdot {
+        /// Degrees of freedom.
+        expected: usize,
+        /// Values given.
+        got: usize,
+    },
+    /// A mesh file with an unsupported extension.
+    #[error("mesh '{path}' is not STL, COLLADA (.dae) or OBJ")]
+    MeshFormat {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A mesh file that could not be read.
+    #[error("cannot read mesh '{path}': {source}")]
+    MeshLoad {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A mesh file without triangles (or with bad indices).
+    #[error("mesh '{path}' has no usable triangles")]
+    EmptyMesh {
+        /// The file.
+        path: PathBuf,
+    },
+    /// Encoding the PNG failed.
+    #[error("cannot encode PNG: {0}")]
+    Png(#[from] png::EncodingError),
+    /// The kinematics refused the state.
+    #[error(transparent)]
+    Kinematics(#[from] KinematicsError),
+}
+
+/// How to render a still image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImageRequest {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `(yaw, pitch, distance)`; `None` frames the robot from the default direction.
+    pub camera: Option<(f64, f64, f64)>,
+    /// 1 for snapshots (deterministic), 4 for nicer edges.
+    pub sample_count: u32,
+}
+
+/// A headless renderer: GPU, pipelines and the mesh cache, reused across images.
+pub struct HeadlessRenderer {
+    /// The GPU.
+    pub gpu: GpuContext,
+    renderer: Option<(u32, SceneRenderer)>,
+    library: MeshLibrary,
+}
+
+/// A rendered image.
+pub struct RenderedImage {
+    /// Width.
+    pub width: u32,
+    /// Height.
+    pub height: u32,
+    /// RGBA8 rows, top first (sRGB).
+    pub rgba: Vec<u8>,
+    /// Meshes that were missing (drawn as primitives).
+    pub missing_meshes: Vec<String>,
+}
+
+impl HeadlessRenderer {
+    /// Opens the GPU.
+    pub fn new() -> Result<Self, RenderError> {
+        Ok(Self { gpu: GpuContext::headless()?, renderer: None, library: MeshLibrary::default() })
+    }
+
+    /// The camera a request implies for a scene.
+    pub fn camera_for(scene: &Scene, request: &ImageRequest) -> OrbitCamera {
+        let aspect = f64::from(request.width) / f64::from(request.height);
+        let (yaw, pitch) = request.camera.map_or((camera::DEFAULT_YAW, camera::DEFAULT_PITCH), |(y, p, _)| (y, p));
+        let mut camera = OrbitCamera::framing(&scene.bounds.0, &scene.bounds.1, aspect, yaw, pitch);
+        if let Some((_, _, distance)) = request.camera {
+            camera.distance = distance;
+        }
+        camera
+    }
+
+    /// Builds the scene of `robot` at `q` and draws it.
+    pub fn render(
+        &mut self,
+        robot: &Robot,
+        q: &[f64],
+        options: &SceneOptions,
+        request: &ImageRequest,
+    ) -> Result<RenderedImage, RenderError> {
+        let scene = build_scene(robot, q, options, &mut self.library)?;
+        self.render_scene(&scene, request)
+    }
+
+    /// Draws a scene already built.
+    pub fn render_scene(&mut self, scene: &Scene, request: &ImageRequest) -> Result<RenderedImage, RenderError> {
+        let device = &self.gpu.device;
+        let target = OffscreenTarget::new(device, request.width, request.height, request.sample_count)?;
+        if self.renderer.as_ref().is_none_or(|(samples, _)| *samples != request.sample_count) {
+            self.renderer = Some((request.sample_count, SceneRenderer::new(device, COLOR_FORMAT, request.sample_count)));
+        }
+        let Some((_, renderer)) = self.renderer.as_mut() else {
+            return Err(RenderError::Device { reason: "renderer was not created".to_owned() });
+        };
+        let camera = Self::camera_for(scene, request);
+        let aspect = f64::from(request.width) / f64::from(request.height);
+        let frame = renderer.prepare(device, &self.gpu.queue, scene, &self.library, &camera, aspect);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("scene"),
+                color_attachments: &[Some(target.color_attachment(BACKGROUND))],
+                depth_stencil_attachment: Some(target.depth_attachment()),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            renderer.render(&mut pass, &frame);
+        }
+        self.gpu.queue.submit([encoder.finish()]);
+        let rgba = target.read_rgba(device, &self.gpu.queue)?;
+        Ok(RenderedImage { width: request.width, height: request.height, rgba, missing_meshes: scene.missing_meshes.clone() })
+    }
+}
+
+impl RenderedImage {
+    /// The image as PNG bytes (deterministic for the same pixels).
+    pub fn png(&self) -> Result<Vec<u8>, RenderError> {
+        let mut bytes = Vec::new();
+        {
+            let mut encoder = png::Encoder::new(&mut bytes, self.width, self.height);
+            encoder.set_color(png::ColorType::Rgba);
+            encoder.set_depth(png::BitDepth::Eight);
+            let mut writer = encoder.write_header()?;
+            writer.write_image_data(&self.rgba)?;
+        }
+        Ok(bytes)
+    }
+}

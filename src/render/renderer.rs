@@ -1,0 +1,314 @@
+//! The long-lived scene renderer: it owns the pipelines, the unit meshes and the uploaded file
+//! meshes; each frame it takes a [`Scene`] and a camera and records draws into a render pass.
+//! Everything stays within WebGL2's limits (uniform + vertex + index buffers, instancing).
+
+use std::collections::HashMap;
+
+use wgpu::util::DeviceExt;
+
+use super::camera::OrbitCamera;
+use super::gpu_types::{Globals, LineVertex, MeshInstance, MeshVertex};
+use super::mesh::MeshData;
+use super::scene::{DrawItem, MeshKey, MeshLibrary, Scene};
+use super::target::DEPTH_FORMAT;
+
+/// The WGSL sources, each with the shared globals prepended (validated by a naga test).
+pub const MESH_SHADER: &str = concat!(include_str!("../../shaders/globals.wgsl"), include_str!("../../shaders/mesh.wgsl"));
+/// Line shader source.
+pub const LINE_SHADER: &str = concat!(include_str!("../../shaders/globals.wgsl"), include_str!("../../shaders/lines.wgsl"));
+
+/// The clear colour behind the robot (a soft slide white).
+pub const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.91, g: 0.925, b: 0.945, a: 1.0 };
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+impl GpuMesh {
+    fn new(device: &wgpu::Device, mesh: &MeshData) -> Self {
+        Self {
+            vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("mesh vertices"),
+                contents: bytemuck::cast_slice(&mesh.vertices),
+                usage: wgpu::BufferUsages::VERTEX,
+            }),
+            indices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("mesh indices"),
+                contents: bytemuck::cast_slice(&mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            }),
+            index_count: mesh.indices.len() as u32,
+        }
+    }
+}
+
+/// Buffers of one prepared frame.
+pub struct PreparedFrame {
+    instances: Option<wgpu::Buffer>,
+    /// (mesh, first instance, count) for opaque then translucent batches.
+    opaque: Vec<(MeshKey, u32, u32)>,
+    translucent: Vec<(MeshKey, u32, u32)>,
+    lines: Option<(wgpu::Buffer, u32)>,
+}
+
+/// Pipelines and meshes for drawing scenes.
+pub struct SceneRenderer {
+    opaque_pipeline: wgpu::RenderPipeline,
+    translucent_pipeline: wgpu::RenderPipeline,
+    line_pipeline: wgpu::RenderPipeline,
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    primitives: HashMap<MeshKey, GpuMesh>,
+    files: HashMap<usize, GpuMesh>,
+}
+
+const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 9] = wgpu::vertex_attr_array![
+    2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4,
+    6 => Float32x4, 7 => Float32x4, 8 => Float32x4, 9 => Float32x4, 10 => Float32x4
+];
+const LINE_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
+
+impl SceneRenderer {
+    /// Pipelines for colour `format` and `sample_count` (1 or 4).
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Self {
+        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<Globals>() as u64),
+                },
+                count: None,
+            }],
+        });
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &bind_group_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("scene"),
+            bind_group_layouts: &[Some(&bind_group_layout)],
+            immediate_size: 0,
+        });
+        let mesh_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("mesh.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(MESH_SHADER.into()),
+        });
+        let line_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("lines.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(LINE_SHADER.into()),
+        });
+        let multisample = wgpu::MultisampleState { count: sample_count, mask: !0, alpha_to_coverage_enabled: false };
+        let mesh_buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &MESH_ATTRIBUTES,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<MeshInstance>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &INSTANCE_ATTRIBUTES,
+            }),
+        ];
+        let mesh_pipeline = |label, blend, depth_write_enabled, cull_mode| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module: &mesh_module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &mesh_buffers,
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &mesh_module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })],
+                }),
+                primitive: wgpu::PrimitiveState { cull_mode, ..Default::default() },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(depth_write_enabled),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample,
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        // Opaque meshes are not culled: URDF meshes often have inconsistent winding.
+        let opaque_pipeline = mesh_pipeline("opaque meshes", Some(wgpu::BlendState::REPLACE), true, None);
+        let translucent_pipeline =
+            mesh_pipeline("translucent meshes", Some(wgpu::BlendState::ALPHA_BLENDING), false, Some(wgpu::Face::Back));
+        let line_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("lines"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &line_module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<LineVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &LINE_ATTRIBUTES,
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &line_module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample,
+            multiview_mask: None,
+            cache: None,
+        });
+        let primitives = [
+            (MeshKey::Cylinder, MeshData::unit_cylinder()),
+            (MeshKey::Cone, MeshData::unit_cone()),
+            (MeshKey::Sphere, MeshData::unit_sphere()),
+            (MeshKey::Cube, MeshData::unit_cube()),
+        ]
+        .into_iter()
+        .map(|(key, mesh)| (key, GpuMesh::new(device, &mesh)))
+        .collect();
+        Self {
+            opaque_pipeline,
+            translucent_pipeline,
+            line_pipeline,
+            globals,
+            bind_group,
+            primitives,
+            files: HashMap::new(),
+        }
+    }
+
+    /// Uploads the frame's globals, instances and lines (and any file mesh not yet on the GPU).
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        library: &MeshLibrary,
+        camera: &OrbitCamera,
+        aspect: f64,
+    ) -> PreparedFrame {
+        // Headlight-ish key light from above the camera's shoulder.
+        let eye_dir = (camera.eye() - camera.target).normalize();
+        let key = (eye_dir + nalgebra::Vector3::new(0.0, 0.0, 0.8)).normalize();
+        let globals = Globals::new(&camera.clip_from_world(aspect), &camera.eye(), &key, 0.22);
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+
+        for item in scene.opaque.iter().chain(&scene.translucent) {
+            if let MeshKey::File(i) = item.mesh
+                && !self.files.contains_key(&i)
+                && let Some(mesh) = library.mesh(i)
+            {
+                self.files.insert(i, GpuMesh::new(device, mesh));
+            }
+        }
+        let mut instances = Vec::with_capacity(scene.opaque.len() + scene.translucent.len());
+        let mut batch = |items: &[DrawItem], sort: bool| {
+            let mut order: Vec<&DrawItem> = items.iter().collect();
+            if sort {
+                order.sort_by_key(|item| item.mesh);
+            } else {
+                // Translucent: far to near, so blending composes correctly.
+                let eye = camera.eye();
+                order.sort_by(|a, b| {
+                    let da = (a.world_from_model.column(3).xyz() - eye.coords).norm();
+                    let db = (b.world_from_model.column(3).xyz() - eye.coords).norm();
+                    db.total_cmp(&da)
+                });
+            }
+            let mut batches: Vec<(MeshKey, u32, u32)> = Vec::new();
+            for item in order {
+                let index = instances.len() as u32;
+                instances.push(MeshInstance::new(&item.world_from_model, item.color, item.glow));
+                match batches.last_mut() {
+                    Some((key, _, count)) if *key == item.mesh => *count += 1,
+                    _ => batches.push((item.mesh, index, 1)),
+                }
+            }
+            batches
+        };
+        let opaque = batch(&scene.opaque, true);
+        let translucent = batch(&scene.translucent, false);
+        let instances = (!instances.is_empty()).then(|| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("instances"),
+                contents: bytemuck::cast_slice(&instances),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
+        });
+        let line_vertices: Vec<LineVertex> =
+            scene.lines.iter().flat_map(|(a, b, c)| [LineVertex::new(a, *c), LineVertex::new(b, *c)]).collect();
+        let lines = (!line_vertices.is_empty()).then(|| {
+            (
+                device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("lines"),
+                    contents: bytemuck::cast_slice(&line_vertices),
+                    usage: wgpu::BufferUsages::VERTEX,
+                }),
+                line_vertices.len() as u32,
+            )
+        });
+        PreparedFrame { instances, opaque, translucent, lines }
+    }
+
+    /// Records the frame's draws: grid, opaque meshes, translucent meshes.
+    pub fn render<'pass>(&'pass self, pass: &mut wgpu::RenderPass<'pass>, frame: &'pass PreparedFrame) {
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        if let Some((buffer, count)) = &frame.lines {
+            pass.set_pipeline(&self.line_pipeline);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..*count, 0..1);
+        }
+        let Some(instances) = &frame.instances else { return };
+        pass.set_vertex_buffer(1, instances.slice(..));
+        for (pipeline, batches) in
+            [(&self.opaque_pipeline, &frame.opaque), (&self.translucent_pipeline, &frame.translucent)]
+        {
+            pass.set_pipeline(pipeline);
+            for &(key, first, count) in batches {
+                let mesh = match key {
+                    MeshKey::File(i) => self.files.get(&i),
+                    other => self.primitives.get(&other),
+                };
+                let Some(mesh) = mesh else { continue };
+                pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+                pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..mesh.index_count, 0, first..first + count);
+            }
+        }
+    }
+}
