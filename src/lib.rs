@@ -10,6 +10,6 @@
 //! transforms are named by frames, `point_in_base = base_from_tool * point_in_tool`.
 
 pub mod cli;
-pub mod render;
 pub mod kinematics;
+pub mod render;
 pub mod robots;

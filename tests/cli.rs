@@ -285,3 +285,47 @@ fn usage_errors_and_help() {
     assert_eq!(code, 2);
     assert!(stdout.is_empty() && stderr.contains("sideways"));
 }
+
+#[test]
+fn render_is_deterministic_and_refuses_bad_options() {
+    let dir = std::env::temp_dir().join(format!("jaclab-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let a = dir.join("a.png");
+    let b = dir.join("b.png");
+    let args = |out: &std::path::Path| {
+        vec![
+            "render".to_owned(),
+            "--robot".into(),
+            "ur5".into(),
+            "--q".into(),
+            "0.3,-1.2,1.4,-1.6,-1.4,0.2".into(),
+            "--width".into(),
+            "320".into(),
+            "--height".into(),
+            "240".into(),
+            "--show".into(),
+            "arm,axes,frames,ellipsoids".into(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+        ]
+    };
+    for out in [&a, &b] {
+        let status = Command::new(BIN).args(args(out)).env("XDG_RUNTIME_DIR", &dir).status().unwrap();
+        assert!(status.success());
+    }
+    let (pa, pb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    assert_eq!(&pa[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(pa, pb, "the same command must give the same bytes");
+    let out = dir.join("x.png");
+    let out = out.to_str().unwrap();
+    fails(
+        &["render", "--robot", "ur5", "--q", "0,0,0,0,0,0", "--out", out, "--show", "arm,glitter"],
+        "unknown overlay",
+    );
+    fails(&["render", "--robot", "ur5", "--q", "0,0,0,0,0,0", "--out", out, "--show", "twist"], "--qdot");
+    fails(&["render", "--robot", "ur5", "--q", "0,0,0,0,0,0", "--out", out, "--qdot", "1,2"], "expected 6");
+    fails(&["render", "--robot", "ur5", "--q", "0,0,0", "--out", out], "expected 6 joint values");
+    fails(&["render", "--robot", "ur5", "--q", "0,0,0,0,0,0", "--out", out, "--camera", "0,0,-1"], "--camera");
+    assert!(!std::path::Path::new(out).exists(), "a failed render writes no file");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -325,3 +325,42 @@ fn robots_load_dispatches_and_refuses_mixed_options() {
     let p = custom.base_from_tool(&[0.0, 0.0]).unwrap().translation.vector;
     assert_eq!(p.x, 1.5);
 }
+
+#[test]
+fn visuals_resolve_package_and_relative_mesh_paths() {
+    use jaclab::robots::visual::{Attachment, Geometry, resolve_mesh_path};
+    let robot = urdf::load_robot_file(&data("meshbot/urdf/meshbot.urdf"), None, None).unwrap();
+    let visuals = robot.visuals.unwrap();
+    assert!(visuals.missing_meshes.is_empty(), "{:?}", visuals.missing_meshes);
+    let attachments: Vec<(&str, Attachment)> = visuals.links.iter().map(|l| (l.link.as_str(), l.attachment)).collect();
+    assert_eq!(
+        attachments,
+        [
+            ("base", Attachment::Base),
+            ("upper", Attachment::Joint(0)),
+            ("fore", Attachment::Joint(1)),
+            ("hand", Attachment::Joint(2))
+        ]
+    );
+    let meshes: Vec<PathBuf> = visuals
+        .links
+        .iter()
+        .flat_map(|l| &l.visuals)
+        .filter_map(|v| match &v.geometry {
+            Geometry::Mesh { path, .. } => path.clone(),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(meshes.len(), 4);
+    assert!(meshes.iter().all(|p| p.is_file()));
+    // Named materials give colours; scale is kept.
+    let fore = &visuals.links[2].visuals[0];
+    assert_eq!(fore.color, Some([0.95, 0.45, 0.1, 1.0]));
+    assert!(matches!(fore.geometry, Geometry::Mesh { scale: [1.0, 1.0, 0.8], .. }));
+    let dir = data("meshbot/urdf");
+    assert!(resolve_mesh_path("package://meshbot/meshes/base.stl", &dir).is_some());
+    assert!(resolve_mesh_path("package://other/meshes/base.stl", &dir).is_none());
+    assert!(resolve_mesh_path("../meshes/link.obj", &dir).is_some());
+    let missing = urdf::load_robot_file(&data("meshbot/urdf/meshbot_missing.urdf"), None, None).unwrap();
+    assert_eq!(missing.visuals.unwrap().missing_meshes, ["package://meshbot/meshes/missing_hand.stl"]);
+}

@@ -332,9 +332,14 @@ fn run_render(args: &RenderArgs) -> Result<String, CliError> {
     if let Some(column) = args.highlight_column
         && column >= robot.chain.dof_count()
     {
-        return Err(CliError::WrongLength { what: "--highlight-column", expected: robot.chain.dof_count(), got: column });
+        return Err(CliError::WrongLength {
+            what: "--highlight-column",
+            expected: robot.chain.dof_count(),
+            got: column,
+        });
     }
-    let options = SceneOptions { show, qdot, highlight_joints, highlight_column: args.highlight_column, ..Default::default() };
+    let options =
+        SceneOptions { show, qdot, highlight_joints, highlight_column: args.highlight_column, ..Default::default() };
     let request = ImageRequest { width: args.width, height: args.height, camera, sample_count: args.msaa };
     let mut renderer = HeadlessRenderer::new()?;
     let image = renderer.render(&robot, &q, &options, &request)?;

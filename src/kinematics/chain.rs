@@ -301,8 +301,12 @@ impl Chain {
                         return Err(bad(format!("pitch ω·v = {} (must be 0)", w.dot(&v)), "revolute"));
                     }
                     let axis = w.normalize();
-                    // For v = −ω × q, the point ω × v is the axis point nearest the origin.
-                    (axis, axis.cross(&v))
+                    // For v = −ω × q, ω × v is the axis point nearest the base origin; the joint
+                    // frame sits at the axis point nearest the home tool origin instead, where a
+                    // drawing of the arm expects the joint (for the SCARA: at the arm's height).
+                    let nearest_origin = axis.cross(&v);
+                    let tool = home_base_from_tool.translation.vector;
+                    (axis, nearest_origin + axis * axis.dot(&(tool - nearest_origin)))
                 }
                 JointKind::Prismatic => {
                     if w.norm() > UNIT_TOLERANCE {

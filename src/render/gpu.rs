@@ -23,6 +23,12 @@ impl GpuContext {
         } else {
             vec![wgpu::Backends::VULKAN, wgpu::Backends::GL]
         };
+        Self::headless_on(&tries)
+    }
+
+    /// Opens the first adapter found, trying `backends` in order (snapshot tests pin Vulkan).
+    pub fn headless_on(tries: &[wgpu::Backends]) -> Result<Self, RenderError> {
+        let tries = tries.to_vec();
         let mut reasons = Vec::new();
         for backends in tries {
             let mut descriptor = wgpu::InstanceDescriptor::new_without_display_handle_from_env();

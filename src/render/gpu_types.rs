@@ -62,7 +62,12 @@ fn mat4(m: &Matrix4<f64>) -> [[f32; 4]; 4] {
 
 impl Globals {
     /// From the camera's `f64` matrices.
-    pub fn new(clip_from_world: &Matrix4<f64>, camera_position: &Point3<f64>, key_light: &Vector3<f64>, ambient: f64) -> Self {
+    pub fn new(
+        clip_from_world: &Matrix4<f64>,
+        camera_position: &Point3<f64>,
+        key_light: &Vector3<f64>,
+        ambient: f64,
+    ) -> Self {
         let l = key_light.normalize();
         Self {
             clip_from_world: mat4(clip_from_world),
@@ -90,7 +95,12 @@ impl MeshInstance {
                 column[r] = normal[(r, c)] as f32;
             }
         }
-        Self { world_from_model: mat4(world_from_model), normal_from_model, color, glow: [glow[0], glow[1], glow[2], 0.0] }
+        Self {
+            world_from_model: mat4(world_from_model),
+            normal_from_model,
+            color,
+            glow: [glow[0], glow[1], glow[2], 0.0],
+        }
     }
 }
 

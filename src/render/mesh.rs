@@ -142,7 +142,11 @@ impl MeshData {
         for (n, u, v) in faces {
             let start = m.vertices.len() as u32;
             for (a, b) in [(-0.5f32, -0.5f32), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)] {
-                let p = [0.5 * n[0] + a * u[0] + b * v[0], 0.5 * n[1] + a * u[1] + b * v[1], 0.5 * n[2] + a * u[2] + b * v[2]];
+                let p = [
+                    0.5 * n[0] + a * u[0] + b * v[0],
+                    0.5 * n[1] + a * u[1] + b * v[1],
+                    0.5 * n[2] + a * u[2] + b * v[2],
+                ];
                 m.push(p, n);
             }
             m.indices.extend_from_slice(&[start, start + 1, start + 2, start, start + 2, start + 3]);
@@ -176,7 +180,8 @@ impl MeshData {
                     let [a, b, c] = face.map(|i| mesh.vertices.get(i as usize).copied().unwrap_or([0.0; 3]));
                     let e1 = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
                     let e2 = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-                    let n = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
+                    let n =
+                        [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]];
                     let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt().max(f32::MIN_POSITIVE);
                     let n = [n[0] / len, n[1] / len, n[2] / len];
                     for p in [a, b, c] {

@@ -15,6 +15,9 @@ pub mod renderer;
 pub mod scene;
 pub mod target;
 
+/// The wgpu this renderer is built on (the same crate eframe re-exports as `eframe::wgpu`).
+pub use wgpu;
+
 use std::path::PathBuf;
 
 use crate::kinematics::KinematicsError;
@@ -145,7 +148,12 @@ pub struct RenderedImage {
 impl HeadlessRenderer {
     /// Opens the GPU.
     pub fn new() -> Result<Self, RenderError> {
-        Ok(Self { gpu: GpuContext::headless()?, renderer: None, library: MeshLibrary::default() })
+        Ok(Self::with_gpu(GpuContext::headless()?))
+    }
+
+    /// Uses an already opened GPU.
+    pub fn with_gpu(gpu: GpuContext) -> Self {
+        Self { gpu, renderer: None, library: MeshLibrary::default() }
     }
 
     /// The camera a request implies for a scene.
@@ -176,7 +184,8 @@ impl HeadlessRenderer {
         let device = &self.gpu.device;
         let target = OffscreenTarget::new(device, request.width, request.height, request.sample_count)?;
         if self.renderer.as_ref().is_none_or(|(samples, _)| *samples != request.sample_count) {
-            self.renderer = Some((request.sample_count, SceneRenderer::new(device, COLOR_FORMAT, request.sample_count)));
+            self.renderer =
+                Some((request.sample_count, SceneRenderer::new(device, COLOR_FORMAT, request.sample_count)));
         }
         let Some((_, renderer)) = self.renderer.as_mut() else {
             return Err(RenderError::Device { reason: "renderer was not created".to_owned() });
@@ -198,7 +207,12 @@ impl HeadlessRenderer {
         }
         self.gpu.queue.submit([encoder.finish()]);
         let rgba = target.read_rgba(device, &self.gpu.queue)?;
-        Ok(RenderedImage { width: request.width, height: request.height, rgba, missing_meshes: scene.missing_meshes.clone() })
+        Ok(RenderedImage {
+            width: request.width,
+            height: request.height,
+            rgba,
+            missing_meshes: scene.missing_meshes.clone(),
+        })
     }
 }
 

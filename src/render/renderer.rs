@@ -13,9 +13,11 @@ use super::scene::{DrawItem, MeshKey, MeshLibrary, Scene};
 use super::target::DEPTH_FORMAT;
 
 /// The WGSL sources, each with the shared globals prepended (validated by a naga test).
-pub const MESH_SHADER: &str = concat!(include_str!("../../shaders/globals.wgsl"), include_str!("../../shaders/mesh.wgsl"));
+pub const MESH_SHADER: &str =
+    concat!(include_str!("../../shaders/globals.wgsl"), include_str!("../../shaders/mesh.wgsl"));
 /// Line shader source.
-pub const LINE_SHADER: &str = concat!(include_str!("../../shaders/globals.wgsl"), include_str!("../../shaders/lines.wgsl"));
+pub const LINE_SHADER: &str =
+    concat!(include_str!("../../shaders/globals.wgsl"), include_str!("../../shaders/lines.wgsl"));
 
 /// The clear colour behind the robot (a soft slide white).
 pub const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.91, g: 0.925, b: 0.945, a: 1.0 };

@@ -5,8 +5,8 @@
 //! joint origins and tool):
 //! - velocity ellipsoids: semi-axes `σᵢ · 0.25 s / σ₁` (the shape is exact, the largest semi-axis
 //!   is a quarter of the robot), at least `0.002 s` thick so a flattened one shows as a disc;
-//! - force ellipsoid: semi-axes `min(0.1 s · σ₁ / σᵢ, 0.8 s)` (its shortest axis is `0.1 s`;
-//!   directions lost at a singularity are drawn capped at `0.8 s`);
+//! - force ellipsoid: semi-axes `min(0.1 s · σ₁ / σᵢ, 0.5 s)` (its shortest axis is `0.1 s`;
+//!   directions lost at a singularity are drawn capped at `0.5 s`);
 //! - twist arrows: `v = J_v q̇` and `ω = J_ω q̇` at the tool, both scaled by `0.3 s / max(|v|, |ω|)`.
 
 use std::collections::HashMap;
@@ -176,7 +176,7 @@ pub fn srgb(r: u8, g: u8, b: u8, alpha: f32) -> [f32; 4] {
 }
 
 const NO_GLOW: [f32; 3] = [0.0; 3];
-const PATTERN_GLOW: [f32; 3] = [0.55, 0.12, 0.0];
+const PATTERN_GLOW: [f32; 3] = [0.75, 0.02, 0.08];
 const COLUMN_GLOW: [f32; 3] = [0.45, 0.38, 0.0];
 
 /// `world_from_model` of the unit cylinder (or cone) from `a` to `b` with `radius`.
@@ -365,7 +365,9 @@ pub fn build_scene(
                         [c[0] as f32, c[1] as f32, c[2] as f32, (c[3] as f32).clamp(0.0, 1.0)]
                     });
                     let (mesh, scale) = match &visual.geometry {
-                        Geometry::Box { size } => (MeshKey::Cube, Matrix4::new_nonuniform_scaling(&Vector3::from(*size))),
+                        Geometry::Box { size } => {
+                            (MeshKey::Cube, Matrix4::new_nonuniform_scaling(&Vector3::from(*size)))
+                        }
                         Geometry::Cylinder { radius, length } => (
                             MeshKey::Cylinder,
                             Matrix4::new_nonuniform_scaling(&Vector3::new(*radius, *radius, *length))
@@ -397,7 +399,13 @@ pub fn build_scene(
                 if glow[i] != NO_GLOW {
                     let o = Point3::from(frame.translation.vector);
                     let z = frame.rotation * joint.axis.into_inner();
-                    b.cylinder(&(o - z * 0.03 * size), &(o + z * 0.03 * size), 0.07 * size, srgb(255, 140, 0, 1.0), glow[i]);
+                    b.cylinder(
+                        &(o - z * 0.03 * size),
+                        &(o + z * 0.03 * size),
+                        0.07 * size,
+                        srgb(255, 140, 0, 1.0),
+                        glow[i],
+                    );
                 }
             }
         }
@@ -482,8 +490,8 @@ pub fn build_scene(
             let velocity = e.linear_velocity.semi_axes;
             let largest = velocity.max();
             if largest > options.rank_tolerance {
-                let semi = velocity.map(|s| (0.1 * size * largest / s).min(0.8 * size));
-                b.ellipsoid(&centre, &e.force.axes, &semi, srgb(76, 175, 80, 0.3));
+                let semi = velocity.map(|s| (0.1 * size * largest / s).min(0.5 * size));
+                b.ellipsoid(&centre, &e.force.axes, &semi, srgb(76, 175, 80, 0.22));
             }
         }
     }
@@ -567,5 +575,74 @@ fn grid(scene: &mut Scene, size: f64) {
         let (cx, cy) = if k == 0 { (x_axis, y_axis) } else { (minor, minor) };
         scene.lines.push((Point3::new(-extent, t, 0.0), Point3::new(extent, t, 0.0), cx));
         scene.lines.push((Point3::new(t, -extent, 0.0), Point3::new(t, extent, 0.0), cy));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robots::builtin;
+
+    fn robot(name: &str) -> Robot {
+        Robot { chain: builtin::find(name).unwrap().chain(&[]).unwrap(), visuals: None }
+    }
+
+    #[test]
+    fn drawn_velocity_ellipsoid_has_the_svd_axes_and_proportions() {
+        let robot = robot("puma560");
+        let q = [0.0, 0.5, -0.3, 0.2, 0.4, 0.1];
+        let options = SceneOptions { show: Show { ellipsoids: true, ..Show::default() }, ..Default::default() };
+        let scene = build_scene(&robot, &q, &options, &mut MeshLibrary::default()).unwrap();
+        let spheres: Vec<&DrawItem> = scene.translucent.iter().filter(|i| i.mesh == MeshKey::Sphere).collect();
+        assert_eq!(spheres.len(), 2, "linear and angular velocity ellipsoids");
+        let j = robot.chain.geometric_jacobian(&q).unwrap();
+        let full = nalgebra::DMatrix::from_iterator(6, 6, j.iter().copied());
+        let centre = robot.chain.base_from_tool(&q).unwrap().translation.vector;
+        let e = crate::kinematics::ellipsoid::ellipsoids(&full, &centre, 1e-9).unwrap().linear_velocity;
+        // The sphere's model matrix columns are the principal axes times the drawn semi-axes,
+        // which are proportional to the singular values.
+        let linear = spheres.iter().find(|s| s.color[2] > s.color[0]).unwrap();
+        let m = linear.world_from_model;
+        let ratio = m.fixed_view::<3, 1>(0, 0).norm() / e.semi_axes[0];
+        for k in 0..3 {
+            let column = m.fixed_view::<3, 1>(0, k).into_owned();
+            assert!((column.norm() - e.semi_axes[k] * ratio).abs() < 1e-12);
+            assert!((column.normalize() - e.axes.column(k)).norm() < 1e-12);
+        }
+        assert!((m.fixed_view::<3, 1>(0, 3).into_owned() - centre).norm() < 1e-12);
+    }
+
+    #[test]
+    fn flattened_ellipsoid_at_a_singularity_is_finite() {
+        let robot = robot("planar2r");
+        let options = SceneOptions {
+            show: Show { ellipsoids: true, force_ellipsoid: true, ..Show::default() },
+            ..Default::default()
+        };
+        let scene = build_scene(&robot, &[0.3, 0.0], &options, &mut MeshLibrary::default()).unwrap();
+        assert!(!scene.translucent.is_empty());
+        for item in scene.translucent.iter().chain(&scene.opaque) {
+            assert!(item.world_from_model.iter().all(|x| x.is_finite()), "{item:?}");
+        }
+    }
+
+    #[test]
+    fn show_parses_every_overlay_and_rejects_unknown_ones() {
+        let all = Show::parse(&Show::NAMES.join(",")).unwrap();
+        assert!(all.arm && all.axes && all.frames && all.link_frames && all.screws);
+        assert!(all.ellipsoids && all.force_ellipsoid && all.twist);
+        assert!(matches!(Show::parse("arm,glitter"), Err(RenderError::UnknownOverlay { .. })));
+    }
+
+    #[test]
+    fn bounds_cover_the_tool_and_the_base() {
+        let robot = robot("ur5");
+        let q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
+        let scene = build_scene(&robot, &q, &SceneOptions::default(), &mut MeshLibrary::default()).unwrap();
+        let tool = robot.chain.base_from_tool(&q).unwrap().translation.vector;
+        let (min, max) = scene.bounds;
+        for p in [tool, Vector3::zeros()] {
+            assert!((0..3).all(|k| min[k] <= p[k] && p[k] <= max[k]), "{p} outside {min}..{max}");
+        }
     }
 }

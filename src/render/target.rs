@@ -51,7 +51,9 @@ impl OffscreenTarget {
             "jaclab colour",
             COLOR_FORMAT,
             1,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
         );
         let color_view = color.create_view(&wgpu::TextureViewDescriptor::default());
         let msaa_view = (sample_count > 1).then(|| {

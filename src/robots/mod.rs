@@ -213,7 +213,12 @@ pub fn load(spec: &str, params: &[(String, f64)], base: Option<&str>, tip: Optio
 }
 
 /// Like [`load`], with the URDF's visual geometry (for drawing).
-pub fn load_robot(spec: &str, params: &[(String, f64)], base: Option<&str>, tip: Option<&str>) -> Result<Robot, RobotError> {
+pub fn load_robot(
+    spec: &str,
+    params: &[(String, f64)],
+    base: Option<&str>,
+    tip: Option<&str>,
+) -> Result<Robot, RobotError> {
     if builtin::find(spec).is_none() && params.is_empty() {
         let path = PathBuf::from(spec);
         if path.is_file() {

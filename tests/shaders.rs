@@ -1,0 +1,51 @@
+//! Every WGSL shader in `shaders/` is parsed and validated by naga, so a broken shader fails
+//! here rather than in a user's browser; the GPU structs match the WGSL layouts.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
+
+use jaclab::render::renderer::{LINE_SHADER, MESH_SHADER};
+
+fn validate(name: &str, source: &str) -> naga::Module {
+    let module =
+        naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(source)));
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{name}: {e:?}"));
+    module
+}
+
+#[test]
+fn shipped_shaders_validate_with_no_optional_capabilities() {
+    // Capabilities::empty(): what WebGL2 can run.
+    for (name, source) in [("mesh.wgsl", MESH_SHADER), ("lines.wgsl", LINE_SHADER)] {
+        let module = validate(name, source);
+        let stages: Vec<_> = module.entry_points.iter().map(|e| (e.name.as_str(), e.stage)).collect();
+        assert!(stages.contains(&("vs_main", naga::ShaderStage::Vertex)), "{name}");
+        assert!(stages.contains(&("fs_main", naga::ShaderStage::Fragment)), "{name}");
+    }
+}
+
+#[test]
+fn every_file_in_shaders_is_used_and_valid() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let globals = std::fs::read_to_string(dir.join("globals.wgsl")).unwrap();
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "wgsl") && path.file_name().is_some_and(|n| n != "globals.wgsl") {
+            let body = std::fs::read_to_string(&path).unwrap();
+            let source = format!("{globals}{body}");
+            validate(&path.display().to_string(), &source);
+            assert!(source == MESH_SHADER || source == LINE_SHADER, "{} is not used by the renderer", path.display());
+            count += 1;
+        }
+    }
+    assert_eq!(count, 2);
+}
+
+#[test]
+fn uniform_struct_size_matches_wgsl() {
+    let module = validate("mesh.wgsl", MESH_SHADER);
+    let (_, globals) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some("Globals")).unwrap();
+    let size = globals.inner.size(module.to_ctx());
+    assert_eq!(size as usize, std::mem::size_of::<jaclab::render::gpu_types::Globals>());
+}

@@ -1,0 +1,170 @@
+//! Snapshot tests of the renderer: each scene is drawn headless without MSAA on Vulkan
+//! (lavapipe in CI) and compared with `tests/snapshots/NAME.png` by [`check_snapshot`], the one
+//! place the tolerance is set. `UPDATE_SNAPSHOTS=1` rewrites the references; a missing
+//! reference is a failure. A failing comparison writes the new image to
+//! `target/snapshot-failures/NAME.png`.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
+
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+
+use jaclab::render::gpu::GpuContext;
+use jaclab::render::scene::{SceneOptions, Show};
+use jaclab::render::{HeadlessRenderer, ImageRequest, RenderedImage};
+use jaclab::robots::{self, Robot};
+
+/// A pixel differs when any channel differs by more than this.
+const CHANNEL_TOLERANCE: u8 = 24;
+/// At most this fraction of pixels may differ.
+const MAX_DIFFERENT_FRACTION: f64 = 0.002;
+const WIDTH: u32 = 480;
+const HEIGHT: u32 = 360;
+
+fn snapshot_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/snapshots")
+}
+
+fn decode(bytes: &[u8]) -> Result<(u32, u32, Vec<u8>), String> {
+    let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
+    let mut reader = decoder.read_info().map_err(|e| e.to_string())?;
+    let mut buf = vec![0; reader.output_buffer_size().ok_or("image too large")?];
+    let info = reader.next_frame(&mut buf).map_err(|e| e.to_string())?;
+    if info.color_type != png::ColorType::Rgba || info.bit_depth != png::BitDepth::Eight {
+        return Err(format!("reference is {:?} {:?}, expected 8-bit RGBA", info.color_type, info.bit_depth));
+    }
+    buf.truncate(info.buffer_size());
+    Ok((info.width, info.height, buf))
+}
+
+/// Compares `image` with the reference `dir/NAME.png` (or rewrites it when `update`).
+fn check_snapshot(dir: &Path, name: &str, image: &RenderedImage, update: bool) -> Result<(), String> {
+    let path = dir.join(format!("{name}.png"));
+    let png = image.png().map_err(|e| e.to_string())?;
+    if update {
+        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+        std::fs::write(&path, &png).map_err(|e| e.to_string())?;
+        return Ok(());
+    }
+    let fail = |why: String| {
+        let out = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/snapshot-failures");
+        let _ = std::fs::create_dir_all(&out);
+        let _ = std::fs::write(out.join(format!("{name}.png")), &png);
+        Err(format!("snapshot {name}: {why} (new image in target/snapshot-failures/{name}.png)"))
+    };
+    let Ok(reference) = std::fs::read(&path) else {
+        return fail(format!("no reference {}; create it with UPDATE_SNAPSHOTS=1", path.display()));
+    };
+    let (w, h, expected) = decode(&reference)?;
+    if (w, h) != (image.width, image.height) {
+        return fail(format!("size {}×{} differs from the reference {w}×{h}", image.width, image.height));
+    }
+    let different = expected
+        .chunks(4)
+        .zip(image.rgba.chunks(4))
+        .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > CHANNEL_TOLERANCE))
+        .count();
+    let fraction = different as f64 / f64::from(w * h);
+    if fraction > MAX_DIFFERENT_FRACTION {
+        return fail(format!("{different} pixels ({:.3} %) differ", fraction * 100.0));
+    }
+    Ok(())
+}
+
+/// One Vulkan renderer shared by the tests (lavapipe is slow to start).
+fn renderer() -> &'static Mutex<HeadlessRenderer> {
+    static RENDERER: OnceLock<Mutex<HeadlessRenderer>> = OnceLock::new();
+    RENDERER.get_or_init(|| {
+        let gpu = GpuContext::headless_on(&[jaclab::render::wgpu::Backends::VULKAN])
+            .expect("snapshot tests need Vulkan (apt-get install mesa-vulkan-drivers libvulkan1)");
+        Mutex::new(HeadlessRenderer::with_gpu(gpu))
+    })
+}
+
+fn robot(spec: &str) -> Robot {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(spec);
+    let spec = if path.is_file() { path.to_str().unwrap().to_owned() } else { spec.to_owned() };
+    robots::load_robot(&spec, &[], None, None).unwrap()
+}
+
+fn snapshot(name: &str, robot: &Robot, q: &[f64], show: &str, edit: impl FnOnce(&mut SceneOptions)) {
+    let mut options = SceneOptions { show: Show::parse(show).unwrap(), ..Default::default() };
+    let analysis = robot.chain.analyze(q, &Default::default()).unwrap();
+    options.highlight_joints = analysis.patterns.iter().flat_map(|p| p.joints.clone()).collect();
+    edit(&mut options);
+    let request = ImageRequest { width: WIDTH, height: HEIGHT, camera: None, sample_count: 1 };
+    let image = renderer().lock().unwrap().render(robot, q, &options, &request).unwrap();
+    let update = std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1");
+    check_snapshot(&snapshot_dir(), name, &image, update).unwrap();
+}
+
+#[test]
+fn puma_regular_with_ellipsoids() {
+    snapshot("puma_regular", &robot("puma560"), &[0.0, 0.5, -0.3, 0.2, 0.4, 0.1], "arm,axes,ellipsoids", |_| {});
+}
+
+#[test]
+fn puma_wrist_singular_with_ellipsoids() {
+    let q = [0.0, 0.5, -0.3, 0.2, 0.0, 0.1];
+    snapshot("puma_wrist_singular", &robot("puma560"), &q, "arm,axes,ellipsoids,force-ellipsoid", |_| {});
+}
+
+#[test]
+fn ur5_elbow_stretched() {
+    snapshot("ur5_elbow_stretched", &robot("ur5"), &[0.3, -1.2, 0.0, -1.2, 1.57, 0.0], "arm,axes,ellipsoids", |_| {});
+}
+
+#[test]
+fn panda_with_frames_and_screws() {
+    let q = [0.2, -0.4, 0.1, -2.0, 0.3, 1.7, 0.6];
+    snapshot("panda_frames_screws", &robot("panda"), &q, "arm,frames,link-frames,screws", |_| {});
+}
+
+#[test]
+fn scara_with_axes_and_frames() {
+    snapshot("scara", &robot("scara"), &[0.4, 0.6, 0.2, -0.1], "arm,axes,frames", |_| {});
+}
+
+#[test]
+fn planar2r_at_the_workspace_boundary() {
+    snapshot("planar2r_boundary", &robot("planar2r"), &[0.5, 0.0], "arm,axes,ellipsoids,force-ellipsoid", |_| {});
+}
+
+#[test]
+fn urdf_with_meshes() {
+    let bot = robot("tests/data/meshbot/urdf/meshbot.urdf");
+    snapshot("meshbot", &bot, &[0.5, 0.6, 0.8], "arm,axes,frames", |_| {});
+}
+
+#[test]
+fn urdf_with_a_missing_mesh_falls_back_to_primitives() {
+    let bot = robot("tests/data/meshbot/urdf/meshbot_missing.urdf");
+    let missing = &bot.visuals.as_ref().unwrap().missing_meshes;
+    assert_eq!(missing, &["package://meshbot/meshes/missing_hand.stl"]);
+    snapshot("meshbot_missing_mesh", &bot, &[0.5, 0.6, 0.8], "arm,axes", |_| {});
+}
+
+#[test]
+fn twist_arrows() {
+    let q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
+    snapshot("ur5_twist", &robot("ur5"), &q, "arm,twist", |o| o.qdot = Some(vec![0.4, -0.3, 0.5, 0.2, -0.6, 0.8]));
+}
+
+#[test]
+fn stanford_with_a_highlighted_column() {
+    let q = [0.3, -0.8, 0.6, 0.4, 0.7, 0.2];
+    snapshot("stanford_column", &robot("stanford"), &q, "arm,axes,screws", |o| o.highlight_column = Some(2));
+}
+
+#[test]
+fn a_missing_reference_fails_and_a_changed_image_fails() {
+    let dir = std::env::temp_dir().join(format!("jaclab-snapshots-{}", std::process::id()));
+    let image = RenderedImage { width: 4, height: 4, rgba: vec![200; 64], missing_meshes: Vec::new() };
+    assert!(check_snapshot(&dir, "nothing_here", &image, false).unwrap_err().contains("no reference"));
+    check_snapshot(&dir, "square", &image, true).unwrap();
+    check_snapshot(&dir, "square", &image, false).unwrap();
+    let mut changed = image.rgba.clone();
+    changed[0] = 0;
+    let changed = RenderedImage { rgba: changed, ..image };
+    assert!(check_snapshot(&dir, "square", &changed, false).unwrap_err().contains("differ"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
