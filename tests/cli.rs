@@ -329,3 +329,24 @@ fn render_is_deterministic_and_refuses_bad_options() {
     assert!(!std::path::Path::new(out).exists(), "a failed render writes no file");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn render_without_a_gpu_adapter_says_what_to_install() {
+    let dir = std::env::temp_dir().join(format!("jaclab-noadapter-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("none.png");
+    let output = Command::new(BIN)
+        .args(["render", "--robot", "planar2r", "--q", "0,0", "--out", out.to_str().unwrap()])
+        .env("WGPU_BACKEND", "vulkan")
+        .env("VK_ICD_FILENAMES", dir.join("no-such-driver.json"))
+        .env("VK_DRIVER_FILES", dir.join("no-such-driver.json"))
+        .env("XDG_RUNTIME_DIR", &dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert_eq!(output.status.code(), Some(1), "{stderr}");
+    assert!(output.stdout.is_empty());
+    assert!(stderr.contains("no GPU adapter") && stderr.contains("mesa-vulkan-drivers"), "{stderr}");
+    assert!(!out.exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

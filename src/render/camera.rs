@@ -26,24 +26,63 @@ const FOV_Y: f64 = 40.0 * std::f64::consts::PI / 180.0;
 
 impl OrbitCamera {
     /// A camera at `yaw`, `pitch` that frames the box `[min, max]` in an image of `aspect`
-    /// (width / height): the closest distance at which all eight corners are inside the view,
-    /// plus a 6 % margin.
+    /// (width / height), see [`OrbitCamera::framing_points`].
     pub fn framing(min: &Point3<f64>, max: &Point3<f64>, aspect: f64, yaw: f64, pitch: f64) -> Self {
-        let target = nalgebra::center(min, max);
-        let mut camera = Self { yaw, pitch, distance: 1.0, target, fov_y: FOV_Y };
-        let forward = (camera.eye() - target).normalize(); // towards the eye
+        let corners: Vec<Point3<f64>> = (0..8)
+            .map(|i| {
+                Point3::new(
+                    if i & 1 == 0 { min.x } else { max.x },
+                    if i & 2 == 0 { min.y } else { max.y },
+                    if i & 4 == 0 { min.z } else { max.z },
+                )
+            })
+            .collect();
+        Self::framing_points(&corners, aspect, yaw, pitch)
+    }
+
+    /// A camera at `yaw`, `pitch` at the closest distance that shows every point, with a 6 %
+    /// margin, aimed so the points' silhouette is centred in the image.
+    pub fn framing_points(points: &[Point3<f64>], aspect: f64, yaw: f64, pitch: f64) -> Self {
+        let (mut min, mut max) = (Point3::<f64>::origin(), Point3::<f64>::origin());
+        for (i, p) in points.iter().enumerate() {
+            for k in 0..3 {
+                min[k] = if i == 0 { p[k] } else { min[k].min(p[k]) };
+                max[k] = if i == 0 { p[k] } else { max[k].max(p[k]) };
+            }
+        }
+        let mut camera = Self { yaw, pitch, distance: 1.0, target: nalgebra::center(&min, &max), fov_y: FOV_Y };
+        let forward = (camera.eye() - camera.target).normalize(); // towards the eye
         let right = Vector3::z().cross(&forward).try_normalize(1e-12).unwrap_or_else(Vector3::x);
         let up = forward.cross(&right);
         let tan_y = (FOV_Y / 2.0).tan() / 1.06;
         let tan_x = tan_y * aspect;
+        // Twice: fit the distance, then re-aim at the centre of the projected silhouette.
+        for _ in 0..3 {
+            let mut distance: f64 = 1e-3;
+            for p in points {
+                let d = p - camera.target;
+                let (x, y, z) = (d.dot(&right), d.dot(&up), d.dot(&forward));
+                distance = distance.max(z + x.abs() / tan_x).max(z + y.abs() / tan_y);
+            }
+            camera.distance = distance;
+            let (mut lo_x, mut hi_x, mut lo_y, mut hi_y) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+            for p in points {
+                let d = p - camera.target;
+                let depth = distance - d.dot(&forward);
+                let (sx, sy) = (d.dot(&right) / (depth * tan_x), d.dot(&up) / (depth * tan_y));
+                lo_x = lo_x.min(sx);
+                hi_x = hi_x.max(sx);
+                lo_y = lo_y.min(sy);
+                hi_y = hi_y.max(sy);
+            }
+            let shift =
+                right * ((lo_x + hi_x) / 2.0 * distance * tan_x) + up * ((lo_y + hi_y) / 2.0 * distance * tan_y);
+            camera.target += shift;
+        }
+        // Final distance for the re-aimed target.
         let mut distance: f64 = 1e-3;
-        for i in 0..8 {
-            let corner = Point3::new(
-                if i & 1 == 0 { min.x } else { max.x },
-                if i & 2 == 0 { min.y } else { max.y },
-                if i & 4 == 0 { min.z } else { max.z },
-            );
-            let d = corner - target;
+        for p in points {
+            let d = p - camera.target;
             let (x, y, z) = (d.dot(&right), d.dot(&up), d.dot(&forward));
             distance = distance.max(z + x.abs() / tan_x).max(z + y.abs() / tan_y);
         }

@@ -160,7 +160,11 @@ impl HeadlessRenderer {
     pub fn camera_for(scene: &Scene, request: &ImageRequest) -> OrbitCamera {
         let aspect = f64::from(request.width) / f64::from(request.height);
         let (yaw, pitch) = request.camera.map_or((camera::DEFAULT_YAW, camera::DEFAULT_PITCH), |(y, p, _)| (y, p));
-        let mut camera = OrbitCamera::framing(&scene.bounds.0, &scene.bounds.1, aspect, yaw, pitch);
+        let mut camera = if scene.frame_points.is_empty() {
+            OrbitCamera::framing(&scene.bounds.0, &scene.bounds.1, aspect, yaw, pitch)
+        } else {
+            OrbitCamera::framing_points(&scene.frame_points, aspect, yaw, pitch)
+        };
         if let Some((_, _, distance)) = request.camera {
             camera.distance = distance;
         }
@@ -175,23 +179,35 @@ impl HeadlessRenderer {
         options: &SceneOptions,
         request: &ImageRequest,
     ) -> Result<RenderedImage, RenderError> {
-        let scene = build_scene(robot, q, options, &mut self.library)?;
+        let scene = self.build_scene(robot, q, options)?;
         self.render_scene(&scene, request)
     }
 
-    /// Draws a scene already built.
+    /// Draws a scene already built and reads the image back.
     pub fn render_scene(&mut self, scene: &Scene, request: &ImageRequest) -> Result<RenderedImage, RenderError> {
+        let target = OffscreenTarget::new(&self.gpu.device, request.width, request.height, request.sample_count)?;
+        self.draw(scene, request, &target)?;
+        let rgba = target.read_rgba(&self.gpu.device, &self.gpu.queue)?;
+        Ok(RenderedImage {
+            width: request.width,
+            height: request.height,
+            rgba,
+            missing_meshes: scene.missing_meshes.clone(),
+        })
+    }
+
+    /// Draws `scene` into `target` (whose size and sample count must match `request`) and waits
+    /// for the GPU to finish.
+    pub fn draw(&mut self, scene: &Scene, request: &ImageRequest, target: &OffscreenTarget) -> Result<(), RenderError> {
         let device = &self.gpu.device;
-        let target = OffscreenTarget::new(device, request.width, request.height, request.sample_count)?;
-        if self.renderer.as_ref().is_none_or(|(samples, _)| *samples != request.sample_count) {
-            self.renderer =
-                Some((request.sample_count, SceneRenderer::new(device, COLOR_FORMAT, request.sample_count)));
+        if self.renderer.as_ref().is_none_or(|(samples, _)| *samples != target.sample_count) {
+            self.renderer = Some((target.sample_count, SceneRenderer::new(device, COLOR_FORMAT, target.sample_count)));
         }
         let Some((_, renderer)) = self.renderer.as_mut() else {
             return Err(RenderError::Device { reason: "renderer was not created".to_owned() });
         };
         let camera = Self::camera_for(scene, request);
-        let aspect = f64::from(request.width) / f64::from(request.height);
+        let aspect = f64::from(target.width) / f64::from(target.height);
         let frame = renderer.prepare(device, &self.gpu.queue, scene, &self.library, &camera, aspect);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         {
@@ -206,13 +222,15 @@ impl HeadlessRenderer {
             renderer.render(&mut pass, &frame);
         }
         self.gpu.queue.submit([encoder.finish()]);
-        let rgba = target.read_rgba(device, &self.gpu.queue)?;
-        Ok(RenderedImage {
-            width: request.width,
-            height: request.height,
-            rgba,
-            missing_meshes: scene.missing_meshes.clone(),
-        })
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback { reason: e.to_string() })?;
+        Ok(())
+    }
+
+    /// Builds a scene with this renderer's mesh cache (as [`HeadlessRenderer::render`] does).
+    pub fn build_scene(&mut self, robot: &Robot, q: &[f64], options: &SceneOptions) -> Result<Scene, RenderError> {
+        build_scene(robot, q, options, &mut self.library)
     }
 }
 

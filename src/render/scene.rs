@@ -160,8 +160,10 @@ pub struct Scene {
     pub translucent: Vec<DrawItem>,
     /// Line segments (pairs of points) with colours: the ground grid.
     pub lines: Vec<(Point3<f64>, Point3<f64>, [f32; 4])>,
-    /// Bounds of the robot (for camera framing).
+    /// Bounds of the robot.
     pub bounds: (Point3<f64>, Point3<f64>),
+    /// Corners of every drawn item's box, for tight camera framing.
+    pub frame_points: Vec<Point3<f64>>,
     /// Mesh files that could not be found or read (drawn as primitives instead).
     pub missing_meshes: Vec<String>,
 }
@@ -515,7 +517,9 @@ pub fn build_scene(
         }
     }
 
-    b.scene.bounds = bounds(&b.scene, library, &key_points);
+    let (points, box_bounds) = bounds(&b.scene, library, &key_points);
+    b.scene.frame_points = points;
+    b.scene.bounds = box_bounds;
     grid(&mut b.scene, size);
     Ok(b.scene)
 }
@@ -532,8 +536,10 @@ fn unit_bounds(mesh: MeshKey, library: &MeshLibrary) -> ([f64; 3], [f64; 3]) {
     }
 }
 
-/// The box around every drawn item (and the key points).
-fn bounds(scene: &Scene, library: &MeshLibrary, points: &[Point3<f64>]) -> (Point3<f64>, Point3<f64>) {
+/// The corners of every drawn item's box (and the key points), and the box around them all.
+type Corners = Vec<Point3<f64>>;
+fn bounds(scene: &Scene, library: &MeshLibrary, points: &[Point3<f64>]) -> (Corners, (Point3<f64>, Point3<f64>)) {
+    let mut corners: Corners = points.to_vec();
     let mut min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
     let mut max = Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
     let mut add = |p: &Point3<f64>| {
@@ -554,10 +560,11 @@ fn bounds(scene: &Scene, library: &MeshLibrary, points: &[Point3<f64>]) -> (Poin
             let p = item.world_from_model.transform_point(&corner);
             if p.iter().all(|x| x.is_finite()) {
                 add(&p);
+                corners.push(p);
             }
         }
     }
-    (min, max)
+    (corners, (min, max))
 }
 
 /// A square ground grid on z = 0 with a spacing of 1, 2 or 5 × 10ᵏ metres near `s / 5`.
