@@ -56,15 +56,18 @@ impl OrbitCamera {
         let up = forward.cross(&right);
         let tan_y = (FOV_Y / 2.0).tan() / 1.06;
         let tan_x = tan_y * aspect;
-        // Twice: fit the distance, then re-aim at the centre of the projected silhouette.
-        for _ in 0..3 {
-            let mut distance: f64 = 1e-3;
-            for p in points {
-                let d = p - camera.target;
+        // The closest distance at which every point is inside the view: a point at depth
+        // `distance − z` needs |x| ≤ (distance − z) tan_x and |y| ≤ (distance − z) tan_y.
+        let fit = |target: &Point3<f64>| {
+            points.iter().fold(1e-3f64, |distance, p| {
+                let d = p - target;
                 let (x, y, z) = (d.dot(&right), d.dot(&up), d.dot(&forward));
-                distance = distance.max(z + x.abs() / tan_x).max(z + y.abs() / tan_y);
-            }
-            camera.distance = distance;
+                distance.max(z + x.abs() / tan_x).max(z + y.abs() / tan_y)
+            })
+        };
+        // Fit the distance, re-aim at the centre of the projected silhouette, repeat.
+        for _ in 0..3 {
+            let distance = fit(&camera.target);
             let (mut lo_x, mut hi_x, mut lo_y, mut hi_y) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
             for p in points {
                 let d = p - camera.target;
@@ -79,14 +82,7 @@ impl OrbitCamera {
                 right * ((lo_x + hi_x) / 2.0 * distance * tan_x) + up * ((lo_y + hi_y) / 2.0 * distance * tan_y);
             camera.target += shift;
         }
-        // Final distance for the re-aimed target.
-        let mut distance: f64 = 1e-3;
-        for p in points {
-            let d = p - camera.target;
-            let (x, y, z) = (d.dot(&right), d.dot(&up), d.dot(&forward));
-            distance = distance.max(z + x.abs() / tan_x).max(z + y.abs() / tan_y);
-        }
-        camera.distance = distance;
+        camera.distance = fit(&camera.target);
         camera
     }
 

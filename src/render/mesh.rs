@@ -24,7 +24,7 @@ pub struct Bounds {
     pub max: [f32; 3],
 }
 
-const SEGMENTS: u32 = 40;
+const SEGMENTS: u32 = 28;
 
 impl MeshData {
     fn push(&mut self, position: [f32; 3], normal: [f32; 3]) -> u32 {
@@ -106,7 +106,7 @@ impl MeshData {
     /// A sphere of radius 1 centred at the origin.
     pub fn unit_sphere() -> Self {
         let mut m = Self::default();
-        let (rings, segments) = (24u32, 48u32);
+        let (rings, segments) = (18u32, 36u32);
         for r in 0..=rings {
             let polar = r as f32 / rings as f32 * std::f32::consts::PI;
             let (sp, cp) = polar.sin_cos();

@@ -22,15 +22,20 @@ use crate::kinematics::{KinematicsError, Transform};
 /// URDF files larger than this (64 MiB) are refused before reading.
 pub const MAX_URDF_BYTES: u64 = 64 * 1024 * 1024;
 
-/// Loads the chain from `base` to `tip` of the URDF file at `path`.
-pub fn load_file(path: &Path, base: Option<&str>, tip: Option<&str>) -> Result<Chain, RobotError> {
+/// Reads and parses a URDF file, refusing files over [`MAX_URDF_BYTES`] before reading them.
+fn read_file(path: &Path) -> Result<urdf_rs::Robot, RobotError> {
     let io = |source| RobotError::Io { path: path.to_owned(), source };
     let size = std::fs::metadata(path).map_err(io)?.len();
     if size > MAX_URDF_BYTES {
         return Err(RobotError::TooLarge { path: path.to_owned(), size, limit: MAX_URDF_BYTES });
     }
     let text = std::fs::read_to_string(path).map_err(io)?;
-    chain_from_str(&text, path, base, tip)
+    urdf_rs::read_from_string(&text).map_err(|e| RobotError::Parse { path: path.to_owned(), source: e })
+}
+
+/// Loads the chain from `base` to `tip` of the URDF file at `path`.
+pub fn load_file(path: &Path, base: Option<&str>, tip: Option<&str>) -> Result<Chain, RobotError> {
+    chain_from_robot(&read_file(path)?, base, tip)
 }
 
 /// Parses URDF `text` (named `source` in errors) and extracts the chain from `base` to `tip`.
@@ -275,13 +280,7 @@ fn extract<'a>(robot: &'a urdf_rs::Robot, base: Option<&str>, tip: Option<&str>)
 
 /// Loads a URDF file with its visual geometry (meshes resolved against the file's folder).
 pub fn load_robot_file(path: &Path, base: Option<&str>, tip: Option<&str>) -> Result<Robot, RobotError> {
-    let io = |source| RobotError::Io { path: path.to_owned(), source };
-    let size = std::fs::metadata(path).map_err(io)?.len();
-    if size > MAX_URDF_BYTES {
-        return Err(RobotError::TooLarge { path: path.to_owned(), size, limit: MAX_URDF_BYTES });
-    }
-    let text = std::fs::read_to_string(path).map_err(io)?;
-    let robot = urdf_rs::read_from_string(&text).map_err(|e| RobotError::Parse { path: path.to_owned(), source: e })?;
+    let robot = read_file(path)?;
     let extraction = extract(&robot, base, tip)?;
     let dir = path.parent().map(Path::to_owned).unwrap_or_default();
     let visuals = visuals(&robot, &extraction, &dir)?;
