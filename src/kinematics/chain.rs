@@ -405,21 +405,4 @@ impl Chain {
         }
         Ok(())
     }
-
-    /// The joint values `q` that put every physical joint at zero where possible (the PoE home
-    /// configuration): `q[dof] = −offset / multiplier` of the first joint each dof drives.
-    pub fn home_q(&self) -> Vec<f64> {
-        let mut q = vec![0.0; self.dofs.len()];
-        let mut set = vec![false; self.dofs.len()];
-        for joint in &self.joints {
-            if let Some(dof) = joint.drive.dof
-                && !set[dof]
-                && joint.drive.multiplier != 0.0
-            {
-                q[dof] = -joint.drive.offset / joint.drive.multiplier;
-                set[dof] = true;
-            }
-        }
-        q
-    }
 }
