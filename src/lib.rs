@@ -9,6 +9,7 @@
 //! Conventions: twists and Jacobian rows are `[v; ω]`, linear first; radians and metres;
 //! transforms are named by frames, `point_in_base = base_from_tool * point_in_tool`.
 
+pub mod app;
 pub mod cli;
 pub mod kinematics;
 pub mod render;

@@ -168,3 +168,19 @@ fn damped_least_squares_stays_bounded_at_a_singularity() {
     assert!((a - b).norm() < 1e-12);
     assert!(joint_rates(&jv, &twist, RateSolver::DampedLeastSquares { damping: 0.0 }).is_err());
 }
+
+#[test]
+fn builtin_poses_are_what_they_are_named() {
+    for robot in jaclab::robots::builtin::BUILTINS {
+        let chain = robot.chain(&[]).unwrap();
+        assert_eq!(robot.poses[0].0, "home", "{}", robot.name);
+        for (name, q) in robot.poses {
+            let a = chain.analyze(q, &AnalysisOptions::default()).unwrap();
+            if *name == "home" {
+                assert!(!a.singular, "{} home is singular", robot.name);
+            } else {
+                assert!(a.singular, "{} pose '{name}' is not singular: {:?}", robot.name, a.singular_values);
+            }
+        }
+    }
+}

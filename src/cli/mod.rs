@@ -56,6 +56,12 @@ pub enum CliError {
     /// Drawing failed.
     #[error(transparent)]
     Render(#[from] crate::render::RenderError),
+    /// The native window could not be opened.
+    #[error("cannot open the app window: {reason}")]
+    Gui {
+        /// eframe's reason.
+        reason: String,
+    },
     /// `--show twist` without `--qdot`.
     #[error("--show twist needs joint rates: add --qdot D1,D2,...")]
     MissingQdot,
@@ -82,8 +88,9 @@ pub enum CliError {
                   Rows are [v; w] (linear first); radians and metres."
 )]
 struct Cli {
+    /// Without a subcommand, opens the interactive app (as `jaclab gui`).
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -100,6 +107,8 @@ enum Command {
     Analyze(AnalyzeArgs),
     /// Render the robot to a PNG (headless GPU).
     Render(RenderArgs),
+    /// Open the interactive app in a native window.
+    Gui,
 }
 
 #[derive(Args, Debug)]
@@ -302,6 +311,11 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<String, CliError> {
     })
 }
 
+fn run_gui() -> Result<String, CliError> {
+    crate::app::run_native().map_err(|e| CliError::Gui { reason: e.to_string() })?;
+    Ok(String::new())
+}
+
 fn run_render(args: &RenderArgs) -> Result<String, CliError> {
     use crate::render::{HeadlessRenderer, ImageRequest, scene::SceneOptions, scene::Show};
     let params = parse_params(&args.robot.param)?;
@@ -352,7 +366,11 @@ fn run_render(args: &RenderArgs) -> Result<String, CliError> {
 }
 
 fn run(cli: &Cli) -> Result<String, CliError> {
-    match &cli.command {
+    let Some(command) = &cli.command else {
+        return run_gui();
+    };
+    match command {
+        Command::Gui => run_gui(),
         Command::Robots { format } => Ok(match format {
             ListFormat::Table => format::robots_table(),
             ListFormat::Json => format::robots_json(),

@@ -5,6 +5,8 @@ use super::RenderError;
 
 /// Colour format of every target (sRGB, so shaders output linear colour).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The format egui samples the colour texture as (same bytes, no sRGB decode).
+pub const DISPLAY_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Depth format.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24Plus;
 
@@ -20,6 +22,9 @@ pub struct OffscreenTarget {
     pub color: wgpu::Texture,
     /// Its view.
     pub color_view: wgpu::TextureView,
+    /// The same texels viewed as plain `Rgba8Unorm` (gamma-encoded values), which is what egui
+    /// expects of a native texture.
+    pub display_view: wgpu::TextureView,
     msaa_view: Option<wgpu::TextureView>,
     depth_view: wgpu::TextureView,
 }
@@ -35,7 +40,7 @@ impl OffscreenTarget {
             return Err(RenderError::BadSampleCount { sample_count });
         }
         let size = wgpu::Extent3d { width, height, depth_or_array_layers: 1 };
-        let texture = |label, format, samples, usage| {
+        let texture = |label, format, samples, usage, view_formats: &[wgpu::TextureFormat]| {
             device.create_texture(&wgpu::TextureDescriptor {
                 label: Some(label),
                 size,
@@ -44,7 +49,7 @@ impl OffscreenTarget {
                 dimension: wgpu::TextureDimension::D2,
                 format,
                 usage,
-                view_formats: &[],
+                view_formats,
             })
         };
         let color = texture(
@@ -54,15 +59,19 @@ impl OffscreenTarget {
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
+            &[DISPLAY_FORMAT],
         );
         let color_view = color.create_view(&wgpu::TextureViewDescriptor::default());
+        let display_view =
+            color.create_view(&wgpu::TextureViewDescriptor { format: Some(DISPLAY_FORMAT), ..Default::default() });
         let msaa_view = (sample_count > 1).then(|| {
-            texture("jaclab msaa", COLOR_FORMAT, sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT)
+            texture("jaclab msaa", COLOR_FORMAT, sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT, &[])
                 .create_view(&wgpu::TextureViewDescriptor::default())
         });
-        let depth_view = texture("jaclab depth", DEPTH_FORMAT, sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT)
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        Ok(Self { width, height, sample_count, color, color_view, msaa_view, depth_view })
+        let depth_view =
+            texture("jaclab depth", DEPTH_FORMAT, sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT, &[])
+                .create_view(&wgpu::TextureViewDescriptor::default());
+        Ok(Self { width, height, sample_count, color, color_view, display_view, msaa_view, depth_view })
     }
 
     /// The colour attachment (rendering into the MSAA texture and resolving, when on).

@@ -46,6 +46,9 @@ pub struct BuiltinRobot {
     pub model: &'static str,
     /// Its parameters, in the order `build` takes them.
     pub params: &'static [ParamSpec],
+    /// Named poses at the default parameters: `home` (regular) first, then singular poses named
+    /// by their kind (`wrist`, `elbow`, `shoulder`, `boundary`); each is checked by a test.
+    pub poses: &'static [(&'static str, &'static [f64])],
     build: fn(&[f64]) -> Result<Chain, KinematicsError>,
 }
 
@@ -66,6 +69,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
         description: "Spong's two-link planar arm (revolute, revolute), zero pose along +x",
         model: "standard DH",
         params: &[length("a1", 1.0, "link 1 length (m)"), length("a2", 1.0, "link 2 length (m)")],
+        poses: &[("home", &[0.3, 1.2]), ("boundary", &[0.3, 0.0]), ("folded", &[0.3, PI])],
         build: |p| planar2r(p[0], p[1]),
     },
     BuiltinRobot {
@@ -77,6 +81,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             length("l1", 0.4, "link 1 length (m)"),
             length("l2", 0.3, "link 2 length (m)"),
         ],
+        poses: &[("home", &[0.4, 0.6, 0.2, -0.1]), ("boundary", &[0.4, 0.0, 0.2, -0.1])],
         build: |p| scara(p[0], p[1], p[2]),
     },
     BuiltinRobot {
@@ -88,6 +93,12 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             length("a2", 0.5, "upper arm length (m)"),
             length("a3", 0.5, "forearm length, elbow to wrist centre (m)"),
             length("d6", 0.1, "wrist centre to tool (m)"),
+        ],
+        poses: &[
+            ("home", &[0.0, 0.6, -1.2, 0.0, 0.8, 0.0]),
+            ("wrist", &[0.0, 0.6, -1.2, 0.0, 0.0, 0.0]),
+            ("elbow", &[0.0, 0.6, 0.0, 0.0, 0.8, 0.0]),
+            ("shoulder", &[0.0, 0.6, PI - 1.2, 0.3, 0.8, 0.2]),
         ],
         build: |p| elbow(p[0], p[1], p[2], p[3]),
     },
@@ -102,6 +113,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             signed("a3", 0.0203, "elbow offset (m)"),
             length("d4", 0.4318, "forearm length (m)"),
         ],
+        poses: &[("home", &[0.0, 0.5, -0.3, 0.2, 0.4, 0.1]), ("wrist", &[0.0, 0.5, -0.3, 0.2, 0.0, 0.1])],
         build: |p| puma560(p[0], p[1], p[2], p[3], p[4]),
     },
     BuiltinRobot {
@@ -113,6 +125,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             signed("d2", 0.154, "shoulder offset (m)"),
             signed("a3", 0.0203, "boom offset (m)"),
         ],
+        poses: &[("home", &[0.3, -0.8, 0.6, 0.4, 0.7, 0.2]), ("wrist", &[0.3, -0.8, 0.6, 0.4, 0.0, 0.2])],
         build: |p| stanford(p[0], p[1], p[2]),
     },
     BuiltinRobot {
@@ -126,6 +139,11 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             signed("d4", 0.10915, "wrist 1 offset (m)"),
             signed("d5", 0.09465, "wrist 2 offset (m)"),
             signed("d6", 0.0823, "wrist 3 to flange (m)"),
+        ],
+        poses: &[
+            ("home", &[0.3, -1.2, 1.4, -1.6, -1.4, 0.2]),
+            ("elbow", &[0.3, -1.2, 0.0, -1.2, 1.4, 0.2]),
+            ("wrist", &[0.3, -1.2, 1.4, -1.6, 0.0, 0.2]),
         ],
         build: |p| ur5(&[p[0], p[1], p[2], p[3], p[4], p[5]]),
     },
@@ -141,6 +159,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             signed("a7", 0.088, "wrist offset (m)"),
             length("flange", 0.107, "joint 7 to flange (m)"),
         ],
+        poses: &[("home", &[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])],
         build: |p| panda(&[p[0], p[1], p[2], p[3], p[4], p[5]]),
     },
 ];

@@ -1,0 +1,142 @@
+//! The 3-D view inside egui: the scene is drawn by `render::renderer::SceneRenderer` into the
+//! renderer's own offscreen target (depth, MSAA), which egui then shows as a native texture.
+//! Dragging orbits, right-dragging pans, scrolling zooms.
+
+use eframe::egui;
+use eframe::egui_wgpu::RenderState;
+
+use crate::render::camera::{DEFAULT_PITCH, DEFAULT_YAW, OrbitCamera};
+use crate::render::renderer::{BACKGROUND, SceneRenderer};
+use crate::render::scene::{MeshLibrary, Scene};
+use crate::render::target::{COLOR_FORMAT, OffscreenTarget};
+use crate::render::wgpu;
+
+/// Multisampling on screen (snapshot images use none).
+const ON_SCREEN_SAMPLES: u32 = 4;
+
+/// Where the user has moved the camera relative to the automatic framing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraControl {
+    /// Yaw (radians).
+    pub yaw: f64,
+    /// Pitch (radians).
+    pub pitch: f64,
+    /// Zoom factor on the framed distance.
+    pub zoom: f64,
+    /// Pan offset in the view plane, as a fraction of the distance.
+    pub pan: (f64, f64),
+}
+
+impl Default for CameraControl {
+    fn default() -> Self {
+        Self { yaw: DEFAULT_YAW, pitch: DEFAULT_PITCH, zoom: 1.0, pan: (0.0, 0.0) }
+    }
+}
+
+/// GPU resources of the view.
+pub struct Viewport {
+    renderer: SceneRenderer,
+    target: Option<(OffscreenTarget, egui::TextureId)>,
+}
+
+impl Viewport {
+    /// Pipelines on eframe's device.
+    pub fn new(render_state: &RenderState) -> Self {
+        Self { renderer: SceneRenderer::new(&render_state.device, COLOR_FORMAT, ON_SCREEN_SAMPLES), target: None }
+    }
+
+    /// Draws `scene` to fill `ui`'s available space and handles camera input.
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        render_state: &RenderState,
+        scene: &Scene,
+        library: &MeshLibrary,
+        control: &mut CameraControl,
+    ) {
+        let size = ui.available_size();
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+        if response.dragged_by(egui::PointerButton::Primary) {
+            let d = response.drag_delta();
+            control.yaw -= f64::from(d.x) * 0.01;
+            control.pitch = (control.pitch + f64::from(d.y) * 0.01).clamp(-1.5, 1.5);
+        }
+        if response.dragged_by(egui::PointerButton::Secondary) {
+            let d = response.drag_delta();
+            control.pan.0 -= f64::from(d.x) / f64::from(rect.width().max(1.0));
+            control.pan.1 += f64::from(d.y) / f64::from(rect.height().max(1.0));
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                control.zoom = (control.zoom * (-f64::from(scroll) * 0.002).exp()).clamp(0.05, 20.0);
+            }
+        }
+        if response.double_clicked() {
+            *control = CameraControl::default();
+        }
+        let ppp = ui.ctx().pixels_per_point();
+        let width = ((rect.width() * ppp).round() as u32).max(1);
+        let height = ((rect.height() * ppp).round() as u32).max(1);
+        let device = &render_state.device;
+        let resize = self.target.as_ref().is_none_or(|(t, _)| t.width != width || t.height != height);
+        if resize {
+            let Ok(target) = OffscreenTarget::new(device, width, height, ON_SCREEN_SAMPLES) else {
+                ui.painter().text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    "3-D view unavailable",
+                    egui::FontId::default(),
+                    ui.visuals().error_fg_color,
+                );
+                return;
+            };
+            let mut egui_renderer = render_state.renderer.write();
+            let id = match self.target.take() {
+                Some((_, id)) => {
+                    egui_renderer.update_egui_texture_from_wgpu_texture(
+                        device,
+                        &target.display_view,
+                        wgpu::FilterMode::Linear,
+                        id,
+                    );
+                    id
+                }
+                None => egui_renderer.register_native_texture(device, &target.display_view, wgpu::FilterMode::Linear),
+            };
+            self.target = Some((target, id));
+        }
+        let Some((target, texture)) = &self.target else { return };
+        let aspect = f64::from(width) / f64::from(height);
+        let mut camera = if scene.frame_points.is_empty() {
+            OrbitCamera::framing(&scene.bounds.0, &scene.bounds.1, aspect, control.yaw, control.pitch)
+        } else {
+            OrbitCamera::framing_points(&scene.frame_points, aspect, control.yaw, control.pitch)
+        };
+        let eye_dir = (camera.eye() - camera.target).normalize();
+        let right = nalgebra::Vector3::z().cross(&eye_dir).try_normalize(1e-12).unwrap_or_else(nalgebra::Vector3::x);
+        let up = eye_dir.cross(&right);
+        camera.target += (right * control.pan.0 + up * control.pan.1) * camera.distance;
+        camera.distance *= control.zoom;
+        let frame = self.renderer.prepare(device, &render_state.queue, scene, library, &camera, aspect);
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("jaclab view"),
+                color_attachments: &[Some(target.color_attachment(BACKGROUND))],
+                depth_stencil_attachment: Some(target.depth_attachment()),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            self.renderer.render(&mut pass, &frame);
+        }
+        render_state.queue.submit([encoder.finish()]);
+        ui.painter().image(
+            *texture,
+            rect,
+            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+            egui::Color32::WHITE,
+        );
+    }
+}
