@@ -174,8 +174,9 @@ fn builtin_poses_are_what_they_are_named() {
     for robot in jaclab::robots::builtin::BUILTINS {
         let chain = robot.chain(&[]).unwrap();
         assert_eq!(robot.poses[0].0, "home", "{}", robot.name);
+        let options = AnalysisOptions { rows: robot.task_rows, ..Default::default() };
         for (name, q) in robot.poses {
-            let a = chain.analyze(q, &AnalysisOptions::default()).unwrap();
+            let a = chain.analyze(q, &options).unwrap();
             if *name == "home" {
                 assert!(!a.singular, "{} home is singular", robot.name);
             } else {

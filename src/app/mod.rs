@@ -149,9 +149,11 @@ impl JaclabApp {
         self.robot.chain.jacobian(self.state.kind, &self.state.q, &reference, DEFAULT_REPRESENTATION_TOLERANCE)
     }
 
-    /// The singularity analysis of the current pose.
+    /// The singularity analysis of the current pose, over the robot's task rows (all six, or
+    /// the linear ones for a planar arm).
     pub fn analysis(&self) -> Result<SingularityAnalysis, KinematicsError> {
-        self.robot.chain.analyze(&self.state.q, &AnalysisOptions::default())
+        let rows = builtin(&self.state.robot).map_or(crate::kinematics::RowSet::All, |r| r.task_rows);
+        self.robot.chain.analyze(&self.state.q, &AnalysisOptions { rows, ..Default::default() })
     }
 
     fn robot_panel(&mut self, ui: &mut egui::Ui) {
@@ -297,6 +299,7 @@ impl JaclabApp {
 
     fn analysis_panel(&self, ui: &mut egui::Ui, a: &SingularityAnalysis) {
         let full = a.rows.labels().len().min(self.robot.chain.dof_count());
+        ui.label(format!("rows analysed: {} [{}]", a.rows.name(), a.rows.labels().join(", ")));
         if a.singular {
             ui.colored_label(
                 ui.visuals().warn_fg_color,

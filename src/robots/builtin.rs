@@ -18,7 +18,7 @@ use super::RobotError;
 use super::dh::{DhConvention, DhRow, DhTable, RIGHT_ANGLE};
 use crate::kinematics::chain::{Chain, JointKind, JointLimits, ScrewJoint};
 use crate::kinematics::se3::{prismatic_twist, revolute_twist};
-use crate::kinematics::{KinematicsError, Transform};
+use crate::kinematics::{KinematicsError, RowSet, Transform};
 
 /// A named, bounded parameter of a built-in robot.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +49,9 @@ pub struct BuiltinRobot {
     /// Named poses at the default parameters: `home` (regular) first, then singular poses named
     /// by their kind (`wrist`, `elbow`, `shoulder`, `boundary`); each is checked by a test.
     pub poses: &'static [(&'static str, &'static [f64])],
+    /// The rows of the geometric Jacobian that make up the robot's task (a planar arm moves in
+    /// its plane: its singularities show in the linear rows, its 6-row Jacobian never loses rank).
+    pub task_rows: RowSet,
     build: fn(&[f64]) -> Result<Chain, KinematicsError>,
 }
 
@@ -70,6 +73,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
         model: "standard DH",
         params: &[length("a1", 1.0, "link 1 length (m)"), length("a2", 1.0, "link 2 length (m)")],
         poses: &[("home", &[0.3, 1.2]), ("boundary", &[0.3, 0.0]), ("folded", &[0.3, PI])],
+        task_rows: RowSet::Linear,
         build: |p| planar2r(p[0], p[1]),
     },
     BuiltinRobot {
@@ -82,6 +86,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             length("l2", 0.3, "link 2 length (m)"),
         ],
         poses: &[("home", &[0.4, 0.6, 0.2, -0.1]), ("boundary", &[0.4, 0.0, 0.2, -0.1])],
+        task_rows: RowSet::All,
         build: |p| scara(p[0], p[1], p[2]),
     },
     BuiltinRobot {
@@ -100,6 +105,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             ("elbow", &[0.0, 0.6, 0.0, 0.0, 0.8, 0.0]),
             ("shoulder", &[0.0, 0.6, PI - 1.2, 0.3, 0.8, 0.2]),
         ],
+        task_rows: RowSet::All,
         build: |p| elbow(p[0], p[1], p[2], p[3]),
     },
     BuiltinRobot {
@@ -114,6 +120,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             length("d4", 0.4318, "forearm length (m)"),
         ],
         poses: &[("home", &[0.0, 0.5, -0.3, 0.2, 0.4, 0.1]), ("wrist", &[0.0, 0.5, -0.3, 0.2, 0.0, 0.1])],
+        task_rows: RowSet::All,
         build: |p| puma560(p[0], p[1], p[2], p[3], p[4]),
     },
     BuiltinRobot {
@@ -126,6 +133,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             signed("a3", 0.0203, "boom offset (m)"),
         ],
         poses: &[("home", &[0.3, -0.8, 0.6, 0.4, 0.7, 0.2]), ("wrist", &[0.3, -0.8, 0.6, 0.4, 0.0, 0.2])],
+        task_rows: RowSet::All,
         build: |p| stanford(p[0], p[1], p[2]),
     },
     BuiltinRobot {
@@ -145,6 +153,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             ("elbow", &[0.3, -1.2, 0.0, -1.2, 1.4, 0.2]),
             ("wrist", &[0.3, -1.2, 1.4, -1.6, 0.0, 0.2]),
         ],
+        task_rows: RowSet::All,
         build: |p| ur5(&[p[0], p[1], p[2], p[3], p[4], p[5]]),
     },
     BuiltinRobot {
@@ -160,6 +169,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
             length("flange", 0.107, "joint 7 to flange (m)"),
         ],
         poses: &[("home", &[0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])],
+        task_rows: RowSet::All,
         build: |p| panda(&[p[0], p[1], p[2], p[3], p[4], p[5]]),
     },
 ];
