@@ -72,3 +72,28 @@ fn every_kind_and_overlay_draws_and_representation_singularities_are_named() {
     assert!(h.query_by_label_contains("Euler-angle representation singularity").is_some());
     assert!(h.query_by_label_contains("not of the arm").is_some());
 }
+
+#[test]
+fn resolved_rate_moves_the_tool_along_the_desired_direction() {
+    let mut h = harness();
+    h.run();
+    let start = h.state().state().q.clone();
+    let p0 = jaclab::robots::builtin::find("puma560").unwrap().chain(&[]).unwrap().base_from_tool(&start).unwrap();
+    h.get_by_role_and_label(Role::Slider, "vx (m/s)").set_value_accesskit(0.1);
+    h.run();
+    h.get_by_label("run").click();
+    for _ in 0..30 {
+        h.step();
+    }
+    h.get_by_label("stop").click();
+    h.run();
+    assert!(!h.state().rate().running);
+    let q = h.state().state().q.clone();
+    assert_ne!(q, start);
+    let p1 = jaclab::robots::builtin::find("puma560").unwrap().chain(&[]).unwrap().base_from_tool(&q).unwrap();
+    let moved = p1.translation.vector - p0.translation.vector;
+    assert!(moved.x > 0.01, "tool moved by {moved}");
+    assert!(moved.y.abs() < 0.1 * moved.x && moved.z.abs() < 0.1 * moved.x, "mostly along x: {moved}");
+    assert!(h.state().rate().history.len() >= 20);
+    assert!(h.query_by_label_contains("peak").is_some());
+}

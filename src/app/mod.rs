@@ -40,6 +40,41 @@ pub struct AppState {
     pub show: Show,
 }
 
+/// Resolved-rate motion: the tool follows a desired twist by `q̇ = J⁺ ξ` or damped least squares.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RateControl {
+    /// Integrating (the app repaints continuously only while this is on).
+    pub running: bool,
+    /// Desired tool twist `[v; ω]` (geometric: base axes, tool origin), m/s and rad/s.
+    pub twist: [f64; 6],
+    /// Damped least squares instead of the pseudo-inverse.
+    pub damped: bool,
+    /// The damping `λ`.
+    pub damping: f64,
+    /// Recent `|q̇|`, oldest first.
+    pub history: std::collections::VecDeque<f64>,
+    /// Set when a joint limit stopped a joint.
+    pub limited: bool,
+}
+
+impl Default for RateControl {
+    fn default() -> Self {
+        Self {
+            running: false,
+            twist: [0.0; 6],
+            damped: false,
+            damping: 0.05,
+            history: std::collections::VecDeque::new(),
+            limited: false,
+        }
+    }
+}
+
+/// How many `|q̇|` samples the plot keeps.
+const HISTORY: usize = 400;
+/// The longest time step integrated in one frame (s); slower frames slow the motion down.
+const MAX_STEP: f64 = 0.05;
+
 /// The Jacobian Lab app.
 pub struct JaclabApp {
     state: AppState,
@@ -51,6 +86,7 @@ pub struct JaclabApp {
     viewport: Option<Viewport>,
     camera: CameraControl,
     hovered_column: Option<usize>,
+    rate: RateControl,
 }
 
 fn builtin(name: &str) -> Option<&'static BuiltinRobot> {
@@ -96,12 +132,76 @@ impl JaclabApp {
             viewport: None,
             camera: CameraControl::default(),
             hovered_column: None,
+            rate: RateControl::default(),
         })
     }
 
     /// What is shown.
     pub fn state(&self) -> &AppState {
         &self.state
+    }
+
+    /// The resolved-rate controls.
+    pub fn rate(&self) -> &RateControl {
+        &self.rate
+    }
+
+    /// One resolved-rate step of `dt` seconds: integrates `q̇` (clamped to joint limits) and
+    /// records `|q̇|`.
+    pub fn rate_step(&mut self, dt: f64) -> Result<(), KinematicsError> {
+        use crate::kinematics::resolved_rate::{RateSolver, resolved_rate_step};
+        let solver = if self.rate.damped {
+            RateSolver::DampedLeastSquares { damping: self.rate.damping }
+        } else {
+            RateSolver::PseudoInverse { tolerance: crate::kinematics::DEFAULT_RANK_TOLERANCE }
+        };
+        let desired = nalgebra::DVector::from_column_slice(&self.rate.twist);
+        let (mut next, qd) =
+            resolved_rate_step(&self.robot.chain, &self.state.q, &desired, crate::kinematics::RowSet::All, dt, solver)?;
+        self.rate.limited = false;
+        for (value, dof) in next.iter_mut().zip(self.robot.chain.dofs()) {
+            if let Some(l) = dof.limits {
+                let clamped = value.clamp(l.lower, l.upper);
+                self.rate.limited |= clamped != *value;
+                *value = clamped;
+            }
+        }
+        self.state.q = next;
+        self.rate.history.push_back(qd.norm());
+        while self.rate.history.len() > HISTORY {
+            self.rate.history.pop_front();
+        }
+        Ok(())
+    }
+
+    fn rate_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Move without inverse kinematics");
+        ui.label("joint rates from a desired tool twist [v; ω] (base axes, tool origin)");
+        ui.checkbox(&mut self.rate.running, "run");
+        for (i, label) in TWIST_LABELS.iter().enumerate() {
+            let range = if i < 3 { -0.2..=0.2 } else { -0.5..=0.5 };
+            ui.add(egui::Slider::new(&mut self.rate.twist[i], range).text(*label));
+        }
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut self.rate.damped, false, "pseudo-inverse");
+            ui.radio_value(&mut self.rate.damped, true, "damped least squares");
+        });
+        if self.rate.damped {
+            ui.add(egui::Slider::new(&mut self.rate.damping, 0.001..=0.5).logarithmic(true).text("damping λ"));
+        }
+        ui.horizontal(|ui| {
+            if ui.button("stop").clicked() {
+                self.rate.running = false;
+                self.rate.twist = [0.0; 6];
+            }
+            if ui.button("clear plot").clicked() {
+                self.rate.history.clear();
+            }
+        });
+        if self.rate.limited {
+            ui.colored_label(ui.visuals().warn_fg_color, "a joint limit stopped a joint");
+        }
+        rate_plot(ui, &self.rate.history);
     }
 
     /// Switches robot (built-in name or URDF path); on failure the current robot stays and
@@ -331,8 +431,43 @@ impl JaclabApp {
     }
 }
 
+/// Slider labels of the desired twist.
+const TWIST_LABELS: [&str; 6] = ["vx (m/s)", "vy (m/s)", "vz (m/s)", "wx (rad/s)", "wy (rad/s)", "wz (rad/s)"];
+
+/// A line plot of `|q̇|` over the last samples, with its peak written above it.
+fn rate_plot(ui: &mut egui::Ui, history: &std::collections::VecDeque<f64>) {
+    let peak = history.iter().copied().fold(0.0f64, f64::max);
+    let last = history.back().copied().unwrap_or(0.0);
+    ui.label(format!("|dq/dt| now {last:.3}, peak {peak:.3} (blows up near a singularity)"));
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width().min(320.0), 90.0), egui::Sense::hover());
+    let painter = ui.painter_at(rect);
+    painter.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
+    if history.len() < 2 || peak <= 0.0 {
+        return;
+    }
+    let n = (history.len() - 1) as f32;
+    let points: Vec<egui::Pos2> = history
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let x = rect.left() + rect.width() * i as f32 / n;
+            let y = rect.bottom() - rect.height() * (v / peak) as f32 * 0.95;
+            egui::pos2(x, y)
+        })
+        .collect();
+    painter.add(egui::Shape::line(points, egui::Stroke::new(1.5, ui.visuals().selection.bg_fill)));
+}
+
 impl eframe::App for JaclabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        if self.rate.running {
+            let dt = f64::from(ui.input(|i| i.stable_dt)).min(MAX_STEP);
+            if let Err(e) = self.rate_step(dt) {
+                self.error = Some(e.to_string());
+                self.rate.running = false;
+            }
+            ui.ctx().request_repaint();
+        }
         egui::Panel::top("title").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.heading("Jacobian Lab");
@@ -346,7 +481,11 @@ impl eframe::App for JaclabApp {
             egui::ScrollArea::vertical().show(ui, |ui| self.robot_panel(ui));
         });
         egui::Panel::right("jacobian").resizable(true).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.jacobian_panel(ui));
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                self.jacobian_panel(ui);
+                ui.separator();
+                self.rate_panel(ui);
+            });
         });
         egui::CentralPanel::default().show(ui, |ui| {
             let analysis = self.analysis().ok();
