@@ -20,5 +20,5 @@ fn vs_main(in: LineIn) -> LineOut {
 
 @fragment
 fn fs_main(in: LineOut) -> @location(0) vec4<f32> {
-    return in.color;
+    return output_color(in.color);
 }

@@ -54,5 +54,5 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let half_vector = normalize(key + to_camera);
     let specular = pow(max(dot(n, half_vector), 0.0), 48.0) * 0.35 + pow(head_diffuse, 64.0) * 0.15;
     let lit = in.color.rgb * (ambient + 0.45 * head_diffuse + 0.4 * key_diffuse) + vec3<f32>(specular);
-    return vec4<f32>(lit + in.glow.rgb, in.color.a);
+    return output_color(vec4<f32>(lit + in.glow.rgb, in.color.a));
 }

@@ -92,7 +92,7 @@ fn snapshot(name: &str, robot: &Robot, q: &[f64], show: &str, edit: impl FnOnce(
     options.highlight_joints = analysis.patterns.iter().flat_map(|p| p.joints.clone()).collect();
     edit(&mut options);
     let request = ImageRequest { width: WIDTH, height: HEIGHT, camera: None, sample_count: 1 };
-    let image = renderer().lock().unwrap().render(robot, q, &options, &request).unwrap();
+    let image = renderer().lock().unwrap_or_else(|e| e.into_inner()).render(robot, q, &options, &request).unwrap();
     let update = std::env::var_os("UPDATE_SNAPSHOTS").is_some_and(|v| v == "1");
     check_snapshot(&snapshot_dir(), name, &image, update).unwrap();
 }
@@ -167,4 +167,30 @@ fn a_missing_reference_fails_and_a_changed_image_fails() {
     let changed = RenderedImage { rgba: changed, ..image };
     assert!(check_snapshot(&dir, "square", &changed, false).unwrap_err().contains("differ"));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_webgl2_colour_path_matches_the_srgb_one() {
+    // Where sRGB texture views are unavailable (WebGL2) the shaders encode sRGB themselves into
+    // an Rgba8Unorm target; the picture must be the same up to rounding.
+    use jaclab::render::target::{DISPLAY_FORMAT, OffscreenTarget};
+    let bot = robot("ur5");
+    let q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
+    let options = SceneOptions { show: Show::parse("arm,axes,frames").unwrap(), ..Default::default() };
+    let request = ImageRequest { width: WIDTH, height: HEIGHT, camera: None, sample_count: 1 };
+    let mut renderer = renderer().lock().unwrap_or_else(|e| e.into_inner());
+    let scene = renderer.build_scene(&bot, &q, &options).unwrap();
+    let srgb = renderer.render_scene(&scene, &request).unwrap();
+    let target = OffscreenTarget::with_format(&renderer.gpu.device, WIDTH, HEIGHT, 1, DISPLAY_FORMAT).unwrap();
+    renderer.draw(&scene, &request, &target).unwrap();
+    let encoded = target.read_rgba(&renderer.gpu.device, &renderer.gpu.queue).unwrap();
+    let diffs: Vec<(usize, u8, u8)> = srgb
+        .rgba
+        .iter()
+        .zip(&encoded)
+        .enumerate()
+        .filter(|(_, (a, b))| a.abs_diff(**b) > 2)
+        .map(|(i, (a, b))| (i, *a, *b))
+        .collect();
+    assert!(diffs.is_empty(), "{} channels differ, e.g. {:?}", diffs.len(), &diffs[..diffs.len().min(12)]);
 }

@@ -5,6 +5,8 @@
 //! that fails to load leaves the previous one in place and shows the reason.
 
 mod viewport;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 
 use eframe::egui;
 use nalgebra::Vector3;
@@ -38,6 +40,59 @@ pub struct AppState {
     pub point: [f64; 3],
     /// Overlays of the 3-D view.
     pub show: Show,
+}
+
+impl AppState {
+    /// The state as a URL fragment (without `#`): `robot=puma560&q=0.1,0.2,…&kind=geometric&…`.
+    /// Numbers are written in shortest round-trip form, so restoring gives the same pose.
+    pub fn to_hash(&self) -> String {
+        let list = |v: &[f64]| v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",");
+        let mut parts = vec![format!("robot={}", encode(&self.robot)), format!("q={}", list(&self.q))];
+        if !self.params.is_empty() {
+            parts.push(format!("params={}", list(&self.params)));
+        }
+        parts.push(format!("kind={}", self.kind.name()));
+        if self.frame == ReferenceFrame::Tool {
+            parts.push("frame=tool".to_owned());
+        }
+        if self.point != [0.0; 3] {
+            parts.push(format!("point={}", list(&self.point)));
+        }
+        parts.push(format!("show={}", self.show.names().join(",")));
+        parts.join("&")
+    }
+}
+
+/// Percent-encodes what a fragment value must not contain.
+fn encode(text: &str) -> String {
+    let mut out = String::new();
+    for b in text.bytes() {
+        match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'_' | b'.' | b'/' | b'~' => out.push(b as char),
+            _ => out.push_str(&format!("%{b:02X}")),
+        }
+    }
+    out
+}
+
+fn decode(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%'
+            && i + 2 < bytes.len()
+            && let Some(hex) = text.get(i + 1..i + 3)
+            && let Ok(b) = u8::from_str_radix(hex, 16)
+        {
+            out.push(b);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
+    }
+    String::from_utf8_lossy(&out).into_owned()
 }
 
 /// Resolved-rate motion: the tool follows a desired twist by `q̇ = J⁺ ξ` or damped least squares.
@@ -87,6 +142,15 @@ pub struct JaclabApp {
     camera: CameraControl,
     hovered_column: Option<usize>,
     rate: RateControl,
+    /// The GPU backend drawing the view (`webgpu`, `webgl2`, `vulkan`, …), or `none`.
+    backend: String,
+    /// The fragment last written to the URL (web).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    last_hash: String,
+    /// Whether a frame with the robot has been drawn (web: `data-status="ready"`).
+    drawn: bool,
+    /// The egui context, to repaint after a change from outside (`window.jaclab.set`).
+    ctx: Option<egui::Context>,
 }
 
 fn builtin(name: &str) -> Option<&'static BuiltinRobot> {
@@ -101,8 +165,14 @@ impl JaclabApp {
     /// The app at its start-up state (PUMA 560 at home), on eframe's GPU.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Result<Self, RobotError> {
         let mut app = Self::headless()?;
+        app.ctx = Some(cc.egui_ctx.clone());
         if let Some(render_state) = cc.wgpu_render_state.as_ref() {
             app.viewport = Some(Viewport::new(render_state));
+            app.backend = match render_state.adapter.get_info().backend {
+                crate::render::wgpu::Backend::BrowserWebGpu => "webgpu".to_owned(),
+                crate::render::wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "webgl2".to_owned(),
+                other => format!("{other:?}").to_lowercase(),
+            };
         }
         Ok(app)
     }
@@ -133,12 +203,69 @@ impl JaclabApp {
             camera: CameraControl::default(),
             hovered_column: None,
             rate: RateControl::default(),
+            backend: "none".to_owned(),
+            last_hash: String::new(),
+            drawn: false,
+            ctx: None,
         })
     }
 
     /// What is shown.
     pub fn state(&self) -> &AppState {
         &self.state
+    }
+
+    /// What is shown, as the JSON object of `window.jaclab.state()`: `robot`, `q`, `kind`,
+    /// `rows`, `jacobian` (rows of n numbers), `singular_values`, `manipulability`, `singular`,
+    /// `backend`, plus `analysis_rows` (the rows the singularity read-outs use).
+    pub fn state_json(&self) -> String {
+        let jacobian = self.jacobian().ok().map(|j| {
+            (0..j.nrows()).map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>()
+        });
+        let analysis = self.analysis().ok();
+        let value = serde_json::json!({
+            "robot": self.state.robot,
+            "q": self.state.q,
+            "kind": self.state.kind.name(),
+            "rows": self.state.kind.row_labels(),
+            "jacobian": jacobian,
+            "singular_values": analysis.as_ref().map(|a| a.singular_values.clone()),
+            "manipulability": analysis.as_ref().map(|a| a.manipulability),
+            "singular": analysis.as_ref().map(|a| a.singular),
+            "analysis_rows": analysis.as_ref().map(|a| a.rows.name()),
+            "backend": self.backend,
+        });
+        value.to_string()
+    }
+
+    /// `window.jaclab.set(…)`: applies `robot`, then `q`, then `kind` from a JSON object.
+    pub fn set_json(&mut self, json: &str) -> Result<(), String> {
+        let value: serde_json::Value = serde_json::from_str(json).map_err(|e| format!("not JSON: {e}"))?;
+        if let Some(robot) = value.get("robot").and_then(|v| v.as_str())
+            && robot != self.state.robot
+        {
+            self.load_robot(robot);
+            if let Some(error) = &self.error {
+                return Err(error.clone());
+            }
+        }
+        if let Some(q) = value.get("q") {
+            let q: Vec<f64> = serde_json::from_value(q.clone()).map_err(|e| format!("q: {e}"))?;
+            self.robot.chain.check_q(&q).map_err(|e| e.to_string())?;
+            self.state.q = q;
+        }
+        if let Some(kind) = value.get("kind").and_then(|v| v.as_str()) {
+            self.state.kind = JacobianKind::from_name(kind).ok_or_else(|| format!("unknown kind '{kind}'"))?;
+        }
+        if let Some(ctx) = &self.ctx {
+            ctx.request_repaint();
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.last_hash = self.state.to_hash();
+            web::write_hash(&self.last_hash);
+        }
+        Ok(())
     }
 
     /// The resolved-rate controls.
@@ -202,6 +329,69 @@ impl JaclabApp {
             ui.colored_label(ui.visuals().warn_fg_color, "a joint limit stopped a joint");
         }
         rate_plot(ui, &self.rate.history);
+    }
+
+    /// Applies a URL fragment written by [`AppState::to_hash`] (or typed by hand). Unknown keys
+    /// are ignored; a bad value leaves that part of the state as it was and is reported.
+    pub fn apply_hash(&mut self, hash: &str) {
+        let hash = hash.trim_start_matches('#');
+        let mut fields: Vec<(String, String)> = Vec::new();
+        for pair in hash.split('&').filter(|p| !p.is_empty()) {
+            let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
+            fields.push((key.to_owned(), decode(value)));
+        }
+        let get = |key: &str| fields.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
+        let numbers = |text: &str| -> Result<Vec<f64>, String> {
+            text.split(',')
+                .filter(|t| !t.is_empty())
+                .map(|t| crate::cli::parse_number("q", t).map_err(|e| e.to_string()))
+                .collect()
+        };
+        let mut problems = Vec::new();
+        if let Some(robot) = get("robot")
+            && robot != self.state.robot
+        {
+            self.load_robot(&robot);
+        }
+        if let Some(params) = get("params") {
+            match numbers(&params) {
+                Ok(v) if v.len() == self.state.params.len() => {
+                    self.state.params = v;
+                    self.rebuild_with_params();
+                }
+                _ => problems.push("params"),
+            }
+        }
+        if let Some(q) = get("q") {
+            match numbers(&q) {
+                Ok(v) if self.robot.chain.check_q(&v).is_ok() => self.state.q = v,
+                _ => problems.push("q"),
+            }
+        }
+        if let Some(kind) = get("kind") {
+            match JacobianKind::from_name(&kind) {
+                Some(k) => self.state.kind = k,
+                None => problems.push("kind"),
+            }
+        }
+        if let Some(frame) = get("frame") {
+            self.state.frame = if frame == "tool" { ReferenceFrame::Tool } else { ReferenceFrame::Base };
+        }
+        if let Some(point) = get("point") {
+            match numbers(&point) {
+                Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => self.state.point = [v[0], v[1], v[2]],
+                _ => problems.push("point"),
+            }
+        }
+        if let Some(show) = get("show") {
+            match Show::parse(&show) {
+                Ok(s) => self.state.show = s,
+                Err(_) => problems.push("show"),
+            }
+        }
+        if !problems.is_empty() {
+            self.error = Some(format!("ignored bad link values: {}", problems.join(", ")));
+        }
     }
 
     /// Switches robot (built-in name or URDF path); on failure the current robot stays and
@@ -502,6 +692,7 @@ impl eframe::App for JaclabApp {
             match (scene, self.viewport.as_mut(), frame.wgpu_render_state()) {
                 (Ok(scene), Some(viewport), Some(render_state)) => {
                     viewport.show(ui, render_state, &scene, &self.library, &mut self.camera);
+                    self.drawn = true;
                 }
                 (Err(e), _, _) => {
                     ui.colored_label(ui.visuals().error_fg_color, e.to_string());
@@ -511,10 +702,28 @@ impl eframe::App for JaclabApp {
                 }
             }
         });
+        #[cfg(target_arch = "wasm32")]
+        {
+            let hash = self.state.to_hash();
+            if hash != self.last_hash {
+                web::write_hash(&hash);
+                self.last_hash = hash;
+            }
+            if self.drawn {
+                web::set_status("ready");
+            }
+            web::check_panics();
+        }
+    }
+
+    #[cfg(target_arch = "wasm32")]
+    fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
+        Some(&mut *self)
     }
 }
 
 /// Opens the native window; returns when it closes.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run_native() -> Result<(), eframe::Error> {
     let options = eframe::NativeOptions {
         renderer: eframe::Renderer::Wgpu,
@@ -539,6 +748,45 @@ mod tests {
         assert_eq!(app.state().robot, "ur5");
         assert_eq!(app.state().q.len(), 6);
         assert!(app.error.is_none());
+    }
+
+    #[test]
+    fn the_url_fragment_round_trips_the_state() {
+        let mut app = JaclabApp::headless().unwrap();
+        app.apply_hash("#robot=ur5&q=0.1,-1.2,pi/4,0.3,0.5,0.6&kind=body&show=arm,screws");
+        assert!(app.error.is_none(), "{:?}", app.error);
+        assert_eq!(app.state().robot, "ur5");
+        assert_eq!(app.state().q, vec![0.1, -1.2, std::f64::consts::FRAC_PI_4, 0.3, 0.5, 0.6]);
+        assert_eq!(app.state().kind, JacobianKind::Body);
+        assert!(app.state().show.screws && app.state().show.arm && !app.state().show.axes);
+        let hash = app.state().to_hash();
+        let mut other = JaclabApp::headless().unwrap();
+        other.apply_hash(&hash);
+        assert_eq!(other.state(), app.state());
+        // Bad values are reported and leave the rest alone.
+        other.apply_hash("q=1,2&kind=sideways");
+        assert_eq!(other.state().q, app.state().q);
+        assert!(other.error.as_deref().is_some_and(|e| e.contains("q") && e.contains("kind")));
+        assert_eq!(encode("a b&c"), "a%20b%26c");
+        assert_eq!(decode("a%20b%26c"), "a b&c");
+    }
+
+    #[test]
+    fn state_json_and_set_json() {
+        let mut app = JaclabApp::headless().unwrap();
+        app.set_json(r#"{"robot": "ur5", "q": [0.1, -1.0, 0.0, -0.8, 1.1, 0.4], "kind": "spatial"}"#).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
+        assert_eq!(v["robot"], "ur5");
+        assert_eq!(v["kind"], "spatial");
+        assert_eq!(v["rows"], serde_json::json!(["vx", "vy", "vz", "wx", "wy", "wz"]));
+        assert_eq!(v["singular"], true, "UR5 with q3 = 0 is at its elbow singularity");
+        let chain = crate::robots::builtin::find("ur5").unwrap().chain(&[]).unwrap();
+        let j = chain.spatial_jacobian(&[0.1, -1.0, 0.0, -0.8, 1.1, 0.4]).unwrap();
+        assert_eq!(v["jacobian"][2][4].as_f64().unwrap(), j[(2, 4)]);
+        assert!(app.set_json(r#"{"q": [1, 2]}"#).is_err());
+        assert!(app.set_json(r#"{"kind": "sideways"}"#).is_err());
+        assert!(app.set_json(r#"{"robot": "ur6"}"#).is_err());
+        assert_eq!(app.state().robot, "ur5");
     }
 
     #[test]

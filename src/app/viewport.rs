@@ -8,7 +8,7 @@ use eframe::egui_wgpu::RenderState;
 use crate::render::camera::{DEFAULT_PITCH, DEFAULT_YAW, OrbitCamera};
 use crate::render::renderer::{BACKGROUND, SceneRenderer};
 use crate::render::scene::{MeshLibrary, Scene};
-use crate::render::target::{COLOR_FORMAT, OffscreenTarget};
+use crate::render::target::OffscreenTarget;
 use crate::render::wgpu;
 
 /// Multisampling on screen (snapshot images use none).
@@ -36,13 +36,15 @@ impl Default for CameraControl {
 /// GPU resources of the view.
 pub struct Viewport {
     renderer: SceneRenderer,
+    format: wgpu::TextureFormat,
     target: Option<(OffscreenTarget, egui::TextureId)>,
 }
 
 impl Viewport {
     /// Pipelines on eframe's device.
     pub fn new(render_state: &RenderState) -> Self {
-        Self { renderer: SceneRenderer::new(&render_state.device, COLOR_FORMAT, ON_SCREEN_SAMPLES), target: None }
+        let format = OffscreenTarget::display_format(&render_state.adapter);
+        Self { renderer: SceneRenderer::new(&render_state.device, format, ON_SCREEN_SAMPLES), format, target: None }
     }
 
     /// Draws `scene` to fill `ui`'s available space and handles camera input.
@@ -81,7 +83,7 @@ impl Viewport {
         let device = &render_state.device;
         let resize = self.target.as_ref().is_none_or(|(t, _)| t.width != width || t.height != height);
         if resize {
-            let Ok(target) = OffscreenTarget::new(device, width, height, ON_SCREEN_SAMPLES) else {
+            let Ok(target) = OffscreenTarget::with_format(device, width, height, ON_SCREEN_SAMPLES, self.format) else {
                 ui.painter().text(
                     rect.center(),
                     egui::Align2::CENTER_CENTER,

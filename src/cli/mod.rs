@@ -312,7 +312,11 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<String, CliError> {
 }
 
 fn run_gui() -> Result<String, CliError> {
+    #[cfg(not(target_arch = "wasm32"))]
     crate::app::run_native().map_err(|e| CliError::Gui { reason: e.to_string() })?;
+    #[cfg(target_arch = "wasm32")]
+    return Err(CliError::Gui { reason: "the web build runs from web/index.html".to_owned() });
+    #[cfg(not(target_arch = "wasm32"))]
     Ok(String::new())
 }
 

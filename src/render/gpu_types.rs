@@ -10,7 +10,7 @@ use nalgebra::{Matrix3, Matrix4, Point3, Vector3};
 pub struct Globals {
     /// `clip_from_world`, column-major.
     pub clip_from_world: [[f32; 4]; 4],
-    /// Camera position (xyz), w unused.
+    /// Camera position (xyz); w = 1 asks the shaders to sRGB-encode their output (non-sRGB target).
     pub camera_position: [f32; 4],
     /// Unit direction towards the key light (xyz); w: ambient level.
     pub light_direction: [f32; 4],
@@ -61,17 +61,19 @@ fn mat4(m: &Matrix4<f64>) -> [[f32; 4]; 4] {
 }
 
 impl Globals {
-    /// From the camera's `f64` matrices.
+    /// From the camera's `f64` matrices; `encode_gamma` when the target is not sRGB.
     pub fn new(
         clip_from_world: &Matrix4<f64>,
         camera_position: &Point3<f64>,
         key_light: &Vector3<f64>,
         ambient: f64,
+        encode_gamma: bool,
     ) -> Self {
         let l = key_light.normalize();
+        let w = if encode_gamma { 1.0 } else { 0.0 };
         Self {
             clip_from_world: mat4(clip_from_world),
-            camera_position: [camera_position.x as f32, camera_position.y as f32, camera_position.z as f32, 1.0],
+            camera_position: [camera_position.x as f32, camera_position.y as f32, camera_position.z as f32, w],
             light_direction: [l.x as f32, l.y as f32, l.z as f32, ambient as f32],
         }
     }

@@ -26,7 +26,7 @@ use camera::OrbitCamera;
 use gpu::GpuContext;
 use renderer::{BACKGROUND, SceneRenderer};
 use scene::{MeshLibrary, Scene, SceneOptions, build_scene};
-use target::{COLOR_FORMAT, OffscreenTarget};
+use target::OffscreenTarget;
 
 /// Everything that can go wrong while drawing.
 #[derive(Debug, thiserror::Error)]
@@ -129,7 +129,7 @@ pub struct ImageRequest {
 pub struct HeadlessRenderer {
     /// The GPU.
     pub gpu: GpuContext,
-    renderer: Option<(u32, SceneRenderer)>,
+    renderer: Option<((u32, wgpu::TextureFormat), SceneRenderer)>,
     library: MeshLibrary,
 }
 
@@ -200,8 +200,9 @@ impl HeadlessRenderer {
     /// for the GPU to finish.
     pub fn draw(&mut self, scene: &Scene, request: &ImageRequest, target: &OffscreenTarget) -> Result<(), RenderError> {
         let device = &self.gpu.device;
-        if self.renderer.as_ref().is_none_or(|(samples, _)| *samples != target.sample_count) {
-            self.renderer = Some((target.sample_count, SceneRenderer::new(device, COLOR_FORMAT, target.sample_count)));
+        let key = (target.sample_count, target.format);
+        if self.renderer.as_ref().is_none_or(|(k, _)| *k != key) {
+            self.renderer = Some((key, SceneRenderer::new(device, target.format, target.sample_count)));
         }
         let Some((_, renderer)) = self.renderer.as_mut() else {
             return Err(RenderError::Device { reason: "renderer was not created".to_owned() });

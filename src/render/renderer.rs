@@ -64,6 +64,7 @@ pub struct SceneRenderer {
     bind_group: wgpu::BindGroup,
     primitives: HashMap<MeshKey, GpuMesh>,
     files: HashMap<usize, GpuMesh>,
+    encode_gamma: bool,
 }
 
 const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
@@ -210,6 +211,8 @@ impl SceneRenderer {
             bind_group,
             primitives,
             files: HashMap::new(),
+            // A non-sRGB target gets sRGB-encoded colour from the shaders themselves.
+            encode_gamma: !format.is_srgb(),
         }
     }
 
@@ -226,7 +229,7 @@ impl SceneRenderer {
         // Headlight-ish key light from above the camera's shoulder.
         let eye_dir = (camera.eye() - camera.target).normalize();
         let key = (eye_dir + nalgebra::Vector3::new(0.0, 0.0, 0.8)).normalize();
-        let globals = Globals::new(&camera.clip_from_world(aspect), &camera.eye(), &key, 0.22);
+        let globals = Globals::new(&camera.clip_from_world(aspect), &camera.eye(), &key, 0.22, self.encode_gamma);
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
 
         for item in scene.opaque.iter().chain(&scene.translucent) {

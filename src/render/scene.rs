@@ -74,6 +74,22 @@ impl Show {
     pub const NAMES: [&'static str; 8] =
         ["arm", "axes", "frames", "link-frames", "screws", "ellipsoids", "force-ellipsoid", "twist"];
 
+    /// The names of the overlays that are on, in [`Show::NAMES`] order (the inverse of
+    /// [`Show::parse`]).
+    pub fn names(&self) -> Vec<&'static str> {
+        let on = [
+            self.arm,
+            self.axes,
+            self.frames,
+            self.link_frames,
+            self.screws,
+            self.ellipsoids,
+            self.force_ellipsoid,
+            self.twist,
+        ];
+        Self::NAMES.iter().zip(on).filter(|(_, on)| *on).map(|(name, _)| *name).collect()
+    }
+
     /// Parses `arm,axes,...`.
     pub fn parse(text: &str) -> Result<Self, RenderError> {
         let mut show = Self::default();
@@ -636,6 +652,8 @@ mod tests {
     #[test]
     fn show_parses_every_overlay_and_rejects_unknown_ones() {
         let all = Show::parse(&Show::NAMES.join(",")).unwrap();
+        assert_eq!(all.names(), Show::NAMES);
+        assert_eq!(Show::parse("twist,arm").unwrap().names(), ["arm", "twist"]);
         assert!(all.arm && all.axes && all.frames && all.link_frames && all.screws);
         assert!(all.ellipsoids && all.force_ellipsoid && all.twist);
         assert!(matches!(Show::parse("arm,glitter"), Err(RenderError::UnknownOverlay { .. })));

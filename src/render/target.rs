@@ -18,6 +18,8 @@ pub struct OffscreenTarget {
     pub height: u32,
     /// 1 (snapshot mode) or 4.
     pub sample_count: u32,
+    /// [`COLOR_FORMAT`], or [`DISPLAY_FORMAT`] where sRGB views are unavailable.
+    pub format: wgpu::TextureFormat,
     /// The resolved colour texture.
     pub color: wgpu::Texture,
     /// Its view.
@@ -30,8 +32,30 @@ pub struct OffscreenTarget {
 }
 
 impl OffscreenTarget {
-    /// A target of `width` × `height` with `sample_count` 1 or 4.
+    /// A target of `width` × `height` with `sample_count` 1 or 4, in [`COLOR_FORMAT`].
     pub fn new(device: &wgpu::Device, width: u32, height: u32, sample_count: u32) -> Result<Self, RenderError> {
+        Self::with_format(device, width, height, sample_count, COLOR_FORMAT)
+    }
+
+    /// The colour format for a display target on `device`: [`COLOR_FORMAT`] (with a
+    /// [`DISPLAY_FORMAT`] view for egui) where texture views may reinterpret formats, else
+    /// [`DISPLAY_FORMAT`] itself, into which the shaders write sRGB-encoded colour (WebGL2).
+    pub fn display_format(adapter: &wgpu::Adapter) -> wgpu::TextureFormat {
+        if adapter.get_downlevel_capabilities().flags.contains(wgpu::DownlevelFlags::VIEW_FORMATS) {
+            COLOR_FORMAT
+        } else {
+            DISPLAY_FORMAT
+        }
+    }
+
+    /// A target in `format` ([`COLOR_FORMAT`] or [`DISPLAY_FORMAT`]).
+    pub fn with_format(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        sample_count: u32,
+        format: wgpu::TextureFormat,
+    ) -> Result<Self, RenderError> {
         let max = device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::BadSize { width, height, max });
@@ -52,30 +76,41 @@ impl OffscreenTarget {
                 view_formats,
             })
         };
+        let srgb = format.is_srgb();
         let color = texture(
             "jaclab colour",
-            COLOR_FORMAT,
+            format,
             1,
             wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::COPY_SRC
                 | wgpu::TextureUsages::TEXTURE_BINDING,
-            &[DISPLAY_FORMAT],
+            if srgb { &[DISPLAY_FORMAT] } else { &[] },
         );
         let color_view = color.create_view(&wgpu::TextureViewDescriptor::default());
-        let display_view =
-            color.create_view(&wgpu::TextureViewDescriptor { format: Some(DISPLAY_FORMAT), ..Default::default() });
+        let display_view = if srgb {
+            color.create_view(&wgpu::TextureViewDescriptor { format: Some(DISPLAY_FORMAT), ..Default::default() })
+        } else {
+            color.create_view(&wgpu::TextureViewDescriptor::default())
+        };
         let msaa_view = (sample_count > 1).then(|| {
-            texture("jaclab msaa", COLOR_FORMAT, sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT, &[])
+            texture("jaclab msaa", format, sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT, &[])
                 .create_view(&wgpu::TextureViewDescriptor::default())
         });
         let depth_view =
             texture("jaclab depth", DEPTH_FORMAT, sample_count, wgpu::TextureUsages::RENDER_ATTACHMENT, &[])
                 .create_view(&wgpu::TextureViewDescriptor::default());
-        Ok(Self { width, height, sample_count, color, color_view, display_view, msaa_view, depth_view })
+        Ok(Self { width, height, sample_count, format, color, color_view, display_view, msaa_view, depth_view })
     }
 
-    /// The colour attachment (rendering into the MSAA texture and resolving, when on).
+    /// The colour attachment (rendering into the MSAA texture and resolving, when on), cleared
+    /// to the linear colour `clear` (sRGB-encoded here when the target is not sRGB).
     pub fn color_attachment(&self, clear: wgpu::Color) -> wgpu::RenderPassColorAttachment<'_> {
+        let encode = |c: f64| if c <= 0.0031308 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
+        let clear = if self.format.is_srgb() {
+            clear
+        } else {
+            wgpu::Color { r: encode(clear.r), g: encode(clear.g), b: encode(clear.b), a: clear.a }
+        };
         let (view, resolve_target) = match &self.msaa_view {
             Some(msaa) => (msaa, Some(&self.color_view)),
             None => (&self.color_view, None),

@@ -1,0 +1,114 @@
+//! The web entry point (wasm32 only): starts the app on `#jaclab_canvas`, keeps
+//! `document.body.dataset.status` (`loading` → `ready` | `error`), shows panics and GPU failures
+//! on the page, and exposes `jaclab_state()` / `jaclab_set(json)` behind `window.jaclab`.
+
+use std::cell::RefCell;
+
+use wasm_bindgen::{JsCast, prelude::*};
+
+use super::JaclabApp;
+
+thread_local! {
+    static RUNNER: RefCell<Option<eframe::WebRunner>> = const { RefCell::new(None) };
+}
+
+fn body() -> Option<web_sys::HtmlElement> {
+    web_sys::window()?.document()?.body()
+}
+
+/// Sets `document.body.dataset.status`.
+pub fn set_status(status: &str) {
+    if let Some(body) = body() {
+        let _ = body.dataset().set("status", status);
+    }
+}
+
+/// Shows `message` in `#jaclab_error` and sets the status to `error`.
+pub fn show_error(message: &str) {
+    set_status("error");
+    if let Some(element) =
+        web_sys::window().and_then(|w| w.document()).and_then(|d| d.get_element_by_id("jaclab_error"))
+    {
+        element.set_text_content(Some(message));
+        let _ = element.remove_attribute("hidden");
+    }
+}
+
+/// The URL fragment without `#`.
+pub fn read_hash() -> String {
+    web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default().trim_start_matches('#').to_owned()
+}
+
+/// Replaces the URL fragment without adding a history entry.
+pub fn write_hash(hash: &str) {
+    if let Some(window) = web_sys::window()
+        && let Ok(history) = window.history()
+    {
+        let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{hash}")));
+    }
+}
+
+/// Starts the app (called once by the page's module script).
+#[wasm_bindgen(start)]
+pub fn start() {
+    set_status("loading");
+    let runner = eframe::WebRunner::new();
+    RUNNER.with(|r| *r.borrow_mut() = Some(runner.clone()));
+    wasm_bindgen_futures::spawn_local(async move {
+        let canvas = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.get_element_by_id("jaclab_canvas"))
+            .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+        let Some(canvas) = canvas else {
+            show_error("Jacobian Lab: the page has no <canvas id=\"jaclab_canvas\">.");
+            return;
+        };
+        let result = runner
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(|cc| {
+                    let mut app = JaclabApp::new(cc)?;
+                    app.apply_hash(&read_hash());
+                    Ok(Box::new(app))
+                }),
+            )
+            .await;
+        if let Err(e) = result {
+            show_error(&format!("Jacobian Lab could not start its GPU renderer (WebGPU or WebGL2): {e:?}"));
+        }
+    });
+}
+
+/// Called every frame by the app: reports panics on the page.
+pub fn check_panics() {
+    RUNNER.with(|r| {
+        if let Some(runner) = r.borrow().as_ref()
+            && let Some(summary) = runner.panic_summary()
+        {
+            show_error(&format!("Jacobian Lab crashed: {}", summary.message()));
+        }
+    });
+}
+
+/// `window.jaclab.state()`: what is shown, as JSON.
+#[wasm_bindgen]
+pub fn jaclab_state() -> String {
+    RUNNER.with(|r| {
+        r.borrow()
+            .as_ref()
+            .and_then(|runner| runner.app_mut::<JaclabApp>().map(|app| app.state_json()))
+            .unwrap_or_else(|| "null".to_owned())
+    })
+}
+
+/// `window.jaclab.set({robot, q, kind})`: changes what is shown.
+#[wasm_bindgen]
+pub fn jaclab_set(json: &str) -> Result<(), JsValue> {
+    RUNNER.with(|r| {
+        let borrowed = r.borrow();
+        let runner = borrowed.as_ref().ok_or_else(|| JsValue::from_str("Jacobian Lab is not running"))?;
+        let mut app = runner.app_mut::<JaclabApp>().ok_or_else(|| JsValue::from_str("Jacobian Lab is busy"))?;
+        app.set_json(json).map_err(|e| JsValue::from_str(&e))
+    })
+}

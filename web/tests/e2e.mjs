@@ -1,0 +1,105 @@
+// End-to-end tests of the web app in Debian's Chromium (playwright-core), once on WebGPU
+// (SwiftShader Vulkan) and once on the WebGL2 fallback. Needs web/dist (web/build.sh) and the
+// CLI binary (target/debug/jaclab, or JACLAB_BIN) to compare numbers with.
+import { chromium } from "playwright-core";
+import { spawn, execFileSync } from "node:child_process";
+import { mkdtempSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
+const dist = path.join(root, "web", "dist");
+const cli = process.env.JACLAB_BIN ?? path.join(root, "target", "debug", "jaclab");
+const port = 8000 + Math.floor(Math.random() * 900);
+const base = `http://127.0.0.1:${port}/`;
+const common = ["--no-sandbox", "--no-first-run", "--disable-background-networking",
+  "--disable-component-update", "--disable-sync", "--disable-quic"];
+const webgpu = ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader",
+  "--use-angle=swiftshader"];
+
+let passed = 0;
+let failed = 0;
+const check = (ok, what) => {
+  if (ok) { passed += 1; console.log(`ok   ${what}`); } else { failed += 1; console.log(`FAIL ${what}`); }
+};
+
+const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dist],
+  { stdio: "ignore" });
+for (let i = 0; i < 100; i += 1) {
+  try { if ((await fetch(base)).ok) break; } catch { /* not up yet */ }
+  await new Promise((r) => setTimeout(r, 100));
+}
+
+const q = [0.1, 0.5, -0.3, 0.2, 0.4, 0.1];
+const expected = JSON.parse(execFileSync(cli, ["jacobian", "--robot", "puma560", "--q", q.join(","),
+  "--kind", "geometric", "--format", "json"]).toString());
+
+async function run(mode, args, backend) {
+  const profile = mkdtempSync(path.join(tmpdir(), "jaclab-chromium-"));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args],
+    viewport: { width: 1400, height: 900 },
+  });
+  const errors = [];
+  try {
+    const page = context.pages()[0] ?? await context.newPage();
+    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    page.on("pageerror", (e) => errors.push(String(e)));
+    const start = Date.now();
+    await page.goto(`${base}#robot=puma560&q=${q.join(",")}&kind=geometric`);
+    await page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
+    const status = await page.evaluate(() => document.body.dataset.status);
+    console.log(`     ${mode}: navigation to ${status} in ${Date.now() - start} ms`);
+    const shown = status === "ready" ? "" : await page.evaluate(() => document.getElementById("jaclab_error").textContent);
+    check(status === "ready", `${mode}: status ready${shown ? ` (page says: ${shown})` : ""}${errors.length ? ` console: ${errors.join(" | ").slice(0, 1500)}` : ""}`);
+    if (status !== "ready") return;
+    const state = await page.evaluate(() => window.jaclab.state());
+    check(state.backend === backend, `${mode}: backend ${state.backend} (expected ${backend})`);
+    check(state.robot === "puma560" && JSON.stringify(state.q) === JSON.stringify(q), `${mode}: URL fragment applied`);
+    let worst = 0;
+    for (let r = 0; r < 6; r += 1) {
+      for (let c = 0; c < 6; c += 1) worst = Math.max(worst, Math.abs(state.jacobian[r][c] - expected.jacobian[r][c]));
+    }
+    check(worst <= 1e-12, `${mode}: state().jacobian matches the CLI (max difference ${worst})`);
+    check(JSON.stringify(state.rows) === JSON.stringify(expected.rows), `${mode}: rows ${state.rows}`);
+
+    // Drag the q1 slider: the pose and the picture change.
+    const before = await page.screenshot();
+    await page.mouse.move(30, 256);
+    await page.mouse.down();
+    await page.mouse.move(95, 256, { steps: 8 });
+    await page.mouse.up();
+    await page.waitForFunction((q1) => window.jaclab.state().q[0] !== q1, q[0], { timeout: 10000 }).catch(() => {});
+    await page.waitForTimeout(200);
+    const dragged = await page.evaluate(() => window.jaclab.state());
+    const after = await page.screenshot();
+    check(dragged.q[0] !== q[0], `${mode}: slider drag moved q1 (${q[0]} -> ${dragged.q[0]})`);
+    check(!before.equals(after), `${mode}: the picture changed`);
+
+    // window.jaclab.set, then a reload keeps the pose (it lives in the URL fragment).
+    await page.evaluate(() => window.jaclab.set({ q: [0.3, 0.2, -0.1, 0.4, 0.5, 0.6] }));
+    await page.waitForFunction(() => window.location.hash.includes("q=0.3,0.2,-0.1,0.4,0.5,0.6"), null, { timeout: 10000 })
+      .catch(() => {});
+    await page.reload();
+    await page.waitForFunction(() => document.body.dataset.status === "ready", null, { timeout: 60000 });
+    const reloaded = await page.evaluate(() => window.jaclab.state());
+    check(JSON.stringify(reloaded.q) === JSON.stringify([0.3, 0.2, -0.1, 0.4, 0.5, 0.6]), `${mode}: reload keeps the pose`);
+    check(errors.length === 0, `${mode}: no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
+  } finally {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+  }
+}
+
+try {
+  await run("WebGPU", webgpu, "webgpu");
+  await run("WebGL2", [], "webgl2");
+} catch (e) {
+  failed += 1;
+  console.log(`FAIL ${e}`);
+} finally {
+  server.kill();
+}
+console.log(`${passed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
