@@ -6,7 +6,7 @@ use eframe::egui;
 use eframe::egui_wgpu::RenderState;
 
 use crate::render::camera::{DEFAULT_PITCH, DEFAULT_YAW, OrbitCamera};
-use crate::render::renderer::{BACKGROUND, SceneRenderer};
+use crate::render::renderer::SceneRenderer;
 use crate::render::scene::{MeshLibrary, Scene};
 use crate::render::target::OffscreenTarget;
 use crate::render::wgpu;
@@ -122,17 +122,7 @@ impl Viewport {
         camera.distance *= control.zoom;
         let frame = self.renderer.prepare(device, &render_state.queue, scene, library, &camera, aspect);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("jaclab view"),
-                color_attachments: &[Some(target.color_attachment(BACKGROUND))],
-                depth_stencil_attachment: Some(target.depth_attachment()),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            self.renderer.render(&mut pass, &frame);
-        }
+        self.renderer.encode_pass(&mut encoder, target, &frame);
         render_state.queue.submit([encoder.finish()]);
         ui.painter().image(
             *texture,

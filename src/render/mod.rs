@@ -24,7 +24,7 @@ use crate::kinematics::KinematicsError;
 use crate::robots::Robot;
 use camera::OrbitCamera;
 use gpu::GpuContext;
-use renderer::{BACKGROUND, SceneRenderer};
+use renderer::SceneRenderer;
 use scene::{MeshLibrary, Scene, SceneOptions, build_scene};
 use target::OffscreenTarget;
 
@@ -211,17 +211,7 @@ impl HeadlessRenderer {
         let aspect = f64::from(target.width) / f64::from(target.height);
         let frame = renderer.prepare(device, &self.gpu.queue, scene, &self.library, &camera, aspect);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[Some(target.color_attachment(BACKGROUND))],
-                depth_stencil_attachment: Some(target.depth_attachment()),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            renderer.render(&mut pass, &frame);
-        }
+        renderer.encode_pass(&mut encoder, target, &frame);
         self.gpu.queue.submit([encoder.finish()]);
         device
             .poll(wgpu::PollType::wait_indefinitely())

@@ -10,7 +10,7 @@ use super::camera::OrbitCamera;
 use super::gpu_types::{Globals, LineVertex, MeshInstance, MeshVertex};
 use super::mesh::MeshData;
 use super::scene::{DrawItem, MeshKey, MeshLibrary, Scene};
-use super::target::DEPTH_FORMAT;
+use super::target::{DEPTH_FORMAT, OffscreenTarget};
 
 /// The WGSL sources, each with the shared globals prepended (validated by a naga test).
 pub const MESH_SHADER: &str =
@@ -287,6 +287,19 @@ impl SceneRenderer {
             )
         });
         PreparedFrame { instances, opaque, translucent, lines }
+    }
+
+    /// Records a pass that clears `target` to [`BACKGROUND`] and draws `frame` into it.
+    pub fn encode_pass(&self, encoder: &mut wgpu::CommandEncoder, target: &OffscreenTarget, frame: &PreparedFrame) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("jaclab scene"),
+            color_attachments: &[Some(target.color_attachment(BACKGROUND))],
+            depth_stencil_attachment: Some(target.depth_attachment()),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        self.render(&mut pass, frame);
     }
 
     /// Records the frame's draws: grid, opaque meshes, translucent meshes.
