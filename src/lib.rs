@@ -4,13 +4,20 @@
 //! - [`kinematics`]: the chain model, forward kinematics, every Jacobian, singularities (no GPU,
 //!   no UI);
 //! - [`robots`]: the built-in robots, DH tables and URDF loading;
-//! - [`cli`]: the `jaclab` command line.
+//! - [`render`]: the wgpu renderer (on screen and off screen);
+//! - [`app`]: the egui app (native window and web page);
+//! - [`report`]: tables, JSON, CSV and LaTeX of Jacobians and analyses;
+//! - [`units`]: numbers as people type them (`pi/2`, `90deg`);
+//! - [`cli`]: the `jaclab` command line (not in the web build).
 //!
 //! Conventions: twists and Jacobian rows are `[v; ω]`, linear first; radians and metres;
 //! transforms are named by frames, `point_in_base = base_from_tool * point_in_tool`.
 
 pub mod app;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod kinematics;
 pub mod render;
+pub mod report;
 pub mod robots;
+pub mod units;

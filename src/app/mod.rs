@@ -344,7 +344,7 @@ impl JaclabApp {
         let numbers = |text: &str| -> Result<Vec<f64>, String> {
             text.split(',')
                 .filter(|t| !t.is_empty())
-                .map(|t| crate::cli::parse_number("q", t).map_err(|e| e.to_string()))
+                .map(|t| crate::units::parse_number("q", t).map_err(|e| e.to_string()))
                 .collect()
         };
         let mut problems = Vec::new();

@@ -3,7 +3,6 @@
 //! Every subcommand builds its whole output before printing, so bad input prints one line on
 //! stderr, nothing on stdout, and exits with status 1.
 
-mod format;
 mod parse;
 
 use std::io::Write;
@@ -286,7 +285,8 @@ fn run_jacobian(args: &JacobianArgs) -> Result<String, CliError> {
     let reference = GeometricReference { frame, point_in_tool: point };
     let jacobian = chain.jacobian(kind, &q, &reference, args.tol)?;
     let base_from_tool = chain.base_from_tool(&q)?;
-    let report = format::JacobianReport { chain: &chain, q: &q, kind, reference, jacobian: &jacobian, base_from_tool };
+    let report =
+        crate::report::JacobianReport { chain: &chain, q: &q, kind, reference, jacobian: &jacobian, base_from_tool };
     Ok(match args.format {
         MatrixFormat::Table => report.table(),
         MatrixFormat::Json => report.json(),
@@ -304,7 +304,7 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<String, CliError> {
     };
     let options = AnalysisOptions { rows, rank_tolerance: args.tol, geometry_tolerance: args.geometry_tol };
     let analysis = chain.analyze(&q, &options)?;
-    let report = format::AnalysisReport { chain: &chain, q: &q, analysis: &analysis };
+    let report = crate::report::AnalysisReport { chain: &chain, q: &q, analysis: &analysis };
     Ok(match args.format {
         ListFormat::Table => report.table(),
         ListFormat::Json => report.json(),
@@ -376,8 +376,8 @@ fn run(cli: &Cli) -> Result<String, CliError> {
     match command {
         Command::Gui => run_gui(),
         Command::Robots { format } => Ok(match format {
-            ListFormat::Table => format::robots_table(),
-            ListFormat::Json => format::robots_json(),
+            ListFormat::Table => crate::report::robots_table(),
+            ListFormat::Json => crate::report::robots_json(),
         }),
         Command::Jacobian(args) => run_jacobian(args),
         Command::Analyze(args) => run_analyze(args),

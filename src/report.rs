@@ -1,5 +1,6 @@
-//! Output of the command line: aligned tables for people, JSON/CSV/LaTeX for programs.
-//! Every output names the row order (`[v; ω]`, linear first).
+//! Text reports of a Jacobian, an analysis and the built-in robots: aligned tables for people,
+//! JSON/CSV/LaTeX for programs. The command line prints them and the app exports them, so both
+//! give the same digits. Every output names the row order (`[v; ω]`, linear first).
 
 use std::fmt::Write as _;
 
