@@ -350,3 +350,18 @@ fn render_without_a_gpu_adapter_says_what_to_install() {
     assert!(!out.exists());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_zip_or_a_folder_works_as_robot() {
+    let q = ["--q", "0.3,-0.2,0.5", "--kind", "spatial", "--format", "json"];
+    let file = json(&[&["jacobian", "--robot", &data("meshbot/urdf/meshbot.urdf")][..], &q].concat());
+    for robot in [data("meshbot.zip"), data("meshbot/urdf")] {
+        let v = json(&[&["jacobian", "--robot", &robot][..], &q].concat());
+        assert_eq!(v["jacobian"], file["jacobian"], "{robot}");
+        assert_eq!(v["robot"], "meshbot");
+    }
+    let (code, stdout, stderr) = run(&["jacobian", "--robot", &data("bad"), "--q", "0", "--kind", "spatial"]);
+    assert_eq!(code, 1);
+    assert!(stdout.is_empty());
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+}

@@ -136,6 +136,15 @@ fn urdf_with_meshes() {
 }
 
 #[test]
+fn urdf_with_meshes_from_a_zip_upload_draws_the_same_picture() {
+    let mut files = jaclab::robots::files::FileSet::new("meshbot.zip");
+    let zip = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/meshbot.zip")).unwrap();
+    files.add("meshbot.zip", zip).unwrap();
+    let bot = robots::urdf::load_robot_from_files(std::sync::Arc::new(files), None, None).unwrap();
+    snapshot("meshbot", &bot, &[0.5, 0.6, 0.8], "arm,axes,frames", |_| {});
+}
+
+#[test]
 fn urdf_with_a_missing_mesh_falls_back_to_primitives() {
     let bot = robot("tests/data/meshbot/urdf/meshbot_missing.urdf");
     let missing = &bot.visuals.as_ref().unwrap().missing_meshes;

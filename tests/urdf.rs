@@ -347,7 +347,7 @@ fn visuals_resolve_package_and_relative_mesh_paths() {
         .iter()
         .flat_map(|l| &l.visuals)
         .filter_map(|v| match &v.geometry {
-            Geometry::Mesh { path, .. } => path.clone(),
+            Geometry::Mesh { source, .. } => source.as_ref().map(|s| s.path().to_owned()),
             _ => None,
         })
         .collect();
@@ -363,4 +363,59 @@ fn visuals_resolve_package_and_relative_mesh_paths() {
     assert!(resolve_mesh_path("../meshes/link.obj", &dir).is_some());
     let missing = urdf::load_robot_file(&data("meshbot/urdf/meshbot_missing.urdf"), None, None).unwrap();
     assert_eq!(missing.visuals.unwrap().missing_meshes, ["package://meshbot/meshes/missing_hand.stl"]);
+}
+
+#[test]
+fn an_uploaded_folder_or_zip_loads_like_the_file_on_disk() {
+    use jaclab::robots::files::FileSet;
+    use jaclab::robots::visual::{Geometry, MeshSource};
+    use std::sync::Arc;
+    let from_disk = urdf::load_robot_file(&data("meshbot/urdf/meshbot.urdf"), None, None).unwrap();
+    // A dropped folder: the browser gives paths relative to the dropped folder's parent.
+    let mut folder = FileSet::new("meshbot (folder)");
+    for p in ["urdf/meshbot.urdf", "urdf/meshbot_missing.urdf", "meshes/base.stl", "meshes/link.obj", "meshes/hand.dae"]
+    {
+        folder.add(&format!("meshbot/{p}"), std::fs::read(data(&format!("meshbot/{p}"))).unwrap()).unwrap();
+    }
+    let mut zip = FileSet::new("meshbot.zip");
+    zip.add("meshbot.zip", std::fs::read(data("meshbot.zip")).unwrap()).unwrap();
+    for set in [folder, zip] {
+        let name = set.name().to_owned();
+        assert_eq!(set.main_urdf().unwrap(), "meshbot/urdf/meshbot.urdf", "{name}");
+        let robot = urdf::load_robot_from_files(Arc::new(set), None, None).unwrap();
+        assert_eq!(robot.chain.base_from_tool(&[0.3, 0.2, 0.1]), from_disk.chain.base_from_tool(&[0.3, 0.2, 0.1]));
+        let visuals = robot.visuals.unwrap();
+        assert!(visuals.missing_meshes.is_empty(), "{name}: {:?}", visuals.missing_meshes);
+        let sources: Vec<String> = visuals
+            .links
+            .iter()
+            .flat_map(|l| &l.visuals)
+            .filter_map(|v| match &v.geometry {
+                Geometry::Mesh { source: Some(MeshSource::Memory { path, .. }), .. } => Some(path.clone()),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(sources.len(), 4, "{name}");
+        assert!(sources.iter().all(|p| p.starts_with("meshbot/meshes/")), "{name}: {sources:?}");
+    }
+}
+
+#[test]
+fn bad_uploads_are_typed_errors() {
+    use jaclab::robots::files::{FileSet, FilesError};
+    use std::sync::Arc;
+    let mut set = FileSet::new("notes");
+    set.add("readme.txt", b"no robot here".to_vec()).unwrap();
+    let err = urdf::load_robot_from_files(Arc::new(set), None, None).unwrap_err();
+    assert!(matches!(err, RobotError::Files(FilesError::NoUrdf { count: 1, .. })), "{err}");
+    let mut set = FileSet::new("broken.zip");
+    assert!(matches!(set.add("broken.zip", b"PK not really".to_vec()), Err(FilesError::BadZip { .. })));
+    let mut set = FileSet::new("binary");
+    set.add("robot.urdf", vec![0xff, 0xfe, 0x00]).unwrap();
+    let err = urdf::load_robot_from_files(Arc::new(set), None, None).unwrap_err();
+    assert!(matches!(err, RobotError::NotText { .. }), "{err}");
+    let mut set = FileSet::new("bad xml");
+    set.add("robot.urdf", b"<robot name='x'><link name='a'>".to_vec()).unwrap();
+    let err = urdf::load_robot_from_files(Arc::new(set), None, None).unwrap_err();
+    assert!(err.to_string().contains("bad xml/robot.urdf"), "{err}");
 }

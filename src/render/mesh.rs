@@ -5,6 +5,7 @@ use std::path::Path;
 
 use super::RenderError;
 use super::gpu_types::MeshVertex;
+use crate::robots::visual::MeshSource;
 
 /// Indexed triangles.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -157,12 +158,26 @@ impl MeshData {
     /// Loads an STL, COLLADA or OBJ file (by extension), merging its meshes and computing flat
     /// normals where the file has none.
     pub fn load(path: &Path) -> Result<Self, RenderError> {
+        Self::load_source(&MeshSource::File(path.to_owned()))
+    }
+
+    /// [`MeshData::load`] from a file on disk or in an upload (an OBJ's `.mtl` is read from the
+    /// same place).
+    pub fn load_source(source: &MeshSource) -> Result<Self, RenderError> {
+        let path = source.path();
         let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
         if !matches!(ext.as_str(), "stl" | "dae" | "obj") {
             return Err(RenderError::MeshFormat { path: path.to_owned() });
         }
         let loader = mesh_loader::Loader::default().merge_meshes(true);
-        let scene = loader.load(path).map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?;
+        let scene = match source {
+            MeshSource::File(p) => loader.load(p),
+            MeshSource::Memory { files, .. } => loader.load_with_reader(path, |p: &Path| {
+                let key = p.to_string_lossy();
+                files.get(&key).map(<[u8]>::to_vec).ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
+            }),
+        };
+        let scene = scene.map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?;
         let mut out = Self::default();
         for mesh in &scene.meshes {
             let base = out.vertices.len() as u32;

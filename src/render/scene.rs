@@ -10,7 +10,7 @@
 //! - twist arrows: `v = J_v q̇` and `ω = J_ω q̇` at the tool, both scaled by `0.3 s / max(|v|, |ω|)`.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use nalgebra::{Matrix3, Matrix4, Point3, Rotation3, Translation3, Vector3};
 
@@ -18,7 +18,7 @@ use super::RenderError;
 use super::mesh::MeshData;
 use crate::kinematics::{Chain, JointKind, Transform};
 use crate::robots::Robot;
-use crate::robots::visual::{Attachment, Geometry};
+use crate::robots::visual::{Attachment, Geometry, MeshSource};
 
 /// Which unit mesh an item uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -140,24 +140,32 @@ impl Default for SceneOptions {
 }
 
 /// Mesh files loaded once and shared by every frame.
+///
+/// Indices only grow (a renderer caches GPU buffers by them), so switching robots keeps earlier
+/// meshes; an upload's files are keyed by the upload's id, so two uploads with the same paths
+/// never share a mesh.
 #[derive(Debug, Default)]
 pub struct MeshLibrary {
     meshes: Vec<MeshData>,
-    index: HashMap<PathBuf, Result<usize, String>>,
+    index: HashMap<(u64, PathBuf), Result<usize, String>>,
 }
 
 impl MeshLibrary {
-    /// The mesh at `path`, loading it the first time; `Err` carries the reason.
-    pub fn get(&mut self, path: &Path) -> Result<usize, String> {
-        if let Some(entry) = self.index.get(path) {
+    /// The mesh at `source`, loading it the first time; `Err` carries the reason.
+    pub fn get(&mut self, source: &MeshSource) -> Result<usize, String> {
+        let key = match source {
+            MeshSource::File(path) => (0, path.clone()),
+            MeshSource::Memory { files, path } => (files.id(), PathBuf::from(path)),
+        };
+        if let Some(entry) = self.index.get(&key) {
             return entry.clone();
         }
-        let entry = MeshData::load(path).map(|m| {
+        let entry = MeshData::load_source(source).map(|m| {
             self.meshes.push(m);
             self.meshes.len() - 1
         });
         let entry = entry.map_err(|e| e.to_string());
-        self.index.insert(path.to_owned(), entry.clone());
+        self.index.insert(key, entry.clone());
         entry
     }
 
@@ -392,14 +400,14 @@ pub fn build_scene(
                                 * Translation3::new(0.0, 0.0, -0.5).to_homogeneous(),
                         ),
                         Geometry::Sphere { radius } => (MeshKey::Sphere, Matrix4::new_scaling(*radius)),
-                        Geometry::Mesh { path: Some(path), scale, uri } => match library.get(path) {
+                        Geometry::Mesh { source: Some(source), scale, uri } => match library.get(source) {
                             Ok(i) => (MeshKey::File(i), Matrix4::new_nonuniform_scaling(&Vector3::from(*scale))),
                             Err(reason) => {
                                 missing.push(format!("{uri} ({reason})"));
                                 continue;
                             }
                         },
-                        Geometry::Mesh { path: None, .. } => continue,
+                        Geometry::Mesh { source: None, .. } => continue,
                     };
                     b.item(mesh, pose * scale, color, NO_GLOW);
                     drew_visuals = true;

@@ -3,6 +3,7 @@
 
 pub mod builtin;
 pub mod dh;
+pub mod files;
 pub mod urdf;
 pub mod visual;
 
@@ -77,6 +78,15 @@ pub enum RobotError {
         /// The limit.
         limit: u64,
     },
+    /// The uploaded URDF is not UTF-8 text.
+    #[error("URDF '{path}' is not UTF-8 text")]
+    NotText {
+        /// The file.
+        path: PathBuf,
+    },
+    /// An upload could not be read.
+    #[error(transparent)]
+    Files(#[from] files::FilesError),
     /// The URDF text is not valid URDF/XML.
     #[error("cannot parse URDF '{path}': {source}")]
     Parse {
@@ -189,8 +199,9 @@ pub enum RobotError {
     Kinematics(#[from] KinematicsError),
 }
 
-/// Loads a robot: `spec` is a built-in name or a path to a `.urdf` file. `params` are built-in
-/// parameter overrides; `base`/`tip` pick links of a URDF.
+/// Loads a robot: `spec` is a built-in name, a path to a `.urdf` file, or a folder or `.zip`
+/// holding a URDF and its meshes ([`files::FileSet::main_urdf`] picks the URDF). `params` are
+/// built-in parameter overrides; `base`/`tip` pick links of a URDF.
 pub fn load(spec: &str, params: &[(String, f64)], base: Option<&str>, tip: Option<&str>) -> Result<Chain, RobotError> {
     if let Some(robot) = builtin::find(spec) {
         if base.is_some() || tip.is_some() {
@@ -199,6 +210,12 @@ pub fn load(spec: &str, params: &[(String, f64)], base: Option<&str>, tip: Optio
         return robot.chain(params);
     }
     let path = PathBuf::from(spec);
+    if path.is_dir() || (path.is_file() && spec.to_ascii_lowercase().ends_with(".zip")) {
+        if !params.is_empty() {
+            return Err(RobotError::ParamsOnUrdf { path });
+        }
+        return load_robot(spec, params, base, tip).map(|r| r.chain);
+    }
     let looks_like_file = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")) || path.is_file();
     if !looks_like_file {
         return Err(RobotError::UnknownRobot {
@@ -221,6 +238,20 @@ pub fn load_robot(
 ) -> Result<Robot, RobotError> {
     if builtin::find(spec).is_none() && params.is_empty() {
         let path = PathBuf::from(spec);
+        let io = |source| RobotError::Io { path: path.clone(), source };
+        if path.is_dir() {
+            let files = files::FileSet::read_dir(&path).map_err(io)?;
+            return urdf::load_robot_from_files(std::sync::Arc::new(files), base, tip);
+        }
+        if path.is_file() && spec.to_ascii_lowercase().ends_with(".zip") {
+            let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            if std::fs::metadata(&path).map_err(io)?.len() > files::MAX_FILE_SET_BYTES {
+                return Err(files::FilesError::TooLarge { name, limit: files::MAX_FILE_SET_BYTES }.into());
+            }
+            let mut files = files::FileSet::new(&name);
+            files.add(&name, std::fs::read(&path).map_err(io)?)?;
+            return urdf::load_robot_from_files(std::sync::Arc::new(files), base, tip);
+        }
         if path.is_file() {
             return urdf::load_robot_file(&path, base, tip);
         }

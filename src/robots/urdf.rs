@@ -10,12 +10,14 @@
 
 use std::collections::{BTreeSet, HashMap};
 use std::path::Path;
+use std::sync::Arc;
 
 use nalgebra::{Translation3, Unit, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
 use super::RobotError;
-use super::visual::{Attachment, Geometry, LinkVisuals, Robot, RobotVisuals, Visual, resolve_mesh_path};
+use super::files::FileSet;
+use super::visual::{Attachment, Geometry, LinkVisuals, MeshSource, Robot, RobotVisuals, Visual, resolve_mesh_path};
 use crate::kinematics::chain::{Chain, Dof, Joint, JointDrive, JointKind, JointLimits};
 use crate::kinematics::{KinematicsError, Transform};
 
@@ -283,11 +285,46 @@ pub fn load_robot_file(path: &Path, base: Option<&str>, tip: Option<&str>) -> Re
     let robot = read_file(path)?;
     let extraction = extract(&robot, base, tip)?;
     let dir = path.parent().map(Path::to_owned).unwrap_or_default();
-    let visuals = visuals(&robot, &extraction, &dir)?;
+    let visuals = visuals(&robot, &extraction, &MeshLookup::Folder(&dir))?;
     Ok(Robot { chain: extraction.chain, visuals: Some(visuals) })
 }
 
-fn geometry(g: &urdf_rs::Geometry, dir: &Path, missing: &mut Vec<String>) -> Geometry {
+/// Loads the main URDF of an upload ([`FileSet::main_urdf`]) with its visuals, meshes looked up
+/// in the upload.
+pub fn load_robot_from_files(files: Arc<FileSet>, base: Option<&str>, tip: Option<&str>) -> Result<Robot, RobotError> {
+    let urdf_path = files.main_urdf()?.to_owned();
+    let source = Path::new(files.name()).join(&urdf_path);
+    let bytes = files.get(&urdf_path).unwrap_or_default();
+    if bytes.len() as u64 > MAX_URDF_BYTES {
+        return Err(RobotError::TooLarge { path: source, size: bytes.len() as u64, limit: MAX_URDF_BYTES });
+    }
+    let text = std::str::from_utf8(bytes).map_err(|_| RobotError::NotText { path: source.clone() })?;
+    let robot = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse { path: source, source: e })?;
+    let extraction = extract(&robot, base, tip)?;
+    let visuals = visuals(&robot, &extraction, &MeshLookup::Upload { files: &files, urdf_path: &urdf_path })?;
+    Ok(Robot { chain: extraction.chain, visuals: Some(visuals) })
+}
+
+/// Where mesh references of a URDF are looked up.
+enum MeshLookup<'a> {
+    /// On disk, relative to the URDF's folder.
+    Folder(&'a Path),
+    /// In an upload, relative to the URDF's path in it.
+    Upload { files: &'a Arc<FileSet>, urdf_path: &'a str },
+}
+
+impl MeshLookup<'_> {
+    fn resolve(&self, uri: &str) -> Option<MeshSource> {
+        match self {
+            MeshLookup::Folder(dir) => resolve_mesh_path(uri, dir).map(MeshSource::File),
+            MeshLookup::Upload { files, urdf_path } => {
+                files.resolve(uri, urdf_path).map(|path| MeshSource::Memory { files: Arc::clone(files), path })
+            }
+        }
+    }
+}
+
+fn geometry(g: &urdf_rs::Geometry, lookup: &MeshLookup<'_>, missing: &mut Vec<String>) -> Geometry {
     match g {
         urdf_rs::Geometry::Box { size } => Geometry::Box { size: size.0 },
         urdf_rs::Geometry::Cylinder { radius, length } | urdf_rs::Geometry::Capsule { radius, length } => {
@@ -295,18 +332,22 @@ fn geometry(g: &urdf_rs::Geometry, dir: &Path, missing: &mut Vec<String>) -> Geo
         }
         urdf_rs::Geometry::Sphere { radius } => Geometry::Sphere { radius: *radius },
         urdf_rs::Geometry::Mesh { filename, scale } => {
-            let path = resolve_mesh_path(filename, dir);
-            if path.is_none() && !missing.contains(filename) {
+            let source = lookup.resolve(filename);
+            if source.is_none() && !missing.contains(filename) {
                 missing.push(filename.clone());
             }
-            Geometry::Mesh { uri: filename.clone(), path, scale: scale.map(|s| s.0).unwrap_or([1.0; 3]) }
+            Geometry::Mesh { uri: filename.clone(), source, scale: scale.map(|s| s.0).unwrap_or([1.0; 3]) }
         }
     }
 }
 
 /// Every link's visuals and attachment: links move with the chain joint above them, joints off
 /// the chain are held at zero, links above the base hang from it by the inverse path.
-fn visuals(robot: &urdf_rs::Robot, extraction: &Extraction<'_>, dir: &Path) -> Result<RobotVisuals, RobotError> {
+fn visuals(
+    robot: &urdf_rs::Robot,
+    extraction: &Extraction<'_>,
+    lookup: &MeshLookup<'_>,
+) -> Result<RobotVisuals, RobotError> {
     let tree = &extraction.tree;
     let named_colors: HashMap<&str, [f64; 4]> =
         robot.materials.iter().filter_map(|m| m.color.as_ref().map(|c| (m.name.as_str(), c.rgba.0))).collect();
@@ -350,7 +391,7 @@ fn visuals(robot: &urdf_rs::Robot, extraction: &Extraction<'_>, dir: &Path) -> R
                     Translation3::new(xyz[0], xyz[1], xyz[2]),
                     UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]),
                 ),
-                geometry: geometry(&visual.geometry, dir, &mut missing),
+                geometry: geometry(&visual.geometry, lookup, &mut missing),
                 color,
             });
         }

@@ -3,6 +3,9 @@
 //! folder and its ancestors, relative paths against the URDF's folder).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::files::FileSet;
 
 use crate::kinematics::{Chain, Transform};
 
@@ -39,11 +42,35 @@ pub enum Geometry {
     Mesh {
         /// The filename as written in the URDF.
         uri: String,
-        /// The resolved file, if it exists.
-        path: Option<PathBuf>,
+        /// Where the file was found, if it was.
+        source: Option<MeshSource>,
         /// Per-axis scale.
         scale: [f64; 3],
     },
+}
+
+/// Where a mesh file's bytes are.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MeshSource {
+    /// A file on disk.
+    File(PathBuf),
+    /// A file of an uploaded [`FileSet`].
+    Memory {
+        /// The upload.
+        files: Arc<FileSet>,
+        /// The path inside it.
+        path: String,
+    },
+}
+
+impl MeshSource {
+    /// The path, for messages and for the file type (by extension).
+    pub fn path(&self) -> &Path {
+        match self {
+            MeshSource::File(p) => p,
+            MeshSource::Memory { path, .. } => Path::new(path),
+        }
+    }
 }
 
 /// One `<visual>` of a link.

@@ -1,0 +1,421 @@
+//! A robot's files held in memory: what the browser hands over when the user opens a `.urdf`,
+//! drops a folder, or picks a `.zip` (and what the native app builds from dropped files).
+//!
+//! Paths are relative, `/`-separated and normalised (`a/./b/../c` is `a/c`). Mesh references are
+//! resolved here as ROS would against a package folder: `package://NAME/rest` is
+//! `DIR/NAME/rest` or, when DIR is itself named NAME, `DIR/rest`, for DIR the URDF's folder and
+//! each of its ancestors. Because an upload often loses the package folder's name (a zip of the
+//! package's contents, say), a `package://` reference that matches no such path falls back to
+//! the one file whose path ends with `/rest`, if exactly one does.
+//!
+//! The zip reader takes stored and deflated entries (what every zip tool writes by default),
+//! checks each entry's CRC-32, and refuses ZIP64, encrypted entries and archives that would
+//! unpack to more than [`MAX_FILE_SET_BYTES`].
+
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The most bytes one file set may hold (unpacked): 256 MiB.
+pub const MAX_FILE_SET_BYTES: u64 = 256 * 1024 * 1024;
+
+/// Why a file set could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FilesError {
+    /// The files together are larger than [`MAX_FILE_SET_BYTES`].
+    #[error("{name}: the files unpack to more than {limit} bytes")]
+    TooLarge {
+        /// The archive or upload.
+        name: String,
+        /// The limit.
+        limit: u64,
+    },
+    /// The archive is not a zip file or is damaged.
+    #[error("{name}: not a readable zip archive ({reason})")]
+    BadZip {
+        /// The archive.
+        name: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A zip entry uses something this reader does not take.
+    #[error("{name}: entry '{entry}' uses {feature}, which is not supported (re-zip without it)")]
+    UnsupportedZip {
+        /// The archive.
+        name: String,
+        /// The entry.
+        entry: String,
+        /// ZIP64, encryption or a compression method.
+        feature: String,
+    },
+    /// No `.urdf` file among the files.
+    #[error("{name}: no .urdf file among {count} files")]
+    NoUrdf {
+        /// The upload.
+        name: String,
+        /// How many files it had.
+        count: usize,
+    },
+}
+
+/// Files in memory, by normalised relative path.
+#[derive(Debug, Clone)]
+pub struct FileSet {
+    id: u64,
+    name: String,
+    files: BTreeMap<String, Vec<u8>>,
+    bytes: u64,
+}
+
+impl PartialEq for FileSet {
+    fn eq(&self, other: &Self) -> bool {
+        self.id == other.id
+    }
+}
+
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// `a/./b/../c` → `a/c`; backslashes count as separators; a leading `/` and `..` above the top
+/// are dropped.
+pub fn normalize(path: &str) -> String {
+    let mut parts: Vec<&str> = Vec::new();
+    for part in path.split(['/', '\\']) {
+        match part {
+            "" | "." => {}
+            ".." => {
+                parts.pop();
+            }
+            p => parts.push(p),
+        }
+    }
+    parts.join("/")
+}
+
+fn parent(path: &str) -> &str {
+    path.rsplit_once('/').map_or("", |(dir, _)| dir)
+}
+
+fn join(dir: &str, rest: &str) -> String {
+    if dir.is_empty() { normalize(rest) } else { normalize(&format!("{dir}/{rest}")) }
+}
+
+impl FileSet {
+    /// An empty set called `name` (shown in messages).
+    pub fn new(name: &str) -> Self {
+        Self { id: NEXT_ID.fetch_add(1, Ordering::Relaxed), name: name.to_owned(), files: BTreeMap::new(), bytes: 0 }
+    }
+
+    /// Adds a file; a `.zip` is unpacked in place (its entries under the zip's folder).
+    pub fn add(&mut self, path: &str, bytes: Vec<u8>) -> Result<(), FilesError> {
+        let path = normalize(path);
+        if path.to_ascii_lowercase().ends_with(".zip") {
+            let dir = parent(&path).to_owned();
+            for (entry, data) in unzip(&path, &bytes, MAX_FILE_SET_BYTES.saturating_sub(self.bytes))? {
+                self.insert(join(&dir, &entry), data)?;
+            }
+            return Ok(());
+        }
+        self.insert(path, bytes)
+    }
+
+    /// Reads a folder from disk (recursively, symbolic links not followed) as an upload named
+    /// after it; paths start with the folder's name, as a browser gives a dropped folder.
+    pub fn read_dir(dir: &std::path::Path) -> Result<Self, std::io::Error> {
+        let top = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let mut set = Self::new(&top);
+        let mut stack = vec![(dir.to_owned(), top)];
+        while let Some((folder, prefix)) = stack.pop() {
+            for entry in std::fs::read_dir(&folder)? {
+                let entry = entry?;
+                let name = format!("{prefix}/{}", entry.file_name().to_string_lossy());
+                let kind = entry.file_type()?;
+                if kind.is_dir() {
+                    stack.push((entry.path(), name));
+                } else if kind.is_file() {
+                    let size = entry.metadata()?.len();
+                    if set.bytes + size > MAX_FILE_SET_BYTES {
+                        return Err(std::io::Error::other(FilesError::TooLarge {
+                            name: set.name.clone(),
+                            limit: MAX_FILE_SET_BYTES,
+                        }));
+                    }
+                    set.insert(normalize(&name), std::fs::read(entry.path())?).map_err(std::io::Error::other)?;
+                }
+            }
+        }
+        Ok(set)
+    }
+
+    fn insert(&mut self, path: String, bytes: Vec<u8>) -> Result<(), FilesError> {
+        let size = bytes.len() as u64;
+        let replaced = self.files.get(&path).map_or(0, |b| b.len() as u64);
+        let total = self.bytes - replaced + size;
+        if total > MAX_FILE_SET_BYTES {
+            return Err(FilesError::TooLarge { name: self.name.clone(), limit: MAX_FILE_SET_BYTES });
+        }
+        self.bytes = total;
+        self.files.insert(path, bytes);
+        Ok(())
+    }
+
+    /// The set's name (the upload's or archive's).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// A number no other set in this process has (mesh caches key on it).
+    pub fn id(&self) -> u64 {
+        self.id
+    }
+
+    /// The file at `path` (normalised first).
+    pub fn get(&self, path: &str) -> Option<&[u8]> {
+        self.files.get(&normalize(path)).map(Vec::as_slice)
+    }
+
+    /// Every path, sorted.
+    pub fn paths(&self) -> impl Iterator<Item = &str> {
+        self.files.keys().map(String::as_str)
+    }
+
+    /// How many files.
+    pub fn len(&self) -> usize {
+        self.files.len()
+    }
+
+    /// Whether the set has no files.
+    pub fn is_empty(&self) -> bool {
+        self.files.is_empty()
+    }
+
+    /// The URDF to load: the `.urdf` closest to the top (fewest folders), then by name.
+    pub fn main_urdf(&self) -> Result<&str, FilesError> {
+        self.paths()
+            .filter(|p| p.to_ascii_lowercase().ends_with(".urdf"))
+            .min_by_key(|p| (p.matches('/').count(), *p))
+            .ok_or_else(|| FilesError::NoUrdf { name: self.name.clone(), count: self.len() })
+    }
+
+    /// Resolves a URDF mesh `uri` for the URDF at `urdf_path` in this set (rules in the module
+    /// comment). `file://` and absolute paths cannot point into an upload and give `None`.
+    pub fn resolve(&self, uri: &str, urdf_path: &str) -> Option<String> {
+        let dir = parent(&normalize(urdf_path)).to_owned();
+        if let Some(rest) = uri.strip_prefix("package://") {
+            let (package, inner) = rest.split_once('/')?;
+            let mut d = dir.as_str();
+            loop {
+                let candidate = join(d, &format!("{package}/{inner}"));
+                if self.files.contains_key(&candidate) {
+                    return Some(candidate);
+                }
+                if d.rsplit('/').next() == Some(package) {
+                    let candidate = join(d, inner);
+                    if self.files.contains_key(&candidate) {
+                        return Some(candidate);
+                    }
+                }
+                if d.is_empty() {
+                    break;
+                }
+                d = parent(d);
+            }
+            let inner = normalize(inner);
+            let suffix = format!("/{inner}");
+            let mut matches = self.paths().filter(|p| *p == inner || p.ends_with(&suffix));
+            let first = matches.next()?;
+            return matches.next().is_none().then(|| first.to_owned());
+        }
+        if uri.starts_with("file://") || uri.starts_with('/') {
+            return None;
+        }
+        let candidate = join(&dir, uri);
+        self.files.contains_key(&candidate).then_some(candidate)
+    }
+}
+
+fn u16_at(b: &[u8], at: usize) -> Option<u16> {
+    Some(u16::from_le_bytes(b.get(at..at + 2)?.try_into().ok()?))
+}
+
+fn u32_at(b: &[u8], at: usize) -> Option<u32> {
+    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
+}
+
+const END_OF_DIRECTORY: u32 = 0x0605_4b50;
+const DIRECTORY_ENTRY: u32 = 0x0201_4b50;
+const LOCAL_HEADER: u32 = 0x0403_4b50;
+
+/// The files of a zip archive (folders skipped), at most `budget` bytes unpacked in all.
+pub fn unzip(name: &str, zip: &[u8], budget: u64) -> Result<Vec<(String, Vec<u8>)>, FilesError> {
+    let bad = |reason: &str| FilesError::BadZip { name: name.to_owned(), reason: reason.to_owned() };
+    let unsupported = |entry: &str, feature: &str| FilesError::UnsupportedZip {
+        name: name.to_owned(),
+        entry: entry.to_owned(),
+        feature: feature.to_owned(),
+    };
+    // The end-of-directory record is in the last 22 + 65535 bytes (its comment is at most 64 KiB).
+    let search_from = zip.len().saturating_sub(22 + 0xFFFF);
+    let end = (search_from..zip.len().saturating_sub(21))
+        .rev()
+        .find(|&i| u32_at(zip, i) == Some(END_OF_DIRECTORY))
+        .ok_or_else(|| bad("no end-of-directory record"))?;
+    let count = u16_at(zip, end + 10).ok_or_else(|| bad("truncated"))? as usize;
+    let directory = u32_at(zip, end + 16).ok_or_else(|| bad("truncated"))? as usize;
+    if count == 0xFFFF || directory == 0xFFFF_FFFF {
+        return Err(unsupported("(archive)", "ZIP64"));
+    }
+    let mut files = Vec::new();
+    let mut unpacked = 0u64;
+    let mut at = directory;
+    for _ in 0..count {
+        if u32_at(zip, at) != Some(DIRECTORY_ENTRY) {
+            return Err(bad("damaged central directory"));
+        }
+        let field = |offset: usize| u16_at(zip, at + offset).ok_or_else(|| bad("truncated"));
+        let field32 = |offset: usize| u32_at(zip, at + offset).ok_or_else(|| bad("truncated"));
+        let (flags, method) = (field(8)?, field(10)?);
+        let (crc, packed, size) = (field32(16)?, field32(20)? as usize, field32(24)? as u64);
+        let (name_len, extra_len, comment_len) = (field(28)? as usize, field(30)? as usize, field(32)? as usize);
+        let local = field32(42)? as usize;
+        let entry_name = zip.get(at + 46..at + 46 + name_len).ok_or_else(|| bad("truncated"))?;
+        let entry = String::from_utf8_lossy(entry_name).into_owned();
+        at += 46 + name_len + extra_len + comment_len;
+        if entry.ends_with('/') {
+            continue;
+        }
+        if flags & 1 != 0 {
+            return Err(unsupported(&entry, "encryption"));
+        }
+        if packed == 0xFFFF_FFFF || size == 0xFFFF_FFFF || local == 0xFFFF_FFFF {
+            return Err(unsupported(&entry, "ZIP64"));
+        }
+        unpacked += size;
+        if unpacked > budget {
+            return Err(FilesError::TooLarge { name: name.to_owned(), limit: MAX_FILE_SET_BYTES });
+        }
+        if u32_at(zip, local) != Some(LOCAL_HEADER) {
+            return Err(bad("damaged local header"));
+        }
+        let start = local
+            + 30
+            + u16_at(zip, local + 26).ok_or_else(|| bad("truncated"))? as usize
+            + u16_at(zip, local + 28).ok_or_else(|| bad("truncated"))? as usize;
+        let data = zip.get(start..start + packed).ok_or_else(|| bad("entry runs past the end"))?;
+        let bytes = match method {
+            0 => data.to_vec(),
+            8 => miniz_oxide::inflate::decompress_to_vec_with_limit(data, size as usize)
+                .map_err(|_| bad(&format!("entry '{entry}' does not inflate")))?,
+            other => return Err(unsupported(&entry, &format!("compression method {other}"))),
+        };
+        if bytes.len() as u64 != size || crc32fast::hash(&bytes) != crc {
+            return Err(bad(&format!("entry '{entry}' fails its CRC-32 check")));
+        }
+        files.push((entry, bytes));
+    }
+    Ok(files)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A zip with stored entries, written by hand (the format's layout, nothing borrowed).
+    fn stored_zip(entries: &[(&str, &[u8])]) -> Vec<u8> {
+        let mut out = Vec::new();
+        let mut directory = Vec::new();
+        for (name, data) in entries {
+            let offset = out.len() as u32;
+            let crc = crc32fast::hash(data);
+            let header = |sig: u32, central: bool| {
+                let mut h = Vec::new();
+                h.extend_from_slice(&sig.to_le_bytes());
+                if central {
+                    h.extend_from_slice(&20u16.to_le_bytes());
+                }
+                h.extend_from_slice(&[20, 0, 0, 0, 0, 0, 0, 0, 0, 0]);
+                h.extend_from_slice(&crc.to_le_bytes());
+                h.extend_from_slice(&(data.len() as u32).to_le_bytes());
+                h.extend_from_slice(&(data.len() as u32).to_le_bytes());
+                h.extend_from_slice(&(name.len() as u16).to_le_bytes());
+                h.extend_from_slice(&0u16.to_le_bytes());
+                if central {
+                    // Comment length, disk, internal and external attributes.
+                    h.extend_from_slice(&[0; 10]);
+                    h.extend_from_slice(&offset.to_le_bytes());
+                }
+                h.extend_from_slice(name.as_bytes());
+                h
+            };
+            out.extend(header(LOCAL_HEADER, false));
+            out.extend_from_slice(data);
+            directory.extend(header(DIRECTORY_ENTRY, true));
+        }
+        let start = out.len() as u32;
+        out.extend_from_slice(&directory);
+        out.extend_from_slice(&END_OF_DIRECTORY.to_le_bytes());
+        out.extend_from_slice(&[0; 4]);
+        out.extend_from_slice(&(entries.len() as u16).to_le_bytes());
+        out.extend_from_slice(&(entries.len() as u16).to_le_bytes());
+        out.extend_from_slice(&(directory.len() as u32).to_le_bytes());
+        out.extend_from_slice(&start.to_le_bytes());
+        out.extend_from_slice(&0u16.to_le_bytes());
+        out
+    }
+
+    #[test]
+    fn normalize_paths() {
+        assert_eq!(normalize("a/./b/../c"), "a/c");
+        assert_eq!(normalize("/x\\y//z"), "x/y/z");
+        assert_eq!(normalize("../../m.stl"), "m.stl");
+    }
+
+    #[test]
+    fn stored_zip_round_trips_and_crc_is_checked() {
+        let zip = stored_zip(&[("pkg/robot.urdf", b"<robot/>"), ("pkg/meshes/a.stl", b"solid")]);
+        let files = unzip("t.zip", &zip, MAX_FILE_SET_BYTES).unwrap();
+        assert_eq!(
+            files,
+            vec![
+                ("pkg/robot.urdf".to_owned(), b"<robot/>".to_vec()),
+                ("pkg/meshes/a.stl".to_owned(), b"solid".to_vec())
+            ]
+        );
+        let mut broken = zip.clone();
+        let at = broken.windows(5).position(|w| w == b"solid").unwrap();
+        broken[at] = b'S';
+        assert!(matches!(unzip("t.zip", &broken, MAX_FILE_SET_BYTES), Err(FilesError::BadZip { .. })));
+        assert!(matches!(unzip("t.zip", b"not a zip", MAX_FILE_SET_BYTES), Err(FilesError::BadZip { .. })));
+        assert!(matches!(unzip("t.zip", &zip, 4), Err(FilesError::TooLarge { .. })));
+        // Every truncation is an error, never a panic.
+        for n in 0..zip.len() {
+            assert!(unzip("t.zip", &zip[..n], MAX_FILE_SET_BYTES).is_err());
+        }
+    }
+
+    #[test]
+    fn a_zip_added_to_a_set_unpacks_under_its_folder() {
+        let zip = stored_zip(&[("robot.urdf", b"<robot/>"), ("meshes/a.stl", b"solid")]);
+        let mut set = FileSet::new("upload");
+        set.add("up/arm.zip", zip).unwrap();
+        assert_eq!(set.paths().collect::<Vec<_>>(), ["up/meshes/a.stl", "up/robot.urdf"]);
+        assert_eq!(set.main_urdf().unwrap(), "up/robot.urdf");
+        assert_eq!(FileSet::new("empty").main_urdf(), Err(FilesError::NoUrdf { name: "empty".into(), count: 0 }));
+    }
+
+    #[test]
+    fn mesh_references_resolve_like_ros() {
+        let mut set = FileSet::new("upload");
+        for p in ["ws/arm/urdf/arm.urdf", "ws/arm/meshes/base.stl", "ws/arm/meshes/link.obj", "other/x/hand.stl"] {
+            set.add(p, vec![1]).unwrap();
+        }
+        let urdf = "ws/arm/urdf/arm.urdf";
+        assert_eq!(set.resolve("package://arm/meshes/base.stl", urdf).as_deref(), Some("ws/arm/meshes/base.stl"));
+        assert_eq!(set.resolve("../meshes/link.obj", urdf).as_deref(), Some("ws/arm/meshes/link.obj"));
+        // The package folder's name lost in the upload: the unique suffix match.
+        assert_eq!(set.resolve("package://gripper/x/hand.stl", urdf).as_deref(), Some("other/x/hand.stl"));
+        assert_eq!(set.resolve("package://arm/meshes/none.stl", urdf), None);
+        assert_eq!(set.resolve("file:///opt/base.stl", urdf), None);
+        set.add("ws/arm2/meshes/base.stl", vec![1]).unwrap();
+        // Two candidates by suffix: ambiguous, so not resolved by the fallback.
+        assert_eq!(set.resolve("package://gone/meshes/base.stl", urdf), None);
+    }
+}
