@@ -4,6 +4,7 @@
 //! Rows are always shown as `[v; ω]`, linear first. The app never panics on input: a robot
 //! that fails to load leaves the previous one in place and shows the reason.
 
+mod export;
 mod viewport;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
@@ -19,6 +20,7 @@ use crate::kinematics::{
 use crate::render::scene::{MeshLibrary, SceneOptions, Show, build_scene};
 use crate::robots::builtin::{BUILTINS, BuiltinRobot};
 use crate::robots::{self, Robot, RobotError};
+pub use export::{ExportFile, TextExport};
 use viewport::{CameraControl, Viewport};
 
 /// What the user is looking at: enough to restore the view.
@@ -136,6 +138,11 @@ pub struct JaclabApp {
     robot: Robot,
     /// A message about the last failed action (kept until the next success).
     error: Option<String>,
+    /// A message about the last successful export or copy.
+    notice: Option<String>,
+    /// Folder that native exports are written into.
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    export_dir: String,
     urdf_path: String,
     library: MeshLibrary,
     viewport: Option<Viewport>,
@@ -197,6 +204,8 @@ impl JaclabApp {
             },
             robot,
             error: None,
+            notice: None,
+            export_dir: ".".to_owned(),
             urdf_path: String::new(),
             library: MeshLibrary::default(),
             viewport: None,
@@ -426,17 +435,22 @@ impl JaclabApp {
         }
     }
 
-    /// The shown Jacobian, or why it does not exist here.
-    pub fn jacobian(&self) -> Result<Jacobian, KinematicsError> {
+    /// Frame and reference point of the shown kind (the geometric kind's choice; base axes for
+    /// the analytical kinds; the defaults for the spatial and body kinds, which fix their own).
+    pub fn reference(&self) -> GeometricReference {
         let reference = GeometricReference { frame: self.state.frame, point_in_tool: Vector3::from(self.state.point) };
-        let reference = match self.state.kind {
+        match self.state.kind {
             JacobianKind::Geometric => reference,
             JacobianKind::AnalyticalZyz | JacobianKind::AnalyticalRpy => {
                 GeometricReference { frame: ReferenceFrame::Base, ..reference }
             }
             _ => GeometricReference::default(),
-        };
-        self.robot.chain.jacobian(self.state.kind, &self.state.q, &reference, DEFAULT_REPRESENTATION_TOLERANCE)
+        }
+    }
+
+    /// The shown Jacobian, or why it does not exist here.
+    pub fn jacobian(&self) -> Result<Jacobian, KinematicsError> {
+        self.robot.chain.jacobian(self.state.kind, &self.state.q, &self.reference(), DEFAULT_REPRESENTATION_TOLERANCE)
     }
 
     /// The singularity analysis of the current pose, over the robot's task rows (all six, or
@@ -650,6 +664,7 @@ fn rate_plot(ui: &mut egui::Ui, history: &std::collections::VecDeque<f64>) {
 
 impl eframe::App for JaclabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.poll_png(frame);
         if self.rate.running {
             let dt = f64::from(ui.input(|i| i.stable_dt)).min(MAX_STEP);
             if let Err(e) = self.rate_step(dt) {
@@ -675,6 +690,8 @@ impl eframe::App for JaclabApp {
                 self.jacobian_panel(ui);
                 ui.separator();
                 self.rate_panel(ui);
+                ui.separator();
+                self.export_panel(ui);
             });
         });
         egui::CentralPanel::default().show(ui, |ui| {

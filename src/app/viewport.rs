@@ -8,7 +8,7 @@ use eframe::egui_wgpu::RenderState;
 use crate::render::camera::{DEFAULT_PITCH, DEFAULT_YAW, OrbitCamera};
 use crate::render::renderer::SceneRenderer;
 use crate::render::scene::{MeshLibrary, Scene};
-use crate::render::target::OffscreenTarget;
+use crate::render::target::{OffscreenTarget, PendingReadback};
 use crate::render::wgpu;
 
 /// Multisampling on screen (snapshot images use none).
@@ -38,13 +38,45 @@ pub struct Viewport {
     renderer: SceneRenderer,
     format: wgpu::TextureFormat,
     target: Option<(OffscreenTarget, egui::TextureId)>,
+    /// A PNG of the next drawn frame was asked for.
+    png_requested: bool,
+    /// The copy of a drawn frame on its way back.
+    readback: Option<PendingReadback>,
 }
 
 impl Viewport {
     /// Pipelines on eframe's device.
     pub fn new(render_state: &RenderState) -> Self {
         let format = OffscreenTarget::display_format(&render_state.adapter);
-        Self { renderer: SceneRenderer::new(&render_state.device, format, ON_SCREEN_SAMPLES), format, target: None }
+        Self {
+            renderer: SceneRenderer::new(&render_state.device, format, ON_SCREEN_SAMPLES),
+            format,
+            target: None,
+            png_requested: false,
+            readback: None,
+        }
+    }
+
+    /// Asks for a PNG of the next frame drawn (collect it with [`Viewport::poll_png`]).
+    pub fn request_png(&mut self) {
+        self.png_requested = true;
+    }
+
+    /// The PNG asked for, once the GPU has copied it back (`None` while waiting or when none
+    /// was asked for). Keeps the app repainting while it waits.
+    pub fn poll_png(&mut self, render_state: &RenderState) -> Option<Result<Vec<u8>, String>> {
+        let pending = self.readback.as_ref()?;
+        // Native: lets wgpu run the map callback; on the web the browser does.
+        let _ = render_state.device.poll(wgpu::PollType::Poll);
+        let Some(result) = pending.finish() else {
+            return None;
+        };
+        let (width, height) = (pending.width, pending.height);
+        self.readback = None;
+        Some(result.map_err(|e| e.to_string()).and_then(|rgba| {
+            let image = crate::render::RenderedImage { width, height, rgba, missing_meshes: Vec::new() };
+            image.png().map_err(|e| e.to_string())
+        }))
     }
 
     /// Draws `scene` to fill `ui`'s available space and handles camera input.
@@ -124,6 +156,13 @@ impl Viewport {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
         self.renderer.encode_pass(&mut encoder, target, &frame);
         render_state.queue.submit([encoder.finish()]);
+        if self.png_requested {
+            self.png_requested = false;
+            self.readback = Some(target.start_readback(device, &render_state.queue));
+        }
+        if self.readback.is_some() {
+            ui.ctx().request_repaint();
+        }
         ui.painter().image(
             *texture,
             rect,

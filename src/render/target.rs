@@ -132,8 +132,19 @@ impl OffscreenTarget {
         }
     }
 
-    /// Copies the colour texture back as tightly packed RGBA8 rows (top row first).
+    /// Copies the colour texture back as tightly packed RGBA8 rows (top row first), waiting
+    /// for the GPU (native only: a browser cannot block).
     pub fn read_rgba(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Vec<u8>, RenderError> {
+        let pending = self.start_readback(device, queue);
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback { reason: e.to_string() })?;
+        pending.finish().unwrap_or_else(|| Err(RenderError::Readback { reason: "the copy never finished".to_owned() }))
+    }
+
+    /// Starts copying the colour texture back without waiting; poll the result with
+    /// [`PendingReadback::finish`] on later frames (the app does this, native and on the web).
+    pub fn start_readback(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> PendingReadback {
         let unpadded = self.width * 4;
         let padded = unpadded.div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -152,25 +163,48 @@ impl OffscreenTarget {
             wgpu::Extent3d { width: self.width, height: self.height, depth_or_array_layers: 1 },
         );
         queue.submit([encoder.finish()]);
-        let slice = buffer.slice(..);
-        let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
-            let _ = sender.send(result);
+        let state = std::sync::Arc::new(std::sync::Mutex::new(None));
+        let sink = std::sync::Arc::clone(&state);
+        buffer.slice(..).map_async(wgpu::MapMode::Read, move |result| {
+            if let Ok(mut slot) = sink.lock() {
+                *slot = Some(result.map_err(|e| e.to_string()));
+            }
         });
-        device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| RenderError::Readback { reason: e.to_string() })?;
-        receiver
-            .recv()
-            .map_err(|e| RenderError::Readback { reason: e.to_string() })?
-            .map_err(|e| RenderError::Readback { reason: e.to_string() })?;
-        let data = slice.get_mapped_range().map_err(|e| RenderError::Readback { reason: e.to_string() })?;
-        let mut pixels = Vec::with_capacity((unpadded * self.height) as usize);
-        for row in data.chunks(padded as usize) {
-            pixels.extend_from_slice(&row[..unpadded as usize]);
-        }
-        drop(data);
-        buffer.unmap();
-        Ok(pixels)
+        PendingReadback { buffer, width: self.width, height: self.height, padded, state }
+    }
+}
+
+/// A colour readback on its way from the GPU.
+pub struct PendingReadback {
+    buffer: wgpu::Buffer,
+    /// Width of the image.
+    pub width: u32,
+    /// Height of the image.
+    pub height: u32,
+    padded: u32,
+    state: std::sync::Arc<std::sync::Mutex<Option<Result<(), String>>>>,
+}
+
+impl PendingReadback {
+    /// The RGBA8 rows (top first) once the copy is done, `None` while it is still running.
+    pub fn finish(&self) -> Option<Result<Vec<u8>, RenderError>> {
+        let outcome = self.state.lock().ok()?.clone()?;
+        let read = || -> Result<Vec<u8>, RenderError> {
+            outcome.map_err(|reason| RenderError::Readback { reason })?;
+            let unpadded = (self.width * 4) as usize;
+            let data = self
+                .buffer
+                .slice(..)
+                .get_mapped_range()
+                .map_err(|e| RenderError::Readback { reason: e.to_string() })?;
+            let mut pixels = Vec::with_capacity(unpadded * self.height as usize);
+            for row in data.chunks(self.padded as usize) {
+                pixels.extend_from_slice(&row[..unpadded]);
+            }
+            drop(data);
+            self.buffer.unmap();
+            Ok(pixels)
+        };
+        Some(read())
     }
 }
