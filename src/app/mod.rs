@@ -4,6 +4,7 @@
 //! Rows are always shown as `[v; ω]`, linear first. The app never panics on input: a robot
 //! that fails to load leaves the previous one in place and shows the reason.
 
+mod compare;
 mod export;
 mod viewport;
 #[cfg(target_arch = "wasm32")]
@@ -148,6 +149,8 @@ pub struct JaclabApp {
     viewport: Option<Viewport>,
     camera: CameraControl,
     hovered_column: Option<usize>,
+    /// The side-by-side window of Jˢ, Jᵇ and J is open.
+    compare: bool,
     rate: RateControl,
     /// The GPU backend drawing the view (`webgpu`, `webgl2`, `vulkan`, …), or `none`.
     backend: String,
@@ -211,6 +214,7 @@ impl JaclabApp {
             viewport: None,
             camera: CameraControl::default(),
             hovered_column: None,
+            compare: false,
             rate: RateControl::default(),
             backend: "none".to_owned(),
             last_hash: String::new(),
@@ -557,6 +561,7 @@ impl JaclabApp {
             JacobianKind::AnalyticalRpy => "rows: rates of (x, y, z, roll, pitch, yaw); R = Rz(yaw)Ry(pitch)Rx(roll)",
             _ => "rows [v; ω], linear first",
         });
+        ui.checkbox(&mut self.compare, "side by side: spatial, body and geometric, with Ad(g)");
         self.hovered_column = None;
         match self.jacobian() {
             Ok(j) => {
@@ -694,6 +699,7 @@ impl eframe::App for JaclabApp {
                 self.export_panel(ui);
             });
         });
+        self.compare_window(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| {
             let analysis = self.analysis().ok();
             let options = SceneOptions {

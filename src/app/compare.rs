@@ -1,0 +1,181 @@
+//! The side-by-side view: the spatial Jˢ, the body Jᵇ and the geometric J (base axes, tool
+//! origin) of the same pose, with the two relations that tie them and how exactly they hold
+//! here: `Jˢ = Ad(g) Jᵇ` and `J = [I −p̂; 0 I] Jˢ` (moving the reference point from the base
+//! origin to the tool origin `p`).
+
+use eframe::egui;
+use nalgebra::{Matrix6, Vector3};
+
+use super::JaclabApp;
+use crate::kinematics::se3::{adjoint, skew};
+use crate::kinematics::{Chain, Jacobian, KinematicsError, Transform};
+
+/// The three Jacobians of one pose and the residuals of their relations.
+#[derive(Debug, Clone)]
+pub struct Comparison {
+    /// Spatial Jˢ.
+    pub spatial: Jacobian,
+    /// Body Jᵇ.
+    pub body: Jacobian,
+    /// Geometric J (Spong), base axes, tool origin.
+    pub geometric: Jacobian,
+    /// `g = base_from_tool`.
+    pub base_from_tool: Transform,
+    /// `Ad(g)`.
+    pub adjoint: Matrix6<f64>,
+    /// `max |Jˢ − Ad(g) Jᵇ|`.
+    pub adjoint_residual: f64,
+    /// `max |J − [I −p̂; 0 I] Jˢ|`.
+    pub shift_residual: f64,
+}
+
+fn max_abs(m: &Jacobian) -> f64 {
+    m.iter().fold(0.0f64, |a, x| a.max(x.abs()))
+}
+
+impl Comparison {
+    /// Computes all three Jacobians independently (PoE for Jˢ and Jᵇ, Spong's cross products
+    /// for J), so the residuals test the identities rather than restate them.
+    pub fn new(chain: &Chain, q: &[f64]) -> Result<Self, KinematicsError> {
+        let spatial = chain.spatial_jacobian(q)?;
+        let body = chain.body_jacobian(q)?;
+        let geometric = chain.geometric_jacobian(q)?;
+        let base_from_tool = chain.base_from_tool(q)?;
+        let adjoint = adjoint(&base_from_tool);
+        let adjoint_residual = max_abs(&(&spatial - adjoint * &body));
+        let mut shift = Matrix6::identity();
+        let p: Vector3<f64> = base_from_tool.translation.vector;
+        shift.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&p)));
+        let shift_residual = max_abs(&(&geometric - shift * &spatial));
+        Ok(Self { spatial, body, geometric, base_from_tool, adjoint, adjoint_residual, shift_residual })
+    }
+}
+
+/// Text with raised pieces (`true`): `Jˢ` is `[("J", false), ("s", true)]`. The default fonts
+/// lack the superscript letters, so they are drawn as small raised text.
+pub(super) fn math(ui: &egui::Ui, pieces: &[(&str, bool)]) -> egui::text::LayoutJob {
+    let color = ui.visuals().strong_text_color();
+    let size = egui::TextStyle::Body.resolve(ui.style()).size;
+    let mut job = egui::text::LayoutJob::default();
+    for (text, raised) in pieces {
+        let (size, valign) = if *raised { (size * 0.7, egui::Align::TOP) } else { (size, egui::Align::BOTTOM) };
+        job.append(
+            text,
+            0.0,
+            egui::TextFormat { font_id: egui::FontId::proportional(size), color, valign, ..Default::default() },
+        );
+    }
+    job
+}
+
+fn matrix_grid(ui: &mut egui::Ui, id: &str, m: &Jacobian, rows: &[&str], columns: &[String]) {
+    egui::Grid::new(id).striped(true).show(ui, |ui| {
+        ui.label("");
+        for c in columns {
+            ui.strong(c);
+        }
+        ui.end_row();
+        for (r, label) in rows.iter().enumerate() {
+            ui.strong(*label);
+            for c in 0..m.ncols() {
+                // Display rounding only: |x| below half the last shown digit reads 0.
+                let value = if m[(r, c)].abs() < 5e-5 { 0.0 } else { m[(r, c)] };
+                ui.monospace(format!("{value:+.4}"));
+            }
+            ui.end_row();
+        }
+    });
+}
+
+impl JaclabApp {
+    /// The side-by-side window (open while `self.compare` is on).
+    pub(super) fn compare_window(&mut self, ctx: &egui::Context) {
+        if !self.compare {
+            return;
+        }
+        let mut open = self.compare;
+        let comparison = Comparison::new(&self.robot.chain, &self.state.q);
+        let names = self.robot.chain.dof_names();
+        let rows = crate::kinematics::jacobian::TWIST_ROWS;
+        egui::Window::new("Jacobians side by side").open(&mut open).default_width(900.0).show(ctx, |ui| {
+            let c = match comparison {
+                Ok(c) => c,
+                Err(e) => {
+                    ui.colored_label(ui.visuals().error_fg_color, e.to_string());
+                    return;
+                }
+            };
+            ui.label("rows [v; ω], linear first; columns are joints");
+            egui::ScrollArea::horizontal().show(ui, |ui| {
+                ui.horizontal_top(|ui| {
+                    for (id, m, job, what) in [
+                        (
+                            "spatial",
+                            &c.spatial,
+                            math(ui, &[("J", false), ("s", true), (" spatial", false)]),
+                            "base axes, base origin",
+                        ),
+                        (
+                            "body",
+                            &c.body,
+                            math(ui, &[("J", false), ("b", true), (" body", false)]),
+                            "tool axes, tool origin",
+                        ),
+                        (
+                            "geometric",
+                            &c.geometric,
+                            math(ui, &[("J geometric (Spong)", false)]),
+                            "base axes, tool origin",
+                        ),
+                    ] {
+                        ui.vertical(|ui| {
+                            ui.label(job);
+                            ui.label(what);
+                            matrix_grid(ui, id, m, &rows, &names);
+                        });
+                        ui.separator();
+                    }
+                });
+            });
+            ui.separator();
+            let p = c.base_from_tool.translation.vector;
+            ui.label(format!("g = base_from_tool, tool origin p = ({:.4}, {:.4}, {:.4}) m", p.x, p.y, p.z));
+            let relation = math(ui, &[("J", false), ("s", true), (" = Ad(g) J", false), ("b", true)]);
+            ui.horizontal(|ui| {
+                ui.label(relation);
+                ui.label(format!("with Ad(g) = [R  p̂R; 0  R]: largest difference {:.1e}", c.adjoint_residual));
+            });
+            ui.horizontal(|ui| {
+                ui.label(math(ui, &[("J = [I  −p̂; 0  I] J", false), ("s", true)]));
+                ui.label(format!("(reference point moved to the tool): largest difference {:.1e}", c.shift_residual));
+            });
+            ui.collapsing("Ad(g)", |ui| {
+                let ad = Jacobian::from_column_slice(c.adjoint.as_slice());
+                let columns: Vec<String> = rows.iter().map(|r| (*r).to_owned()).collect();
+                matrix_grid(ui, "adjoint", &ad, &rows, &columns);
+            });
+        });
+        self.compare = open;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_relations_hold_to_rounding_for_every_builtin() {
+        for robot in crate::robots::builtin::BUILTINS {
+            let chain = robot.chain(&[]).unwrap();
+            let q: Vec<f64> = (0..chain.dof_count()).map(|i| 0.3 + 0.2 * i as f64).collect();
+            let c = Comparison::new(&chain, &q).unwrap();
+            assert!(c.adjoint_residual < 1e-12, "{}: {}", robot.name, c.adjoint_residual);
+            assert!(c.shift_residual < 1e-12, "{}: {}", robot.name, c.shift_residual);
+            assert!(
+                max_abs(&(&c.spatial - &c.geometric)) > 1e-3,
+                "{}: Jˢ and J differ off the base origin",
+                robot.name
+            );
+        }
+    }
+}
