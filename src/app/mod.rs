@@ -6,6 +6,8 @@
 
 mod compare;
 mod export;
+mod open;
+mod rate;
 mod viewport;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
@@ -22,6 +24,7 @@ use crate::render::scene::{MeshLibrary, SceneOptions, Show, build_scene};
 use crate::robots::builtin::{BUILTINS, BuiltinRobot};
 use crate::robots::{self, Robot, RobotError};
 pub use export::{ExportFile, TextExport};
+pub use rate::RateControl;
 use viewport::{CameraControl, Viewport};
 
 /// What the user is looking at: enough to restore the view.
@@ -98,41 +101,6 @@ fn decode(text: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
-/// Resolved-rate motion: the tool follows a desired twist by `q̇ = J⁺ ξ` or damped least squares.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RateControl {
-    /// Integrating (the app repaints continuously only while this is on).
-    pub running: bool,
-    /// Desired tool twist `[v; ω]` (geometric: base axes, tool origin), m/s and rad/s.
-    pub twist: [f64; 6],
-    /// Damped least squares instead of the pseudo-inverse.
-    pub damped: bool,
-    /// The damping `λ`.
-    pub damping: f64,
-    /// Recent `|q̇|`, oldest first.
-    pub history: std::collections::VecDeque<f64>,
-    /// Set when a joint limit stopped a joint.
-    pub limited: bool,
-}
-
-impl Default for RateControl {
-    fn default() -> Self {
-        Self {
-            running: false,
-            twist: [0.0; 6],
-            damped: false,
-            damping: 0.05,
-            history: std::collections::VecDeque::new(),
-            limited: false,
-        }
-    }
-}
-
-/// How many `|q̇|` samples the plot keeps.
-const HISTORY: usize = 400;
-/// The longest time step integrated in one frame (s); slower frames slow the motion down.
-const MAX_STEP: f64 = 0.05;
-
 /// The Jacobian Lab app.
 pub struct JaclabApp {
     state: AppState,
@@ -144,6 +112,7 @@ pub struct JaclabApp {
     /// Folder that native exports are written into.
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     export_dir: String,
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     urdf_path: String,
     library: MeshLibrary,
     viewport: Option<Viewport>,
@@ -281,69 +250,6 @@ impl JaclabApp {
         Ok(())
     }
 
-    /// The resolved-rate controls.
-    pub fn rate(&self) -> &RateControl {
-        &self.rate
-    }
-
-    /// One resolved-rate step of `dt` seconds: integrates `q̇` (clamped to joint limits) and
-    /// records `|q̇|`.
-    pub fn rate_step(&mut self, dt: f64) -> Result<(), KinematicsError> {
-        use crate::kinematics::resolved_rate::{RateSolver, resolved_rate_step};
-        let solver = if self.rate.damped {
-            RateSolver::DampedLeastSquares { damping: self.rate.damping }
-        } else {
-            RateSolver::PseudoInverse { tolerance: crate::kinematics::DEFAULT_RANK_TOLERANCE }
-        };
-        let desired = nalgebra::DVector::from_column_slice(&self.rate.twist);
-        let (mut next, qd) =
-            resolved_rate_step(&self.robot.chain, &self.state.q, &desired, crate::kinematics::RowSet::All, dt, solver)?;
-        self.rate.limited = false;
-        for (value, dof) in next.iter_mut().zip(self.robot.chain.dofs()) {
-            if let Some(l) = dof.limits {
-                let clamped = value.clamp(l.lower, l.upper);
-                self.rate.limited |= clamped != *value;
-                *value = clamped;
-            }
-        }
-        self.state.q = next;
-        self.rate.history.push_back(qd.norm());
-        while self.rate.history.len() > HISTORY {
-            self.rate.history.pop_front();
-        }
-        Ok(())
-    }
-
-    fn rate_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Move without inverse kinematics");
-        ui.label("joint rates from a desired tool twist [v; ω] (base axes, tool origin)");
-        ui.checkbox(&mut self.rate.running, "run");
-        for (i, label) in TWIST_LABELS.iter().enumerate() {
-            let range = if i < 3 { -0.2..=0.2 } else { -0.5..=0.5 };
-            ui.add(egui::Slider::new(&mut self.rate.twist[i], range).text(*label));
-        }
-        ui.horizontal(|ui| {
-            ui.radio_value(&mut self.rate.damped, false, "pseudo-inverse");
-            ui.radio_value(&mut self.rate.damped, true, "damped least squares");
-        });
-        if self.rate.damped {
-            ui.add(egui::Slider::new(&mut self.rate.damping, 0.001..=0.5).logarithmic(true).text("damping λ"));
-        }
-        ui.horizontal(|ui| {
-            if ui.button("stop").clicked() {
-                self.rate.running = false;
-                self.rate.twist = [0.0; 6];
-            }
-            if ui.button("clear plot").clicked() {
-                self.rate.history.clear();
-            }
-        });
-        if self.rate.limited {
-            ui.colored_label(ui.visuals().warn_fg_color, "a joint limit stopped a joint");
-        }
-        rate_plot(ui, &self.rate.history);
-    }
-
     /// Applies a URL fragment written by [`AppState::to_hash`] (or typed by hand). Unknown keys
     /// are ignored; a bad value leaves that part of the state as it was and is reported.
     pub fn apply_hash(&mut self, hash: &str) {
@@ -364,6 +270,11 @@ impl JaclabApp {
         if let Some(robot) = get("robot")
             && robot != self.state.robot
         {
+            if let Some(name) = robot.strip_prefix(open::UPLOAD_PREFIX) {
+                self.error =
+                    Some(format!("the link shows '{name}', which was opened from files: open its files again"));
+                return;
+            }
             self.load_robot(&robot);
         }
         if let Some(params) = get("params") {
@@ -412,16 +323,7 @@ impl JaclabApp {
     pub fn load_robot(&mut self, spec: &str) {
         let params: Vec<(String, f64)> = Vec::new();
         match robots::load_robot(spec, &params, None, None) {
-            Ok(robot) => {
-                let dofs = robot.chain.dof_count();
-                self.state.robot = spec.to_owned();
-                self.state.params = builtin(spec).map(BuiltinRobot::defaults).unwrap_or_default();
-                self.state.q = home_pose(spec, dofs);
-                self.state.qdot = vec![0.0; dofs];
-                self.robot = robot;
-                self.error = None;
-                self.camera = CameraControl::default();
-            }
+            Ok(robot) => self.adopt(spec.to_owned(), robot),
             Err(e) => self.error = Some(format!("could not load '{spec}': {e}")),
         }
     }
@@ -475,15 +377,7 @@ impl JaclabApp {
         if chosen != self.state.robot {
             self.load_robot(&chosen);
         }
-        ui.horizontal(|ui| {
-            ui.add(
-                egui::TextEdit::singleline(&mut self.urdf_path).hint_text("path/to/robot.urdf").desired_width(150.0),
-            );
-            if ui.button("Open URDF").clicked() && !self.urdf_path.trim().is_empty() {
-                let path = self.urdf_path.trim().to_owned();
-                self.load_robot(&path);
-            }
-        });
+        self.open_controls(ui);
         if let Some(spec) = builtin(&self.state.robot) {
             let mut changed = false;
             for (p, value) in spec.params.iter().zip(self.state.params.iter_mut()) {
@@ -513,7 +407,7 @@ impl JaclabApp {
         ui.horizontal_wrapped(|ui| {
             let poses = builtin(&self.state.robot).map(|r| r.poses).unwrap_or(&[]);
             if poses.is_empty() && ui.button("home").clicked() {
-                self.state.q = vec![0.0; self.robot.chain.dof_count()];
+                self.state.q = open::start_pose(&self.robot);
             }
             for (name, q) in poses {
                 if ui.button(*name).on_hover_text("named pose (singular unless 'home')").clicked() {
@@ -640,38 +534,13 @@ impl JaclabApp {
     }
 }
 
-/// Slider labels of the desired twist.
-const TWIST_LABELS: [&str; 6] = ["vx (m/s)", "vy (m/s)", "vz (m/s)", "wx (rad/s)", "wy (rad/s)", "wz (rad/s)"];
-
-/// A line plot of `|q̇|` over the last samples, with its peak written above it.
-fn rate_plot(ui: &mut egui::Ui, history: &std::collections::VecDeque<f64>) {
-    let peak = history.iter().copied().fold(0.0f64, f64::max);
-    let last = history.back().copied().unwrap_or(0.0);
-    ui.label(format!("|dq/dt| now {last:.3}, peak {peak:.3} (blows up near a singularity)"));
-    let (rect, _) = ui.allocate_exact_size(egui::vec2(ui.available_width().min(320.0), 90.0), egui::Sense::hover());
-    let painter = ui.painter_at(rect);
-    painter.rect_filled(rect, 2.0, ui.visuals().extreme_bg_color);
-    if history.len() < 2 || peak <= 0.0 {
-        return;
-    }
-    let n = (history.len() - 1) as f32;
-    let points: Vec<egui::Pos2> = history
-        .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let x = rect.left() + rect.width() * i as f32 / n;
-            let y = rect.bottom() - rect.height() * (v / peak) as f32 * 0.95;
-            egui::pos2(x, y)
-        })
-        .collect();
-    painter.add(egui::Shape::line(points, egui::Stroke::new(1.5, ui.visuals().selection.bg_fill)));
-}
-
 impl eframe::App for JaclabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.poll_png(frame);
-        if self.rate.running {
-            let dt = f64::from(ui.input(|i| i.stable_dt)).min(MAX_STEP);
+        #[cfg(not(target_arch = "wasm32"))]
+        self.open_dropped(ui.ctx());
+        if self.rate_active() {
+            let dt = f64::from(ui.input(|i| i.stable_dt)).min(rate::MAX_STEP);
             if let Err(e) = self.rate_step(dt) {
                 self.error = Some(e.to_string());
                 self.rate.running = false;
@@ -709,12 +578,13 @@ impl eframe::App for JaclabApp {
                     .map(|a| a.patterns.iter().flat_map(|p| p.joints.iter().copied()).collect())
                     .unwrap_or_default(),
                 highlight_column: self.hovered_column,
+                target: self.rate.target,
                 ..Default::default()
             };
             let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);
             match (scene, self.viewport.as_mut(), frame.wgpu_render_state()) {
                 (Ok(scene), Some(viewport), Some(render_state)) => {
-                    viewport.show(ui, render_state, &scene, &self.library, &mut self.camera);
+                    viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, self.rate.target.as_mut());
                     self.drawn = true;
                 }
                 (Err(e), _, _) => {

@@ -1,6 +1,7 @@
 //! The 3-D view inside egui: the scene is drawn by `render::renderer::SceneRenderer` into the
 //! renderer's own offscreen target (depth, MSAA), which egui then shows as a native texture.
-//! Dragging orbits, right-dragging pans, scrolling zooms.
+//! Dragging orbits, right-dragging (or two fingers) pans, scrolling or pinching zooms; in
+//! resolved-rate target mode, dragging the target ball moves it in the view plane.
 
 use eframe::egui;
 use eframe::egui_wgpu::RenderState;
@@ -42,6 +43,44 @@ pub struct Viewport {
     png_requested: bool,
     /// The copy of a drawn frame on its way back.
     readback: Option<PendingReadback>,
+    /// The current primary drag moves the resolved-rate target, not the camera.
+    dragging_target: bool,
+}
+
+/// How close (points) to the target ball a drag must start to grab it.
+const GRAB_RADIUS: f32 = 24.0;
+
+/// The camera for `scene` as the user has moved it.
+fn camera_for(scene: &Scene, control: &CameraControl, aspect: f64) -> OrbitCamera {
+    let mut camera = if scene.frame_points.is_empty() {
+        OrbitCamera::framing(&scene.bounds.0, &scene.bounds.1, aspect, control.yaw, control.pitch)
+    } else {
+        OrbitCamera::framing_points(&scene.frame_points, aspect, control.yaw, control.pitch)
+    };
+    let (right, up) = view_plane(&camera);
+    camera.target += (right * control.pan.0 + up * control.pan.1) * camera.distance;
+    camera.distance *= control.zoom;
+    camera
+}
+
+/// The camera's right and up directions (world).
+fn view_plane(camera: &OrbitCamera) -> (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>) {
+    let eye_dir = (camera.eye() - camera.target).normalize();
+    let right = nalgebra::Vector3::z().cross(&eye_dir).try_normalize(1e-12).unwrap_or_else(nalgebra::Vector3::x);
+    (right, eye_dir.cross(&right))
+}
+
+/// Where `point` lands in `rect`, or `None` behind the camera.
+fn project(camera: &OrbitCamera, aspect: f64, rect: egui::Rect, point: &nalgebra::Point3<f64>) -> Option<egui::Pos2> {
+    let clip = camera.clip_from_world(aspect) * point.to_homogeneous();
+    if clip.w <= 0.0 {
+        return None;
+    }
+    let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+    Some(egui::pos2(
+        rect.left() + rect.width() * ((x as f32 + 1.0) / 2.0),
+        rect.top() + rect.height() * ((1.0 - y as f32) / 2.0),
+    ))
 }
 
 impl Viewport {
@@ -54,6 +93,7 @@ impl Viewport {
             target: None,
             png_requested: false,
             readback: None,
+            dragging_target: false,
         }
     }
 
@@ -68,9 +108,7 @@ impl Viewport {
         let pending = self.readback.as_ref()?;
         // Native: lets wgpu run the map callback; on the web the browser does.
         let _ = render_state.device.poll(wgpu::PollType::Poll);
-        let Some(result) = pending.finish() else {
-            return None;
-        };
+        let result = pending.finish()?;
         let (width, height) = (pending.width, pending.height);
         self.readback = None;
         Some(result.map_err(|e| e.to_string()).and_then(|rgba| {
@@ -87,10 +125,35 @@ impl Viewport {
         scene: &Scene,
         library: &MeshLibrary,
         control: &mut CameraControl,
+        target: Option<&mut nalgebra::Point3<f64>>,
     ) {
         let size = ui.available_size();
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
-        if response.dragged_by(egui::PointerButton::Primary) {
+        let aspect = f64::from(rect.width().max(1.0)) / f64::from(rect.height().max(1.0));
+        if let Some(point) = target {
+            let camera = camera_for(scene, control, aspect);
+            if response.drag_started_by(egui::PointerButton::Primary) {
+                let press = ui.input(|i| i.pointer.press_origin());
+                self.dragging_target = matches!(
+                    (press, project(&camera, aspect, rect, point)),
+                    (Some(p), Some(t)) if p.distance(t) <= GRAB_RADIUS
+                );
+            }
+            if self.dragging_target && response.dragged_by(egui::PointerButton::Primary) {
+                // Move in the plane through the target facing the camera, one pixel per pixel.
+                let (right, up) = view_plane(&camera);
+                let depth = (*point - camera.eye()).dot(&(camera.target - camera.eye()).normalize()).max(1e-6);
+                let scale = 2.0 * depth * (camera.fov_y / 2.0).tan() / f64::from(rect.height().max(1.0));
+                let d = response.drag_delta();
+                *point += (right * f64::from(d.x) - up * f64::from(d.y)) * scale;
+            }
+        }
+        if response.drag_stopped() {
+            self.dragging_target = false;
+        }
+        if self.dragging_target {
+            // The target drag owns the pointer.
+        } else if response.dragged_by(egui::PointerButton::Primary) {
             let d = response.drag_delta();
             control.yaw -= f64::from(d.x) * 0.01;
             control.pitch = (control.pitch + f64::from(d.y) * 0.01).clamp(-1.5, 1.5);
@@ -101,9 +164,18 @@ impl Viewport {
             control.pan.1 += f64::from(d.y) / f64::from(rect.height().max(1.0));
         }
         if response.hovered() {
-            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            let (scroll, pinch, touch) = ui.input(|i| (i.smooth_scroll_delta.y, i.zoom_delta(), i.multi_touch()));
             if scroll != 0.0 {
                 control.zoom = (control.zoom * (-f64::from(scroll) * 0.002).exp()).clamp(0.05, 20.0);
+            }
+            // Pinch (and ctrl+scroll) zooms; two fingers moving together pan.
+            if pinch != 1.0 && pinch > 0.0 {
+                control.zoom = (control.zoom / f64::from(pinch)).clamp(0.05, 20.0);
+            }
+            if let Some(touch) = touch {
+                let d = touch.translation_delta;
+                control.pan.0 -= f64::from(d.x) / f64::from(rect.width().max(1.0));
+                control.pan.1 += f64::from(d.y) / f64::from(rect.height().max(1.0));
             }
         }
         if response.double_clicked() {
@@ -142,16 +214,7 @@ impl Viewport {
         }
         let Some((target, texture)) = &self.target else { return };
         let aspect = f64::from(width) / f64::from(height);
-        let mut camera = if scene.frame_points.is_empty() {
-            OrbitCamera::framing(&scene.bounds.0, &scene.bounds.1, aspect, control.yaw, control.pitch)
-        } else {
-            OrbitCamera::framing_points(&scene.frame_points, aspect, control.yaw, control.pitch)
-        };
-        let eye_dir = (camera.eye() - camera.target).normalize();
-        let right = nalgebra::Vector3::z().cross(&eye_dir).try_normalize(1e-12).unwrap_or_else(nalgebra::Vector3::x);
-        let up = eye_dir.cross(&right);
-        camera.target += (right * control.pan.0 + up * control.pan.1) * camera.distance;
-        camera.distance *= control.zoom;
+        let camera = camera_for(scene, control, aspect);
         let frame = self.renderer.prepare(device, &render_state.queue, scene, library, &camera, aspect);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
         self.renderer.encode_pass(&mut encoder, target, &frame);

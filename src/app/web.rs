@@ -148,3 +148,51 @@ pub fn jaclab_set(json: &str) -> Result<(), JsValue> {
         app.set_json(json).map_err(|e| JsValue::from_str(&e))
     })
 }
+
+/// Clicks the page element `id` (the hidden file and folder inputs of `index.html`); the
+/// browser allows it because the user's click on the egui button happened just before.
+pub fn click_element(id: &str) {
+    if let Some(element) = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id(id))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
+    {
+        element.click();
+    }
+}
+
+/// Files from the page (file input, folder input or a drop): `manifest` is a JSON array of
+/// `[path, length]` pairs and `data` their bytes one after another. Opens the URDF among them;
+/// an error (also shown in the app) leaves the robot as it was.
+#[wasm_bindgen]
+pub fn jaclab_open_files(name: &str, manifest: &str, data: &[u8]) -> Result<(), JsValue> {
+    let files = (|| -> Result<crate::robots::files::FileSet, String> {
+        let entries: Vec<(String, usize)> =
+            serde_json::from_str(manifest).map_err(|e| format!("bad file list: {e}"))?;
+        let mut files = crate::robots::files::FileSet::new(name);
+        let mut at = 0usize;
+        for (path, length) in entries {
+            let bytes = data.get(at..at.saturating_add(length)).ok_or("the file list does not match the bytes")?;
+            at += length;
+            files.add(&path, bytes.to_vec()).map_err(|e| e.to_string())?;
+        }
+        Ok(files)
+    })();
+    RUNNER.with(|r| {
+        let borrowed = r.borrow();
+        let runner = borrowed.as_ref().ok_or_else(|| JsValue::from_str("Jacobian Lab is not running"))?;
+        let mut app = runner.app_mut::<JaclabApp>().ok_or_else(|| JsValue::from_str("Jacobian Lab is busy"))?;
+        let result = match files {
+            Ok(files) => app.open_files(files),
+            Err(e) => {
+                let message = format!("could not open '{name}': {e}");
+                app.error = Some(message.clone());
+                Err(message)
+            }
+        };
+        if let Some(ctx) = &app.ctx {
+            ctx.request_repaint();
+        }
+        result.map_err(|e| JsValue::from_str(&e))
+    })
+}

@@ -125,6 +125,8 @@ pub struct SceneOptions {
     pub highlight_column: Option<usize>,
     /// Rank tolerance for the ellipsoids (see `kinematics::ellipsoid`).
     pub rank_tolerance: f64,
+    /// A resolved-rate target point (base frame), drawn as a ball joined to the tool origin.
+    pub target: Option<Point3<f64>>,
 }
 
 impl Default for SceneOptions {
@@ -135,6 +137,7 @@ impl Default for SceneOptions {
             highlight_joints: Vec::new(),
             highlight_column: None,
             rank_tolerance: crate::kinematics::DEFAULT_RANK_TOLERANCE,
+            target: None,
         }
     }
 }
@@ -544,6 +547,15 @@ pub fn build_scene(
     let (points, box_bounds) = bounds(&b.scene, library, &key_points);
     b.scene.frame_points = points;
     b.scene.bounds = box_bounds;
+    // After framing, so dragging the target never moves the camera under the pointer.
+    if let Some(target) = options.target
+        && target.iter().all(|x| x.is_finite())
+    {
+        let tool = Point3::from(base_from_tool.translation.vector);
+        let color = srgb(255, 87, 34, 1.0);
+        b.item(MeshKey::Sphere, sphere_at(&target, 0.025 * size), color, NO_GLOW);
+        b.cylinder(&tool, &target, 0.003 * size, color, NO_GLOW);
+    }
     grid(&mut b.scene, size);
     Ok(b.scene)
 }
