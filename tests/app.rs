@@ -1,15 +1,26 @@
 //! The app, driven like a user would (egui_kittest on a wgpu device): sliders found by role and
-//! label, buttons by label, read-outs by their text.
+//! label, buttons by label, read-outs by their text; and snapshots of a few whole screens
+//! (`tests/snapshots/app_*.png`, compared by the one helper in tests/common/snapshot.rs).
 #![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 use eframe::egui;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use jaclab::app::JaclabApp;
 
+mod common;
+
 fn harness() -> Harness<'static, JaclabApp> {
-    Harness::builder().with_size(egui::vec2(1500.0, 950.0)).wgpu().build_eframe(|cc| JaclabApp::new(cc).unwrap())
+    harness_sized(1500.0, 950.0)
+}
+
+/// The app in a window of `width` × `height` points, its 3-D view without MSAA.
+fn harness_sized(width: f32, height: f32) -> Harness<'static, JaclabApp> {
+    Harness::builder()
+        .with_size(egui::vec2(width, height))
+        .wgpu()
+        .build_eframe(|cc| JaclabApp::with_samples(cc, 1).unwrap())
 }
 
 fn cell(h: &Harness<'_, JaclabApp>, r: usize, c: usize) -> String {
@@ -96,4 +107,106 @@ fn resolved_rate_moves_the_tool_along_the_desired_direction() {
     assert!(moved.y.abs() < 0.1 * moved.x && moved.z.abs() < 0.1 * moved.x, "mostly along x: {moved}");
     assert!(h.state().rate().history.len() >= 20);
     assert!(h.query_by_label_contains("peak").is_some());
+}
+
+#[test]
+fn the_side_by_side_view_shows_the_three_jacobians_and_their_relation() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("side by side: spatial, body and geometric, with Ad(g)").click();
+    h.run();
+    assert!(h.query_by_label_contains("Jacobians side by side").is_some());
+    for what in ["base axes, base origin", "tool axes, tool origin", "base axes, tool origin"] {
+        assert!(h.query_all_by_label_contains(what).next().is_some(), "{what}");
+    }
+    // The residual of Jˢ = Ad(g) Jᵇ is shown and is at rounding level.
+    let text = h
+        .query_by_label_contains("with Ad(g) = [R  [p]×R; 0  R]")
+        .unwrap()
+        .accesskit_node()
+        .value()
+        .unwrap_or_default();
+    let residual: f64 = text.rsplit(' ').next().unwrap().parse().unwrap_or_else(|e| panic!("{e}: {text:?}"));
+    assert!(residual < 1e-12, "{text}");
+}
+
+#[test]
+fn dragging_the_target_ball_moves_the_arm_after_it() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("follow a target (drag the orange ball in the view)").click();
+    h.run();
+    let start = h.state().rate().target.unwrap();
+    let at = h.state().target_on_screen().expect("the target ball is drawn");
+    h.hover_at(at);
+    h.step();
+    h.drag_at(at);
+    h.step();
+    for k in 1..=8 {
+        h.hover_at(at + egui::vec2(-5.0 * k as f32, 4.0 * k as f32));
+        h.step();
+    }
+    h.drop_at(at + egui::vec2(-40.0, 32.0));
+    h.step();
+    let target = h.state().rate().target.unwrap();
+    let moved = (target - start).norm();
+    assert!(moved > 0.01, "the drag moved the target by {moved} m");
+    for _ in 0..300 {
+        if !h.state().rate_active() {
+            break;
+        }
+        h.step();
+    }
+    let chain = jaclab::robots::builtin::find("puma560").unwrap().chain(&[]).unwrap();
+    let tool = chain.base_from_tool(&h.state().state().q).unwrap().translation.vector;
+    assert!((tool - target.coords).norm() < 1e-3, "the tool followed: {}", (tool - target.coords).norm());
+}
+
+#[test]
+fn exports_write_the_cli_text_and_the_view_png() {
+    let dir = std::env::temp_dir().join(format!("jaclab-app-exports-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Tall enough that the export buttons at the bottom of the right panel are on screen.
+    let mut h = harness_sized(1500.0, 1400.0);
+    h.run();
+    h.state_mut().set_export_dir(dir.to_str().unwrap());
+    h.get_by_label("Jacobian CSV").click();
+    h.run();
+    h.get_by_label("view PNG").click();
+    for _ in 0..20 {
+        h.step();
+    }
+    let listing: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let csv = std::fs::read_to_string(dir.join("jaclab-puma560-geometric.csv"))
+        .unwrap_or_else(|e| panic!("{e}: {listing:?}"));
+    assert!(csv.starts_with("row,q1,q2,q3,q4,q5,q6\nvx,"), "{csv}");
+    let png = std::fs::read(dir.join("jaclab-puma560.png")).unwrap();
+    let info = png::Decoder::new(std::io::Cursor::new(&png)).read_info().unwrap().info().clone();
+    assert!(info.width > 300 && info.height > 300, "{}×{}", info.width, info.height);
+    assert!(h.query_by_label_contains("saved").is_some());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Renders the whole window and compares it with `tests/snapshots/NAME.png`.
+fn screen_snapshot(h: &mut Harness<'_, JaclabApp>, name: &str) {
+    let image = h.render().unwrap();
+    let (width, height) = (image.width(), image.height());
+    let image = jaclab::render::RenderedImage { width, height, rgba: image.into_raw(), missing_meshes: Vec::new() };
+    let dir = common::snapshot::snapshot_dir();
+    common::snapshot::check_snapshot(&dir, name, &image, common::snapshot::updating()).unwrap();
+}
+
+#[test]
+fn screens_match_their_snapshots() {
+    let mut h = harness_sized(1280.0, 800.0);
+    h.run();
+    screen_snapshot(&mut h, "app_home");
+    h.get_by_label("wrist").click();
+    h.run();
+    screen_snapshot(&mut h, "app_wrist_singularity");
+    h.state_mut().set_json(r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, -1.4, 0.2], "kind": "body"}"#).unwrap();
+    h.run();
+    h.get_by_label("side by side: spatial, body and geometric, with Ad(g)").click();
+    h.run();
+    screen_snapshot(&mut h, "app_side_by_side");
 }

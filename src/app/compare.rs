@@ -1,6 +1,6 @@
 //! The side-by-side view: the spatial Jˢ, the body Jᵇ and the geometric J (base axes, tool
 //! origin) of the same pose, with the two relations that tie them and how exactly they hold
-//! here: `Jˢ = Ad(g) Jᵇ` and `J = [I −p̂; 0 I] Jˢ` (moving the reference point from the base
+//! here: `Jˢ = Ad(g) Jᵇ` and `J = [I −[p]×; 0 I] Jˢ` (moving the reference point from the base
 //! origin to the tool origin `p`).
 
 use eframe::egui;
@@ -25,7 +25,7 @@ pub struct Comparison {
     pub adjoint: Matrix6<f64>,
     /// `max |Jˢ − Ad(g) Jᵇ|`.
     pub adjoint_residual: f64,
-    /// `max |J − [I −p̂; 0 I] Jˢ|`.
+    /// `max |J − [I −[p]×; 0 I] Jˢ|`.
     pub shift_residual: f64,
 }
 
@@ -97,7 +97,16 @@ impl JaclabApp {
         let comparison = Comparison::new(&self.robot.chain, &self.state.q);
         let names = self.robot.chain.dof_names();
         let rows = crate::kinematics::jacobian::TWIST_ROWS;
-        egui::Window::new("Jacobians side by side").open(&mut open).default_width(900.0).show(ctx, |ui| {
+        // A matrix's width: its row labels, then per joint the wider of name and number.
+        let matrix_width = 40.0 + names.iter().map(|n| (n.chars().count() as f32 * 6.5).max(60.0) + 8.0).sum::<f32>();
+        let window = egui::Window::new("Jacobians side by side")
+            .open(&mut open)
+            .default_width((3.0 * (matrix_width + 16.0)).min(ctx.content_rect().width() * 0.95))
+            .default_height(ctx.content_rect().height() * 0.8)
+            .max_height(ctx.content_rect().height() * 0.9)
+            .max_width(ctx.content_rect().width() * 0.95)
+            .vscroll(true);
+        window.show(ctx, |ui| {
             let c = match comparison {
                 Ok(c) => c,
                 Err(e) => {
@@ -106,49 +115,45 @@ impl JaclabApp {
                 }
             };
             ui.label("rows [v; ω], linear first; columns are joints");
-            egui::ScrollArea::horizontal().show(ui, |ui| {
-                ui.horizontal_top(|ui| {
-                    for (id, m, job, what) in [
-                        (
-                            "spatial",
-                            &c.spatial,
-                            math(ui, &[("J", false), ("s", true), (" spatial", false)]),
-                            "base axes, base origin",
-                        ),
-                        (
-                            "body",
-                            &c.body,
-                            math(ui, &[("J", false), ("b", true), (" body", false)]),
-                            "tool axes, tool origin",
-                        ),
-                        (
-                            "geometric",
-                            &c.geometric,
-                            math(ui, &[("J geometric (Spong)", false)]),
-                            "base axes, tool origin",
-                        ),
-                    ] {
-                        ui.vertical(|ui| {
-                            ui.label(job);
-                            ui.label(what);
-                            matrix_grid(ui, id, m, &rows, &names);
-                        });
-                        ui.separator();
-                    }
-                });
-            });
-            ui.separator();
             let p = c.base_from_tool.translation.vector;
             ui.label(format!("g = base_from_tool, tool origin p = ({:.4}, {:.4}, {:.4}) m", p.x, p.y, p.z));
             let relation = math(ui, &[("J", false), ("s", true), (" = Ad(g) J", false), ("b", true)]);
             ui.horizontal(|ui| {
                 ui.label(relation);
-                ui.label(format!("with Ad(g) = [R  p̂R; 0  R]: largest difference {:.1e}", c.adjoint_residual));
+                ui.label(format!("with Ad(g) = [R  [p]×R; 0  R]: largest difference {:.1e}", c.adjoint_residual));
             });
             ui.horizontal(|ui| {
-                ui.label(math(ui, &[("J = [I  −p̂; 0  I] J", false), ("s", true)]));
+                ui.label(math(ui, &[("J = [I  −[p]×; 0  I] J", false), ("s", true)]));
                 ui.label(format!("(reference point moved to the tool): largest difference {:.1e}", c.shift_residual));
             });
+            ui.separator();
+            let panels = [
+                (
+                    "spatial",
+                    &c.spatial,
+                    math(ui, &[("J", false), ("s", true), (" spatial", false)]),
+                    "base axes, base origin",
+                ),
+                ("body", &c.body, math(ui, &[("J", false), ("b", true), (" body", false)]), "tool axes, tool origin"),
+                ("geometric", &c.geometric, math(ui, &[("J geometric (Spong)", false)]), "base axes, tool origin"),
+            ];
+            // Side by side where the window is wide enough, two or one per row where it is not
+            // (egui cannot wrap a group it has not measured, so the width is estimated).
+            let per_row = ((ui.available_width() / (matrix_width + 16.0)) as usize).clamp(1, 3);
+            let mut panels = panels.into_iter().peekable();
+            while panels.peek().is_some() {
+                ui.horizontal_top(|ui| {
+                    for (id, m, job, what) in panels.by_ref().take(per_row) {
+                        ui.vertical(|ui| {
+                            ui.label(job);
+                            ui.label(what);
+                            matrix_grid(ui, id, m, &rows, &names);
+                        });
+                        ui.add_space(16.0);
+                    }
+                });
+            }
+            ui.separator();
             ui.collapsing("Ad(g)", |ui| {
                 let ad = Jacobian::from_column_slice(c.adjoint.as_slice());
                 let columns: Vec<String> = rows.iter().map(|r| (*r).to_owned()).collect();

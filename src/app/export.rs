@@ -181,8 +181,8 @@ impl JaclabApp {
         });
         #[cfg(not(target_arch = "wasm32"))]
         ui.horizontal(|ui| {
-            ui.label("save into");
-            ui.add(egui::TextEdit::singleline(&mut self.export_dir).desired_width(160.0));
+            let label = ui.label("save into");
+            ui.add(egui::TextEdit::singleline(&mut self.export_dir).desired_width(160.0)).labelled_by(label.id);
         });
         if let Some(notice) = &self.notice {
             ui.label(egui::RichText::new(notice).small());

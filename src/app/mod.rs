@@ -143,10 +143,16 @@ fn home_pose(name: &str, dofs: usize) -> Vec<f64> {
 impl JaclabApp {
     /// The app at its start-up state (PUMA 560 at home), on eframe's GPU.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Result<Self, RobotError> {
+        Self::with_samples(cc, viewport::ON_SCREEN_SAMPLES)
+    }
+
+    /// [`JaclabApp::new`] with the 3-D view drawn at `samples` (1 or 4) per pixel; screen
+    /// snapshots use 1, so they are deterministic.
+    pub fn with_samples(cc: &eframe::CreationContext<'_>, samples: u32) -> Result<Self, RobotError> {
         let mut app = Self::headless()?;
         app.ctx = Some(cc.egui_ctx.clone());
         if let Some(render_state) = cc.wgpu_render_state.as_ref() {
-            app.viewport = Some(Viewport::new(render_state));
+            app.viewport = Some(Viewport::new(render_state, samples));
             app.backend = match render_state.adapter.get_info().backend {
                 crate::render::wgpu::Backend::BrowserWebGpu => "webgpu".to_owned(),
                 crate::render::wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "webgl2".to_owned(),
@@ -190,6 +196,16 @@ impl JaclabApp {
             drawn: false,
             ctx: None,
         })
+    }
+
+    /// Where the resolved-rate target ball was drawn in the last frame (egui points).
+    pub fn target_on_screen(&self) -> Option<egui::Pos2> {
+        self.viewport.as_ref().and_then(|v| v.target_on_screen)
+    }
+
+    /// The folder native exports are written into.
+    pub fn set_export_dir(&mut self, dir: &str) {
+        self.export_dir = dir.to_owned();
     }
 
     /// What is shown.

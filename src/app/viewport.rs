@@ -12,8 +12,8 @@ use crate::render::scene::{MeshLibrary, Scene};
 use crate::render::target::{OffscreenTarget, PendingReadback};
 use crate::render::wgpu;
 
-/// Multisampling on screen (snapshot images use none).
-const ON_SCREEN_SAMPLES: u32 = 4;
+/// Multisampling on screen (screen snapshots use none: [`super::JaclabApp::with_samples`]).
+pub const ON_SCREEN_SAMPLES: u32 = 4;
 
 /// Where the user has moved the camera relative to the automatic framing.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,6 +38,7 @@ impl Default for CameraControl {
 pub struct Viewport {
     renderer: SceneRenderer,
     format: wgpu::TextureFormat,
+    samples: u32,
     target: Option<(OffscreenTarget, egui::TextureId)>,
     /// A PNG of the next drawn frame was asked for.
     png_requested: bool,
@@ -45,6 +46,8 @@ pub struct Viewport {
     readback: Option<PendingReadback>,
     /// The current primary drag moves the resolved-rate target, not the camera.
     dragging_target: bool,
+    /// Where the target ball was drawn last frame (points), for tests and hit-testing.
+    pub target_on_screen: Option<egui::Pos2>,
 }
 
 /// How close (points) to the target ball a drag must start to grab it.
@@ -84,16 +87,18 @@ fn project(camera: &OrbitCamera, aspect: f64, rect: egui::Rect, point: &nalgebra
 }
 
 impl Viewport {
-    /// Pipelines on eframe's device.
-    pub fn new(render_state: &RenderState) -> Self {
+    /// Pipelines on eframe's device, drawing with `samples` (1 or 4) per pixel.
+    pub fn new(render_state: &RenderState, samples: u32) -> Self {
         let format = OffscreenTarget::display_format(&render_state.adapter);
         Self {
-            renderer: SceneRenderer::new(&render_state.device, format, ON_SCREEN_SAMPLES),
+            renderer: SceneRenderer::new(&render_state.device, format, samples),
             format,
+            samples,
             target: None,
             png_requested: false,
             readback: None,
             dragging_target: false,
+            target_on_screen: None,
         }
     }
 
@@ -130,6 +135,7 @@ impl Viewport {
         let size = ui.available_size();
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         let aspect = f64::from(rect.width().max(1.0)) / f64::from(rect.height().max(1.0));
+        let drawn_target = target.as_deref().copied();
         if let Some(point) = target {
             let camera = camera_for(scene, control, aspect);
             if response.drag_started_by(egui::PointerButton::Primary) {
@@ -187,7 +193,7 @@ impl Viewport {
         let device = &render_state.device;
         let resize = self.target.as_ref().is_none_or(|(t, _)| t.width != width || t.height != height);
         if resize {
-            let Ok(target) = OffscreenTarget::with_format(device, width, height, ON_SCREEN_SAMPLES, self.format) else {
+            let Ok(target) = OffscreenTarget::with_format(device, width, height, self.samples, self.format) else {
                 ui.painter().text(
                     rect.center(),
                     egui::Align2::CENTER_CENTER,
@@ -215,6 +221,7 @@ impl Viewport {
         let Some((target, texture)) = &self.target else { return };
         let aspect = f64::from(width) / f64::from(height);
         let camera = camera_for(scene, control, aspect);
+        self.target_on_screen = drawn_target.and_then(|t| project(&camera, aspect, rect, &t));
         let frame = self.renderer.prepare(device, &render_state.queue, scene, library, &camera, aspect);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
         self.renderer.encode_pass(&mut encoder, target, &frame);

@@ -2,6 +2,8 @@
 //! finite-difference Jacobians computed from forward kinematics alone.
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
+pub mod snapshot;
+
 use jaclab::kinematics::analytical::euler_angles;
 use jaclab::kinematics::{Chain, EulerConvention, Jacobian, Transform};
 use jaclab::robots::builtin::{self, BUILTINS};
