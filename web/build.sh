@@ -24,9 +24,12 @@ mkdir -p web/dist
 wasm-bindgen --target web --no-typescript --out-dir web/dist \
   target/wasm32-unknown-unknown/web/jaclab.wasm
 # Size: binaryen's optimiser (npm binaryen@132; Debian's older binaryen breaks the externref table).
-web/node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
-  --enable-reference-types --enable-sign-ext --enable-mutable-globals \
-  web/dist/jaclab_bg.wasm -o web/dist/jaclab_bg.wasm
+# It takes minutes; JACLAB_WASM_OPT=0 skips it for quick local rebuilds (a larger bundle).
+if [ "${JACLAB_WASM_OPT:-1}" != "0" ]; then
+  web/node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
+    --enable-reference-types --enable-sign-ext --enable-mutable-globals \
+    web/dist/jaclab_bg.wasm -o web/dist/jaclab_bg.wasm
+fi
 cp web/index.html web/dist/index.html
 ls -l web/dist
 echo "gzipped wasm: $(gzip -9 -c web/dist/jaclab_bg.wasm | wc -c) bytes"

@@ -38,6 +38,21 @@ impl TextExport {
     pub const ALL: [TextExport; 4] =
         [TextExport::JacobianJson, TextExport::JacobianCsv, TextExport::JacobianLatex, TextExport::AnalysisJson];
 
+    /// The name in `window.jaclab.export(name)`: `json`, `csv`, `latex`, `analysis`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TextExport::JacobianJson => "json",
+            TextExport::JacobianCsv => "csv",
+            TextExport::JacobianLatex => "latex",
+            TextExport::AnalysisJson => "analysis",
+        }
+    }
+
+    /// The export called `name` ([`TextExport::name`]).
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|e| e.name() == name)
+    }
+
     /// The button label.
     pub fn label(self) -> &'static str {
         match self {
@@ -109,6 +124,24 @@ impl JaclabApp {
         {
             fragment
         }
+    }
+
+    /// Exports `what` (`png` or a [`TextExport::name`]) as the buttons do: a PNG is taken from
+    /// the next frame drawn, text is delivered at once.
+    pub fn request_export(&mut self, what: &str) -> Result<(), String> {
+        if what == "png" {
+            let viewport = self.viewport.as_mut().ok_or("there is no 3-D view to export")?;
+            viewport.request_png();
+            if let Some(ctx) = &self.ctx {
+                ctx.request_repaint();
+            }
+            return Ok(());
+        }
+        let kind = TextExport::from_name(what)
+            .ok_or_else(|| format!("unknown export '{what}' (png, json, csv, latex, analysis)"))?;
+        let file = self.export_text(kind)?;
+        self.deliver(file);
+        Ok(())
     }
 
     /// Hands a file to the user: a download on the web, a file in the export folder natively.

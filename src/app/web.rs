@@ -19,7 +19,18 @@ fn body() -> Option<web_sys::HtmlElement> {
 /// Sets `document.body.dataset.status`.
 pub fn set_status(status: &str) {
     if let Some(body) = body() {
+        if body.dataset().get("status").as_deref() != Some(status) {
+            mark(&format!("jaclab:{status}"));
+        }
         let _ = body.dataset().set("status", status);
+    }
+}
+
+/// A `performance.mark` (start-up phases show in the browser's profiler and in the browser
+/// tests' timing line).
+pub fn mark(name: &str) {
+    if let Some(performance) = web_sys::window().and_then(|w| w.performance()) {
+        let _ = performance.mark(name);
     }
 }
 
@@ -104,7 +115,9 @@ pub fn start() {
                 canvas,
                 eframe::WebOptions::default(),
                 Box::new(|cc| {
+                    mark("jaclab:gpu-ready");
                     let mut app = JaclabApp::new(cc)?;
+                    mark("jaclab:app-created");
                     app.apply_hash(&read_hash());
                     Ok(Box::new(app))
                 }),
@@ -141,12 +154,7 @@ pub fn jaclab_state() -> String {
 /// `window.jaclab.set({robot, q, kind})`: changes what is shown.
 #[wasm_bindgen]
 pub fn jaclab_set(json: &str) -> Result<(), JsValue> {
-    RUNNER.with(|r| {
-        let borrowed = r.borrow();
-        let runner = borrowed.as_ref().ok_or_else(|| JsValue::from_str("Jacobian Lab is not running"))?;
-        let mut app = runner.app_mut::<JaclabApp>().ok_or_else(|| JsValue::from_str("Jacobian Lab is busy"))?;
-        app.set_json(json).map_err(|e| JsValue::from_str(&e))
-    })
+    with_app(|app| app.set_json(json))
 }
 
 /// Clicks the page element `id` (the hidden file and folder inputs of `index.html`); the
@@ -178,10 +186,7 @@ pub fn jaclab_open_files(name: &str, manifest: &str, data: &[u8]) -> Result<(), 
         }
         Ok(files)
     })();
-    RUNNER.with(|r| {
-        let borrowed = r.borrow();
-        let runner = borrowed.as_ref().ok_or_else(|| JsValue::from_str("Jacobian Lab is not running"))?;
-        let mut app = runner.app_mut::<JaclabApp>().ok_or_else(|| JsValue::from_str("Jacobian Lab is busy"))?;
+    with_app(|app| {
         let result = match files {
             Ok(files) => app.open_files(files),
             Err(e) => {
@@ -193,6 +198,34 @@ pub fn jaclab_open_files(name: &str, manifest: &str, data: &[u8]) -> Result<(), 
         if let Some(ctx) = &app.ctx {
             ctx.request_repaint();
         }
-        result.map_err(|e| JsValue::from_str(&e))
+        result
     })
+}
+
+/// Runs `f` on the running app (`Err` when it is not running or is busy drawing).
+fn with_app<T>(f: impl FnOnce(&mut JaclabApp) -> Result<T, String>) -> Result<T, JsValue> {
+    RUNNER.with(|r| {
+        let borrowed = r.borrow();
+        let runner = borrowed.as_ref().ok_or_else(|| JsValue::from_str("Jacobian Lab is not running"))?;
+        let mut app = runner.app_mut::<JaclabApp>().ok_or_else(|| JsValue::from_str("Jacobian Lab is busy"))?;
+        f(&mut app).map_err(|e| JsValue::from_str(&e))
+    })
+}
+
+/// `window.jaclab.export(what)`: the text of an export (`json`, `csv`, `latex`, `analysis`)
+/// for what is shown, the same as the downloaded file.
+#[wasm_bindgen]
+pub fn jaclab_export(what: &str) -> Result<String, JsValue> {
+    with_app(|app| {
+        let kind = super::TextExport::from_name(what)
+            .ok_or_else(|| format!("unknown export '{what}' (json, csv, latex, analysis)"))?;
+        let file = app.export_text(kind)?;
+        String::from_utf8(file.bytes).map_err(|e| e.to_string())
+    })
+}
+
+/// `window.jaclab.download(what)`: what the export buttons do (`png` or a text export).
+#[wasm_bindgen]
+pub fn jaclab_download(what: &str) -> Result<(), JsValue> {
+    with_app(|app| app.request_export(what))
 }
