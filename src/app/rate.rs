@@ -32,6 +32,9 @@ pub struct RateControl {
     pub target: Option<Point3<f64>>,
     /// Target mode: the gain `k` (1/s).
     pub gain: f64,
+    /// Target mode: the target where the tool stopped getting closer (out of reach, or at a
+    /// singularity); motion (and repainting) waits until the target moves.
+    pub stalled_at: Option<Point3<f64>>,
 }
 
 impl Default for RateControl {
@@ -45,6 +48,7 @@ impl Default for RateControl {
             limited: false,
             target: None,
             gain: 2.0,
+            stalled_at: None,
         }
     }
 }
@@ -57,6 +61,8 @@ pub(super) const MAX_STEP: f64 = 0.05;
 pub const MAX_TARGET_SPEED: f64 = 0.25;
 /// Target mode: closer than this (m) the target counts as reached and motion stops.
 pub const TARGET_REACHED: f64 = 1e-4;
+/// Target mode: a step that brings the tool less than this much closer (m) counts as stalled.
+pub const TARGET_STALLED: f64 = 1e-7;
 
 /// Slider labels of the desired twist.
 const TWIST_LABELS: [&str; 6] = ["vx (m/s)", "vy (m/s)", "vz (m/s)", "wx (rad/s)", "wy (rad/s)", "wz (rad/s)"];
@@ -75,7 +81,10 @@ impl JaclabApp {
     /// Whether resolved-rate motion should advance this frame.
     pub fn rate_active(&self) -> bool {
         match self.rate.target {
-            Some(target) => self.target_error(&target).is_some_and(|e| e.norm() > TARGET_REACHED),
+            Some(target) => {
+                self.rate.stalled_at != Some(target)
+                    && self.target_error(&target).is_some_and(|e| e.norm() > TARGET_REACHED)
+            }
             None => self.rate.running,
         }
     }
@@ -116,7 +125,14 @@ impl JaclabApp {
                 *value = clamped;
             }
         }
+        let before = self.rate.target.and_then(|t| self.target_error(&t)).map(|e| e.norm());
         self.state.q = next;
+        let after = self.rate.target.and_then(|t| self.target_error(&t)).map(|e| e.norm());
+        if let (Some(before), Some(after)) = (before, after)
+            && after > before - TARGET_STALLED
+        {
+            self.rate.stalled_at = self.rate.target;
+        }
         self.rate.history.push_back(qd.norm());
         while self.rate.history.len() > HISTORY {
             self.rate.history.pop_front();
@@ -143,6 +159,12 @@ impl JaclabApp {
             ui.add(egui::Slider::new(&mut self.rate.gain, 0.2..=10.0).logarithmic(true).text("gain k (1/s)"));
             if let Some(error) = self.rate.target.and_then(|t| self.target_error(&t)) {
                 ui.label(format!("distance to target {:.4} m", error.norm()));
+            }
+            if self.rate.stalled_at.is_some() && self.rate.stalled_at == self.rate.target {
+                ui.colored_label(
+                    ui.visuals().warn_fg_color,
+                    "the tool stopped getting closer: out of reach or at a singularity",
+                );
             }
         } else {
             ui.label("joint rates from a desired tool twist [v; ω] (base axes, tool origin)");
@@ -232,5 +254,26 @@ mod tests {
             let peak = app.rate.history.iter().copied().fold(0.0, f64::max);
             assert!(peak > 0.0 && peak.is_finite());
         }
+    }
+
+    #[test]
+    fn an_unreachable_target_stalls_and_stops_the_motion() {
+        let mut app = JaclabApp::headless().unwrap();
+        app.load_robot("planar2r");
+        app.rate.damped = true;
+        // Three metres out: beyond the 2 m reach of the arm.
+        app.set_rate_target(Some(Point3::new(3.0, 0.5, 0.0)));
+        let mut steps = 0;
+        while app.rate_active() && steps < 2000 {
+            app.rate_step(0.02).unwrap();
+            steps += 1;
+        }
+        assert!(!app.rate_active(), "motion stops (no endless repaint) after {steps} steps");
+        assert_eq!(app.rate.stalled_at, app.rate.target);
+        let tool = app.robot.chain.base_from_tool(&app.state.q).unwrap().translation.vector;
+        assert!((tool.norm() - 2.0).abs() < 1e-2, "the arm stretched towards it: |p| = {}", tool.norm());
+        // Moving the target starts it again.
+        app.set_rate_target(Some(Point3::new(1.0, 0.5, 0.0)));
+        assert!(app.rate_active());
     }
 }
