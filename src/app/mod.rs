@@ -552,6 +552,10 @@ impl JaclabApp {
 
 impl eframe::App for JaclabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        #[cfg(target_arch = "wasm32")]
+        if !self.drawn {
+            web::mark("jaclab:first-ui");
+        }
         self.poll_png(frame);
         #[cfg(not(target_arch = "wasm32"))]
         self.open_dropped(ui.ctx());
@@ -598,6 +602,10 @@ impl eframe::App for JaclabApp {
                 ..Default::default()
             };
             let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);
+            #[cfg(target_arch = "wasm32")]
+            if !self.drawn {
+                web::mark("jaclab:scene-built");
+            }
             match (scene, self.viewport.as_mut(), frame.wgpu_render_state()) {
                 (Ok(scene), Some(viewport), Some(render_state)) => {
                     viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, self.rate.target.as_mut());
