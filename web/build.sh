@@ -27,7 +27,7 @@ wasm-bindgen --target web --no-typescript --out-dir web/dist \
 # It takes minutes; JACLAB_WASM_OPT=0 skips it for quick local rebuilds (a larger bundle).
 if [ "${JACLAB_WASM_OPT:-1}" != "0" ]; then
   web/node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
-    --enable-reference-types --enable-sign-ext --enable-mutable-globals \
+    --enable-reference-types --enable-sign-ext --enable-mutable-globals --enable-simd \
     web/dist/jaclab_bg.wasm -o web/dist/jaclab_bg.wasm
 fi
 cp web/index.html web/dist/index.html
