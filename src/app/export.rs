@@ -64,7 +64,7 @@ impl TextExport {
     }
 }
 
-/// Keeps file names to letters, digits, `-`, `_` and `.`.
+/// Keeps file names to letters, digits, `-` and `_` (anything else becomes `_`).
 fn file_stem(text: &str) -> String {
     let stem: String =
         text.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();

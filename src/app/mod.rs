@@ -215,7 +215,8 @@ impl JaclabApp {
 
     /// What is shown, as the JSON object of `window.jaclab.state()`: `robot`, `q`, `kind`,
     /// `rows`, `jacobian` (rows of n numbers), `singular_values`, `manipulability`, `singular`,
-    /// `backend`, plus `analysis_rows` (the rows the singularity read-outs use).
+    /// `backend`, plus `analysis_rows` (the rows the singularity read-outs use) and
+    /// `missing_meshes` (mesh URIs of the URDF that were not found).
     pub fn state_json(&self) -> String {
         let jacobian = self.jacobian().ok().map(|j| {
             (0..j.nrows()).map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>()
@@ -231,6 +232,7 @@ impl JaclabApp {
             "manipulability": analysis.as_ref().map(|a| a.manipulability),
             "singular": analysis.as_ref().map(|a| a.singular),
             "analysis_rows": analysis.as_ref().map(|a| a.rows.name()),
+            "missing_meshes": self.robot.visuals.as_ref().map_or(&[][..], |v| v.missing_meshes.as_slice()),
             "backend": self.backend,
         });
         value.to_string()
@@ -564,6 +566,8 @@ impl eframe::App for JaclabApp {
             if let Err(e) = self.rate_step(dt) {
                 self.error = Some(e.to_string());
                 self.rate.running = false;
+                // Target mode waits for the target to move instead of retrying every frame.
+                self.rate.stalled_at = self.rate.target;
             }
             ui.ctx().request_repaint();
         }

@@ -73,7 +73,7 @@ impl JaclabApp {
         &self.rate
     }
 
-    /// Target mode on (the target starts at the tool origin) or off.
+    /// Target mode on, steering the tool origin to `target` (base frame), or off (`None`).
     pub fn set_rate_target(&mut self, target: Option<Point3<f64>>) {
         self.rate.target = target;
     }
@@ -128,10 +128,13 @@ impl JaclabApp {
         let before = self.rate.target.and_then(|t| self.target_error(&t)).map(|e| e.norm());
         self.state.q = next;
         let after = self.rate.target.and_then(|t| self.target_error(&t)).map(|e| e.norm());
-        if let (Some(before), Some(after)) = (before, after)
-            && after > before - TARGET_STALLED
-        {
-            self.rate.stalled_at = self.rate.target;
+        // Stalled: the step closed less than a tenth of what the asked-for speed would (never
+        // less than TARGET_STALLED, so rounding cannot keep it running).
+        if let (Some(before), Some(after)) = (before, after) {
+            let asked = (self.rate.gain * before).min(MAX_TARGET_SPEED) * dt;
+            if before - after < (0.1 * asked).max(TARGET_STALLED) {
+                self.rate.stalled_at = self.rate.target;
+            }
         }
         self.rate.history.push_back(qd.norm());
         while self.rate.history.len() > HISTORY {

@@ -46,7 +46,7 @@ pub struct Viewport {
     readback: Option<PendingReadback>,
     /// The current primary drag moves the resolved-rate target, not the camera.
     dragging_target: bool,
-    /// Where the target ball was drawn last frame (points), for tests and hit-testing.
+    /// Where the target ball was drawn last frame (egui points), for tests and embedders.
     pub target_on_screen: Option<egui::Pos2>,
 }
 
@@ -102,16 +102,19 @@ impl Viewport {
         }
     }
 
-    /// Asks for a PNG of the next frame drawn (collect it with [`Viewport::poll_png`]).
+    /// Asks for a PNG of the next frame drawn (collect it with [`Viewport::poll_png`]); a
+    /// request while one is on its way is the same request.
     pub fn request_png(&mut self) {
-        self.png_requested = true;
+        if self.readback.is_none() {
+            self.png_requested = true;
+        }
     }
 
     /// The PNG asked for, once the GPU has copied it back (`None` while waiting or when none
-    /// was asked for). Keeps the app repainting while it waits.
+    /// was asked for; [`Viewport::show`] keeps repainting while a copy is on its way).
     pub fn poll_png(&mut self, render_state: &RenderState) -> Option<Result<Vec<u8>, String>> {
         let pending = self.readback.as_ref()?;
-        // Native: lets wgpu run the map callback; on the web the browser does.
+        // Runs the map callback where wgpu must (native, WebGL2); on WebGPU the browser does.
         let _ = render_state.device.poll(wgpu::PollType::Poll);
         let result = pending.finish()?;
         let (width, height) = (pending.width, pending.height);

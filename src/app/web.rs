@@ -212,6 +212,19 @@ fn with_app<T>(f: impl FnOnce(&mut JaclabApp) -> Result<T, String>) -> Result<T,
     })
 }
 
+/// A problem the page met before the app saw the files (too large, unreadable): shown in the
+/// app's error line, the robot stays.
+#[wasm_bindgen]
+pub fn jaclab_report(message: &str) -> Result<(), JsValue> {
+    with_app(|app| {
+        app.error = Some(message.to_owned());
+        if let Some(ctx) = &app.ctx {
+            ctx.request_repaint();
+        }
+        Ok(())
+    })
+}
+
 /// `window.jaclab.export(what)`: the text of an export (`json`, `csv`, `latex`, `analysis`)
 /// for what is shown, the same as the downloaded file.
 #[wasm_bindgen]

@@ -4,9 +4,13 @@
 //! Paths are relative, `/`-separated and normalised (`a/./b/../c` is `a/c`). Mesh references are
 //! resolved here as ROS would against a package folder: `package://NAME/rest` is
 //! `DIR/NAME/rest` or, when DIR is itself named NAME, `DIR/rest`, for DIR the URDF's folder and
-//! each of its ancestors. Because an upload often loses the package folder's name (a zip of the
-//! package's contents, say), a `package://` reference that matches no such path falls back to
-//! the one file whose path ends with `/rest`, if exactly one does.
+//! each of its ancestors; relative paths are taken against the URDF's folder. Uploads often
+//! lose folders (a zip of the package's contents, mesh files picked next to the URDF, a
+//! xacro-generated absolute `file:///home/…/pkg/meshes/x.stl`), so a reference that matches no
+//! such path falls back to the file whose path ends with the longest tail of the reference's
+//! path that exactly one file ends with (down to the bare file name). Where the named package's
+//! folder is in the upload, only files inside it are candidates, so another package's mesh
+//! with the same name is never taken.
 //!
 //! The zip reader takes stored and deflated entries (what every zip tool writes by default),
 //! checks each entry's CRC-32, and refuses ZIP64, encrypted entries and archives that would
@@ -57,8 +61,9 @@ pub enum FilesError {
     },
 }
 
-/// Files in memory, by normalised relative path.
-#[derive(Debug, Clone)]
+/// Files in memory, by normalised relative path. (Not `Clone`: its id must stay unique; share
+/// it behind an `Arc`.)
+#[derive(Debug)]
 pub struct FileSet {
     id: u64,
     name: String,
@@ -73,6 +78,57 @@ impl PartialEq for FileSet {
 }
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// How deep [`FileSet::read_dir`] and [`main_urdf_in`] look into folders.
+pub const MAX_FOLDER_DEPTH: usize = 8;
+
+/// Whether a file can matter to a robot: `.urdf`, `.stl`, `.dae`, `.obj`, `.mtl` or `.zip`, and
+/// not hidden. Folder uploads keep only these (a package checkout also holds `.git`, build
+/// output, bags…). The page's JavaScript applies the same rule before reading anything.
+pub fn is_robot_file(name: &str) -> bool {
+    let lower = name.to_ascii_lowercase();
+    !lower.starts_with('.') && [".urdf", ".stl", ".dae", ".obj", ".mtl", ".zip"].iter().any(|e| lower.ends_with(e))
+}
+
+/// The robot files below `dir` on disk: (path on disk, path relative to `dir`), sorted.
+pub fn robot_files_in(dir: &std::path::Path) -> Result<Vec<(std::path::PathBuf, String)>, std::io::Error> {
+    let mut found = Vec::new();
+    let mut stack = vec![(dir.to_owned(), String::new(), 0usize)];
+    while let Some((folder, prefix, depth)) = stack.pop() {
+        for entry in std::fs::read_dir(&folder)? {
+            let entry = entry?;
+            let file_name = entry.file_name().to_string_lossy().into_owned();
+            let name = if prefix.is_empty() { file_name.clone() } else { format!("{prefix}/{file_name}") };
+            // Follows symbolic links (colcon --symlink-install trees are made of them); a
+            // dangling one is skipped.
+            let Ok(meta) = std::fs::metadata(entry.path()) else { continue };
+            if meta.is_dir() {
+                if depth + 1 < MAX_FOLDER_DEPTH && !file_name.starts_with('.') {
+                    stack.push((entry.path(), name, depth + 1));
+                }
+            } else if meta.is_file() && is_robot_file(&file_name) {
+                found.push((entry.path(), name));
+            }
+        }
+    }
+    found.sort_by(|a, b| a.1.cmp(&b.1));
+    Ok(found)
+}
+
+/// The URDF a folder on disk stands for: the `.urdf` closest to the top, then by name.
+pub fn main_urdf_in(dir: &std::path::Path) -> Result<std::path::PathBuf, std::io::Error> {
+    let files = robot_files_in(dir)?;
+    let count = files.len();
+    files
+        .into_iter()
+        .filter(|(_, name)| name.to_ascii_lowercase().ends_with(".urdf"))
+        .min_by_key(|(_, name)| (name.matches('/').count(), name.clone()))
+        .map(|(path, _)| path)
+        .ok_or_else(|| {
+            let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            std::io::Error::other(FilesError::NoUrdf { name, count })
+        })
+}
 
 /// `a/./b/../c` → `a/c`; backslashes count as separators; a leading `/` and `..` above the top
 /// are dropped.
@@ -110,37 +166,29 @@ impl FileSet {
         if path.to_ascii_lowercase().ends_with(".zip") {
             let dir = parent(&path).to_owned();
             for (entry, data) in unzip(&path, &bytes, MAX_FILE_SET_BYTES.saturating_sub(self.bytes))? {
-                self.insert(join(&dir, &entry), data)?;
+                // Normalised first, so `../` in an entry cannot climb out of the zip's folder.
+                self.insert(join(&dir, &normalize(&entry)), data)?;
             }
             return Ok(());
         }
         self.insert(path, bytes)
     }
 
-    /// Reads a folder from disk (recursively, symbolic links not followed) as an upload named
-    /// after it; paths start with the folder's name, as a browser gives a dropped folder.
+    /// Reads the robot files ([`is_robot_file`]) of a folder on disk as an upload named after
+    /// it, recursively (symbolic links followed, at most [`MAX_FOLDER_DEPTH`] levels, hidden
+    /// folders skipped); paths start with the folder's name, as a browser gives a dropped folder.
     pub fn read_dir(dir: &std::path::Path) -> Result<Self, std::io::Error> {
         let top = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let mut set = Self::new(&top);
-        let mut stack = vec![(dir.to_owned(), top)];
-        while let Some((folder, prefix)) = stack.pop() {
-            for entry in std::fs::read_dir(&folder)? {
-                let entry = entry?;
-                let name = format!("{prefix}/{}", entry.file_name().to_string_lossy());
-                let kind = entry.file_type()?;
-                if kind.is_dir() {
-                    stack.push((entry.path(), name));
-                } else if kind.is_file() {
-                    let size = entry.metadata()?.len();
-                    if set.bytes + size > MAX_FILE_SET_BYTES {
-                        return Err(std::io::Error::other(FilesError::TooLarge {
-                            name: set.name.clone(),
-                            limit: MAX_FILE_SET_BYTES,
-                        }));
-                    }
-                    set.insert(normalize(&name), std::fs::read(entry.path())?).map_err(std::io::Error::other)?;
-                }
+        for (path, name) in robot_files_in(dir)? {
+            let size = std::fs::metadata(&path)?.len();
+            if set.bytes + size > MAX_FILE_SET_BYTES {
+                return Err(std::io::Error::other(FilesError::TooLarge {
+                    name: set.name.clone(),
+                    limit: MAX_FILE_SET_BYTES,
+                }));
             }
+            set.insert(normalize(&format!("{top}/{name}")), std::fs::read(&path)?).map_err(std::io::Error::other)?;
         }
         Ok(set)
     }
@@ -218,26 +266,52 @@ impl FileSet {
                 }
                 d = parent(d);
             }
-            let inner = normalize(inner);
-            let suffix = format!("/{inner}");
-            let mut matches = self.paths().filter(|p| *p == inner || p.ends_with(&suffix));
-            let first = matches.next()?;
-            return matches.next().is_none().then(|| first.to_owned());
+            return self.by_tail(inner, Some(package));
         }
-        if uri.starts_with("file://") || uri.starts_with('/') {
-            return None;
+        if let Some(path) = uri.strip_prefix("file://").or_else(|| uri.strip_prefix('/').map(|_| uri)) {
+            // An absolute path on the machine that wrote the URDF: only its tail can match.
+            return self.by_tail(path, None);
         }
         let candidate = join(&dir, uri);
-        self.files.contains_key(&candidate).then_some(candidate)
+        if self.files.contains_key(&candidate) {
+            return Some(candidate);
+        }
+        self.by_tail(uri, None)
+    }
+
+    /// The one file whose path ends with the longest tail of `reference` (whole components)
+    /// that exactly one file ends with; inside `package`'s folder when the upload has one.
+    fn by_tail(&self, reference: &str, package: Option<&str>) -> Option<String> {
+        let reference = normalize(reference);
+        let parts: Vec<&str> = reference.split('/').filter(|p| !p.is_empty()).collect();
+        let in_package = |path: &str| package.is_none_or(|name| path.split('/').any(|c| c == name));
+        let restrict = package.is_some_and(|_| self.paths().any(&in_package));
+        let candidates: Vec<&str> = self.paths().filter(|p| !restrict || in_package(p)).collect();
+        for start in 0..parts.len() {
+            let tail = parts[start..].join("/");
+            let suffix = format!("/{tail}");
+            let mut matches = candidates.iter().filter(|p| **p == tail || p.ends_with(&suffix));
+            match (matches.next(), matches.next()) {
+                (Some(one), None) => return Some((*one).to_owned()),
+                (Some(_), Some(_)) => return None,
+                _ => {}
+            }
+        }
+        None
     }
 }
 
+// Offsets come from the archive, so every sum is checked (usize is 32 bits on wasm).
 fn u16_at(b: &[u8], at: usize) -> Option<u16> {
-    Some(u16::from_le_bytes(b.get(at..at + 2)?.try_into().ok()?))
+    Some(u16::from_le_bytes(b.get(at..at.checked_add(2)?)?.try_into().ok()?))
 }
 
 fn u32_at(b: &[u8], at: usize) -> Option<u32> {
-    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
+    Some(u32::from_le_bytes(b.get(at..at.checked_add(4)?)?.try_into().ok()?))
+}
+
+fn add(values: &[usize]) -> Option<usize> {
+    values.iter().try_fold(0usize, |sum, v| sum.checked_add(*v))
 }
 
 const END_OF_DIRECTORY: u32 = 0x0605_4b50;
@@ -270,15 +344,17 @@ pub fn unzip(name: &str, zip: &[u8], budget: u64) -> Result<Vec<(String, Vec<u8>
         if u32_at(zip, at) != Some(DIRECTORY_ENTRY) {
             return Err(bad("damaged central directory"));
         }
-        let field = |offset: usize| u16_at(zip, at + offset).ok_or_else(|| bad("truncated"));
-        let field32 = |offset: usize| u32_at(zip, at + offset).ok_or_else(|| bad("truncated"));
+        let field = |offset: usize| add(&[at, offset]).and_then(|i| u16_at(zip, i)).ok_or_else(|| bad("truncated"));
+        let field32 = |offset: usize| add(&[at, offset]).and_then(|i| u32_at(zip, i)).ok_or_else(|| bad("truncated"));
         let (flags, method) = (field(8)?, field(10)?);
         let (crc, packed, size) = (field32(16)?, field32(20)? as usize, field32(24)? as u64);
         let (name_len, extra_len, comment_len) = (field(28)? as usize, field(30)? as usize, field(32)? as usize);
         let local = field32(42)? as usize;
-        let entry_name = zip.get(at + 46..at + 46 + name_len).ok_or_else(|| bad("truncated"))?;
+        let name_start = add(&[at, 46]).ok_or_else(|| bad("truncated"))?;
+        let name_end = add(&[name_start, name_len]).ok_or_else(|| bad("truncated"))?;
+        let entry_name = zip.get(name_start..name_end).ok_or_else(|| bad("truncated"))?;
         let entry = String::from_utf8_lossy(entry_name).into_owned();
-        at += 46 + name_len + extra_len + comment_len;
+        at = add(&[name_end, extra_len, comment_len]).ok_or_else(|| bad("truncated"))?;
         if entry.ends_with('/') {
             continue;
         }
@@ -295,11 +371,12 @@ pub fn unzip(name: &str, zip: &[u8], budget: u64) -> Result<Vec<(String, Vec<u8>
         if u32_at(zip, local) != Some(LOCAL_HEADER) {
             return Err(bad("damaged local header"));
         }
-        let start = local
-            + 30
-            + u16_at(zip, local + 26).ok_or_else(|| bad("truncated"))? as usize
-            + u16_at(zip, local + 28).ok_or_else(|| bad("truncated"))? as usize;
-        let data = zip.get(start..start + packed).ok_or_else(|| bad("entry runs past the end"))?;
+        let local_field =
+            |offset: usize| add(&[local, offset]).and_then(|i| u16_at(zip, i)).ok_or_else(|| bad("truncated"));
+        let start =
+            add(&[local, 30, local_field(26)? as usize, local_field(28)? as usize]).ok_or_else(|| bad("truncated"))?;
+        let data_end = add(&[start, packed]).ok_or_else(|| bad("entry runs past the end"))?;
+        let data = zip.get(start..data_end).ok_or_else(|| bad("entry runs past the end"))?;
         let bytes = match method {
             0 => data.to_vec(),
             8 => miniz_oxide::inflate::decompress_to_vec_with_limit(data, size as usize)
@@ -362,6 +439,16 @@ mod tests {
     }
 
     #[test]
+    fn only_robot_files_count() {
+        for name in ["arm.urdf", "Base.STL", "hand.dae", "link.obj", "link.mtl", "pkg.zip"] {
+            assert!(is_robot_file(name), "{name}");
+        }
+        for name in ["README.md", "CMakeLists.txt", ".hidden.urdf", "robot.xacro", "scene.png"] {
+            assert!(!is_robot_file(name), "{name}");
+        }
+    }
+
+    #[test]
     fn normalize_paths() {
         assert_eq!(normalize("a/./b/../c"), "a/c");
         assert_eq!(normalize("/x\\y//z"), "x/y/z");
@@ -413,9 +500,52 @@ mod tests {
         // The package folder's name lost in the upload: the unique suffix match.
         assert_eq!(set.resolve("package://gripper/x/hand.stl", urdf).as_deref(), Some("other/x/hand.stl"));
         assert_eq!(set.resolve("package://arm/meshes/none.stl", urdf), None);
-        assert_eq!(set.resolve("file:///opt/base.stl", urdf), None);
+        // A xacro-generated absolute path: its tail inside the upload.
+        let absolute = "file:///home/me/ws/src/arm/meshes/link.obj";
+        assert_eq!(set.resolve(absolute, urdf).as_deref(), Some("ws/arm/meshes/link.obj"));
         set.add("ws/arm2/meshes/base.stl", vec![1]).unwrap();
         // Two candidates by suffix: ambiguous, so not resolved by the fallback.
         assert_eq!(set.resolve("package://gone/meshes/base.stl", urdf), None);
+    }
+
+    #[test]
+    fn loose_files_and_other_packages() {
+        // A URDF picked together with its mesh files: no folders at all.
+        let mut loose = FileSet::new("picked");
+        for p in ["arm.urdf", "base.stl", "link.obj"] {
+            loose.add(p, vec![1]).unwrap();
+        }
+        assert_eq!(loose.resolve("package://arm/meshes/base.stl", "arm.urdf").as_deref(), Some("base.stl"));
+        assert_eq!(loose.resolve("../meshes/link.obj", "arm.urdf").as_deref(), Some("link.obj"));
+        // The arm's package folder is in the upload: a gripper's mesh of the same name is not
+        // taken for the arm's missing one.
+        let mut two = FileSet::new("two packages");
+        for p in ["arm/urdf/arm.urdf", "arm/meshes/link.stl", "gripper/meshes/base.stl"] {
+            two.add(p, vec![1]).unwrap();
+        }
+        assert_eq!(two.resolve("package://arm/meshes/base.stl", "arm/urdf/arm.urdf"), None);
+        assert_eq!(
+            two.resolve("package://gripper/meshes/base.stl", "arm/urdf/arm.urdf").as_deref(),
+            Some("gripper/meshes/base.stl")
+        );
+    }
+
+    #[test]
+    fn zip_entries_cannot_climb_out_of_their_folder() {
+        let zip = stored_zip(&[("../../escape.urdf", b"<robot/>")]);
+        let mut set = FileSet::new("upload");
+        set.add("pkg/inner/arm.zip", zip).unwrap();
+        assert_eq!(set.paths().collect::<Vec<_>>(), ["pkg/inner/escape.urdf"]);
+    }
+
+    #[test]
+    fn absurd_offsets_are_errors() {
+        // An end-of-directory record pointing far past the end (and near usize::MAX on wasm).
+        let mut zip = END_OF_DIRECTORY.to_le_bytes().to_vec();
+        zip.extend_from_slice(&[0, 0, 0, 0, 1, 0, 1, 0]);
+        zip.extend_from_slice(&0xFFFF_FFF0u32.to_le_bytes());
+        zip.extend_from_slice(&0xFFFF_FFFEu32.to_le_bytes());
+        zip.extend_from_slice(&[0, 0]);
+        assert!(matches!(unzip("x.zip", &zip, MAX_FILE_SET_BYTES), Err(FilesError::BadZip { .. })));
     }
 }

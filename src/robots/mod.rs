@@ -200,7 +200,7 @@ pub enum RobotError {
 }
 
 /// Loads a robot: `spec` is a built-in name, a path to a `.urdf` file, or a folder or `.zip`
-/// holding a URDF and its meshes ([`files::FileSet::main_urdf`] picks the URDF). `params` are
+/// holding a URDF and its meshes (the `.urdf` nearest the top is used). `params` are
 /// built-in parameter overrides; `base`/`tip` pick links of a URDF.
 pub fn load(spec: &str, params: &[(String, f64)], base: Option<&str>, tip: Option<&str>) -> Result<Chain, RobotError> {
     if let Some(robot) = builtin::find(spec) {
@@ -240,8 +240,10 @@ pub fn load_robot(
         let path = PathBuf::from(spec);
         let io = |source| RobotError::Io { path: path.clone(), source };
         if path.is_dir() {
-            let files = files::FileSet::read_dir(&path).map_err(io)?;
-            return urdf::load_robot_from_files(std::sync::Arc::new(files), base, tip);
+            // On disk the URDF is loaded in place, so its meshes resolve like ROS (packages in
+            // folders above, absolute paths) rather than only inside the folder.
+            let urdf = files::main_urdf_in(&path).map_err(io)?;
+            return urdf::load_robot_file(&urdf, base, tip);
         }
         if path.is_file() && spec.to_ascii_lowercase().ends_with(".zip") {
             let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();

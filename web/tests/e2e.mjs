@@ -135,10 +135,17 @@ async function run(mode, args, backend) {
     }, readFileSync(zip).toString("base64"));
     up = await opened("upload:meshbot.zip");
     check(up.robot === "upload:meshbot.zip", `${mode}: dropped .zip opened (${up.robot})`);
+    // A URDF picked together with its mesh files (no folders): the meshes are found.
+    const meshbot = path.join(root, "tests", "data", "meshbot");
+    await page.setInputFiles("#jaclab_files", ["urdf/meshbot.urdf", "meshes/base.stl", "meshes/link.obj",
+      "meshes/hand.dae"].map((p) => path.join(meshbot, p)));
+    up = await opened("upload:meshbot.urdf");
+    check(up.robot === "upload:meshbot.urdf" && up.missing_meshes.length === 0 && sameAsCli(up),
+      `${mode}: a URDF with loose mesh files opened (missing meshes: ${JSON.stringify(up.missing_meshes)})`);
     await page.setInputFiles("#jaclab_files", path.join(root, "tests", "data", "bad", "malformed.urdf"));
     await page.waitForTimeout(500);
     const kept = await page.evaluate(() => ({ robot: window.jaclab.state().robot, status: document.body.dataset.status }));
-    check(kept.robot === "upload:meshbot.zip" && kept.status === "ready", `${mode}: a malformed URDF keeps the robot`);
+    check(kept.robot === "upload:meshbot.urdf" && kept.status === "ready", `${mode}: a malformed URDF keeps the robot`);
     check(errors.length === 0, `${mode}: no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
   } finally {
     await context.close();
