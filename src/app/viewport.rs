@@ -6,6 +6,8 @@
 use eframe::egui;
 use eframe::egui_wgpu::RenderState;
 
+use nalgebra::Point3;
+
 use crate::render::camera::{DEFAULT_PITCH, DEFAULT_YAW, OrbitCamera};
 use crate::render::renderer::SceneRenderer;
 use crate::render::scene::{MeshLibrary, Scene};
@@ -48,18 +50,26 @@ pub struct Viewport {
     dragging_target: bool,
     /// Where the target ball was drawn last frame (egui points), for tests and embedders.
     pub target_on_screen: Option<egui::Pos2>,
+    /// In target mode the framing is held (look-at point, distance), so the ball stays under
+    /// the pointer while the arm moves after it.
+    held_framing: Option<(Point3<f64>, f64)>,
 }
 
 /// How close (points) to the target ball a drag must start to grab it.
 const GRAB_RADIUS: f32 = 24.0;
 
-/// The camera for `scene` as the user has moved it.
-fn camera_for(scene: &Scene, control: &CameraControl, aspect: f64) -> OrbitCamera {
+/// The camera for `scene` as the user has moved it. With `held` framing (look-at point and
+/// distance) the camera stays put while the arm moves, instead of re-framing every frame.
+fn camera_for(scene: &Scene, control: &CameraControl, aspect: f64, held: Option<(Point3<f64>, f64)>) -> OrbitCamera {
     let mut camera = if scene.frame_points.is_empty() {
         OrbitCamera::framing(&scene.bounds.0, &scene.bounds.1, aspect, control.yaw, control.pitch)
     } else {
         OrbitCamera::framing_points(&scene.frame_points, aspect, control.yaw, control.pitch)
     };
+    if let Some((target, distance)) = held {
+        camera.target = target;
+        camera.distance = distance;
+    }
     let (right, up) = view_plane(&camera);
     camera.target += (right * control.pan.0 + up * control.pan.1) * camera.distance;
     camera.distance *= control.zoom;
@@ -99,6 +109,7 @@ impl Viewport {
             readback: None,
             dragging_target: false,
             target_on_screen: None,
+            held_framing: None,
         }
     }
 
@@ -139,8 +150,14 @@ impl Viewport {
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         let aspect = f64::from(rect.width().max(1.0)) / f64::from(rect.height().max(1.0));
         let drawn_target = target.as_deref().copied();
+        if drawn_target.is_none() {
+            self.held_framing = None;
+        } else if self.held_framing.is_none() {
+            let framed = camera_for(scene, &CameraControl { pan: (0.0, 0.0), zoom: 1.0, ..*control }, aspect, None);
+            self.held_framing = Some((framed.target, framed.distance));
+        }
         if let Some(point) = target {
-            let camera = camera_for(scene, control, aspect);
+            let camera = camera_for(scene, control, aspect, self.held_framing);
             if response.drag_started_by(egui::PointerButton::Primary) {
                 let press = ui.input(|i| i.pointer.press_origin());
                 self.dragging_target = matches!(
@@ -189,6 +206,7 @@ impl Viewport {
         }
         if response.double_clicked() {
             *control = CameraControl::default();
+            self.held_framing = None;
         }
         let ppp = ui.ctx().pixels_per_point();
         let width = ((rect.width() * ppp).round() as u32).max(1);
@@ -223,7 +241,7 @@ impl Viewport {
         }
         let Some((target, texture)) = &self.target else { return };
         let aspect = f64::from(width) / f64::from(height);
-        let camera = camera_for(scene, control, aspect);
+        let camera = camera_for(scene, control, aspect, self.held_framing);
         self.target_on_screen = drawn_target.and_then(|t| project(&camera, aspect, rect, &t));
         let frame = self.renderer.prepare(device, &render_state.queue, scene, library, &camera, aspect);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
