@@ -210,3 +210,16 @@ fn screens_match_their_snapshots() {
     h.run();
     screen_snapshot(&mut h, "app_side_by_side");
 }
+
+#[test]
+fn the_idle_app_stops_repainting() {
+    // `run` steps until no frame is requested (it panics if frames keep coming).
+    let mut h = harness();
+    h.run();
+    assert!(h.run() <= 1, "an idle app draws at most the frame it is asked for");
+    // Target mode: frames come while the arm moves, and stop once it has arrived.
+    h.get_by_label("follow a target (drag the orange ball in the view)").click();
+    h.run();
+    assert!(!h.state().rate_active());
+    assert!(h.run() <= 1);
+}
