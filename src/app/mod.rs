@@ -136,10 +136,6 @@ fn builtin(name: &str) -> Option<&'static BuiltinRobot> {
     BUILTINS.iter().find(|r| r.name == name)
 }
 
-fn home_pose(name: &str, dofs: usize) -> Vec<f64> {
-    builtin(name).and_then(|r| r.poses.first()).map_or(vec![0.0; dofs], |(_, q)| q.to_vec())
-}
-
 impl JaclabApp {
     /// The app at its start-up state (PUMA 560 at home), on eframe's GPU.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Result<Self, RobotError> {
@@ -167,7 +163,7 @@ impl JaclabApp {
         let name = "puma560";
         let robot = robots::load_robot(name, &[], None, None)?;
         let params = builtin(name).map(BuiltinRobot::defaults).unwrap_or_default();
-        let q = home_pose(name, robot.chain.dof_count());
+        let q = open::home_pose(name, &robot);
         let qdot = vec![0.0; robot.chain.dof_count()];
         Ok(Self {
             state: AppState {

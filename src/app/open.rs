@@ -17,22 +17,23 @@ use crate::robots::{Robot, urdf};
 /// How an uploaded robot is named in the state (a link cannot carry the files themselves).
 pub const UPLOAD_PREFIX: &str = "upload:";
 
+/// The home pose: a built-in's first named pose, otherwise [`start_pose`].
+pub fn home_pose(spec: &str, robot: &Robot) -> Vec<f64> {
+    super::builtin(spec).and_then(|r| r.poses.first()).map_or_else(|| start_pose(robot), |(_, q)| q.to_vec())
+}
+
 /// The start pose of a robot without named poses: zero, moved inside each joint's limits.
 pub fn start_pose(robot: &Robot) -> Vec<f64> {
     robot.chain.dofs().iter().map(|d| d.limits.map_or(0.0, |l| 0.0f64.clamp(l.lower, l.upper))).collect()
 }
 
 impl JaclabApp {
-    /// Shows `robot`, loaded from `spec`, at its home pose (the built-in's first named pose, or
-    /// [`start_pose`]).
+    /// Shows `robot`, loaded from `spec`, at its [`home_pose`].
     pub(super) fn adopt(&mut self, spec: String, robot: Robot) {
         let dofs = robot.chain.dof_count();
         let builtin = super::builtin(&spec);
         self.state.params = builtin.map(crate::robots::builtin::BuiltinRobot::defaults).unwrap_or_default();
-        self.state.q = match builtin.and_then(|r| r.poses.first()) {
-            Some((_, q)) => q.to_vec(),
-            None => start_pose(&robot),
-        };
+        self.state.q = home_pose(&spec, &robot);
         self.state.qdot = vec![0.0; dofs];
         self.state.robot = spec;
         self.robot = robot;
@@ -75,12 +76,7 @@ impl JaclabApp {
                 for path in several {
                     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
                     let added = if path.is_dir() {
-                        FileSet::read_dir(path).map_err(|e| e.to_string()).and_then(|folder| {
-                            folder.paths().try_for_each(|p| {
-                                let bytes = folder.get(p).map(<[u8]>::to_vec).unwrap_or_default();
-                                files.add(p, bytes).map_err(|e| e.to_string())
-                            })
-                        })
+                        files.add_dir(path).map_err(|e| e.to_string())
                     } else {
                         std::fs::read(path)
                             .map_err(|e| e.to_string())

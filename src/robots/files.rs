@@ -175,22 +175,28 @@ impl FileSet {
     }
 
     /// Reads the robot files ([`is_robot_file`]) of a folder on disk as an upload named after
-    /// it, recursively (symbolic links followed, at most [`MAX_FOLDER_DEPTH`] levels, hidden
-    /// folders skipped); paths start with the folder's name, as a browser gives a dropped folder.
+    /// it ([`FileSet::add_dir`]).
     pub fn read_dir(dir: &std::path::Path) -> Result<Self, std::io::Error> {
         let top = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         let mut set = Self::new(&top);
+        set.add_dir(dir)?;
+        Ok(set)
+    }
+
+    /// Adds the robot files ([`is_robot_file`]) of a folder on disk, recursively (symbolic
+    /// links followed, at most [`MAX_FOLDER_DEPTH`] levels, hidden folders skipped), under the
+    /// folder's name, as a browser gives a dropped folder; sizes are checked before reading.
+    pub fn add_dir(&mut self, dir: &std::path::Path) -> Result<(), std::io::Error> {
+        let top = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
         for (path, name) in robot_files_in(dir)? {
             let size = std::fs::metadata(&path)?.len();
-            if set.bytes + size > MAX_FILE_SET_BYTES {
-                return Err(std::io::Error::other(FilesError::TooLarge {
-                    name: set.name.clone(),
-                    limit: MAX_FILE_SET_BYTES,
-                }));
+            if self.bytes + size > MAX_FILE_SET_BYTES {
+                let error = FilesError::TooLarge { name: self.name.clone(), limit: MAX_FILE_SET_BYTES };
+                return Err(std::io::Error::other(error));
             }
-            set.insert(normalize(&format!("{top}/{name}")), std::fs::read(&path)?).map_err(std::io::Error::other)?;
+            self.insert(normalize(&format!("{top}/{name}")), std::fs::read(&path)?).map_err(std::io::Error::other)?;
         }
-        Ok(set)
+        Ok(())
     }
 
     fn insert(&mut self, path: String, bytes: Vec<u8>) -> Result<(), FilesError> {
