@@ -36,6 +36,11 @@ impl JaclabApp {
         self.state.q = home_pose(&spec, &robot);
         self.state.qdot = vec![0.0; dofs];
         self.state.robot = spec;
+        let keep = robot.visuals.as_ref().and_then(|v| v.upload_id());
+        let freed = self.library.release_uploads_except(keep);
+        if let Some(viewport) = self.viewport.as_mut() {
+            viewport.forget_meshes(&freed);
+        }
         self.robot = robot;
         self.error = None;
         self.camera = CameraControl::default();

@@ -113,6 +113,11 @@ impl Viewport {
         }
     }
 
+    /// Drops the GPU buffers of freed library meshes.
+    pub fn forget_meshes(&mut self, indices: &[usize]) {
+        self.renderer.forget(indices);
+    }
+
     /// Asks for a PNG of the next frame drawn (collect it with [`Viewport::poll_png`]); a
     /// request while one is on its way is the same request.
     pub fn request_png(&mut self) {

@@ -216,6 +216,14 @@ impl SceneRenderer {
         }
     }
 
+    /// Drops the GPU buffers of library meshes `indices` (freed by
+    /// [`MeshLibrary::release_uploads_except`]).
+    pub fn forget(&mut self, indices: &[usize]) {
+        for i in indices {
+            self.files.remove(i);
+        }
+    }
+
     /// Uploads the frame's globals, instances and lines (and any file mesh not yet on the GPU).
     pub fn prepare(
         &mut self,

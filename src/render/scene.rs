@@ -176,6 +176,27 @@ impl MeshLibrary {
     pub fn mesh(&self, i: usize) -> Option<&MeshData> {
         self.meshes.get(i)
     }
+
+    /// Frees the meshes of every upload except `keep` (the shown robot's, if it came from
+    /// one), so reopening an edited URDF again and again does not pile up copies. Their
+    /// indices stay taken (renderers cache by index); the freed indices are returned so a
+    /// renderer can drop its GPU buffers too ([`super::renderer::SceneRenderer::forget`]).
+    pub fn release_uploads_except(&mut self, keep: Option<u64>) -> Vec<usize> {
+        let mut freed = Vec::new();
+        self.index.retain(|(upload, _), entry| {
+            let stays = *upload == 0 || Some(*upload) == keep;
+            if !stays && let Ok(i) = entry {
+                freed.push(*i);
+            }
+            stays
+        });
+        for &i in &freed {
+            if let Some(mesh) = self.meshes.get_mut(i) {
+                *mesh = MeshData::default();
+            }
+        }
+        freed
+    }
 }
 
 /// The draw data of one frame.
@@ -625,6 +646,7 @@ fn grid(scene: &mut Scene, size: f64) {
 mod tests {
     use super::*;
     use crate::robots::builtin;
+    use crate::robots::visual::RobotVisuals;
 
     fn robot(name: &str) -> Robot {
         Robot { chain: builtin::find(name).unwrap().chain(&[]).unwrap(), visuals: None }
@@ -667,6 +689,38 @@ mod tests {
         for item in scene.translucent.iter().chain(&scene.opaque) {
             assert!(item.world_from_model.iter().all(|x| x.is_finite()), "{item:?}");
         }
+    }
+
+    #[test]
+    fn reopening_an_upload_frees_the_previous_copy_of_its_meshes() {
+        let zip =
+            std::fs::read(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/meshbot.zip")).unwrap();
+        let open = || {
+            let mut files = crate::robots::files::FileSet::new("meshbot.zip");
+            files.add("meshbot.zip", zip.clone()).unwrap();
+            crate::robots::urdf::load_robot_from_files(std::sync::Arc::new(files), None, None).unwrap()
+        };
+        let (first, second) = (open(), open());
+        let mut library = MeshLibrary::default();
+        let q = [0.1, 0.2, 0.3];
+        let files_of = |scene: &Scene| -> Vec<usize> {
+            scene.opaque.iter().filter_map(|d| if let MeshKey::File(i) = d.mesh { Some(i) } else { None }).collect()
+        };
+        let before = files_of(&build_scene(&first, &q, &SceneOptions::default(), &mut library).unwrap());
+        let after = files_of(&build_scene(&second, &q, &SceneOptions::default(), &mut library).unwrap());
+        assert_eq!(before.len(), 4);
+        assert!(before.iter().all(|i| !after.contains(i)), "two uploads never share a mesh");
+        let keep = second.visuals.as_ref().and_then(RobotVisuals::upload_id);
+        let mut freed = library.release_uploads_except(keep);
+        freed.sort_unstable();
+        let mut expected = before.clone();
+        expected.sort_unstable();
+        expected.dedup();
+        assert_eq!(freed, expected);
+        assert!(before.iter().all(|&i| library.mesh(i).is_some_and(|m| m.indices.is_empty())));
+        assert!(after.iter().all(|&i| library.mesh(i).is_some_and(|m| !m.indices.is_empty())));
+        // The shown robot still draws from the same meshes.
+        assert_eq!(files_of(&build_scene(&second, &q, &SceneOptions::default(), &mut library).unwrap()), after);
     }
 
     #[test]

@@ -115,6 +115,16 @@ pub struct RobotVisuals {
     pub missing_meshes: Vec<String>,
 }
 
+impl RobotVisuals {
+    /// The id of the upload ([`FileSet::id`]) the meshes come from, if they come from one.
+    pub fn upload_id(&self) -> Option<u64> {
+        self.links.iter().flat_map(|l| &l.visuals).find_map(|v| match &v.geometry {
+            Geometry::Mesh { source: Some(MeshSource::Memory { files, .. }), .. } => Some(files.id()),
+            _ => None,
+        })
+    }
+}
+
 /// Resolves a URDF mesh `uri` for a URDF in folder `urdf_dir`: `package://NAME/rest` is looked
 /// up as `DIR/NAME/rest` (or `DIR/rest` when DIR itself is named NAME) for DIR the URDF's folder
 /// and each of its ancestors; `file://` paths and plain paths are taken as they are, relative
