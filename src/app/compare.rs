@@ -78,9 +78,7 @@ fn matrix_grid(ui: &mut egui::Ui, id: &str, m: &Jacobian, rows: &[&str], columns
         for (r, label) in rows.iter().enumerate() {
             ui.strong(*label);
             for c in 0..m.ncols() {
-                // Display rounding only: |x| below half the last shown digit reads 0.
-                let value = if m[(r, c)].abs() < 5e-5 { 0.0 } else { m[(r, c)] };
-                ui.monospace(format!("{value:+.4}"));
+                ui.monospace(super::cell_text(m[(r, c)]));
             }
             ui.end_row();
         }

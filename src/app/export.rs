@@ -189,10 +189,9 @@ impl JaclabApp {
             }
             let png = ui.add_enabled(self.viewport.is_some(), egui::Button::new("view PNG"));
             if png.clicked()
-                && let Some(viewport) = self.viewport.as_mut()
+                && let Err(e) = self.request_export("png")
             {
-                viewport.request_png();
-                ui.ctx().request_repaint();
+                self.error = Some(e);
             }
         });
         ui.horizontal_wrapped(|ui| {

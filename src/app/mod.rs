@@ -486,9 +486,7 @@ impl JaclabApp {
                     for (r, label) in labels.iter().enumerate() {
                         ui.strong(*label);
                         for c in 0..j.ncols() {
-                            // Display rounding only: |x| below half the last shown digit reads 0.
-                            let value = if j[(r, c)].abs() < 5e-5 { 0.0 } else { j[(r, c)] };
-                            if ui.monospace(format!("{value:+.4}")).hovered() {
+                            if ui.monospace(cell_text(j[(r, c)])).hovered() {
                                 self.hovered_column = Some(c);
                             }
                         }
@@ -637,6 +635,13 @@ impl eframe::App for JaclabApp {
     fn as_any_mut(&mut self) -> Option<&mut dyn std::any::Any> {
         Some(&mut *self)
     }
+}
+
+/// A matrix entry as the app shows it: four decimals with a sign; display rounding only, so
+/// |x| below half the last shown digit reads `+0.0000` rather than `-0.0000`.
+fn cell_text(x: f64) -> String {
+    let value = if x.abs() < 5e-5 { 0.0 } else { x };
+    format!("{value:+.4}")
 }
 
 /// Opens the native window; returns when it closes.

@@ -118,16 +118,17 @@ pub fn robot_files_in(dir: &std::path::Path) -> Result<Vec<(std::path::PathBuf, 
 /// The URDF a folder on disk stands for: the `.urdf` closest to the top, then by name.
 pub fn main_urdf_in(dir: &std::path::Path) -> Result<std::path::PathBuf, std::io::Error> {
     let files = robot_files_in(dir)?;
-    let count = files.len();
-    files
-        .into_iter()
-        .filter(|(_, name)| name.to_ascii_lowercase().ends_with(".urdf"))
-        .min_by_key(|(_, name)| (name.matches('/').count(), name.clone()))
-        .map(|(path, _)| path)
-        .ok_or_else(|| {
-            let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-            std::io::Error::other(FilesError::NoUrdf { name, count })
-        })
+    let Some(chosen) = closest_urdf(files.iter().map(|(_, name)| name.as_str())) else {
+        let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        return Err(std::io::Error::other(FilesError::NoUrdf { name, count: files.len() }));
+    };
+    Ok(files.iter().find(|(_, name)| name == chosen).map(|(path, _)| path.clone()).unwrap_or_default())
+}
+
+/// The rule for which URDF an upload or folder stands for: the `.urdf` with the fewest folders
+/// above it, then the first by name.
+fn closest_urdf<'a>(paths: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    paths.filter(|p| p.to_ascii_lowercase().ends_with(".urdf")).min_by_key(|p| (p.matches('/').count(), *p))
 }
 
 /// `a/./b/../c` → `a/c`; backslashes count as separators; a leading `/` and `..` above the top
@@ -243,14 +244,11 @@ impl FileSet {
 
     /// The URDF to load: the `.urdf` closest to the top (fewest folders), then by name.
     pub fn main_urdf(&self) -> Result<&str, FilesError> {
-        self.paths()
-            .filter(|p| p.to_ascii_lowercase().ends_with(".urdf"))
-            .min_by_key(|p| (p.matches('/').count(), *p))
-            .ok_or_else(|| FilesError::NoUrdf { name: self.name.clone(), count: self.len() })
+        closest_urdf(self.paths()).ok_or_else(|| FilesError::NoUrdf { name: self.name.clone(), count: self.len() })
     }
 
     /// Resolves a URDF mesh `uri` for the URDF at `urdf_path` in this set (rules in the module
-    /// comment). `file://` and absolute paths cannot point into an upload and give `None`.
+    /// comment); `None` when no file fits.
     pub fn resolve(&self, uri: &str, urdf_path: &str) -> Option<String> {
         let dir = parent(&normalize(urdf_path)).to_owned();
         if let Some(rest) = uri.strip_prefix("package://") {

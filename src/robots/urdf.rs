@@ -32,7 +32,15 @@ fn read_file(path: &Path) -> Result<urdf_rs::Robot, RobotError> {
         return Err(RobotError::TooLarge { path: path.to_owned(), size, limit: MAX_URDF_BYTES });
     }
     let text = std::fs::read_to_string(path).map_err(io)?;
-    urdf_rs::read_from_string(&text).map_err(|e| RobotError::Parse { path: path.to_owned(), source: e })
+    parse(&text, path)
+}
+
+/// Parses URDF `text` (named `source` in errors), refusing more than [`MAX_URDF_BYTES`].
+fn parse(text: &str, source: &Path) -> Result<urdf_rs::Robot, RobotError> {
+    if text.len() as u64 > MAX_URDF_BYTES {
+        return Err(RobotError::TooLarge { path: source.to_owned(), size: text.len() as u64, limit: MAX_URDF_BYTES });
+    }
+    urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse { path: source.to_owned(), source: e })
 }
 
 /// Loads the chain from `base` to `tip` of the URDF file at `path`.
@@ -42,12 +50,7 @@ pub fn load_file(path: &Path, base: Option<&str>, tip: Option<&str>) -> Result<C
 
 /// Parses URDF `text` (named `source` in errors) and extracts the chain from `base` to `tip`.
 pub fn chain_from_str(text: &str, source: &Path, base: Option<&str>, tip: Option<&str>) -> Result<Chain, RobotError> {
-    if text.len() as u64 > MAX_URDF_BYTES {
-        return Err(RobotError::TooLarge { path: source.to_owned(), size: text.len() as u64, limit: MAX_URDF_BYTES });
-    }
-    let robot =
-        urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse { path: source.to_owned(), source: e })?;
-    chain_from_robot(&robot, base, tip)
+    chain_from_robot(&parse(text, source)?, base, tip)
 }
 
 /// The link tree of a parsed URDF.
@@ -295,11 +298,8 @@ pub fn load_robot_from_files(files: Arc<FileSet>, base: Option<&str>, tip: Optio
     let urdf_path = files.main_urdf()?.to_owned();
     let source = Path::new(files.name()).join(&urdf_path);
     let bytes = files.get(&urdf_path).unwrap_or_default();
-    if bytes.len() as u64 > MAX_URDF_BYTES {
-        return Err(RobotError::TooLarge { path: source, size: bytes.len() as u64, limit: MAX_URDF_BYTES });
-    }
     let text = std::str::from_utf8(bytes).map_err(|_| RobotError::NotText { path: source.clone() })?;
-    let robot = urdf_rs::read_from_string(text).map_err(|e| RobotError::Parse { path: source, source: e })?;
+    let robot = parse(text, &source)?;
     let extraction = extract(&robot, base, tip)?;
     let visuals = visuals(&robot, &extraction, &MeshLookup::Upload { files: &files, urdf_path: &urdf_path })?;
     Ok(Robot { chain: extraction.chain, visuals: Some(visuals) })
