@@ -13,7 +13,7 @@ use jaclab::robots::{self, Robot};
 const Q: [f64; 6] = [0.0, 0.5, -0.3, 0.2, 0.4, 0.1];
 
 fn puma() -> Robot {
-    match robots::load_robot("puma560", &[], None, None) {
+    match robots::load_robot("puma560", &robots::LoadOptions::default()) {
         Ok(robot) => robot,
         Err(e) => panic!("puma560 must load: {e}"),
     }

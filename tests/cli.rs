@@ -355,11 +355,20 @@ fn render_without_a_gpu_adapter_says_what_to_install() {
 fn a_zip_or_a_folder_works_as_robot() {
     let q = ["--q", "0.3,-0.2,0.5", "--kind", "spatial", "--format", "json"];
     let file = json(&[&["jacobian", "--robot", &data("meshbot/urdf/meshbot.urdf")][..], &q].concat());
-    for robot in [data("meshbot.zip"), data("meshbot/urdf")] {
-        let v = json(&[&["jacobian", "--robot", &robot][..], &q].concat());
-        assert_eq!(v["jacobian"], file["jacobian"], "{robot}");
+    let (zip, folder) = (data("meshbot.zip"), data("meshbot/urdf"));
+    for args in [vec!["--robot", &zip], vec!["--robot", &folder, "--urdf", "meshbot.urdf"]] {
+        let v = json(&[&["jacobian"][..], &args, &q].concat());
+        assert_eq!(v["jacobian"], file["jacobian"], "{args:?}");
         assert_eq!(v["robot"], "meshbot");
     }
+    // A folder with several URDFs and no --urdf: the default one, and a warning naming the others.
+    let (code, stdout, stderr) = run(&[&["jacobian", "--robot", &folder][..], &q].concat());
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(serde_json::from_str::<Value>(&stdout).unwrap()["jacobian"], file["jacobian"]);
+    assert_eq!(
+        stderr,
+        "warning: urdf holds 2 URDFs; using meshbot.urdf (choose another with --urdf: meshbot_missing.urdf)\n"
+    );
     let (code, stdout, stderr) = run(&["jacobian", "--robot", &data("bad"), "--q", "0", "--kind", "spatial"]);
     assert_eq!(code, 1);
     assert!(stdout.is_empty());

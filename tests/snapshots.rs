@@ -32,7 +32,7 @@ fn renderer() -> &'static Mutex<HeadlessRenderer> {
 fn robot(spec: &str) -> Robot {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(spec);
     let spec = if path.is_file() { path.to_str().unwrap().to_owned() } else { spec.to_owned() };
-    robots::load_robot(&spec, &[], None, None).unwrap()
+    robots::load_robot(&spec, &robots::LoadOptions::default()).unwrap()
 }
 
 fn snapshot(name: &str, robot: &Robot, q: &[f64], show: &str, edit: impl FnOnce(&mut SceneOptions)) {

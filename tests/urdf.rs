@@ -313,15 +313,23 @@ fn mimic_cycles_and_planar_joints_are_errors() {
 fn robots_load_dispatches_and_refuses_mixed_options() {
     let path = data("ur5_dh.urdf");
     let spec = path.to_str().unwrap();
-    assert_eq!(robots::load(spec, &[], None, Some("flange")).unwrap().dof_count(), 6);
-    assert!(matches!(robots::load(spec, &[("a".into(), 1.0)], None, None), Err(RobotError::ParamsOnUrdf { .. })));
-    assert!(matches!(robots::load("ur5", &[], Some("x"), None), Err(RobotError::LinksOnBuiltin { .. })));
-    assert!(matches!(robots::load("ur6", &[], None, None), Err(RobotError::UnknownRobot { .. })));
-    let err = robots::load("planar2r", &[("a1".into(), -1.0)], None, None).unwrap_err();
+    use robots::LoadOptions;
+    let tip = |t| LoadOptions { tip: Some(t), ..LoadOptions::default() };
+    let params = |p: &[(String, f64)]| robots::load("planar2r", &LoadOptions { params: p, ..LoadOptions::default() });
+    assert_eq!(robots::load(spec, &tip("flange")).unwrap().dof_count(), 6);
+    let a = [("a".to_owned(), 1.0)];
+    let with_param = LoadOptions { params: &a, ..LoadOptions::default() };
+    assert!(matches!(robots::load(spec, &with_param), Err(RobotError::ParamsOnUrdf { .. })));
+    let base = LoadOptions { base: Some("x"), ..LoadOptions::default() };
+    assert!(matches!(robots::load("ur5", &base), Err(RobotError::LinksOnBuiltin { .. })));
+    let urdf = LoadOptions { urdf: Some("x.urdf"), ..LoadOptions::default() };
+    assert!(matches!(robots::load(spec, &urdf), Err(RobotError::UrdfOnNonFolder { .. })));
+    assert!(matches!(robots::load("ur6", &LoadOptions::default()), Err(RobotError::UnknownRobot { .. })));
+    let err = params(&[("a1".into(), -1.0)]).unwrap_err();
     assert!(matches!(err, RobotError::ParameterOutOfRange { .. }), "{err}");
-    let err = robots::load("planar2r", &[("a3".into(), 1.0)], None, None).unwrap_err();
+    let err = params(&[("a3".into(), 1.0)]).unwrap_err();
     assert!(matches!(err, RobotError::UnknownParameter { .. }), "{err}");
-    let custom = robots::load("planar2r", &[("a2".into(), 0.5)], None, None).unwrap();
+    let custom = params(&[("a2".into(), 0.5)]).unwrap();
     let p = custom.base_from_tool(&[0.0, 0.0]).unwrap().translation.vector;
     assert_eq!(p.x, 1.5);
 }

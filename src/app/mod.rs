@@ -161,7 +161,7 @@ impl JaclabApp {
     /// The app without a GPU view (tests of the panels, or a GPU failure).
     pub fn headless() -> Result<Self, RobotError> {
         let name = "puma560";
-        let robot = robots::load_robot(name, &[], None, None)?;
+        let robot = robots::load_robot(name, &robots::LoadOptions::default())?;
         let params = builtin(name).map(BuiltinRobot::defaults).unwrap_or_default();
         let q = open::home_pose(name, &robot);
         let qdot = vec![0.0; robot.chain.dof_count()];
@@ -335,8 +335,7 @@ impl JaclabApp {
     /// Switches robot (built-in name or URDF path); on failure the current robot stays and
     /// the reason is shown.
     pub fn load_robot(&mut self, spec: &str) {
-        let params: Vec<(String, f64)> = Vec::new();
-        match robots::load_robot(spec, &params, None, None) {
+        match robots::load_robot(spec, &robots::LoadOptions::default()) {
             Ok(robot) => self.adopt(spec.to_owned(), robot),
             Err(e) => self.error = Some(format!("could not load '{spec}': {e}")),
         }
@@ -348,7 +347,7 @@ impl JaclabApp {
             spec.params.iter().zip(&self.state.params).map(|(p, v)| (p.name.to_owned(), *v)).collect();
         match spec.chain(&overrides) {
             Ok(chain) => {
-                self.robot = Robot { chain, visuals: None };
+                self.robot = Robot::new(chain);
                 self.error = None;
             }
             Err(e) => self.error = Some(e.to_string()),

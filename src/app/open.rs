@@ -165,6 +165,6 @@ mod tests {
             <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
             <limit lower="0.5" upper="1.0" effort="1" velocity="1"/></joint></robot>"#;
         let chain = urdf::chain_from_str(text, std::path::Path::new("r.urdf"), None, None).unwrap();
-        assert_eq!(start_pose(&Robot { chain, visuals: None }), vec![0.5]);
+        assert_eq!(start_pose(&Robot::new(chain)), vec![0.5]);
     }
 }

@@ -142,12 +142,17 @@ struct RenderArgs {
 
 #[derive(Args, Debug)]
 struct RobotArgs {
-    /// A built-in robot (see `jaclab robots`) or a path to a .urdf file.
+    /// A built-in robot (see `jaclab robots`), a .urdf file, a folder or .zip holding URDFs and
+    /// meshes, or a robot definition .json (DH table or screw list).
     #[arg(long)]
     robot: String,
     /// Built-in parameter overrides, name=value[,name=value...] (repeatable).
     #[arg(long, allow_hyphen_values = true)]
     param: Vec<String>,
+    /// Folder or .zip: the URDF inside it, e.g. urdf/ur5_robot.urdf (default: the one nearest
+    /// the top, then by name).
+    #[arg(long)]
+    urdf: Option<String>,
     /// URDF: the base link of the chain (default: the root link).
     #[arg(long)]
     base: Option<String>,
@@ -256,20 +261,34 @@ pub enum ListFormat {
 
 /// A loaded robot with its validated configuration.
 struct Loaded {
-    chain: crate::kinematics::Chain,
+    robot: robots::Robot,
     q: Vec<f64>,
+}
+
+/// What a subcommand prints: its output on stdout, and warnings (what was tolerated or
+/// chosen while loading the robot) on stderr.
+struct Printed {
+    text: String,
+    warnings: Vec<String>,
 }
 
 fn load(args: &RobotArgs) -> Result<Loaded, CliError> {
     let params = parse_params(&args.param)?;
-    let chain = robots::load(&args.robot, &params, args.base.as_deref(), args.tip.as_deref())?;
+    let options = robots::LoadOptions {
+        params: &params,
+        urdf: args.urdf.as_deref(),
+        base: args.base.as_deref(),
+        tip: args.tip.as_deref(),
+    };
+    let robot = robots::load_robot(&args.robot, &options)?;
     let q = parse_vector("--q", &args.q, None)?;
-    chain.check_q(&q)?;
-    Ok(Loaded { chain, q })
+    robot.chain.check_q(&q)?;
+    Ok(Loaded { robot, q })
 }
 
-fn run_jacobian(args: &JacobianArgs) -> Result<String, CliError> {
-    let Loaded { chain, q } = load(&args.robot)?;
+fn run_jacobian(args: &JacobianArgs) -> Result<Printed, CliError> {
+    let Loaded { robot, q } = load(&args.robot)?;
+    let chain = &robot.chain;
     let kind = JacobianKind::from(args.kind);
     let point = match &args.point {
         Some(text) => {
@@ -285,18 +304,19 @@ fn run_jacobian(args: &JacobianArgs) -> Result<String, CliError> {
     let reference = GeometricReference { frame, point_in_tool: point };
     let jacobian = chain.jacobian(kind, &q, &reference, args.tol)?;
     let base_from_tool = chain.base_from_tool(&q)?;
-    let report =
-        crate::report::JacobianReport { chain: &chain, q: &q, kind, reference, jacobian: &jacobian, base_from_tool };
-    Ok(match args.format {
+    let report = crate::report::JacobianReport { chain, q: &q, kind, reference, jacobian: &jacobian, base_from_tool };
+    let text = match args.format {
         MatrixFormat::Table => report.table(),
         MatrixFormat::Json => report.json(),
         MatrixFormat::Csv => report.csv(),
         MatrixFormat::Latex => report.latex(),
-    })
+    };
+    Ok(Printed { text, warnings: robot.notes })
 }
 
-fn run_analyze(args: &AnalyzeArgs) -> Result<String, CliError> {
-    let Loaded { chain, q } = load(&args.robot)?;
+fn run_analyze(args: &AnalyzeArgs) -> Result<Printed, CliError> {
+    let Loaded { robot, q } = load(&args.robot)?;
+    let chain = &robot.chain;
     let rows = match args.rows {
         RowsArg::All => RowSet::All,
         RowsArg::Linear => RowSet::Linear,
@@ -304,28 +324,26 @@ fn run_analyze(args: &AnalyzeArgs) -> Result<String, CliError> {
     };
     let options = AnalysisOptions { rows, rank_tolerance: args.tol, geometry_tolerance: args.geometry_tol };
     let analysis = chain.analyze(&q, &options)?;
-    let report = crate::report::AnalysisReport { chain: &chain, q: &q, analysis: &analysis };
-    Ok(match args.format {
+    let report = crate::report::AnalysisReport { chain, q: &q, analysis: &analysis };
+    let text = match args.format {
         ListFormat::Table => report.table(),
         ListFormat::Json => report.json(),
-    })
+    };
+    Ok(Printed { text, warnings: robot.notes })
 }
 
-fn run_gui() -> Result<String, CliError> {
+fn run_gui() -> Result<Printed, CliError> {
     #[cfg(not(target_arch = "wasm32"))]
     crate::app::run_native().map_err(|e| CliError::Gui { reason: e.to_string() })?;
     #[cfg(target_arch = "wasm32")]
     return Err(CliError::Gui { reason: "the web build runs from web/index.html".to_owned() });
     #[cfg(not(target_arch = "wasm32"))]
-    Ok(String::new())
+    Ok(Printed { text: String::new(), warnings: Vec::new() })
 }
 
-fn run_render(args: &RenderArgs) -> Result<String, CliError> {
+fn run_render(args: &RenderArgs) -> Result<Printed, CliError> {
     use crate::render::{HeadlessRenderer, ImageRequest, scene::SceneOptions, scene::Show};
-    let params = parse_params(&args.robot.param)?;
-    let robot = robots::load_robot(&args.robot.robot, &params, args.robot.base.as_deref(), args.robot.tip.as_deref())?;
-    let q = parse_vector("--q", &args.robot.q, None)?;
-    robot.chain.check_q(&q)?;
+    let Loaded { robot, q } = load(&args.robot)?;
     let camera = match &args.camera {
         Some(text) => {
             let c = parse_vector("--camera", text, Some(3))?;
@@ -363,21 +381,24 @@ fn run_render(args: &RenderArgs) -> Result<String, CliError> {
     let image = renderer.render(&robot, &q, &options, &request)?;
     let png = image.png()?;
     std::fs::write(&args.out, png).map_err(|source| CliError::WriteFile { path: args.out.clone(), source })?;
-    for missing in &image.missing_meshes {
-        eprintln!("warning: mesh not found or unreadable, drawn as primitives: {missing}");
-    }
-    Ok(String::new())
+    let mut warnings = robot.notes;
+    warnings
+        .extend(image.missing_meshes.iter().map(|m| format!("mesh not found or unreadable, drawn as primitives: {m}")));
+    Ok(Printed { text: String::new(), warnings })
 }
 
-fn run(cli: &Cli) -> Result<String, CliError> {
+fn run(cli: &Cli) -> Result<Printed, CliError> {
     let Some(command) = &cli.command else {
         return run_gui();
     };
     match command {
         Command::Gui => run_gui(),
-        Command::Robots { format } => Ok(match format {
-            ListFormat::Table => crate::report::robots_table(),
-            ListFormat::Json => crate::report::robots_json(),
+        Command::Robots { format } => Ok(Printed {
+            text: match format {
+                ListFormat::Table => crate::report::robots_table(),
+                ListFormat::Json => crate::report::robots_json(),
+            },
+            warnings: Vec::new(),
         }),
         Command::Jacobian(args) => run_jacobian(args),
         Command::Analyze(args) => run_analyze(args),
@@ -396,7 +417,10 @@ pub fn main() -> ExitCode {
         }
     };
     match run(&cli) {
-        Ok(text) => {
+        Ok(Printed { text, warnings }) => {
+            for warning in warnings {
+                eprintln!("warning: {warning}");
+            }
             let mut out = std::io::stdout().lock();
             match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
                 Ok(()) => ExitCode::SUCCESS,

@@ -649,7 +649,7 @@ mod tests {
     use crate::robots::visual::RobotVisuals;
 
     fn robot(name: &str) -> Robot {
-        Robot { chain: builtin::find(name).unwrap().chain(&[]).unwrap(), visuals: None }
+        Robot::new(builtin::find(name).unwrap().chain(&[]).unwrap())
     }
 
     #[test]

@@ -59,6 +59,26 @@ pub enum FilesError {
         /// How many files it had.
         count: usize,
     },
+    /// Only xacro sources, no expanded `.urdf`.
+    #[error(
+        "{name}: no .urdf file, only xacro ({xacros}); expand one first with `xacro FILE.urdf.xacro > FILE.urdf` and open that"
+    )]
+    OnlyXacro {
+        /// The upload.
+        name: String,
+        /// Some of the xacro files.
+        xacros: String,
+    },
+    /// `--urdf` / the URDF picker named a file that is not among the URDFs.
+    #[error("{name}: no URDF '{asked}' (URDFs: {known})")]
+    UnknownUrdf {
+        /// The upload.
+        name: String,
+        /// What was asked for.
+        asked: String,
+        /// The URDFs there are.
+        known: String,
+    },
 }
 
 /// Files in memory, by normalised relative path. (Not `Clone`: its id must stay unique; share
@@ -79,15 +99,31 @@ impl PartialEq for FileSet {
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 
-/// How deep [`FileSet::read_dir`] and [`main_urdf_in`] look into folders.
+/// How deep [`FileSet::read_dir`] and [`urdfs_in`] look into folders.
 pub const MAX_FOLDER_DEPTH: usize = 8;
 
-/// Whether a file can matter to a robot: `.urdf`, `.stl`, `.dae`, `.obj`, `.mtl` or `.zip`, and
-/// not hidden. Folder uploads keep only these (a package checkout also holds `.git`, build
-/// output, bags…). The page's JavaScript applies the same rule before reading anything.
+/// The file endings [`is_robot_file`] keeps.
+pub const ROBOT_FILE_ENDINGS: [&str; 9] =
+    [".urdf", ".stl", ".dae", ".obj", ".mtl", ".zip", ".xacro", ".json", ".urdf.xml"];
+
+/// Whether a file can matter to a robot: a URDF (`.urdf`), its meshes (`.stl`, `.dae`, `.obj`,
+/// `.mtl`), a `.zip` of them, a xacro source (to say it needs expanding) or a robot
+/// definition (`.json`), and not hidden. Folder uploads keep only these (a package checkout
+/// also holds `.git`, build output, bags…). The page's JavaScript applies the same rule before
+/// reading anything.
 pub fn is_robot_file(name: &str) -> bool {
     let lower = name.to_ascii_lowercase();
-    !lower.starts_with('.') && [".urdf", ".stl", ".dae", ".obj", ".mtl", ".zip"].iter().any(|e| lower.ends_with(e))
+    !lower.starts_with('.') && ROBOT_FILE_ENDINGS.iter().any(|e| lower.ends_with(e))
+}
+
+/// Whether `path` names a URDF file (`.urdf`, or `.urdf.xml` as some packages write it).
+pub fn is_urdf(path: &str) -> bool {
+    let lower = path.to_ascii_lowercase();
+    lower.ends_with(".urdf") || lower.ends_with(".urdf.xml")
+}
+
+fn is_xacro(path: &str) -> bool {
+    path.to_ascii_lowercase().ends_with(".xacro")
 }
 
 /// The robot files below `dir` on disk: (path on disk, path relative to `dir`), sorted.
@@ -115,20 +151,43 @@ pub fn robot_files_in(dir: &std::path::Path) -> Result<Vec<(std::path::PathBuf, 
     Ok(found)
 }
 
-/// The URDF a folder on disk stands for: the `.urdf` closest to the top, then by name.
-pub fn main_urdf_in(dir: &std::path::Path) -> Result<std::path::PathBuf, std::io::Error> {
-    let files = robot_files_in(dir)?;
-    let Some(chosen) = closest_urdf(files.iter().map(|(_, name)| name.as_str())) else {
-        let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        return Err(std::io::Error::other(FilesError::NoUrdf { name, count: files.len() }));
-    };
-    Ok(files.iter().find(|(_, name)| name == chosen).map(|(path, _)| path.clone()).unwrap_or_default())
+/// The URDFs of a folder on disk: (path on disk, path relative to the folder), sorted by the
+/// relative path.
+pub fn urdfs_in(dir: &std::path::Path) -> Result<Vec<(std::path::PathBuf, String)>, std::io::Error> {
+    Ok(robot_files_in(dir)?.into_iter().filter(|(_, name)| is_urdf(name)).collect())
 }
 
-/// The rule for which URDF an upload or folder stands for: the `.urdf` with the fewest folders
-/// above it, then the first by name.
-fn closest_urdf<'a>(paths: impl Iterator<Item = &'a str>) -> Option<&'a str> {
-    paths.filter(|p| p.to_ascii_lowercase().ends_with(".urdf")).min_by_key(|p| (p.matches('/').count(), *p))
+/// The URDF of `paths` to show: `asked` (a path among them, also accepted without the leading
+/// folder of an upload), or by the default rule, the URDF with the fewest folders above it, then
+/// the first by name. `name` names the upload or folder in errors.
+pub fn choose_urdf<'a>(name: &str, paths: &[&'a str], asked: Option<&str>) -> Result<&'a str, FilesError> {
+    let urdfs: Vec<&str> = paths.iter().copied().filter(|p| is_urdf(p)).collect();
+    if let Some(asked) = asked {
+        let asked = normalize(asked);
+        let tail = format!("/{asked}");
+        let mut found = urdfs.iter().filter(|p| **p == asked || p.ends_with(&tail));
+        return match (found.next(), found.next()) {
+            (Some(one), None) => Ok(one),
+            _ => Err(FilesError::UnknownUrdf { name: name.to_owned(), asked, known: list(&urdfs, 40) }),
+        };
+    }
+    if let Some(first) = urdfs.iter().min_by_key(|p| (p.matches('/').count(), **p)) {
+        return Ok(first);
+    }
+    let xacros: Vec<&str> = paths.iter().copied().filter(|p| is_xacro(p)).collect();
+    if xacros.is_empty() {
+        Err(FilesError::NoUrdf { name: name.to_owned(), count: paths.len() })
+    } else {
+        Err(FilesError::OnlyXacro { name: name.to_owned(), xacros: list(&xacros, 8) })
+    }
+}
+
+fn list(names: &[&str], shown: usize) -> String {
+    if names.len() > shown {
+        format!("{}, … ({} in all)", names[..shown].join(", "), names.len())
+    } else {
+        names.join(", ")
+    }
 }
 
 /// `a/./b/../c` → `a/c`; backslashes count as separators; a leading `/` and `..` above the top
@@ -244,7 +303,18 @@ impl FileSet {
 
     /// The URDF to load: the `.urdf` closest to the top (fewest folders), then by name.
     pub fn main_urdf(&self) -> Result<&str, FilesError> {
-        closest_urdf(self.paths()).ok_or_else(|| FilesError::NoUrdf { name: self.name.clone(), count: self.len() })
+        self.choose_urdf(None)
+    }
+
+    /// The URDF `asked` for ([`choose_urdf`]), or the main one.
+    pub fn choose_urdf(&self, asked: Option<&str>) -> Result<&str, FilesError> {
+        let paths: Vec<&str> = self.paths().collect();
+        choose_urdf(&self.name, &paths, asked)
+    }
+
+    /// Every URDF path of the set, sorted.
+    pub fn urdfs(&self) -> Vec<&str> {
+        self.paths().filter(|p| is_urdf(p)).collect()
     }
 
     /// Resolves a URDF mesh `uri` for the URDF at `urdf_path` in this set (rules in the module
@@ -283,26 +353,31 @@ impl FileSet {
         self.by_tail(uri, None)
     }
 
-    /// The one file whose path ends with the longest tail of `reference` (whole components)
-    /// that exactly one file ends with; inside `package`'s folder when the upload has one.
     fn by_tail(&self, reference: &str, package: Option<&str>) -> Option<String> {
-        let reference = normalize(reference);
-        let parts: Vec<&str> = reference.split('/').filter(|p| !p.is_empty()).collect();
-        let in_package = |path: &str| package.is_none_or(|name| path.split('/').any(|c| c == name));
-        let restrict = package.is_some_and(|_| self.paths().any(&in_package));
-        let candidates: Vec<&str> = self.paths().filter(|p| !restrict || in_package(p)).collect();
-        for start in 0..parts.len() {
-            let tail = parts[start..].join("/");
-            let suffix = format!("/{tail}");
-            let mut matches = candidates.iter().filter(|p| **p == tail || p.ends_with(&suffix));
-            match (matches.next(), matches.next()) {
-                (Some(one), None) => return Some((*one).to_owned()),
-                (Some(_), Some(_)) => return None,
-                _ => {}
-            }
-        }
-        None
+        let paths: Vec<&str> = self.paths().collect();
+        by_tail(&paths, reference, package).map(str::to_owned)
     }
+}
+
+/// The one path of `paths` that ends with the longest tail of `reference` (whole components)
+/// that exactly one path ends with; inside `package`'s folder when `paths` have one.
+pub fn by_tail<'a>(paths: &[&'a str], reference: &str, package: Option<&str>) -> Option<&'a str> {
+    let reference = normalize(reference);
+    let parts: Vec<&str> = reference.split('/').filter(|p| !p.is_empty()).collect();
+    let in_package = |path: &str| package.is_none_or(|name| path.split('/').any(|c| c == name));
+    let restrict = package.is_some_and(|_| paths.iter().any(|p| in_package(p)));
+    let candidates: Vec<&str> = paths.iter().copied().filter(|p| !restrict || in_package(p)).collect();
+    for start in 0..parts.len() {
+        let tail = parts[start..].join("/");
+        let suffix = format!("/{tail}");
+        let mut matches = candidates.iter().filter(|p| **p == tail || p.ends_with(&suffix));
+        match (matches.next(), matches.next()) {
+            (Some(one), None) => return Some(one),
+            (Some(_), Some(_)) => return None,
+            _ => {}
+        }
+    }
+    None
 }
 
 // Offsets come from the archive, so every sum is checked (usize is 32 bits on wasm).
@@ -444,10 +519,12 @@ mod tests {
 
     #[test]
     fn only_robot_files_count() {
-        for name in ["arm.urdf", "Base.STL", "hand.dae", "link.obj", "link.mtl", "pkg.zip"] {
+        for name in
+            ["arm.urdf", "Base.STL", "hand.dae", "link.obj", "link.mtl", "pkg.zip", "arm.urdf.xacro", "arm.json"]
+        {
             assert!(is_robot_file(name), "{name}");
         }
-        for name in ["README.md", "CMakeLists.txt", ".hidden.urdf", "robot.xacro", "scene.png"] {
+        for name in ["README.md", "CMakeLists.txt", ".hidden.urdf", "package.xml", "scene.png"] {
             assert!(!is_robot_file(name), "{name}");
         }
     }

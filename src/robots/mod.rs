@@ -1,13 +1,18 @@
-//! Robot models: the built-ins (DH tables and PoE screws) and URDF files, each turned into the
-//! one [`Chain`] model of `crate::kinematics`. No GPU or UI code here.
+//! Robot models: the built-ins (DH tables and PoE screws), URDF files (alone, in a folder, in a
+//! `.zip` or at a URL), and robots defined by the user (a DH table or a screw list, as JSON), each
+//! turned into the one [`Chain`] model of `crate::kinematics`. No GPU or UI code here.
 
 pub mod builtin;
+pub mod definition;
 pub mod dh;
 pub mod files;
+pub mod lynch_park;
+pub mod remote;
 pub mod urdf;
 pub mod visual;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use crate::kinematics::{Chain, KinematicsError};
 pub use visual::Robot;
@@ -15,8 +20,8 @@ pub use visual::Robot;
 /// Everything that can go wrong while choosing or loading a robot.
 #[derive(Debug, thiserror::Error)]
 pub enum RobotError {
-    /// The name is neither a built-in robot nor an existing `.urdf` file.
-    #[error("unknown robot '{name}': not a built-in ({known}) and not a readable .urdf file")]
+    /// The name is neither a built-in robot nor an existing file or folder.
+    #[error("unknown robot '{name}': not a built-in ({known}) and not an existing .urdf, robot .json, folder or .zip")]
     UnknownRobot {
         /// What was asked for.
         name: String,
@@ -47,17 +52,40 @@ pub enum RobotError {
         /// Upper bound.
         max: f64,
     },
-    /// `--param` given for a URDF robot.
-    #[error("--param applies to built-in robots only; edit the URDF '{path}' instead")]
+    /// `--param` given for a robot that is not a built-in.
+    #[error("--param applies to built-in robots only; edit '{path}' instead")]
     ParamsOnUrdf {
         /// The URDF path.
         path: PathBuf,
     },
-    /// `--base`/`--tip` given for a built-in robot.
-    #[error("--base/--tip apply to URDF robots only; '{robot}' is a built-in chain")]
+    /// `--base`/`--tip` given for a robot that is not a URDF.
+    #[error("--base/--tip apply to URDF robots only; '{robot}' is a single chain")]
     LinksOnBuiltin {
         /// The robot.
         robot: String,
+    },
+    /// `--urdf` given for something that is not a folder or `.zip`.
+    #[error("--urdf picks a URDF inside a folder or .zip; '{robot}' is not one")]
+    UrdfOnNonFolder {
+        /// The robot.
+        robot: String,
+    },
+    /// A xacro source was given where a URDF is needed.
+    #[error(
+        "'{path}' is xacro, not URDF: expand it first with `xacro {path} > robot.urdf` (ROS: `ros2 run xacro xacro …`) and open robot.urdf"
+    )]
+    Xacro {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A robot definition file (JSON) that does not define a robot.
+    #[error("robot file '{path}': {source}")]
+    Definition {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, and where.
+        #[source]
+        source: definition::DefinitionError,
     },
     /// The URDF file could not be read.
     #[error("cannot read URDF '{path}': {source}")]
@@ -78,8 +106,8 @@ pub enum RobotError {
         /// The limit.
         limit: u64,
     },
-    /// The uploaded URDF is not UTF-8 text.
-    #[error("URDF '{path}' is not UTF-8 text")]
+    /// The URDF is not text (UTF-8, UTF-16 with a byte-order mark, or declared Latin-1).
+    #[error("URDF '{path}' is not text (UTF-8 or UTF-16)")]
     NotText {
         /// The file.
         path: PathBuf,
@@ -94,7 +122,7 @@ pub enum RobotError {
         path: PathBuf,
         /// The parser's error.
         #[source]
-        source: urdf_rs::UrdfError,
+        source: urdf::UrdfParseError,
     },
     /// Two links or two joints share a name.
     #[error("the URDF has two {kind}s named '{name}'")]
@@ -199,64 +227,134 @@ pub enum RobotError {
     Kinematics(#[from] KinematicsError),
 }
 
-/// Loads a robot: `spec` is a built-in name, a path to a `.urdf` file, or a folder or `.zip`
-/// holding a URDF and its meshes (the `.urdf` nearest the top is used). `params` are
-/// built-in parameter overrides; `base`/`tip` pick links of a URDF.
-pub fn load(spec: &str, params: &[(String, f64)], base: Option<&str>, tip: Option<&str>) -> Result<Chain, RobotError> {
-    if let Some(robot) = builtin::find(spec) {
-        if base.is_some() || tip.is_some() {
-            return Err(RobotError::LinksOnBuiltin { robot: spec.to_owned() });
-        }
-        return robot.chain(params);
-    }
-    let path = PathBuf::from(spec);
-    if path.is_dir() || (path.is_file() && spec.to_ascii_lowercase().ends_with(".zip")) {
-        if !params.is_empty() {
-            return Err(RobotError::ParamsOnUrdf { path });
-        }
-        return load_robot(spec, params, base, tip).map(|r| r.chain);
-    }
-    let looks_like_file = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")) || path.is_file();
-    if !looks_like_file {
-        return Err(RobotError::UnknownRobot {
-            name: spec.to_owned(),
-            known: builtin::BUILTINS.iter().map(|r| r.name).collect::<Vec<_>>().join(", "),
-        });
-    }
-    if !params.is_empty() {
-        return Err(RobotError::ParamsOnUrdf { path });
-    }
-    urdf::load_file(&path, base, tip)
+/// How to load a robot beyond its name: built-in parameters, and for URDF robots the URDF
+/// inside a folder or `.zip`, the base link and the tip link.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LoadOptions<'a> {
+    /// Built-in parameter overrides (`--param`).
+    pub params: &'a [(String, f64)],
+    /// The URDF inside a folder or `.zip` (`--urdf`; default: [`files::choose_urdf`]'s rule).
+    pub urdf: Option<&'a str>,
+    /// The base link (default: the root).
+    pub base: Option<&'a str>,
+    /// The tip link (default: the end of the longest movable chain, refused when ambiguous).
+    pub tip: Option<&'a str>,
 }
 
-/// Like [`load`], with the URDF's visual geometry (for drawing).
-pub fn load_robot(
-    spec: &str,
-    params: &[(String, f64)],
-    base: Option<&str>,
-    tip: Option<&str>,
-) -> Result<Robot, RobotError> {
-    if builtin::find(spec).is_none() && params.is_empty() {
-        let path = PathBuf::from(spec);
-        let io = |source| RobotError::Io { path: path.clone(), source };
-        if path.is_dir() {
+/// What a `--robot` value names.
+enum Spec<'a> {
+    Builtin(&'static builtin::BuiltinRobot),
+    Definition(&'a Path),
+    Folder(&'a Path),
+    Zip(&'a Path),
+    UrdfFile(&'a Path),
+}
+
+fn classify(spec: &str) -> Result<Spec<'_>, RobotError> {
+    if let Some(robot) = builtin::find(spec) {
+        return Ok(Spec::Builtin(robot));
+    }
+    let path = Path::new(spec);
+    let lower = spec.to_ascii_lowercase();
+    if urdf::is_xacro(path) {
+        return Err(RobotError::Xacro { path: path.to_owned() });
+    }
+    if path.is_dir() {
+        return Ok(Spec::Folder(path));
+    }
+    if path.is_file() && lower.ends_with(".zip") {
+        return Ok(Spec::Zip(path));
+    }
+    if path.is_file() && lower.ends_with(".json") {
+        return Ok(Spec::Definition(path));
+    }
+    if files::is_urdf(&lower) || path.is_file() {
+        return Ok(Spec::UrdfFile(path));
+    }
+    Err(RobotError::UnknownRobot {
+        name: spec.to_owned(),
+        known: builtin::BUILTINS.iter().map(|r| r.name).collect::<Vec<_>>().join(", "),
+    })
+}
+
+/// Loads a robot's chain: `spec` is a built-in name, a `.urdf` file, a folder or `.zip` holding
+/// URDFs and their meshes, or a robot definition `.json` ([`definition`]).
+pub fn load(spec: &str, options: &LoadOptions<'_>) -> Result<Chain, RobotError> {
+    Ok(load_robot(spec, options)?.chain)
+}
+
+/// Like [`load`], with the URDF's visual geometry (for drawing) and the notes of what was
+/// tolerated or chosen while loading (the command line prints them as warnings).
+pub fn load_robot(spec: &str, options: &LoadOptions<'_>) -> Result<Robot, RobotError> {
+    let kind = classify(spec)?;
+    let is_urdf_source = matches!(kind, Spec::Folder(_) | Spec::Zip(_) | Spec::UrdfFile(_));
+    if !options.params.is_empty() && !matches!(kind, Spec::Builtin(_)) {
+        return Err(RobotError::ParamsOnUrdf { path: PathBuf::from(spec) });
+    }
+    if !is_urdf_source && (options.base.is_some() || options.tip.is_some()) {
+        return Err(RobotError::LinksOnBuiltin { robot: spec.to_owned() });
+    }
+    if options.urdf.is_some() && !matches!(kind, Spec::Folder(_) | Spec::Zip(_)) {
+        return Err(RobotError::UrdfOnNonFolder { robot: spec.to_owned() });
+    }
+    let policy = urdf::TipPolicy::Strict;
+    match kind {
+        Spec::Builtin(robot) => Ok(Robot::new(robot.chain(options.params)?)),
+        Spec::Definition(path) => {
+            let io = |source| RobotError::Io { path: path.to_owned(), source };
+            let text = std::fs::read_to_string(path).map_err(io)?;
+            let defined = definition::RobotDefinition::from_json(&text)
+                .and_then(|d| d.chain())
+                .map_err(|source| RobotError::Definition { path: path.to_owned(), source })?;
+            Ok(Robot::new(defined))
+        }
+        Spec::UrdfFile(path) => Ok(urdf::UrdfDocument::read_file(path)?.pick(options.base, options.tip, policy)?.robot),
+        Spec::Folder(dir) => {
             // On disk the URDF is loaded in place, so its meshes resolve like ROS (packages in
             // folders above, absolute paths) rather than only inside the folder.
-            let urdf = files::main_urdf_in(&path).map_err(io)?;
-            return urdf::load_robot_file(&urdf, base, tip);
+            let io = |source| RobotError::Io { path: dir.to_owned(), source };
+            let found = files::urdfs_in(dir).map_err(io)?;
+            let all: Vec<(PathBuf, String)> = files::robot_files_in(dir).map_err(io)?;
+            let names: Vec<&str> = all.iter().map(|(_, n)| n.as_str()).collect();
+            let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            let chosen = files::choose_urdf(&name, &names, options.urdf)?;
+            let path = found.iter().find(|(_, n)| n == chosen).map(|(p, _)| p.clone()).unwrap_or_default();
+            let document = urdf::UrdfDocument::read_file_within(&path, dir)?;
+            let mut robot = document.pick(options.base, options.tip, policy)?.robot;
+            robot.notes.extend(several_urdfs_note(
+                &name,
+                chosen,
+                &found.iter().map(|(_, n)| n.as_str()).collect::<Vec<_>>(),
+                options.urdf,
+            ));
+            Ok(robot)
         }
-        if path.is_file() && spec.to_ascii_lowercase().ends_with(".zip") {
+        Spec::Zip(path) => {
+            let io = |source| RobotError::Io { path: path.to_owned(), source };
             let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-            if std::fs::metadata(&path).map_err(io)?.len() > files::MAX_FILE_SET_BYTES {
+            if std::fs::metadata(path).map_err(io)?.len() > files::MAX_FILE_SET_BYTES {
                 return Err(files::FilesError::TooLarge { name, limit: files::MAX_FILE_SET_BYTES }.into());
             }
-            let mut files = files::FileSet::new(&name);
-            files.add(&name, std::fs::read(&path).map_err(io)?)?;
-            return urdf::load_robot_from_files(std::sync::Arc::new(files), base, tip);
-        }
-        if path.is_file() {
-            return urdf::load_robot_file(&path, base, tip);
+            let mut set = files::FileSet::new(&name);
+            set.add(&name, std::fs::read(path).map_err(io)?)?;
+            let chosen = set.choose_urdf(options.urdf)?.to_owned();
+            let note = several_urdfs_note(&name, &chosen, &set.urdfs(), options.urdf);
+            let mut robot =
+                urdf::UrdfDocument::from_upload(Arc::new(set), &chosen)?.pick(options.base, options.tip, policy)?.robot;
+            robot.notes.extend(note);
+            Ok(robot)
         }
     }
-    Ok(Robot { chain: load(spec, params, base, tip)?, visuals: None })
+}
+
+/// When a folder or zip holds several URDFs and none was asked for: which one is shown.
+fn several_urdfs_note(name: &str, chosen: &str, urdfs: &[&str], asked: Option<&str>) -> Option<String> {
+    (asked.is_none() && urdfs.len() > 1).then(|| {
+        let others: Vec<&str> = urdfs.iter().copied().filter(|u| *u != chosen).collect();
+        format!(
+            "{name} holds {} URDFs; using {chosen} (choose another with --urdf: {})",
+            urdfs.len(),
+            others.join(", ")
+        )
+    })
 }

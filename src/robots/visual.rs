@@ -16,6 +16,16 @@ pub struct Robot {
     pub chain: Chain,
     /// URDF visuals (`None`: draw generated geometry from the chain).
     pub visuals: Option<RobotVisuals>,
+    /// What was tolerated or chosen while loading it (one line each; the command line prints
+    /// them as warnings, the app as a notice).
+    pub notes: Vec<String>,
+}
+
+impl Robot {
+    /// A robot drawn from its chain alone (no URDF visuals, no notes).
+    pub fn new(chain: Chain) -> Self {
+        Self { chain, visuals: None, notes: Vec::new() }
+    }
 }
 
 /// A visual shape.
@@ -123,6 +133,33 @@ impl RobotVisuals {
             _ => None,
         })
     }
+}
+
+/// [`resolve_mesh_path`], then, for a reference that names no file there, the file below
+/// `search_root` whose path ends with the longest tail of the reference that only one file
+/// ends with ([`super::files::by_tail`], as for uploads): a description folder whose URDF
+/// names its meshes by another package's path (`package://example-robot-data/robots/…`)
+/// still finds them. The folder is listed once, on the first miss.
+pub fn resolve_mesh_path_within(
+    uri: &str,
+    urdf_dir: &Path,
+    search_root: &Path,
+    listing: &std::cell::OnceCell<Vec<(PathBuf, String)>>,
+) -> Option<PathBuf> {
+    if let Some(found) = resolve_mesh_path(uri, urdf_dir) {
+        return Some(found);
+    }
+    let files = listing.get_or_init(|| super::files::robot_files_in(search_root).unwrap_or_default());
+    let names: Vec<&str> = files.iter().map(|(_, n)| n.as_str()).collect();
+    let (reference, package) = match uri.strip_prefix("package://") {
+        Some(rest) => {
+            let (package, inner) = rest.split_once('/')?;
+            (inner, Some(package))
+        }
+        None => (uri.strip_prefix("file://").unwrap_or(uri), None),
+    };
+    let name = super::files::by_tail(&names, reference, package)?;
+    files.iter().find(|(_, n)| n == name).map(|(p, _)| p.clone())
 }
 
 /// Resolves a URDF mesh `uri` for a URDF in folder `urdf_dir`: `package://NAME/rest` is looked
