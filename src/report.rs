@@ -347,11 +347,23 @@ pub fn robots_table() -> String {
         let chain = robot.chain(&[]);
         let dof = chain.as_ref().map(|c| c.dof_count()).unwrap_or(0);
         let _ = writeln!(out, "{:<10} {} DOF, {}: {}", robot.name, dof, robot.model, robot.description);
-        let params: Vec<String> = robot.params.iter().map(|p| format!("{}={}", p.name, p.default)).collect();
+        let params: Vec<String> = robot.params.iter().map(|p| format!("{}={}", p.name, short(p.default))).collect();
         let _ = writeln!(out, "{:<10} --param {}", "", params.join(","));
+        let _ = writeln!(out, "{:<10} source: {}", "", robot.source);
     }
-    out.push_str("\nA path to a .urdf file also works as --robot (with --base/--tip to pick links).\n");
+    out.push_str(
+        "\n--robot also takes a .urdf file, a folder or .zip holding URDFs (--urdf to pick one), and a robot\n\
+         definition .json (a DH table or a screw list); --base/--tip pick the links of a URDF.\n",
+    );
     out
+}
+
+/// A parameter value as people read it: twelve significant digits, trailing zeros dropped
+/// (`26.45 * 0.0254` shows as `0.67183`; the JSON output keeps every bit).
+fn short(x: f64) -> String {
+    let text = format!("{:.*e}", 11, x);
+    let value: f64 = text.parse().unwrap_or(x);
+    format!("{value}")
 }
 
 /// `jaclab robots --format json`.
@@ -364,6 +376,7 @@ pub fn robots_json() -> String {
                 "name": robot.name,
                 "description": robot.description,
                 "model": robot.model,
+                "source": robot.source,
                 "dof": chain.as_ref().map(|c| c.dof_count()),
                 "joints": chain.as_ref().map(|c| c.dof_names()),
                 "params": robot.params.iter().map(|p| json!({

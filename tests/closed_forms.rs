@@ -85,7 +85,7 @@ proptest! {
 fn puma_zero_pose_matches_the_toolbox_geometry() {
     let chain = robot("puma560");
     let p = chain.base_from_tool(&[0.0; 6]).unwrap().translation.vector;
-    assert!((p - nalgebra::Vector3::new(0.4318 + 0.0203, -0.15005, 0.6718 + 0.4318)).norm() < 1e-14, "{p}");
+    assert!((p - nalgebra::Vector3::new(0.4318 + 0.0203, -0.15005, 26.45 * 0.0254 + 0.4318)).norm() < 1e-14, "{p}");
 }
 
 /// UR5 at zero: the published DH puts the flange at (a2 + a3, −(d4 + d6), d1 − d5).

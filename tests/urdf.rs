@@ -211,7 +211,7 @@ fn dh_and_urdf_versions_of_puma_elbow_and_stanford_agree() {
         (
             "puma560",
             vec![
-                (0.0, R, 0.6718, 0.0, false),
+                (0.0, R, 26.45 * 0.0254, 0.0, false),
                 (0.4318, 0.0, 0.0, 0.0, false),
                 (0.0203, -R, 0.15005, 0.0, false),
                 (0.0, R, 0.4318, 0.0, false),

@@ -3,7 +3,7 @@
 //! | name | model | entry |
 //! |---|---|---|
 //! | `planar2r` | Spong's two-link planar arm, zero pose along +x | standard DH |
-//! | `scara` | the seed's SCARA (MLS Ex. 3.?): joints 1–3 about +z, joint 4 along +z, zero pose along +y | PoE screws |
+//! | `scara` | the seed's SCARA (its Ex 1): joints 1–3 about +z, joint 4 along +z, zero pose along +y | PoE screws |
 //! | `elbow` | Spong's elbow manipulator with a spherical wrist | standard DH |
 //! | `puma560` | Robotics Toolbox `DH.Puma560` | standard DH |
 //! | `stanford` | Robotics Toolbox `DH.Stanford` | standard DH |
@@ -44,6 +44,9 @@ pub struct BuiltinRobot {
     pub description: &'static str,
     /// How the model is defined (`standard DH`, `modified DH`, `PoE screws`).
     pub model: &'static str,
+    /// Where its numbers come from (the default parameters and limits equal it to the last
+    /// printed digit; `tests/builtin_sources.rs` checks them against values copied from it).
+    pub source: &'static str,
     /// Its parameters, in the order `build` takes them.
     pub params: &'static [ParamSpec],
     /// Named poses at the default parameters: `home` (regular) first, then singular poses named
@@ -65,12 +68,16 @@ const fn signed(name: &'static str, default: f64, description: &'static str) -> 
 
 const DEG: f64 = PI / 180.0;
 
+/// An inch in metres (Robotics Toolbox writes several lengths in inches).
+const INCH: f64 = 0.0254;
+
 /// Every built-in robot.
 pub const BUILTINS: &[BuiltinRobot] = &[
     BuiltinRobot {
         name: "planar2r",
         description: "Spong's two-link planar arm (revolute, revolute), zero pose along +x",
         model: "standard DH",
+        source: "the seed note's two-link planar manipulator (Spong; symbolic a1, a2; defaults 1 m and limits ±π chosen here)",
         params: &[length("a1", 1.0, "link 1 length (m)"), length("a2", 1.0, "link 2 length (m)")],
         poses: &[("home", &[0.3, 1.2]), ("boundary", &[0.3, 0.0]), ("folded", &[0.3, PI])],
         task_rows: RowSet::Linear,
@@ -80,6 +87,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
         name: "scara",
         description: "the seed note's SCARA: joints 1-3 revolute about +z, joint 4 prismatic along +z, zero pose along +y",
         model: "PoE screws",
+        source: "the seed note's Ex 1, SCARA robot (symbolic l0, l1, l2; defaults and limits chosen here)",
         params: &[
             length("l0", 0.5, "height of the arm plane and home tool height (m)"),
             length("l1", 0.4, "link 1 length (m)"),
@@ -93,6 +101,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
         name: "elbow",
         description: "Spong's elbow manipulator with a spherical wrist (RMC Tables 3.1 and 3.3)",
         model: "standard DH",
+        source: "Spong et al., Robot Modeling and Control, Tables 3.1 and 3.3 (symbolic; defaults chosen here; limits ±π chosen here)",
         params: &[
             length("d1", 0.4, "shoulder height (m)"),
             length("a2", 0.5, "upper arm length (m)"),
@@ -112,8 +121,9 @@ pub const BUILTINS: &[BuiltinRobot] = &[
         name: "puma560",
         description: "Unimation PUMA 560 as in Robotics Toolbox for Python (rtb.models.DH.Puma560)",
         model: "standard DH",
+        source: "Robotics Toolbox for Python 1.5.0, roboticstoolbox/models/DH/Puma560.py (base = 26.45 * inch = 0.67183 m)",
         params: &[
-            length("d1", 0.6718, "mounting surface to shoulder axis (m)"),
+            length("d1", 26.45 * INCH, "mounting surface to shoulder axis, 26.45 in (m)"),
             length("a2", 0.4318, "upper arm length (m)"),
             length("d3", 0.15005, "shoulder offset (m)"),
             signed("a3", 0.0203, "elbow offset (m)"),
@@ -127,6 +137,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
         name: "stanford",
         description: "the Stanford arm as in Robotics Toolbox for Python (rtb.models.DH.Stanford); joint 3 prismatic",
         model: "standard DH",
+        source: "Robotics Toolbox for Python 1.5.0, roboticstoolbox/models/DH/Stanford.py",
         params: &[
             length("d1", 0.412, "base height (m)"),
             signed("d2", 0.154, "shoulder offset (m)"),
@@ -140,6 +151,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
         name: "ur5",
         description: "Universal Robots UR5, published DH parameters",
         model: "standard DH",
+        source: "Universal Robots, \"DH parameters for calculations of kinematics and dynamics\" (UR5 column); limits ±2π as UR's URDF",
         params: &[
             length("d1", 0.089159, "base height (m)"),
             signed("a2", -0.425, "upper arm (m)"),
@@ -160,6 +172,7 @@ pub const BUILTINS: &[BuiltinRobot] = &[
         name: "panda",
         description: "Franka Emika Panda, Franka's modified DH, flange frame, no hand",
         model: "modified DH",
+        source: "Franka Emika documentation, \"Robot and interface specifications\" (kinematics table, flange d = 0.107, joint limits)",
         params: &[
             length("d1", 0.333, "base to joint 2 (m)"),
             length("d3", 0.316, "joint 2 to joint 4, along the arm (m)"),
@@ -287,7 +300,6 @@ pub fn puma560(d1: f64, a2: f64, d3: f64, a3: f64, d4: f64) -> Result<Chain, Kin
 /// The Stanford arm of Robotics Toolbox for Python; joint 3 is prismatic with `θ = −90°`.
 pub fn stanford(d1: f64, d2: f64, a3: f64) -> Result<Chain, KinematicsError> {
     let r = RIGHT_ANGLE;
-    const INCH: f64 = 0.0254;
     DhTable::new(
         DhConvention::Standard,
         vec![
