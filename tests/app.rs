@@ -223,3 +223,60 @@ fn the_idle_app_stops_repainting() {
     assert!(!h.state().rate_active());
     assert!(h.run() <= 1);
 }
+
+fn sample_upload() -> jaclab::robots::files::FileSet {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("web/robots/jaclab_sample_description");
+    jaclab::robots::files::FileSet::read_dir(&dir).unwrap()
+}
+
+#[test]
+fn the_urdf_base_and_tip_pickers_switch_the_chain_in_two_clicks() {
+    let mut h = harness();
+    h.run();
+    h.state_mut().open_files(sample_upload()).unwrap();
+    h.run();
+    // Two tips end the longest chain: the app opens anyway, says which it took and from what.
+    assert!(h.query_by_label_contains("'tool0' chosen from ee_link, tool0").is_some());
+    h.get_by_label("tip").click();
+    h.run();
+    assert!(h.query_by_label("tool0 (6 DOF)").is_some(), "each tip shows its DOF");
+    h.get_by_label("ee_link (6 DOF)").click();
+    h.run();
+    assert_eq!(h.state().state().tip.as_deref(), Some("ee_link"));
+    // Another URDF of the folder, then a 1-DOF chain of it: the matrix follows.
+    h.get_by_label("URDF").click();
+    h.run();
+    h.get_by_label("jaclab_sample_description/urdf/two_arms.urdf").click();
+    h.run();
+    assert_eq!(h.state().state().tip.as_deref(), Some("left_tool0"));
+    assert_eq!(h.state().robot().chain.dof_count(), 4);
+    h.get_by_label("tip").click();
+    h.run();
+    h.get_by_label("head_camera (1 DOF)").click();
+    h.run();
+    assert_eq!(h.state().robot().chain.dof_names(), ["head_pan"]);
+    assert_eq!(h.state().jacobian().unwrap().ncols(), 1);
+    assert!(h.query_all_by_label("head_pan").count() >= 2, "a slider and the matrix column");
+}
+
+#[test]
+fn defining_a_robot_shows_it_live() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("define a robot…").click();
+    h.run();
+    assert!(h.query_by_label("DH table").is_some());
+    h.get_by_label("add joint").click();
+    h.run();
+    assert_eq!(h.state().state().robot, "defined:my_arm");
+    assert_eq!(h.state().robot().chain.dof_count(), 4);
+    // Typing into a cell rebuilds the robot live.
+    h.get_by_label("q4 a").focus();
+    h.get_by_label("q4 a").type_text("1");
+    h.run();
+    assert_eq!(h.state().state().definition.as_ref().map(|d| d.to_compact().contains("r,0.51,")), Some(true));
+    h.get_by_label("screw list (PoE)").click();
+    h.run();
+    assert_eq!(h.state().robot().chain.dof_count(), 6, "Lynch–Park's UR5 screw list");
+    assert!(h.state().state().to_hash().starts_with("def=poe;space;wv;my_arm;home,-1.0,0.0,0.0,0.817,"));
+}

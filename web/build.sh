@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the static web app into web/dist/ (index.html, jaclab.js, jaclab_bg.wasm; relative
-# paths, deployable as-is to any static host). Installs the wasm target and the wasm-bindgen CLI
+# Builds the static web app into web/dist/ (index.html, jaclab.js, jaclab_bg.wasm, and the
+# sample description robots/jaclab_sample_description/; relative paths, deployable as-is to any
+# static host). Installs the wasm target and the wasm-bindgen CLI
 # matching Cargo.lock when they are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,5 +32,7 @@ if [ "${JACLAB_WASM_OPT:-1}" != "0" ]; then
     web/dist/jaclab_bg.wasm -o web/dist/jaclab_bg.wasm
 fi
 cp web/index.html web/dist/index.html
+# A sample description beside the app, so that robots by link (#urdf=robots/…) work out of the box.
+cp -r web/robots web/dist/robots
 ls -l web/dist
 echo "gzipped wasm: $(gzip -9 -c web/dist/jaclab_bg.wasm | wc -c) bytes"

@@ -65,7 +65,7 @@ impl TextExport {
 }
 
 /// Keeps file names to letters, digits, `-` and `_` (anything else becomes `_`).
-fn file_stem(text: &str) -> String {
+pub(super) fn file_stem(text: &str) -> String {
     let stem: String =
         text.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' }).collect();
     stem.trim_matches('_').to_owned()
@@ -145,7 +145,7 @@ impl JaclabApp {
     }
 
     /// Hands a file to the user: a download on the web, a file in the export folder natively.
-    fn deliver(&mut self, file: ExportFile) {
+    pub(super) fn deliver(&mut self, file: ExportFile) {
         #[cfg(target_arch = "wasm32")]
         {
             match super::web::download(&file.name, file.mime, &file.bytes) {

@@ -3,11 +3,24 @@
 //!
 //! Rows are always shown as `[v; ω]`, linear first. The app never panics on input: a robot
 //! that fails to load leaves the previous one in place and shows the reason.
+//!
+//! One file per part: the panels (`robot_panel`, `chain_picker`, `jacobian_panel`, `define`,
+//! `rate`, `compare`, `export`), where the robot comes from and switching it (`robot_source`,
+//! `open`, `remote`), the URL fragment (`url_state`), the page contract (`contract`), the 3-D
+//! view (`viewport`) and the web entry (`web`).
 
+mod chain_picker;
 mod compare;
+mod contract;
+mod define;
 mod export;
+mod jacobian_panel;
 mod open;
 mod rate;
+mod remote;
+mod robot_panel;
+mod robot_source;
+mod url_state;
 mod viewport;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
@@ -21,90 +34,22 @@ use crate::kinematics::{
     SingularityAnalysis,
 };
 use crate::render::scene::{MeshLibrary, SceneOptions, Show, build_scene};
-use crate::robots::builtin::{BUILTINS, BuiltinRobot};
-use crate::robots::{self, Robot, RobotError};
+use crate::robots::{Robot, RobotError};
+pub use define::{DefineEditor, DefineKind, DhText, ScrewText};
 pub use export::{ExportFile, TextExport};
 pub use rate::RateControl;
+pub use robot_source::{RobotSource, UrdfOrigin, UrdfSource};
+pub use url_state::AppState;
 use viewport::{CameraControl, Viewport};
-
-/// What the user is looking at: enough to restore the view.
-#[derive(Debug, Clone, PartialEq)]
-pub struct AppState {
-    /// Built-in robot name, or a URDF path.
-    pub robot: String,
-    /// Built-in parameter values (in the robot's parameter order).
-    pub params: Vec<f64>,
-    /// Joint values.
-    pub q: Vec<f64>,
-    /// Joint rates for the twist arrows.
-    pub qdot: Vec<f64>,
-    /// The Jacobian shown.
-    pub kind: JacobianKind,
-    /// Axes of the geometric Jacobian.
-    pub frame: ReferenceFrame,
-    /// Reference point in tool coordinates (geometric and analytical kinds).
-    pub point: [f64; 3],
-    /// Overlays of the 3-D view.
-    pub show: Show,
-}
-
-impl AppState {
-    /// The state as a URL fragment (without `#`): `robot=puma560&q=0.1,0.2,…&kind=geometric&…`.
-    /// Numbers are written in shortest round-trip form, so restoring gives the same pose.
-    pub fn to_hash(&self) -> String {
-        let list = |v: &[f64]| v.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",");
-        let mut parts = vec![format!("robot={}", encode(&self.robot)), format!("q={}", list(&self.q))];
-        if !self.params.is_empty() {
-            parts.push(format!("params={}", list(&self.params)));
-        }
-        parts.push(format!("kind={}", self.kind.name()));
-        if self.frame == ReferenceFrame::Tool {
-            parts.push("frame=tool".to_owned());
-        }
-        if self.point != [0.0; 3] {
-            parts.push(format!("point={}", list(&self.point)));
-        }
-        parts.push(format!("show={}", self.show.names().join(",")));
-        parts.join("&")
-    }
-}
-
-/// Percent-encodes what a fragment value must not contain.
-fn encode(text: &str) -> String {
-    let mut out = String::new();
-    for b in text.bytes() {
-        match b {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'_' | b'.' | b'/' | b'~' => out.push(b as char),
-            _ => out.push_str(&format!("%{b:02X}")),
-        }
-    }
-    out
-}
-
-fn decode(text: &str) -> String {
-    let bytes = text.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%'
-            && i + 2 < bytes.len()
-            && let Some(hex) = text.get(i + 1..i + 3)
-            && let Ok(b) = u8::from_str_radix(hex, 16)
-        {
-            out.push(b);
-            i += 3;
-        } else {
-            out.push(bytes[i]);
-            i += 1;
-        }
-    }
-    String::from_utf8_lossy(&out).into_owned()
-}
 
 /// The Jacobian Lab app.
 pub struct JaclabApp {
     state: AppState,
     robot: Robot,
+    /// Where the robot comes from (and, for a URDF, the chain picked from it).
+    source: RobotSource,
+    /// What was chosen or tolerated while loading the robot (shown under the pickers).
+    notes: Vec<String>,
     /// A message about the last failed action (kept until the next success).
     error: Option<String>,
     /// A message about the last successful export or copy.
@@ -121,6 +66,14 @@ pub struct JaclabApp {
     /// The side-by-side window of Jˢ, Jᵇ and J is open.
     compare: bool,
     rate: RateControl,
+    /// The *define a robot* editor.
+    define: DefineEditor,
+    /// A robot by link being fetched.
+    remote: Option<remote::RemoteLoad>,
+    /// URLs to fetch (the web layer takes them each frame).
+    fetch_requests: Vec<String>,
+    /// The page's address without its fragment (web), to resolve relative links against.
+    page_address: Option<String>,
     /// The GPU backend drawing the view (`webgpu`, `webgl2`, `vulkan`, …), or `none`.
     backend: String,
     /// The fragment last written to the URL (web).
@@ -130,10 +83,6 @@ pub struct JaclabApp {
     drawn: bool,
     /// The egui context, to repaint after a change from outside (`window.jaclab.set`).
     ctx: Option<egui::Context>,
-}
-
-fn builtin(name: &str) -> Option<&'static BuiltinRobot> {
-    BUILTINS.iter().find(|r| r.name == name)
 }
 
 impl JaclabApp {
@@ -155,20 +104,30 @@ impl JaclabApp {
                 other => format!("{other:?}").to_lowercase(),
             };
         }
+        #[cfg(target_arch = "wasm32")]
+        {
+            app.page_address = Some(web::page_address());
+        }
         Ok(app)
     }
 
     /// The app without a GPU view (tests of the panels, or a GPU failure).
     pub fn headless() -> Result<Self, RobotError> {
         let name = "puma560";
-        let robot = robots::load_robot(name, &robots::LoadOptions::default())?;
-        let params = builtin(name).map(BuiltinRobot::defaults).unwrap_or_default();
+        let robot_spec = crate::robots::builtin::find(name)
+            .ok_or_else(|| RobotError::UnknownRobot { name: name.to_owned(), known: String::new() })?;
+        let robot = Robot::new(robot_spec.chain(&[])?);
         let q = open::home_pose(name, &robot);
         let qdot = vec![0.0; robot.chain.dof_count()];
         Ok(Self {
             state: AppState {
                 robot: name.to_owned(),
-                params,
+                params: robot_spec.defaults(),
+                urdf: None,
+                base: None,
+                tip: None,
+                packages: String::new(),
+                definition: None,
                 q,
                 qdot,
                 kind: JacobianKind::Geometric,
@@ -177,6 +136,8 @@ impl JaclabApp {
                 show: Show { arm: true, axes: true, ellipsoids: true, ..Show::default() },
             },
             robot,
+            source: RobotSource::Builtin(robot_spec),
+            notes: Vec::new(),
             error: None,
             notice: None,
             export_dir: ".".to_owned(),
@@ -187,6 +148,10 @@ impl JaclabApp {
             hovered_column: None,
             compare: false,
             rate: RateControl::default(),
+            define: DefineEditor::default(),
+            remote: None,
+            fetch_requests: Vec::new(),
+            page_address: None,
             backend: "none".to_owned(),
             last_hash: String::new(),
             drawn: false,
@@ -204,153 +169,57 @@ impl JaclabApp {
         self.export_dir = dir.to_owned();
     }
 
+    /// The page address relative links (`#urdf=robots/…`) are resolved against.
+    pub fn set_page_address(&mut self, address: &str) {
+        self.page_address = Some(address.to_owned());
+    }
+
     /// What is shown.
     pub fn state(&self) -> &AppState {
         &self.state
     }
 
-    /// What is shown, as the JSON object of `window.jaclab.state()`: `robot`, `q`, `kind`,
-    /// `rows`, `jacobian` (rows of n numbers), `singular_values`, `manipulability`, `singular`,
-    /// `backend`, plus `analysis_rows` (the rows the singularity read-outs use) and
-    /// `missing_meshes` (mesh URIs of the URDF that were not found).
-    pub fn state_json(&self) -> String {
-        let jacobian = self.jacobian().ok().map(|j| {
-            (0..j.nrows()).map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>()
-        });
-        let analysis = self.analysis().ok();
-        let value = serde_json::json!({
-            "robot": self.state.robot,
-            "q": self.state.q,
-            "kind": self.state.kind.name(),
-            "rows": self.state.kind.row_labels(),
-            "jacobian": jacobian,
-            "singular_values": analysis.as_ref().map(|a| a.singular_values.clone()),
-            "manipulability": analysis.as_ref().map(|a| a.manipulability),
-            "singular": analysis.as_ref().map(|a| a.singular),
-            "analysis_rows": analysis.as_ref().map(|a| a.rows.name()),
-            "missing_meshes": self.robot.visuals.as_ref().map_or(&[][..], |v| v.missing_meshes.as_slice()),
-            "backend": self.backend,
-        });
-        value.to_string()
+    /// Where the robot comes from.
+    pub fn source(&self) -> &RobotSource {
+        &self.source
     }
 
-    /// `window.jaclab.set(…)`: applies `robot`, then `q`, then `kind` from a JSON object.
-    pub fn set_json(&mut self, json: &str) -> Result<(), String> {
-        let value: serde_json::Value = serde_json::from_str(json).map_err(|e| format!("not JSON: {e}"))?;
-        if let Some(robot) = value.get("robot").and_then(|v| v.as_str())
-            && robot != self.state.robot
-        {
-            self.load_robot(robot);
-            if let Some(error) = &self.error {
-                return Err(error.clone());
-            }
-        }
-        if let Some(q) = value.get("q") {
-            let q: Vec<f64> = serde_json::from_value(q.clone()).map_err(|e| format!("q: {e}"))?;
-            self.robot.chain.check_q(&q).map_err(|e| e.to_string())?;
-            self.state.q = q;
-        }
-        if let Some(kind) = value.get("kind").and_then(|v| v.as_str()) {
-            self.state.kind = JacobianKind::from_name(kind).ok_or_else(|| format!("unknown kind '{kind}'"))?;
-        }
-        if let Some(ctx) = &self.ctx {
-            ctx.request_repaint();
-        }
+    /// The robot shown.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The last error shown, if any.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The *define a robot* editor.
+    pub fn define_editor(&mut self) -> &mut DefineEditor {
+        &mut self.define
+    }
+
+    /// Hands the fetch requests to the page and its answers to the app (web); natively there is
+    /// nothing that fetches, so a robot by link says so.
+    fn exchange_fetches(&mut self, ctx: &egui::Context) {
         #[cfg(target_arch = "wasm32")]
         {
-            self.last_hash = self.state.to_hash();
-            web::write_hash(&self.last_hash);
+            for url in self.take_fetch_requests() {
+                web::fetch(url, ctx.clone());
+            }
+            for (url, result) in web::take_fetched() {
+                self.fetched(&url, result);
+            }
         }
-        Ok(())
-    }
-
-    /// Applies a URL fragment written by [`AppState::to_hash`] (or typed by hand). Unknown keys
-    /// are ignored; a bad value leaves that part of the state as it was and is reported.
-    pub fn apply_hash(&mut self, hash: &str) {
-        let hash = hash.trim_start_matches('#');
-        let mut fields: Vec<(String, String)> = Vec::new();
-        for pair in hash.split('&').filter(|p| !p.is_empty()) {
-            let (key, value) = pair.split_once('=').unwrap_or((pair, ""));
-            fields.push((key.to_owned(), decode(value)));
-        }
-        let get = |key: &str| fields.iter().find(|(k, _)| k == key).map(|(_, v)| v.clone());
-        let numbers = |text: &str| -> Result<Vec<f64>, String> {
-            text.split(',')
-                .filter(|t| !t.is_empty())
-                .map(|t| crate::units::parse_number("q", t).map_err(|e| e.to_string()))
-                .collect()
-        };
-        let mut problems = Vec::new();
-        if let Some(robot) = get("robot")
-            && robot != self.state.robot
+        #[cfg(not(target_arch = "wasm32"))]
         {
-            if let Some(name) = robot.strip_prefix(open::UPLOAD_PREFIX) {
+            let _ = ctx;
+            let asked = self.take_fetch_requests();
+            if let Some(url) = asked.first() {
+                self.remote = None;
                 self.error =
-                    Some(format!("the link shows '{name}', which was opened from files: open its files again"));
-                return;
+                    Some(format!("robots by link ({url}) open in the web app; natively, open the file or folder"));
             }
-            self.load_robot(&robot);
-        }
-        if let Some(params) = get("params") {
-            match numbers(&params) {
-                Ok(v) if v.len() == self.state.params.len() => {
-                    self.state.params = v;
-                    self.rebuild_with_params();
-                }
-                _ => problems.push("params"),
-            }
-        }
-        if let Some(q) = get("q") {
-            match numbers(&q) {
-                Ok(v) if self.robot.chain.check_q(&v).is_ok() => self.state.q = v,
-                _ => problems.push("q"),
-            }
-        }
-        if let Some(kind) = get("kind") {
-            match JacobianKind::from_name(&kind) {
-                Some(k) => self.state.kind = k,
-                None => problems.push("kind"),
-            }
-        }
-        if let Some(frame) = get("frame") {
-            self.state.frame = if frame == "tool" { ReferenceFrame::Tool } else { ReferenceFrame::Base };
-        }
-        if let Some(point) = get("point") {
-            match numbers(&point) {
-                Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => self.state.point = [v[0], v[1], v[2]],
-                _ => problems.push("point"),
-            }
-        }
-        if let Some(show) = get("show") {
-            match Show::parse(&show) {
-                Ok(s) => self.state.show = s,
-                Err(_) => problems.push("show"),
-            }
-        }
-        if !problems.is_empty() {
-            self.error = Some(format!("ignored bad link values: {}", problems.join(", ")));
-        }
-    }
-
-    /// Switches robot (built-in name or URDF path); on failure the current robot stays and
-    /// the reason is shown.
-    pub fn load_robot(&mut self, spec: &str) {
-        match robots::load_robot(spec, &robots::LoadOptions::default()) {
-            Ok(robot) => self.adopt(spec.to_owned(), robot),
-            Err(e) => self.error = Some(format!("could not load '{spec}': {e}")),
-        }
-    }
-
-    fn rebuild_with_params(&mut self) {
-        let Some(spec) = builtin(&self.state.robot) else { return };
-        let overrides: Vec<(String, f64)> =
-            spec.params.iter().zip(&self.state.params).map(|(p, v)| (p.name.to_owned(), *v)).collect();
-        match spec.chain(&overrides) {
-            Ok(chain) => {
-                self.robot = Robot::new(chain);
-                self.error = None;
-            }
-            Err(e) => self.error = Some(e.to_string()),
         }
     }
 
@@ -375,173 +244,11 @@ impl JaclabApp {
     /// The singularity analysis of the current pose, over the robot's task rows (all six, or
     /// the linear ones for a planar arm).
     pub fn analysis(&self) -> Result<SingularityAnalysis, KinematicsError> {
-        let rows = builtin(&self.state.robot).map_or(crate::kinematics::RowSet::All, |r| r.task_rows);
+        let rows = match self.source {
+            RobotSource::Builtin(r) => r.task_rows,
+            _ => crate::kinematics::RowSet::All,
+        };
         self.robot.chain.analyze(&self.state.q, &AnalysisOptions { rows, ..Default::default() })
-    }
-
-    fn robot_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Robot");
-        let mut chosen = self.state.robot.clone();
-        egui::ComboBox::from_label("robot").selected_text(&chosen).show_ui(ui, |ui| {
-            for r in BUILTINS {
-                ui.selectable_value(&mut chosen, r.name.to_owned(), r.name).on_hover_text(r.description);
-            }
-        });
-        if chosen != self.state.robot {
-            self.load_robot(&chosen);
-        }
-        self.open_controls(ui);
-        if let Some(spec) = builtin(&self.state.robot) {
-            let mut changed = false;
-            for (p, value) in spec.params.iter().zip(self.state.params.iter_mut()) {
-                let range = if p.min < 0.0 { -2.0..=2.0 } else { 0.0..=2.0 };
-                changed |= ui.add(egui::Slider::new(value, range).text(p.name)).on_hover_text(p.description).changed();
-            }
-            if changed {
-                self.rebuild_with_params();
-            }
-        }
-
-        ui.separator();
-        ui.heading("Joints (rad, m)");
-        let dofs = self.robot.chain.dofs().to_vec();
-        for (i, dof) in dofs.iter().enumerate() {
-            let (lo, hi) = match dof.limits {
-                Some(l) => (l.lower, l.upper),
-                None => match dof.kind {
-                    crate::kinematics::JointKind::Revolute => (-std::f64::consts::PI, std::f64::consts::PI),
-                    crate::kinematics::JointKind::Prismatic => (-1.0, 1.0),
-                },
-            };
-            if let Some(q) = self.state.q.get_mut(i) {
-                ui.add(egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4));
-            }
-        }
-        ui.horizontal_wrapped(|ui| {
-            let poses = builtin(&self.state.robot).map(|r| r.poses).unwrap_or(&[]);
-            if poses.is_empty() && ui.button("home").clicked() {
-                self.state.q = open::start_pose(&self.robot);
-            }
-            for (name, q) in poses {
-                if ui.button(*name).on_hover_text("named pose (singular unless 'home')").clicked() {
-                    self.state.q = q.to_vec();
-                }
-            }
-        });
-        ui.collapsing("Joint rates dq/dt (twist arrows)", |ui| {
-            for (i, name) in self.robot.chain.dof_names().iter().enumerate() {
-                if let Some(v) = self.state.qdot.get_mut(i) {
-                    ui.add(egui::Slider::new(v, -1.0..=1.0).text(format!("{name} rate")));
-                }
-            }
-        });
-
-        ui.separator();
-        ui.heading("Overlays");
-        let show = &mut self.state.show;
-        ui.checkbox(&mut show.arm, "arm");
-        ui.checkbox(&mut show.axes, "joint axes");
-        ui.checkbox(&mut show.frames, "frames");
-        ui.checkbox(&mut show.link_frames, "link frames");
-        ui.checkbox(&mut show.screws, "screw axes");
-        ui.checkbox(&mut show.ellipsoids, "velocity ellipsoids");
-        ui.checkbox(&mut show.force_ellipsoid, "force ellipsoid");
-        ui.checkbox(&mut show.twist, "twist arrows");
-    }
-
-    fn jacobian_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Jacobian");
-        egui::ComboBox::from_label("kind").selected_text(self.state.kind.name()).show_ui(ui, |ui| {
-            for kind in JacobianKind::ALL {
-                ui.selectable_value(&mut self.state.kind, kind, kind.name());
-            }
-        });
-        if self.state.kind == JacobianKind::Geometric {
-            ui.horizontal(|ui| {
-                ui.label("axes");
-                ui.radio_value(&mut self.state.frame, ReferenceFrame::Base, "base");
-                ui.radio_value(&mut self.state.frame, ReferenceFrame::Tool, "tool");
-            });
-        }
-        ui.label(match self.state.kind {
-            JacobianKind::AnalyticalZyz => "rows: rates of (x, y, z, φ, θ, ψ); R = Rz(φ)Ry(θ)Rz(ψ)",
-            JacobianKind::AnalyticalRpy => "rows: rates of (x, y, z, roll, pitch, yaw); R = Rz(yaw)Ry(pitch)Rx(roll)",
-            _ => "rows [v; ω], linear first",
-        });
-        ui.checkbox(&mut self.compare, "side by side: spatial, body and geometric, with Ad(g)");
-        self.hovered_column = None;
-        match self.jacobian() {
-            Ok(j) => {
-                let names = self.robot.chain.dof_names();
-                let labels = self.state.kind.row_labels();
-                egui::Grid::new("jacobian").striped(true).show(ui, |ui| {
-                    ui.label("");
-                    for (c, name) in names.iter().enumerate() {
-                        if ui.strong(name).hovered() {
-                            self.hovered_column = Some(c);
-                        }
-                    }
-                    ui.end_row();
-                    for (r, label) in labels.iter().enumerate() {
-                        ui.strong(*label);
-                        for c in 0..j.ncols() {
-                            if ui.monospace(cell_text(j[(r, c)])).hovered() {
-                                self.hovered_column = Some(c);
-                            }
-                        }
-                        ui.end_row();
-                    }
-                });
-            }
-            Err(e @ KinematicsError::RepresentationSingular { .. }) => {
-                ui.colored_label(ui.visuals().warn_fg_color, format!("Euler-angle representation singularity: {e}"));
-            }
-            Err(e) => {
-                ui.colored_label(ui.visuals().error_fg_color, e.to_string());
-            }
-        }
-
-        ui.separator();
-        ui.heading("Singularities");
-        match self.analysis() {
-            Ok(a) => self.analysis_panel(ui, &a),
-            Err(e) => {
-                ui.colored_label(ui.visuals().error_fg_color, e.to_string());
-            }
-        }
-    }
-
-    fn analysis_panel(&self, ui: &mut egui::Ui, a: &SingularityAnalysis) {
-        let full = a.rows.labels().len().min(self.robot.chain.dof_count());
-        ui.label(format!("rows analysed: {} [{}]", a.rows.name(), a.rows.labels().join(", ")));
-        if a.singular {
-            ui.colored_label(
-                ui.visuals().warn_fg_color,
-                format!("Kinematic singularity: rank {} of {} (tolerance {:e})", a.rank, full, a.tolerance),
-            );
-        } else {
-            ui.label(format!("rank {} of {}: regular", a.rank, full));
-        }
-        let largest = a.singular_values.first().copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
-        for (i, s) in a.singular_values.iter().enumerate() {
-            ui.horizontal(|ui| {
-                ui.monospace(format!("σ{} {s:.4}", i + 1));
-                ui.add(egui::ProgressBar::new((s / largest) as f32).desired_width(120.0));
-            });
-        }
-        ui.label(format!("manipulability {:.4e}", a.manipulability));
-        ui.label(if a.condition_number.is_finite() {
-            format!("condition number {:.3}", a.condition_number)
-        } else {
-            "condition number infinite".to_owned()
-        });
-        for p in &a.patterns {
-            let joints: Vec<&str> = p.joints.iter().map(|&j| self.robot.chain.joints()[j].name.as_str()).collect();
-            ui.colored_label(ui.visuals().warn_fg_color, format!("pattern {}: {}", p.kind.name(), joints.join(", ")));
-        }
-        if let Some(w) = a.wrist {
-            ui.label(format!("spherical wrist: det J₁₁ (arm) {:.3e}, det J₂₂ (wrist) {:.3e}", w.det_j11, w.det_j22));
-        }
     }
 }
 
@@ -554,6 +261,7 @@ impl eframe::App for JaclabApp {
         self.poll_png(frame);
         #[cfg(not(target_arch = "wasm32"))]
         self.open_dropped(ui.ctx());
+        self.exchange_fetches(ui.ctx());
         if self.rate_active() {
             let dt = f64::from(ui.input(|i| i.stable_dt)).min(rate::MAX_STEP);
             if let Err(e) = self.rate_step(dt) {
@@ -586,6 +294,7 @@ impl eframe::App for JaclabApp {
             });
         });
         self.compare_window(ui.ctx());
+        self.define_window(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| {
             let analysis = self.analysis().ok();
             let options = SceneOptions {
@@ -607,6 +316,7 @@ impl eframe::App for JaclabApp {
                 (Ok(scene), Some(viewport), Some(render_state)) => {
                     viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, self.rate.target.as_mut());
                     self.drawn = true;
+                    self.after_frame_drawn();
                 }
                 (Err(e), _, _) => {
                     ui.colored_label(ui.visuals().error_fg_color, e.to_string());
@@ -623,7 +333,8 @@ impl eframe::App for JaclabApp {
                 web::write_hash(&hash);
                 self.last_hash = hash;
             }
-            if self.drawn {
+            // A robot by link is `ready` once its URDF is shown (or failed, and said why).
+            if self.drawn && !self.waiting_for_urdf() {
                 web::set_status("ready");
             }
             web::check_panics();
@@ -669,45 +380,6 @@ mod tests {
         assert_eq!(app.state().robot, "ur5");
         assert_eq!(app.state().q.len(), 6);
         assert!(app.error.is_none());
-    }
-
-    #[test]
-    fn the_url_fragment_round_trips_the_state() {
-        let mut app = JaclabApp::headless().unwrap();
-        app.apply_hash("#robot=ur5&q=0.1,-1.2,pi/4,0.3,0.5,0.6&kind=body&show=arm,screws");
-        assert!(app.error.is_none(), "{:?}", app.error);
-        assert_eq!(app.state().robot, "ur5");
-        assert_eq!(app.state().q, vec![0.1, -1.2, std::f64::consts::FRAC_PI_4, 0.3, 0.5, 0.6]);
-        assert_eq!(app.state().kind, JacobianKind::Body);
-        assert!(app.state().show.screws && app.state().show.arm && !app.state().show.axes);
-        let hash = app.state().to_hash();
-        let mut other = JaclabApp::headless().unwrap();
-        other.apply_hash(&hash);
-        assert_eq!(other.state(), app.state());
-        // Bad values are reported and leave the rest alone.
-        other.apply_hash("q=1,2&kind=sideways");
-        assert_eq!(other.state().q, app.state().q);
-        assert!(other.error.as_deref().is_some_and(|e| e.contains("q") && e.contains("kind")));
-        assert_eq!(encode("a b&c"), "a%20b%26c");
-        assert_eq!(decode("a%20b%26c"), "a b&c");
-    }
-
-    #[test]
-    fn state_json_and_set_json() {
-        let mut app = JaclabApp::headless().unwrap();
-        app.set_json(r#"{"robot": "ur5", "q": [0.1, -1.0, 0.0, -0.8, 1.1, 0.4], "kind": "spatial"}"#).unwrap();
-        let v: serde_json::Value = serde_json::from_str(&app.state_json()).unwrap();
-        assert_eq!(v["robot"], "ur5");
-        assert_eq!(v["kind"], "spatial");
-        assert_eq!(v["rows"], serde_json::json!(["vx", "vy", "vz", "wx", "wy", "wz"]));
-        assert_eq!(v["singular"], true, "UR5 with q3 = 0 is at its elbow singularity");
-        let chain = crate::robots::builtin::find("ur5").unwrap().chain(&[]).unwrap();
-        let j = chain.spatial_jacobian(&[0.1, -1.0, 0.0, -0.8, 1.1, 0.4]).unwrap();
-        assert_eq!(v["jacobian"][2][4].as_f64().unwrap(), j[(2, 4)]);
-        assert!(app.set_json(r#"{"q": [1, 2]}"#).is_err());
-        assert!(app.set_json(r#"{"kind": "sideways"}"#).is_err());
-        assert!(app.set_json(r#"{"robot": "ur6"}"#).is_err());
-        assert_eq!(app.state().robot, "ur5");
     }
 
     #[test]

@@ -1,25 +1,26 @@
 //! Opening the user's own robot. Natively: a path typed into the robot panel (a `.urdf`, a
 //! folder or a `.zip`) or files and folders dropped on the window. On the web the page hands
 //! over the files of its file input, folder input or a drop (`web/index.html` reads them,
-//! [`super::web::jaclab_open_files`] passes them in), as one [`FileSet`].
+//! [`super::web::jaclab_open_files`] passes them in), as one
+//! [`FileSet`](crate::robots::files::FileSet).
 //!
 //! A robot that fails to load leaves the shown one in place, and the reason is shown.
-
-use std::sync::Arc;
 
 use eframe::egui;
 
 use super::JaclabApp;
-use super::viewport::CameraControl;
+use crate::robots::Robot;
+#[cfg(not(target_arch = "wasm32"))]
 use crate::robots::files::FileSet;
-use crate::robots::{Robot, urdf};
 
 /// How an uploaded robot is named in the state (a link cannot carry the files themselves).
 pub const UPLOAD_PREFIX: &str = "upload:";
 
 /// The home pose: a built-in's first named pose, otherwise [`start_pose`].
 pub fn home_pose(spec: &str, robot: &Robot) -> Vec<f64> {
-    super::builtin(spec).and_then(|r| r.poses.first()).map_or_else(|| start_pose(robot), |(_, q)| q.to_vec())
+    crate::robots::builtin::find(spec)
+        .and_then(|r| r.poses.first())
+        .map_or_else(|| start_pose(robot), |(_, q)| q.to_vec())
 }
 
 /// The start pose of a robot without named poses: zero, moved inside each joint's limits.
@@ -28,44 +29,6 @@ pub fn start_pose(robot: &Robot) -> Vec<f64> {
 }
 
 impl JaclabApp {
-    /// Shows `robot`, loaded from `spec`, at its [`home_pose`].
-    pub(super) fn adopt(&mut self, spec: String, robot: Robot) {
-        let dofs = robot.chain.dof_count();
-        let builtin = super::builtin(&spec);
-        self.state.params = builtin.map(crate::robots::builtin::BuiltinRobot::defaults).unwrap_or_default();
-        self.state.q = home_pose(&spec, &robot);
-        self.state.qdot = vec![0.0; dofs];
-        self.state.robot = spec;
-        let keep = robot.visuals.as_ref().and_then(|v| v.upload_id());
-        let freed = self.library.release_uploads_except(keep);
-        if let Some(viewport) = self.viewport.as_mut() {
-            viewport.forget_meshes(&freed);
-        }
-        self.robot = robot;
-        self.error = None;
-        self.camera = CameraControl::default();
-        self.rate.target = None;
-    }
-
-    /// Opens the main URDF of `files` ([`FileSet::main_urdf`]) with its meshes.
-    pub fn open_files(&mut self, files: FileSet) -> Result<(), String> {
-        let name = files.name().to_owned();
-        match urdf::load_robot_from_files(Arc::new(files), None, None) {
-            Ok(robot) => {
-                let missing = robot.visuals.as_ref().map_or(0, |v| v.missing_meshes.len());
-                self.adopt(format!("{UPLOAD_PREFIX}{name}"), robot);
-                self.notice =
-                    (missing > 0).then(|| format!("{missing} mesh files were not among the files; drawn as boxes"));
-                Ok(())
-            }
-            Err(e) => {
-                let message = format!("could not open '{name}': {e}");
-                self.error = Some(message.clone());
-                Err(message)
-            }
-        }
-    }
-
     /// Native: files or folders dropped on the window. One path opens like a typed path; several
     /// become one upload (folders read whole), so a URDF dropped with its meshes finds them.
     #[cfg(not(target_arch = "wasm32"))]
@@ -131,6 +94,7 @@ impl JaclabApp {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::robots::files::FileSet;
 
     fn meshbot() -> FileSet {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
@@ -164,7 +128,7 @@ mod tests {
         let text = r#"<robot name="r"><link name="a"/><link name="b"/>
             <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
             <limit lower="0.5" upper="1.0" effort="1" velocity="1"/></joint></robot>"#;
-        let chain = urdf::chain_from_str(text, std::path::Path::new("r.urdf"), None, None).unwrap();
+        let chain = crate::robots::urdf::chain_from_str(text, std::path::Path::new("r.urdf"), None, None).unwrap();
         assert_eq!(start_pose(&Robot::new(chain)), vec![0.5]);
     }
 }

@@ -1,6 +1,7 @@
 //! The web entry point (wasm32 only): starts the app on `#jaclab_canvas`, keeps
 //! `document.body.dataset.status` (`loading` → `ready` | `error`), shows panics and GPU failures
-//! on the page, and exposes `jaclab_state()` / `jaclab_set(json)` behind `window.jaclab`.
+//! on the page, exposes `jaclab_state()` / `jaclab_set(json)` behind `window.jaclab`, and
+//! fetches what a robot by link needs (`fetch`, answered through `take_fetched`).
 
 use std::cell::RefCell;
 
@@ -61,6 +62,44 @@ pub fn write_hash(hash: &str) {
 
 thread_local! {
     static LAST_DOWNLOAD: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+    static FETCHED: RefCell<Vec<(String, Result<Vec<u8>, String>)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// What a rejected promise or thrown value says.
+fn describe(value: &JsValue) -> String {
+    value
+        .as_string()
+        .or_else(|| value.dyn_ref::<js_sys::Error>().map(|e| String::from(e.message())))
+        .unwrap_or_else(|| format!("{value:?}"))
+}
+
+/// Fetches `url` in the background; the answer is kept for [`take_fetched`] and a repaint is
+/// asked for.
+pub fn fetch(url: String, ctx: eframe::egui::Context) {
+    wasm_bindgen_futures::spawn_local(async move {
+        let result = fetch_bytes(&url).await;
+        FETCHED.with(|f| f.borrow_mut().push((url, result)));
+        ctx.request_repaint();
+    });
+}
+
+async fn fetch_bytes(url: &str) -> Result<Vec<u8>, String> {
+    use wasm_bindgen_futures::JsFuture;
+    let window = web_sys::window().ok_or("no window")?;
+    let response = JsFuture::from(window.fetch_with_str(url)).await.map_err(|e| {
+        format!("network error ({}); is the server up, and does it allow this page (CORS)?", describe(&e))
+    })?;
+    let response: web_sys::Response = response.dyn_into().map_err(|_| "the answer is not an HTTP response")?;
+    if !response.ok() {
+        return Err(format!("HTTP {} {}", response.status(), response.status_text()).trim_end().to_owned());
+    }
+    let body = JsFuture::from(response.array_buffer().map_err(|e| describe(&e))?).await.map_err(|e| describe(&e))?;
+    Ok(js_sys::Uint8Array::new(&body).to_vec())
+}
+
+/// The fetches finished since the last call: (URL, bytes or why not).
+pub fn take_fetched() -> Vec<(String, Result<Vec<u8>, String>)> {
+    FETCHED.with(|f| std::mem::take(&mut *f.borrow_mut()))
 }
 
 /// The page's address without its fragment (for the copy-link button).
@@ -151,7 +190,7 @@ pub fn jaclab_state() -> String {
     })
 }
 
-/// `window.jaclab.set({robot, q, kind})`: changes what is shown.
+/// `window.jaclab.set({robot, urdf, base, tip, q, kind})`: changes what is shown.
 #[wasm_bindgen]
 pub fn jaclab_set(json: &str) -> Result<(), JsValue> {
     with_app(|app| app.set_json(json))

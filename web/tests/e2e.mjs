@@ -1,9 +1,10 @@
 // End-to-end tests of the web app in Debian's Chromium (playwright-core), once on WebGPU
-// (SwiftShader Vulkan) and once on the WebGL2 fallback. Needs web/dist (web/build.sh) and the
-// CLI binary (target/debug/jaclab, or JACLAB_BIN) to compare numbers with.
+// (SwiftShader Vulkan) and once on the WebGL2 fallback. Needs web/dist (web/build.sh), the
+// CLI binary (target/debug/jaclab, or JACLAB_BIN) to compare numbers with, and the real robot
+// descriptions of tests/fetch-descriptions.sh (target/robot-descriptions).
 import { chromium } from "playwright-core";
 import { spawn, execFileSync } from "node:child_process";
-import { mkdtempSync, readFileSync, rmSync } from "node:fs";
+import { existsSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
@@ -30,6 +31,14 @@ for (let i = 0; i < 100; i += 1) {
   try { if ((await fetch(base)).ok) break; } catch { /* not up yet */ }
   await new Promise((r) => setTimeout(r, 100));
 }
+
+const descriptions = path.join(root, "target", "robot-descriptions");
+if (!existsSync(path.join(descriptions, "robots", "ur_description", "urdf", "ur5_robot.urdf"))) {
+  console.log(`FAIL the real robot descriptions are not in ${descriptions}: run bash tests/fetch-descriptions.sh`);
+  process.exit(1);
+}
+const cliJson = (args) => JSON.parse(execFileSync(cli, [...args, "--format", "json"], { stdio: ["ignore", "pipe", "ignore"] }).toString());
+const maxDiff = (a, b) => a.reduce((m, row, r) => row.reduce((n, x, c) => Math.max(n, Math.abs(x - b[r][c])), m), 0);
 
 const q = [0.1, 0.5, -0.3, 0.2, 0.4, 0.1];
 const expected = JSON.parse(execFileSync(cli, ["jacobian", "--robot", "puma560", "--q", q.join(","),
@@ -146,6 +155,67 @@ async function run(mode, args, backend) {
     await page.waitForTimeout(500);
     const kept = await page.evaluate(() => ({ robot: window.jaclab.state().robot, status: document.body.dataset.status }));
     check(kept.robot === "upload:meshbot.urdf" && kept.status === "ready", `${mode}: a malformed URDF keeps the robot`);
+
+    // A real ROS description folder (Universal Robots' ur_description: 9 URDFs, tips ee_link and
+    // tool0), by the folder input and as a .zip: it opens with the default chain, set() switches
+    // URDF and tip, and the numbers are the CLI's on the same files, to the bit.
+    const ur = path.join(descriptions, "robots", "ur_description");
+    const urQ = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
+    const opensAs = async (robot) => {
+      await page.waitForFunction((r) => window.jaclab.state().robot === r, robot, { timeout: 60000 }).catch(() => {});
+      return page.evaluate(() => window.jaclab.state());
+    };
+    const switchTo = async (update) => {
+      const error = await page.evaluate((u) => { try { window.jaclab.set(u); return null; } catch (e) { return String(e); } }, update);
+      return { error, state: await page.evaluate(() => window.jaclab.state()) };
+    };
+    for (const [how, robot, spec] of [["folder", "upload:ur_description", ur],
+      [".zip", "upload:ur_description.zip", path.join(descriptions, "ur_description.zip")]]) {
+      if (how === "folder") await page.setInputFiles("#jaclab_folder", ur);
+      else await page.setInputFiles("#jaclab_files", spec);
+      let st = await opensAs(robot);
+      check(st.robot === robot && st.urdfs.length === 9 && st.tip === "tool0" && st.notes.some((n) => n.includes("chosen from ee_link, tool0")),
+        `${mode}: ur_description by ${how} opens (URDF ${st.urdf}, tip ${st.tip}, ${st.urdfs.length} URDFs)`);
+      for (const [urdf, tip] of [["urdf/ur5_robot.urdf", "tool0"], ["urdf/ur3_robot.urdf", "ee_link"]]) {
+        const { error, state } = await switchTo({ urdf, tip, q: urQ, kind: "geometric" });
+        const expected = cliJson(["jacobian", "--robot", spec, "--urdf", urdf, "--tip", tip, "--q", urQ.join(","), "--kind", "geometric"]);
+        const diff = error ? Infinity : maxDiff(state.jacobian, expected.jacobian);
+        check(!error && state.urdf.endsWith(urdf) && state.tip === tip && diff === 0 && state.tips.includes("ee_link"),
+          `${mode}: set({urdf: ${urdf}, tip: ${tip}}) by ${how} equals the CLI (max difference ${diff}${error ? `, ${error}` : ""})`);
+      }
+      await page.waitForFunction(() => window.jaclab.state().missing_meshes.length === 0, null, { timeout: 30000 }).catch(() => {});
+      st = await page.evaluate(() => window.jaclab.state());
+      check(st.missing_meshes.length === 0, `${mode}: ur_description by ${how}: every mesh found (missing: ${JSON.stringify(st.missing_meshes)})`);
+      const before = JSON.stringify(st.q);
+      const bad = await switchTo({ tip: "no_such_link" });
+      check(bad.error?.includes("no link 'no_such_link'") && bad.state.robot === robot && JSON.stringify(bad.state.q) === before,
+        `${mode}: an unknown link is a readable error and nothing changes (${bad.error})`);
+    }
+
+    // A robot by link: the sample description served beside the app, meshes fetched after the
+    // first frame; the URL then carries it (what copy link copies).
+    const sample = "robots/jaclab_sample_description/urdf/two_arms.urdf";
+    await page.goto("about:blank");
+    await page.goto(`${base}#urdf=${sample}&tip=right_tool0&q=0.1,0.2,0.3,0.4`);
+    await page.waitForFunction(() => document.body.dataset.status === "ready", null, { timeout: 60000 });
+    await page.waitForFunction(() => window.jaclab.state().loading === 0, null, { timeout: 30000 }).catch(() => {});
+    let linked = await page.evaluate(() => ({ state: window.jaclab.state(), hash: location.hash }));
+    const sampleCli = cliJson(["jacobian", "--robot", path.join(root, "web", "robots", "jaclab_sample_description"),
+      "--urdf", "urdf/two_arms.urdf", "--tip", "right_tool0", "--q", "0.1,0.2,0.3,0.4", "--kind", "geometric"]);
+    check(linked.state.robot === `url:${sample}` && linked.state.tip === "right_tool0" && linked.state.loading === 0 &&
+      linked.state.missing_meshes.length === 0 && maxDiff(linked.state.jacobian, sampleCli.jacobian) === 0,
+      `${mode}: #urdf= opens the served sample with every mesh (missing ${JSON.stringify(linked.state.missing_meshes)}, error ${linked.state.error})`);
+    check(linked.hash.startsWith(`#urdf=${sample}&base=world&tip=right_tool0&q=0.1,0.2,0.3,0.4`), `${mode}: the link carries the robot by link (${linked.hash.slice(0, 90)}…)`);
+    // A URL that is not there: the app says which and why, the robot stays.
+    const seen = errors.length;
+    await page.evaluate(() => { location.hash = "#urdf=robots/no_such.urdf"; });
+    await page.reload();
+    await page.waitForFunction(() => document.body.dataset.status === "ready", null, { timeout: 60000 });
+    linked = await page.evaluate(() => window.jaclab.state());
+    check(linked.robot === "puma560" && linked.error?.includes("robots/no_such.urdf") && linked.error.includes("HTTP 404"),
+      `${mode}: a missing URDF URL is named with its status (${linked.error})`);
+    // (Chromium logs the 404 itself as a console error; that one was asked for.)
+    errors.splice(seen, errors.length - seen, ...errors.slice(seen).filter((e) => !e.includes("404")));
     check(errors.length === 0, `${mode}: no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
   } finally {
     await context.close();

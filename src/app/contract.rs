@@ -1,0 +1,157 @@
+//! The app's side of the page contract (`window.jaclab.state()` and `.set()` in
+//! `web/index.html`), the same natively so that tests can drive it.
+
+use serde_json::{Value, json};
+
+use super::JaclabApp;
+use super::robot_source::{Prepared, RobotSource};
+use crate::kinematics::JacobianKind;
+
+/// The keys `set()` takes.
+const SET_KEYS: [&str; 6] = ["robot", "urdf", "base", "tip", "q", "kind"];
+
+impl JaclabApp {
+    /// What is shown, as the JSON object of `window.jaclab.state()`: `robot`, `q`, `kind`,
+    /// `rows`, `jacobian` (rows of n numbers), `singular_values`, `manipulability`, `singular`,
+    /// `backend`; for URDF robots `urdf` (the URDF shown, its path inside the upload or
+    /// folder), `urdfs` (all of them), `base`, `tip` and `tips` (every valid tip below the
+    /// base, sorted; `null`/empty for other robots); plus `analysis_rows` (the rows the
+    /// singularity read-outs use), `missing_meshes` (mesh URIs not found), `tip_dofs` (each
+    /// tip's degrees of freedom), `notes` (what was chosen or tolerated while loading),
+    /// `loading` (files still being fetched) and `error` (the app's error line, or `null`).
+    pub fn state_json(&self) -> String {
+        let jacobian = self.jacobian().ok().map(|j| {
+            (0..j.nrows()).map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>()
+        });
+        let analysis = self.analysis().ok();
+        let urdf = self.source.urdf();
+        let tips: Vec<&str> = urdf.map(|u| u.tips.iter().map(|t| t.link.as_str()).collect()).unwrap_or_default();
+        let tip_dofs: serde_json::Map<String, Value> =
+            urdf.map(|u| u.tips.iter().map(|t| (t.link.clone(), t.dofs.into())).collect()).unwrap_or_default();
+        let value = json!({
+            "robot": self.state.robot,
+            "q": self.state.q,
+            "kind": self.state.kind.name(),
+            "rows": self.state.kind.row_labels(),
+            "jacobian": jacobian,
+            "singular_values": analysis.as_ref().map(|a| a.singular_values.clone()),
+            "manipulability": analysis.as_ref().map(|a| a.manipulability),
+            "singular": analysis.as_ref().map(|a| a.singular),
+            "backend": self.backend,
+            "urdf": urdf.map(|u| u.urdf.clone()),
+            "urdfs": urdf.map(|u| u.urdfs.clone()).unwrap_or_default(),
+            "base": urdf.map(|u| u.base.clone()),
+            "tip": urdf.map(|u| u.tip.clone()),
+            "tips": tips,
+            "analysis_rows": analysis.as_ref().map(|a| a.rows.name()),
+            "missing_meshes": self.missing_meshes(),
+            "tip_dofs": tip_dofs,
+            "notes": self.notes,
+            "loading": self.loading(),
+            "error": self.error,
+        });
+        value.to_string()
+    }
+
+    /// `window.jaclab.set({robot, urdf, base, tip, q, kind})`: any subset, applied in that
+    /// order. Everything is checked before anything changes: an unknown robot, URDF or link, a
+    /// wrong number of joint values or an unknown kind is a readable error and leaves what is
+    /// shown as it was. A new `robot` starts a fresh view; a new `urdf`, `base` or `tip` keeps
+    /// the camera and the joint values whose names match.
+    pub fn set_json(&mut self, json: &str) -> Result<(), String> {
+        let value: Value = serde_json::from_str(json).map_err(|e| format!("not JSON: {e}"))?;
+        let object = value.as_object().ok_or("set() takes an object such as {\"q\": [0, 1]}")?;
+        if let Some(key) = object.keys().find(|k| !SET_KEYS.contains(&k.as_str())) {
+            return Err(format!("set(): unknown key '{key}' (keys: {})", SET_KEYS.join(", ")));
+        }
+        let text = |key: &str| -> Result<Option<&str>, String> {
+            match object.get(key) {
+                None | Some(Value::Null) => Ok(None),
+                Some(Value::String(s)) => Ok(Some(s.as_str())),
+                Some(_) => Err(format!("set(): '{key}' must be a string")),
+            }
+        };
+        let mut prepared: Option<(Prepared, bool)> = None;
+        if let Some(robot) = text("robot")?
+            && robot != self.state.robot
+        {
+            let fresh = Self::prepare_robot(robot).map_err(|e| format!("could not load '{robot}': {e}"))?;
+            prepared = Some((fresh, true));
+        }
+        let (urdf, base, tip) = (text("urdf")?, text("base")?, text("tip")?);
+        if urdf.is_some() || base.is_some() || tip.is_some() {
+            let (label, source) = match &prepared {
+                Some((p, _)) => (p.label.clone(), &p.source),
+                None => (self.state.robot.clone(), &self.source),
+            };
+            let Some(current) = source.urdf() else {
+                return Err(format!("'{label}' is not a URDF robot: it has no URDF, base or tip to pick"));
+            };
+            let (picked, robot) = current.repick(urdf, base, tip).map_err(|e| e.to_string())?;
+            let fresh = prepared.as_ref().is_some_and(|(_, fresh)| *fresh);
+            prepared = Some((Prepared { label, source: RobotSource::Urdf(Box::new(picked)), robot }, fresh));
+        }
+        let q = match object.get("q") {
+            Some(q) => {
+                let q: Vec<f64> = serde_json::from_value(q.clone()).map_err(|e| format!("q: {e}"))?;
+                let chain = prepared.as_ref().map_or(&self.robot.chain, |(p, _)| &p.robot.chain);
+                chain.check_q(&q).map_err(|e| e.to_string())?;
+                Some(q)
+            }
+            None => None,
+        };
+        let kind = match text("kind")? {
+            Some(kind) => Some(JacobianKind::from_name(kind).ok_or_else(|| format!("unknown kind '{kind}'"))?),
+            None => None,
+        };
+        match prepared {
+            Some((p, true)) => self.adopt(p),
+            Some((p, false)) => self.adopt_in_place(p),
+            None => {}
+        }
+        if let Some(q) = q {
+            self.state.q = q;
+        }
+        if let Some(kind) = kind {
+            self.state.kind = kind;
+        }
+        if let Some(ctx) = &self.ctx {
+            ctx.request_repaint();
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            self.last_hash = self.state.to_hash();
+            super::web::write_hash(&self.last_hash);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn state_json_and_set_json() {
+        let mut app = JaclabApp::headless().unwrap();
+        app.set_json(r#"{"robot": "ur5", "q": [0.1, -1.0, 0.0, -0.8, 1.1, 0.4], "kind": "spatial"}"#).unwrap();
+        let v: Value = serde_json::from_str(&app.state_json()).unwrap();
+        assert_eq!(v["robot"], "ur5");
+        assert_eq!(v["kind"], "spatial");
+        assert_eq!(v["rows"], json!(["vx", "vy", "vz", "wx", "wy", "wz"]));
+        assert_eq!(v["singular"], true, "UR5 with q3 = 0 is at its elbow singularity");
+        assert_eq!((v["urdf"].clone(), v["base"].clone(), v["tip"].clone()), (Value::Null, Value::Null, Value::Null));
+        assert_eq!(v["tips"], json!([]));
+        let chain = crate::robots::builtin::find("ur5").unwrap().chain(&[]).unwrap();
+        let j = chain.spatial_jacobian(&[0.1, -1.0, 0.0, -0.8, 1.1, 0.4]).unwrap();
+        assert_eq!(v["jacobian"][2][4].as_f64().unwrap(), j[(2, 4)]);
+        assert!(app.set_json(r#"{"q": [1, 2]}"#).is_err());
+        assert!(app.set_json(r#"{"kind": "sideways"}"#).is_err());
+        assert!(app.set_json(r#"{"robot": "ur6"}"#).is_err());
+        assert!(app.set_json(r#"{"tip": "tool0"}"#).unwrap_err().contains("not a URDF robot"));
+        assert!(app.set_json(r#"{"tipp": "tool0"}"#).unwrap_err().contains("unknown key 'tipp'"));
+        // A bad q with a good robot changes nothing at all.
+        assert!(app.set_json(r#"{"robot": "panda", "q": [0, 0]}"#).is_err());
+        assert_eq!(app.state().robot, "ur5");
+    }
+}
