@@ -274,6 +274,98 @@ fn bad_input_classes() {
     fails(&["jacobian", "--robot", "ur5", "--q", "0,0,0,0,0,0", "--kind", "geometric", "--point", "1,2"], "expected 3");
     fails(&["analyze", "--robot", "ur5", "--q", "0,0,0,0,0,0", "--tol", "nan"], "positive finite");
     fails(&["analyze", "--robot", "ur5", "--q", "0,0,0,0,0,0", "--tol", "-1"], "positive finite");
+    // Unexpanded xacro, a robot file with a typo, --urdf where there is no folder.
+    let xacro = data("only.urdf.xacro");
+    fails(&["analyze", "--robot", &xacro, "--q", "0"], "expand it first with `xacro");
+    let typo = data("robots/bad_field.json");
+    fails(&["analyze", "--robot", &typo, "--q", "0"], "joints[0].alhpa: unknown field");
+    fails(&["analyze", "--robot", &features, "--urdf", "x.urdf", "--q", "0"], "--urdf picks a URDF inside a folder");
+    fails(
+        &["analyze", "--robot", &data("meshbot"), "--urdf", "urdf/none.urdf", "--q", "0,0,0"],
+        "no URDF 'urdf/none.urdf'",
+    );
+    // An empty robot says so.
+    let dir = std::env::temp_dir().join(format!("jaclab-empty-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let empty = dir.join("empty.urdf");
+    std::fs::write(&empty, "<robot name='nothing'/>").unwrap();
+    fails(&["analyze", "--robot", empty.to_str().unwrap(), "--q", "0"], "the URDF has no links");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn robot_files_work_everywhere_a_robot_does() {
+    // Spong's elbow arm typed as a DH table file equals the built-in, to the bit.
+    let q = "0.1,0.6,-1.2,0.3,0.8,0.2";
+    for kind in ["spatial", "body", "geometric"] {
+        let file = json(&[
+            "jacobian",
+            "--robot",
+            &data("robots/spong_elbow.json"),
+            "--q",
+            q,
+            "--kind",
+            kind,
+            "--format",
+            "json",
+        ]);
+        let builtin = json(&["jacobian", "--robot", "elbow", "--q", q, "--kind", kind, "--format", "json"]);
+        assert_eq!(file["jacobian"], builtin["jacobian"], "{kind}");
+        assert_eq!(file["robot"], "spong_elbow");
+    }
+    let a =
+        json(&["analyze", "--robot", &data("robots/spong_elbow.json"), "--q", "0,0.6,0,0,0.8,0", "--format", "json"]);
+    assert_eq!(a["singular"], true, "the elbow singularity (q3 = 0)");
+    // Lynch–Park's UR5 as a screw list: Example 4.5's pose.
+    let v = json(&[
+        "jacobian",
+        "--robot",
+        &data("robots/lynch_park_ur5.json"),
+        "--q",
+        "0,-pi/2,0,0,pi/2,0",
+        "--kind",
+        "spatial",
+        "--format",
+        "json",
+    ]);
+    let p = &v["base_from_tool"];
+    let expected = [[0.0, -1.0, 0.0, 0.095], [1.0, 0.0, 0.0, 0.109], [0.0, 0.0, 1.0, 0.988]];
+    for (r, row) in expected.iter().enumerate() {
+        for (c, x) in row.iter().enumerate() {
+            assert!((p[r][c].as_f64().unwrap() - x).abs() < 1e-12, "T[{r}][{c}] = {}", p[r][c]);
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("jaclab-json-render-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let png = dir.join("ur5.png");
+    let (code, _, stderr) = run(&[
+        "render",
+        "--robot",
+        &data("robots/lynch_park_ur5.json"),
+        "--q",
+        "0,0,0,0,0,0",
+        "--out",
+        png.to_str().unwrap(),
+        "--width",
+        "200",
+        "--height",
+        "150",
+    ]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // Rendering needs a GPU adapter; without one the command says what to install.
+    assert!(code == 0 || stderr.contains("mesa-vulkan-drivers"), "{stderr}");
+}
+
+#[test]
+fn what_ros_tolerates_loads_with_a_warning_line() {
+    let (code, stdout, stderr) =
+        run(&["jacobian", "--robot", &data("tolerated.urdf"), "--q", "0.3", "--kind", "geometric", "--format", "json"]);
+    assert_eq!(code, 0, "{stderr}");
+    let v: Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["robot"], "tolerated", "a robot without a name is named after its file");
+    for note in ["<texture/> without filename", "has no name", "no <geometry>", "'gazebo'", "no <limit>"] {
+        assert!(stderr.lines().any(|l| l.starts_with("warning: ") && l.contains(note)), "{note} not in:\n{stderr}");
+    }
 }
 
 #[test]

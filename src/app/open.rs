@@ -1,5 +1,5 @@
 //! Opening the user's own robot. Natively: a path typed into the robot panel (a `.urdf`, a
-//! folder or a `.zip`) or files and folders dropped on the window. On the web the page hands
+//! folder, a `.zip` or a robot definition `.json`) or files and folders dropped on the window. On the web the page hands
 //! over the files of its file input, folder input or a drop (`web/index.html` reads them,
 //! [`super::web::jaclab_open_files`] passes them in), as one
 //! [`FileSet`](crate::robots::files::FileSet).
@@ -74,7 +74,9 @@ impl JaclabApp {
         #[cfg(not(target_arch = "wasm32"))]
         ui.horizontal(|ui| {
             ui.add(
-                egui::TextEdit::singleline(&mut self.urdf_path).hint_text(".urdf, folder or .zip").desired_width(150.0),
+                egui::TextEdit::singleline(&mut self.urdf_path)
+                    .hint_text(".urdf, folder, .zip or .json")
+                    .desired_width(150.0),
             );
             if ui.button("Open").clicked() && !self.urdf_path.trim().is_empty() {
                 let path = self.urdf_path.trim().to_owned();

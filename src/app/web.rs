@@ -60,9 +60,12 @@ pub fn write_hash(hash: &str) {
     }
 }
 
+/// A finished fetch: the URL, and its bytes or why not.
+type Fetched = (String, Result<Vec<u8>, String>);
+
 thread_local! {
     static LAST_DOWNLOAD: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
-    static FETCHED: RefCell<Vec<(String, Result<Vec<u8>, String>)>> = const { RefCell::new(Vec::new()) };
+    static FETCHED: RefCell<Vec<Fetched>> = const { RefCell::new(Vec::new()) };
 }
 
 /// What a rejected promise or thrown value says.
@@ -98,7 +101,7 @@ async fn fetch_bytes(url: &str) -> Result<Vec<u8>, String> {
 }
 
 /// The fetches finished since the last call: (URL, bytes or why not).
-pub fn take_fetched() -> Vec<(String, Result<Vec<u8>, String>)> {
+pub fn take_fetched() -> Vec<Fetched> {
     FETCHED.with(|f| std::mem::take(&mut *f.borrow_mut()))
 }
 

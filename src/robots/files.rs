@@ -530,6 +530,24 @@ mod tests {
     }
 
     #[test]
+    fn the_urdf_is_chosen_by_path_or_by_the_rule() {
+        let paths = ["pkg/urdf/b.urdf", "pkg/urdf/a.urdf", "pkg/top.urdf", "pkg/meshes/m.stl"];
+        assert_eq!(choose_urdf("pkg", &paths, None), Ok("pkg/top.urdf"), "fewest folders first");
+        assert_eq!(
+            choose_urdf("pkg", &paths, Some("urdf/b.urdf")),
+            Ok("pkg/urdf/b.urdf"),
+            "without the upload's folder"
+        );
+        assert_eq!(choose_urdf("pkg", &paths, Some("pkg/urdf/a.urdf")), Ok("pkg/urdf/a.urdf"));
+        assert!(matches!(choose_urdf("pkg", &paths, Some("c.urdf")), Err(FilesError::UnknownUrdf { .. })));
+        let xacro_only = ["pkg/urdf/arm.urdf.xacro", "pkg/urdf/arm.xacro", "pkg/meshes/m.stl"];
+        let err = choose_urdf("pkg", &xacro_only, None).unwrap_err();
+        assert!(matches!(err, FilesError::OnlyXacro { .. }), "{err}");
+        assert!(err.to_string().contains("xacro FILE.urdf.xacro > FILE.urdf"), "{err}");
+        assert!(matches!(choose_urdf("pkg", &["pkg/m.stl"], None), Err(FilesError::NoUrdf { count: 1, .. })));
+    }
+
+    #[test]
     fn normalize_paths() {
         assert_eq!(normalize("a/./b/../c"), "a/c");
         assert_eq!(normalize("/x\\y//z"), "x/y/z");

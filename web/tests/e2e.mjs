@@ -37,7 +37,7 @@ if (!existsSync(path.join(descriptions, "robots", "ur_description", "urdf", "ur5
   console.log(`FAIL the real robot descriptions are not in ${descriptions}: run bash tests/fetch-descriptions.sh`);
   process.exit(1);
 }
-const cliJson = (args) => JSON.parse(execFileSync(cli, [...args, "--format", "json"], { stdio: ["ignore", "pipe", "ignore"] }).toString());
+const cliNumbers = (args) => JSON.parse(execFileSync(cli, [...args, "--format", "json"], { stdio: ["ignore", "pipe", "ignore"] }).toString());
 const maxDiff = (a, b) => a.reduce((m, row, r) => row.reduce((n, x, c) => Math.max(n, Math.abs(x - b[r][c])), m), 0);
 
 const q = [0.1, 0.5, -0.3, 0.2, 0.4, 0.1];
@@ -77,11 +77,12 @@ async function run(mode, args, backend) {
     check(worst <= 1e-12, `${mode}: state().jacobian matches the CLI (max difference ${worst})`);
     check(JSON.stringify(state.rows) === JSON.stringify(expected.rows), `${mode}: rows ${state.rows}`);
 
-    // Drag the q1 slider: the pose and the picture change.
+    // Drag the q1 slider (its row of the left panel at y = 315 in this 1400×900 window): the pose
+    // and the picture change.
     const before = await page.screenshot();
-    await page.mouse.move(30, 292);
+    await page.mouse.move(30, 315);
     await page.mouse.down();
-    await page.mouse.move(95, 292, { steps: 8 });
+    await page.mouse.move(95, 315, { steps: 8 });
     await page.mouse.up();
     await page.waitForFunction((q1) => window.jaclab.state().q[0] !== q1, q[0], { timeout: 10000 }).catch(() => {});
     await page.waitForTimeout(200);
@@ -178,7 +179,7 @@ async function run(mode, args, backend) {
         `${mode}: ur_description by ${how} opens (URDF ${st.urdf}, tip ${st.tip}, ${st.urdfs.length} URDFs)`);
       for (const [urdf, tip] of [["urdf/ur5_robot.urdf", "tool0"], ["urdf/ur3_robot.urdf", "ee_link"]]) {
         const { error, state } = await switchTo({ urdf, tip, q: urQ, kind: "geometric" });
-        const expected = cliJson(["jacobian", "--robot", spec, "--urdf", urdf, "--tip", tip, "--q", urQ.join(","), "--kind", "geometric"]);
+        const expected = cliNumbers(["jacobian", "--robot", spec, "--urdf", urdf, "--tip", tip, "--q", urQ.join(","), "--kind", "geometric"]);
         const diff = error ? Infinity : maxDiff(state.jacobian, expected.jacobian);
         check(!error && state.urdf.endsWith(urdf) && state.tip === tip && diff === 0 && state.tips.includes("ee_link"),
           `${mode}: set({urdf: ${urdf}, tip: ${tip}}) by ${how} equals the CLI (max difference ${diff}${error ? `, ${error}` : ""})`);
@@ -200,7 +201,7 @@ async function run(mode, args, backend) {
     await page.waitForFunction(() => document.body.dataset.status === "ready", null, { timeout: 60000 });
     await page.waitForFunction(() => window.jaclab.state().loading === 0, null, { timeout: 30000 }).catch(() => {});
     let linked = await page.evaluate(() => ({ state: window.jaclab.state(), hash: location.hash }));
-    const sampleCli = cliJson(["jacobian", "--robot", path.join(root, "web", "robots", "jaclab_sample_description"),
+    const sampleCli = cliNumbers(["jacobian", "--robot", path.join(root, "web", "robots", "jaclab_sample_description"),
       "--urdf", "urdf/two_arms.urdf", "--tip", "right_tool0", "--q", "0.1,0.2,0.3,0.4", "--kind", "geometric"]);
     check(linked.state.robot === `url:${sample}` && linked.state.tip === "right_tool0" && linked.state.loading === 0 &&
       linked.state.missing_meshes.length === 0 && maxDiff(linked.state.jacobian, sampleCli.jacobian) === 0,
