@@ -17,6 +17,10 @@ use crate::robots::files::FileSet;
 use crate::robots::remote::{RemoteUrdf, resolve_url};
 use crate::robots::urdf::xml::UrdfGeometry;
 
+/// At most this many mesh files are fetched for one robot by link (a URDF naming more is
+/// drawn with the first ones, and the rest are reported missing).
+pub const MAX_REMOTE_MESHES: usize = 1000;
+
 /// A robot being fetched.
 #[derive(Debug)]
 pub struct RemoteLoad {
@@ -163,6 +167,7 @@ impl JaclabApp {
                 for visual in &link.visuals {
                     if let UrdfGeometry::Mesh { filename, .. } = &visual.geometry
                         && let Some(url) = load.remote.mesh_url(filename)
+                        && (meshes.len() < MAX_REMOTE_MESHES || meshes.contains_key(&url))
                     {
                         let refs = meshes.entry(url).or_default();
                         if !refs.contains(filename) {
