@@ -236,7 +236,7 @@ fn the_urdf_base_and_tip_pickers_switch_the_chain_in_two_clicks() {
     h.state_mut().open_files(sample_upload()).unwrap();
     h.run();
     // Two tips end the longest chain: the app opens anyway, says which it took and from what.
-    assert!(h.query_by_label_contains("'tool0' chosen from ee_link, tool0").is_some());
+    assert!(h.query_by_label_contains("'tool0' chosen: several links end a longest chain (ee_link, tool0)").is_some());
     h.get_by_label("tip").click();
     h.run();
     assert!(h.query_by_label("tool0 (6 DOF)").is_some(), "each tip shows its DOF");

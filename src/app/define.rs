@@ -31,6 +31,8 @@ pub enum DefineKind {
 /// optional limits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DhText {
+    /// The joint's own name, if the definition gave one (default `q1`, `q2`, …).
+    pub name: Option<String>,
     /// Revolute or prismatic.
     pub kind: JointKind,
     /// `a, α, d|θ, offset`.
@@ -44,6 +46,8 @@ pub struct DhText {
 /// One screw as typed (six numbers in the chosen order) with optional limits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScrewText {
+    /// The joint's own name, if the definition gave one.
+    pub name: Option<String>,
     /// The six numbers.
     pub cells: [String; 6],
     /// Lower limit (empty: none).
@@ -65,6 +69,9 @@ pub struct DefineEditor {
     pub convention: DhConvention,
     /// DH rows.
     pub dh: Vec<DhText>,
+    /// The DH table's `base` and `tool` transforms (kept from a loaded definition; not edited
+    /// here).
+    pub dh_base_tool: (Option<Matrix4<f64>>, Option<Matrix4<f64>>),
     /// Frame of the screws.
     pub frame: ScrewFrame,
     /// Order of each screw's numbers.
@@ -87,18 +94,20 @@ impl Default for DefineEditor {
     /// Starts with Spong's elbow arm (three revolute rows) and Lynch–Park's UR5 (Example 4.5).
     fn default() -> Self {
         let dh = |a: &str, alpha: &str, d: &str| DhText {
+            name: None,
             kind: JointKind::Revolute,
             cells: cells([a, alpha, d, "0"]),
             lo: String::new(),
             hi: String::new(),
         };
-        let screw = |s: [&str; 6]| ScrewText { cells: cells(s), lo: String::new(), hi: String::new() };
+        let screw = |s: [&str; 6]| ScrewText { name: None, cells: cells(s), lo: String::new(), hi: String::new() };
         Self {
             open: false,
             kind: DefineKind::Dh,
             name: "my_arm".to_owned(),
             convention: DhConvention::Standard,
             dh: vec![dh("0", "pi/2", "0.4"), dh("0.5", "0", "0"), dh("0.5", "0", "0")],
+            dh_base_tool: (None, None),
             frame: ScrewFrame::Space,
             order: TwistOrder::Wv,
             home: [cells(["-1", "0", "0", "0.817"]), cells(["0", "0", "1", "0.191"]), cells(["0", "1", "0", "-0.006"])],
@@ -144,7 +153,8 @@ fn limits(lo: &str, hi: &str, what: &str) -> Result<Option<(f64, f64)>, String> 
     match (lo.trim().is_empty(), hi.trim().is_empty()) {
         (true, true) => Ok(None),
         (false, false) => {
-            Ok(Some((read(lo, &format!("{what} lower limit"))?, read(hi, &format!("{what} upper limit"))?)))
+            let (lo, hi) = (read(lo, &format!("{what} lower limit"))?, read(hi, &format!("{what} upper limit"))?);
+            if lo < hi { Ok(Some((lo, hi))) } else { Err(format!("{what}: lower limit {lo} must be below upper {hi}")) }
         }
         _ => Err(format!("{what}: give both limits or neither")),
     }
@@ -161,7 +171,7 @@ impl DefineEditor {
                     let what = |column: &str| format!("row {}, {column}", i + 1);
                     let fixed = if row.kind == JointKind::Revolute { "d" } else { "θ" };
                     joints.push(DhJointDef {
-                        name: None,
+                        name: row.name.clone(),
                         kind: row.kind,
                         a: read(&row.cells[0], &what("a"))?,
                         alpha: read(&row.cells[1], &what("α"))?,
@@ -170,7 +180,8 @@ impl DefineEditor {
                         limits: limits(&row.lo, &row.hi, &format!("row {}", i + 1))?,
                     });
                 }
-                RobotDefinition::Dh(DhDefinition { name, convention: self.convention, joints, base: None, tool: None })
+                let (base, tool) = self.dh_base_tool;
+                RobotDefinition::Dh(DhDefinition { name, convention: self.convention, joints, base, tool })
             }
             DefineKind::Screws => {
                 let mut home = Matrix4::identity();
@@ -194,6 +205,7 @@ impl DefineEditor {
                     false if all_limits.iter().all(Option::is_none) => None,
                     false => return Err("give limits for every screw or for none".to_owned()),
                 };
+                let names: Vec<String> = self.screws.iter().filter_map(|s| s.name.clone()).collect();
                 RobotDefinition::Poe(PoeDefinition {
                     name,
                     home,
@@ -201,7 +213,7 @@ impl DefineEditor {
                     order: self.order,
                     screws,
                     limits,
-                    joint_names: None,
+                    joint_names: (names.len() == self.screws.len()).then_some(names),
                 })
             }
         };
@@ -219,12 +231,14 @@ impl DefineEditor {
                 self.kind = DefineKind::Dh;
                 self.name = d.name.clone();
                 self.convention = d.convention;
+                self.dh_base_tool = (d.base, d.tool);
                 self.dh = d
                     .joints
                     .iter()
                     .map(|j| {
                         let (lo, hi) = limits_text(j.limits);
-                        DhText { kind: j.kind, cells: [j.a, j.alpha, j.fixed, j.offset].map(pretty_number), lo, hi }
+                        let values = [j.a, j.alpha, j.fixed, j.offset].map(pretty_number);
+                        DhText { name: j.name.clone(), kind: j.kind, cells: values, lo, hi }
                     })
                     .collect();
             }
@@ -240,7 +254,8 @@ impl DefineEditor {
                     .enumerate()
                     .map(|(i, s)| {
                         let (lo, hi) = limits_text(p.limits.as_ref().map(|l| l[i]));
-                        ScrewText { cells: s.map(pretty_number), lo, hi }
+                        let name = p.joint_names.as_ref().map(|n| n[i].clone());
+                        ScrewText { name, cells: s.map(pretty_number), lo, hi }
                     })
                     .collect();
             }
@@ -394,7 +409,7 @@ fn dh_table(ui: &mut egui::Ui, editor: &mut DefineEditor) -> bool {
         }
         ui.end_row();
         for (i, row) in editor.dh.iter_mut().enumerate() {
-            ui.label(format!("q{}", i + 1));
+            ui.label(row.name.clone().unwrap_or_else(|| format!("q{}", i + 1)));
             let label = if row.kind == JointKind::Revolute { "R" } else { "P" };
             if ui.button(label).on_hover_text("revolute (θ = q + offset) or prismatic (d = q + offset)").clicked() {
                 row.kind = if row.kind == JointKind::Revolute { JointKind::Prismatic } else { JointKind::Revolute };
@@ -412,7 +427,8 @@ fn dh_table(ui: &mut egui::Ui, editor: &mut DefineEditor) -> bool {
     changed |= apply_edit(&mut editor.dh, edit);
     if ui.button("add joint").clicked() {
         let last = editor.dh.last().cloned();
-        editor.dh.push(last.unwrap_or(DhText {
+        editor.dh.push(last.map(|l| DhText { name: None, ..l }).unwrap_or(DhText {
+            name: None,
             kind: JointKind::Revolute,
             cells: cells(["0.3", "0", "0", "0"]),
             lo: String::new(),
@@ -421,6 +437,9 @@ fn dh_table(ui: &mut egui::Ui, editor: &mut DefineEditor) -> bool {
         changed = true;
     }
     ui.label(egui::RichText::new("d / θ: the fixed one (d of a revolute joint, θ of a prismatic one)").small());
+    if editor.dh_base_tool != (None, None) {
+        ui.label(egui::RichText::new("the file's base and tool transforms are kept").small());
+    }
     changed
 }
 
@@ -462,7 +481,7 @@ fn screw_table(ui: &mut egui::Ui, editor: &mut DefineEditor) -> bool {
         }
         ui.end_row();
         for (i, screw) in editor.screws.iter_mut().enumerate() {
-            ui.label(format!("q{}", i + 1));
+            ui.label(screw.name.clone().unwrap_or_else(|| format!("q{}", i + 1)));
             for (c, column) in screw.cells.iter_mut().zip(names) {
                 changed |= cell(ui, c, 52.0, &format!("q{} {column}", i + 1));
             }
@@ -475,6 +494,7 @@ fn screw_table(ui: &mut egui::Ui, editor: &mut DefineEditor) -> bool {
     changed |= apply_edit(&mut editor.screws, edit);
     if ui.button("add screw").clicked() {
         editor.screws.push(ScrewText {
+            name: None,
             cells: cells(["0", "0", "1", "0", "0", "0"]),
             lo: String::new(),
             hi: String::new(),
@@ -509,6 +529,7 @@ mod tests {
         assert_eq!(app.robot.chain.base_from_tool(&app.state.q).unwrap(), spong.base_from_tool(&app.state.q).unwrap());
         // Editing live keeps the pose; a bad cell keeps the robot and names the cell.
         app.define.dh.push(DhText {
+            name: None,
             kind: JointKind::Prismatic,
             cells: cells(["0", "0", "0", "0.1"]),
             lo: "0".into(),
@@ -521,6 +542,20 @@ mod tests {
         app.apply_definition();
         assert_eq!(app.robot.chain.dof_count(), 4);
         assert_eq!(app.define.problem.as_deref(), Some("row 2, α: cannot read 'ninety' as a number"));
+        // Limits typed the wrong way round (half-typed: "1" of "10") are a problem, not a panic.
+        app.define.dh[1].cells[1] = "0".into();
+        app.define.dh[3].hi = "-1".into();
+        app.apply_definition();
+        assert_eq!(app.define.problem.as_deref(), Some("row 4: lower limit 0 must be below upper -1"));
+        app.define.dh[3].hi = "0.5".into();
+        // A defined robot opened from a link or file is what the editor starts from.
+        let linked = RobotDefinition::from_compact(
+            "dh;modified;exercise;r~shoulder,0,0,0.3,0;p,0.2,pi/2,0,0.1,0,0.4;tool,1,0,0,0,0,1,0,0,0,0,1,0.05,0,0,0,1",
+        )
+        .unwrap();
+        app.show_definition(linked.clone(), false).unwrap();
+        app.define.load(&linked);
+        assert_eq!(app.define.definition().unwrap(), linked, "names and the tool survive the editor");
         // The screw list, filled from pasted Lynch–Park code.
         app.define.kind = DefineKind::Screws;
         app.define.paste = "M = np.array([[1,0,0,0],[0,1,0,1.2],[0,0,1,0],[0,0,0,1]])\nSlist = np.array([[0,0,1,0,0,0],[0,0,1,0.6,0,0]]).T".into();

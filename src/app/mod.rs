@@ -326,10 +326,12 @@ impl eframe::App for JaclabApp {
                 }
             }
         });
+        // While a link's URDF is on its way the address keeps the link (a failed fetch can be
+        // corrected or reloaded).
         #[cfg(target_arch = "wasm32")]
         {
             let hash = self.state.to_hash();
-            if hash != self.last_hash {
+            if hash != self.last_hash && !self.waiting_for_urdf() {
                 web::write_hash(&hash);
                 self.last_hash = hash;
             }

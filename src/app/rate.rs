@@ -120,7 +120,7 @@ impl JaclabApp {
         self.rate.limited = false;
         for (value, dof) in next.iter_mut().zip(self.robot.chain.dofs()) {
             if let Some(l) = dof.limits {
-                let clamped = value.clamp(l.lower, l.upper);
+                let clamped = value.max(l.lower).min(l.upper);
                 self.rate.limited |= clamped != *value;
                 *value = clamped;
             }

@@ -46,7 +46,8 @@ impl JaclabApp {
     /// overrides `packages` (`NAME=URL,…`); `rest` (more fragment) is applied once it is shown.
     pub(super) fn start_remote(&mut self, as_given: &str, packages: &str, rest: String) {
         let page = self.page_address.clone();
-        let url = if as_given.starts_with("http://") || as_given.starts_with("https://") {
+        let lower = as_given.to_ascii_lowercase();
+        let url = if lower.starts_with("http://") || lower.starts_with("https://") {
             Some(as_given.to_owned())
         } else {
             page.as_deref().and_then(|p| resolve_url(p, as_given))
@@ -279,6 +280,18 @@ mod tests {
             hash.starts_with("urdf=robots/jaclab_sample_description/urdf/two_arms.urdf&base=world&tip=right_tool0&q="),
             "{hash}"
         );
+    }
+
+    #[test]
+    fn a_robot_picked_while_a_link_loads_wins() {
+        let mut app = JaclabApp::headless().unwrap();
+        app.page_address = Some("http://127.0.0.1:8080/".to_owned());
+        app.apply_hash("urdf=robots/jaclab_sample_description/urdf/two_arms.urdf");
+        let asked = app.take_fetch_requests();
+        app.load_robot("ur5");
+        assert!(!app.waiting_for_urdf());
+        app.fetched(&asked[0], Ok(sample("urdf/two_arms.urdf")));
+        assert_eq!(app.state().robot, "ur5", "the late URDF does not replace the user's choice");
     }
 
     #[test]

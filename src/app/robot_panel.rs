@@ -23,6 +23,11 @@ impl JaclabApp {
         }
         self.open_controls(ui);
         if ui.button("define a robot…").on_hover_text("your own DH table or screw list").clicked() {
+            // Edit the defined robot that is shown (from a link or file), else the last tables.
+            if let RobotSource::Defined(definition) = &self.source {
+                let definition = definition.as_ref().clone();
+                self.define.load(&definition);
+            }
             self.define.open = true;
         }
         self.chain_picker(ui);

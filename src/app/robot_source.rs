@@ -156,12 +156,12 @@ impl UrdfSource {
         base: Option<&str>,
         tip: Option<&str>,
     ) -> Result<(Self, Robot), RobotError> {
-        if let Some(asked) = urdf
-            && asked != self.urdf
-        {
+        if let Some(asked) = urdf {
             let chosen = self.origin.choose(Some(asked))?;
-            let document = self.origin.read(&chosen)?;
-            return Self::from_document(self.origin.clone(), document, chosen, self.urdfs.clone(), base, tip);
+            if chosen != self.urdf {
+                let document = self.origin.read(&chosen)?;
+                return Self::from_document(self.origin.clone(), document, chosen, self.urdfs.clone(), base, tip);
+            }
         }
         let new_base = base.unwrap_or(&self.base);
         let new_tip = match tip {
@@ -198,7 +198,7 @@ impl UrdfSource {
         let mut out = Vec::new();
         if !self.alternatives.is_empty() {
             out.push(format!(
-                "tip '{}' chosen from {} (links that end a longest chain); pick another under tip",
+                "tip '{}' chosen: several links end a longest chain ({}); pick another under tip",
                 self.tip,
                 self.alternatives.join(", ")
             ));
@@ -367,9 +367,11 @@ impl JaclabApp {
         self.state.urdf = urdf.filter(|_| in_folder).map(|u| u.urdf.clone());
         self.state.base = urdf.map(|u| u.base.clone());
         self.state.tip = urdf.map(|u| u.tip.clone());
-        // Robots by link keep the link's `packages` (set when they arrive); others have none.
+        // Robots by link keep the link's `packages` (set when they arrive); others have none,
+        // and a link still loading is dropped (its late answer must not replace this robot).
         if !matches!(urdf.map(|u| &u.origin), Some(UrdfOrigin::Url { .. })) {
             self.state.packages.clear();
+            self.remote = None;
         }
         self.state.definition = match &source {
             RobotSource::Defined(d) => Some(d.as_ref().clone()),
@@ -430,9 +432,9 @@ impl JaclabApp {
     /// with its meshes, or a robot definition `.json` when it has no URDF.
     pub fn open_files(&mut self, files: FileSet) -> Result<(), String> {
         let name = files.name().to_owned();
-        let definition = files
-            .urdfs()
-            .is_empty()
+        // A robot definition when the files hold no URDF and no xacro (which gets its own message).
+        let has_xacro = files.paths().any(|p| p.to_ascii_lowercase().ends_with(".xacro"));
+        let definition = (files.urdfs().is_empty() && !has_xacro)
             .then(|| files.paths().find(|p| p.to_ascii_lowercase().ends_with(".json")).map(str::to_owned))
             .flatten();
         let prepared = match definition {
@@ -482,7 +484,11 @@ mod tests {
             ["jaclab_sample_description/urdf/one_arm.urdf", "jaclab_sample_description/urdf/two_arms.urdf"]
         );
         assert_eq!((source.base.as_str(), source.tip.as_str()), ("base_link", "tool0"));
-        assert!(app.notes[0].contains("'tool0' chosen from ee_link, tool0"), "{:?}", app.notes);
+        assert!(
+            app.notes[0].contains("'tool0' chosen: several links end a longest chain (ee_link, tool0)"),
+            "{:?}",
+            app.notes
+        );
         assert_eq!(app.robot.chain.dof_count(), 6);
         // Another URDF of the upload: its default chain (two arms tie: the first tool0 by name).
         app.camera.yaw = 1.234;

@@ -272,7 +272,12 @@ struct Printed {
     warnings: Vec<String>,
 }
 
-fn load(args: &RobotArgs) -> Result<Loaded, CliError> {
+/// How a subcommand loads its robot: [`robots::load_kinematics`] (numbers only) or
+/// [`robots::load_robot`] (with the visuals, to draw it).
+type Loader = fn(&str, &robots::LoadOptions<'_>) -> Result<robots::Robot, RobotError>;
+
+/// Loads the robot of `args` with `loader` and checks the joint values.
+fn load(args: &RobotArgs, loader: Loader) -> Result<Loaded, CliError> {
     let params = parse_params(&args.param)?;
     let options = robots::LoadOptions {
         params: &params,
@@ -280,14 +285,14 @@ fn load(args: &RobotArgs) -> Result<Loaded, CliError> {
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
     };
-    let robot = robots::load_robot(&args.robot, &options)?;
+    let robot = loader(&args.robot, &options)?;
     let q = parse_vector("--q", &args.q, None)?;
     robot.chain.check_q(&q)?;
     Ok(Loaded { robot, q })
 }
 
 fn run_jacobian(args: &JacobianArgs) -> Result<Printed, CliError> {
-    let Loaded { robot, q } = load(&args.robot)?;
+    let Loaded { robot, q } = load(&args.robot, robots::load_kinematics)?;
     let chain = &robot.chain;
     let kind = JacobianKind::from(args.kind);
     let point = match &args.point {
@@ -315,7 +320,7 @@ fn run_jacobian(args: &JacobianArgs) -> Result<Printed, CliError> {
 }
 
 fn run_analyze(args: &AnalyzeArgs) -> Result<Printed, CliError> {
-    let Loaded { robot, q } = load(&args.robot)?;
+    let Loaded { robot, q } = load(&args.robot, robots::load_kinematics)?;
     let chain = &robot.chain;
     let rows = match args.rows {
         RowsArg::All => RowSet::All,
@@ -343,7 +348,7 @@ fn run_gui() -> Result<Printed, CliError> {
 
 fn run_render(args: &RenderArgs) -> Result<Printed, CliError> {
     use crate::render::{HeadlessRenderer, ImageRequest, scene::SceneOptions, scene::Show};
-    let Loaded { robot, q } = load(&args.robot)?;
+    let Loaded { robot, q } = load(&args.robot, robots::load_robot)?;
     let camera = match &args.camera {
         Some(text) => {
             let c = parse_vector("--camera", text, Some(3))?;

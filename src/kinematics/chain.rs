@@ -218,6 +218,13 @@ impl Chain {
         if let Some(i) = used.iter().position(|u| !u) {
             return Err(KinematicsError::UnusedDof { name: dofs[i].name.clone() });
         }
+        for dof in &dofs {
+            if let Some(l) = dof.limits
+                && !(l.lower.is_finite() && l.upper.is_finite() && l.lower <= l.upper)
+            {
+                return Err(KinematicsError::BadLimits { joint: dof.name.clone(), lower: l.lower, upper: l.upper });
+            }
+        }
         check_transform(&last_joint_from_tool, "tool transform", "tool")?;
         let one_to_one = joints.len() == dofs.len()
             && joints.iter().enumerate().all(|(i, j)| j.drive.dof == Some(i) && j.drive.multiplier == 1.0);

@@ -85,6 +85,16 @@ pub enum KinematicsError {
         /// The number of degrees of freedom.
         dofs: usize,
     },
+    /// Joint limits that are not finite or not in order.
+    #[error("limits of joint '{joint}' are [{lower}, {upper}]; the lower must be below the upper, both finite")]
+    BadLimits {
+        /// The degree of freedom's name.
+        joint: String,
+        /// The lower limit given.
+        lower: f64,
+        /// The upper limit given.
+        upper: f64,
+    },
     /// A degree of freedom drives no joint.
     #[error("degree of freedom '{name}' drives no joint")]
     UnusedDof {

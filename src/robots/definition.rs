@@ -257,6 +257,21 @@ pub fn rigid(m: &Matrix4<f64>) -> Result<Transform, String> {
     Ok(Transform::from_parts(Translation3::new(m[(0, 3)], m[(1, 3)], m[(2, 3)]), rotation))
 }
 
+/// An optional list with one entry per screw (`limits`, `joint_names`), each read by `read`.
+fn per_screw<T>(
+    map: &Map<String, Value>,
+    key: &str,
+    count: usize,
+    read: impl Fn(&Value, &str) -> Result<T, DefinitionError>,
+) -> Result<Option<Vec<T>>, DefinitionError> {
+    let Some(value) = map.get(key).filter(|v| !v.is_null()) else { return Ok(None) };
+    let entries = array(value, key)?;
+    if entries.len() != count {
+        return Err(invalid(key, format!("{} entries for {count} screws", entries.len())));
+    }
+    entries.iter().enumerate().map(|(i, e)| read(e, &format!("{key}[{i}]"))).collect::<Result<_, _>>().map(Some)
+}
+
 const DH_KEYS: &str = "name, convention, joints, base, tool";
 const DH_JOINT_KEYS: &str = "name, type, a, alpha, d, theta, offset, limits";
 const POE_KEYS: &str = "name, home, frame, order, screws, limits, joint_names";
@@ -304,7 +319,10 @@ impl RobotDefinition {
                 JointKind::Revolute => ("d", "theta"),
                 JointKind::Prismatic => ("theta", "d"),
             };
-            if present(variable_key) {
+            // The joint variable's own field may be given as 0 (a table written out in full);
+            // anything else is ambiguous with `offset`.
+            let zero = j.get(variable_key).is_some_and(|v| v.as_f64() == Some(0.0));
+            if present(variable_key) && !zero {
                 return Err(invalid(
                     &join(&path, variable_key),
                     format!(
@@ -363,38 +381,8 @@ impl RobotDefinition {
             }
             screws.push(screw);
         }
-        let limits = match map.get("limits").filter(|v| !v.is_null()) {
-            Some(v) => {
-                let pairs = array(v, "limits")?;
-                if pairs.len() != screws.len() {
-                    return Err(invalid("limits", format!("{} pairs for {} screws", pairs.len(), screws.len())));
-                }
-                Some(
-                    pairs
-                        .iter()
-                        .enumerate()
-                        .map(|(i, p)| limits(p, &format!("limits[{i}]")))
-                        .collect::<Result<_, _>>()?,
-                )
-            }
-            None => None,
-        };
-        let joint_names = match map.get("joint_names").filter(|v| !v.is_null()) {
-            Some(v) => {
-                let names = array(v, "joint_names")?;
-                if names.len() != screws.len() {
-                    return Err(invalid("joint_names", format!("{} names for {} screws", names.len(), screws.len())));
-                }
-                Some(
-                    names
-                        .iter()
-                        .enumerate()
-                        .map(|(i, n)| string(n, &format!("joint_names[{i}]")))
-                        .collect::<Result<_, _>>()?,
-                )
-            }
-            None => None,
-        };
+        let limits = per_screw(map, "limits", screws.len(), limits)?;
+        let joint_names = per_screw(map, "joint_names", screws.len(), string)?;
         let definition = PoeDefinition { name, home, frame, order, screws, limits, joint_names };
         definition.space_screws()?;
         Ok(definition)
@@ -868,6 +856,15 @@ mod tests {
     }
 
     #[test]
+    fn a_table_written_out_in_full_reads() {
+        // Every key given, the joint variable's as 0: the same as without it.
+        let full = r#"{"name": "x", "convention": "standard", "joints": [{"type": "revolute", "a": 1, "alpha": 0, "d": 0, "theta": 0, "offset": 0}]}"#;
+        let short =
+            r#"{"name": "x", "convention": "standard", "joints": [{"type": "revolute", "a": 1, "alpha": 0, "d": 0}]}"#;
+        assert_eq!(RobotDefinition::from_json(full).unwrap(), RobotDefinition::from_json(short).unwrap());
+    }
+
+    #[test]
     fn every_field_is_checked() {
         let cases = [
             (
@@ -922,7 +919,7 @@ mod tests {
             ),
             (
                 r#"{"name": "x", "home": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]], "frame": "space", "order": "wv", "screws": [[0,0,1,0,0,0]], "limits": [[0, 1], [0, 1]]}"#,
-                "limits: 2 pairs for 1 screws",
+                "limits: 2 entries for 1 screws",
             ),
             ("[1, 2]", "expected an object"),
             ("{\"name\": ", "not a JSON"),

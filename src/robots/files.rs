@@ -69,6 +69,24 @@ pub enum FilesError {
         /// Some of the xacro files.
         xacros: String,
     },
+    /// The URDF asked for matches several (by the end of their paths).
+    #[error("{name}: '{asked}' matches several URDFs ({matches}); give more of its path")]
+    AmbiguousUrdf {
+        /// The upload.
+        name: String,
+        /// What was asked for.
+        asked: String,
+        /// The URDFs it matches.
+        matches: String,
+    },
+    /// The URDF asked for is a xacro source.
+    #[error("{name}: '{asked}' is xacro, not URDF; expand it first with `xacro {asked} > robot.urdf` and open that")]
+    XacroAsked {
+        /// The upload.
+        name: String,
+        /// What was asked for.
+        asked: String,
+    },
     /// `--urdf` / the URDF picker named a file that is not among the URDFs.
     #[error("{name}: no URDF '{asked}' (URDFs: {known})")]
     UnknownUrdf {
@@ -126,13 +144,26 @@ fn is_xacro(path: &str) -> bool {
     path.to_ascii_lowercase().ends_with(".xacro")
 }
 
-/// The robot files below `dir` on disk: (path on disk, path relative to `dir`), sorted.
+/// [`robot_files_in`] looks at most at this many folder entries (a description package has a
+/// few hundred; a home folder opened by mistake has millions).
+pub const MAX_FOLDER_ENTRIES: usize = 200_000;
+
+/// The robot files below `dir` on disk: (path on disk, path relative to `dir`), sorted. More
+/// than [`MAX_FOLDER_ENTRIES`] entries is an error, not a long wait.
 pub fn robot_files_in(dir: &std::path::Path) -> Result<Vec<(std::path::PathBuf, String)>, std::io::Error> {
     let mut found = Vec::new();
+    let mut seen = 0usize;
     let mut stack = vec![(dir.to_owned(), String::new(), 0usize)];
     while let Some((folder, prefix, depth)) = stack.pop() {
         for entry in std::fs::read_dir(&folder)? {
             let entry = entry?;
+            seen += 1;
+            if seen > MAX_FOLDER_ENTRIES {
+                return Err(std::io::Error::other(format!(
+                    "more than {MAX_FOLDER_ENTRIES} files and folders below {}; open the robot's own folder",
+                    dir.display()
+                )));
+            }
             let file_name = entry.file_name().to_string_lossy().into_owned();
             let name = if prefix.is_empty() { file_name.clone() } else { format!("{prefix}/{file_name}") };
             // Follows symbolic links (colcon --symlink-install trees are made of them); a
@@ -164,11 +195,15 @@ pub fn choose_urdf<'a>(name: &str, paths: &[&'a str], asked: Option<&str>) -> Re
     let urdfs: Vec<&str> = paths.iter().copied().filter(|p| is_urdf(p)).collect();
     if let Some(asked) = asked {
         let asked = normalize(asked);
+        if is_xacro(&asked) {
+            return Err(FilesError::XacroAsked { name: name.to_owned(), asked });
+        }
         let tail = format!("/{asked}");
-        let mut found = urdfs.iter().filter(|p| **p == asked || p.ends_with(&tail));
-        return match (found.next(), found.next()) {
-            (Some(one), None) => Ok(one),
-            _ => Err(FilesError::UnknownUrdf { name: name.to_owned(), asked, known: list(&urdfs, 40) }),
+        let found: Vec<&str> = urdfs.iter().copied().filter(|p| *p == asked || p.ends_with(&tail)).collect();
+        return match found.as_slice() {
+            [one] => Ok(one),
+            [] => Err(FilesError::UnknownUrdf { name: name.to_owned(), asked, known: list(&urdfs, 40) }),
+            several => Err(FilesError::AmbiguousUrdf { name: name.to_owned(), asked, matches: list(several, 8) }),
         };
     }
     if let Some(first) = urdfs.iter().min_by_key(|p| (p.matches('/').count(), **p)) {
@@ -540,6 +575,10 @@ mod tests {
         );
         assert_eq!(choose_urdf("pkg", &paths, Some("pkg/urdf/a.urdf")), Ok("pkg/urdf/a.urdf"));
         assert!(matches!(choose_urdf("pkg", &paths, Some("c.urdf")), Err(FilesError::UnknownUrdf { .. })));
+        let twins = ["a/urdf/ur5.urdf", "b/urdf/ur5.urdf"];
+        assert!(matches!(choose_urdf("two", &twins, Some("urdf/ur5.urdf")), Err(FilesError::AmbiguousUrdf { .. })));
+        assert_eq!(choose_urdf("two", &twins, Some("b/urdf/ur5.urdf")), Ok("b/urdf/ur5.urdf"));
+        assert!(matches!(choose_urdf("pkg", &paths, Some("urdf/a.urdf.xacro")), Err(FilesError::XacroAsked { .. })));
         let xacro_only = ["pkg/urdf/arm.urdf.xacro", "pkg/urdf/arm.xacro", "pkg/meshes/m.stl"];
         let err = choose_urdf("pkg", &xacro_only, None).unwrap_err();
         assert!(matches!(err, FilesError::OnlyXacro { .. }), "{err}");

@@ -52,6 +52,14 @@ pub enum PasteError {
 /// A dense matrix by rows.
 type Rows = Vec<Vec<f64>>;
 
+/// How deeply brackets may nest in a paste (a matrix needs 2, MATLAB blocks 3).
+const MAX_NESTING: usize = 8;
+
+fn clip(text: &str) -> String {
+    let clipped: String = text.chars().take(30).collect();
+    if clipped.len() < text.len() { format!("{clipped}…") } else { clipped }
+}
+
 /// Reads `M` and `Slist` (or `Blist`) from pasted Python or MATLAB code (module docs).
 pub fn parse_pasted(text: &str, name: &str) -> Result<PoeDefinition, PasteError> {
     let text = strip_comments(text);
@@ -162,7 +170,7 @@ impl MatrixParser<'_> {
         let end = self.matching_bracket().ok_or_else(|| self.error("a '[' is never closed"))?;
         let body = &self.text[self.at..=end];
         let matlab = body.contains(';');
-        let mut rows = if matlab { self.matlab(body)? } else { self.python(body)? };
+        let mut rows = if matlab { self.matlab(body, 0)? } else { self.python(body, 0)? };
         self.at = end + 1;
         if wrapped && !self.eat(")") {
             return Err(self.error("np.array( is not closed"));
@@ -190,15 +198,26 @@ impl MatrixParser<'_> {
         None
     }
 
+    /// The text inside the brackets of `body` (`[…]`), or an error.
+    fn inside<'b>(&self, body: &'b str, depth: usize) -> Result<&'b str, PasteError> {
+        if depth > MAX_NESTING {
+            return Err(self.error(format!("brackets nested more than {MAX_NESTING} deep")));
+        }
+        body.trim()
+            .strip_prefix('[')
+            .and_then(|b| b.strip_suffix(']'))
+            .ok_or_else(|| self.error(format!("'{}' is not a bracketed list", clip(body))))
+    }
+
     /// Python lists: `[a, b]` is a row, `[[…], […]]` stacks rows.
-    fn python(&self, body: &str) -> Result<Rows, PasteError> {
-        let inner = &body[1..body.len() - 1];
+    fn python(&self, body: &str, depth: usize) -> Result<Rows, PasteError> {
+        let inner = self.inside(body, depth)?;
         let items = split_top(inner, ',');
         let items: Vec<&str> = items.iter().map(|s| s.trim()).filter(|s| !s.is_empty()).collect();
         if items.iter().all(|i| i.starts_with('[')) && !items.is_empty() {
             let mut rows = Vec::new();
             for item in items {
-                let sub = self.python(item)?;
+                let sub = self.python(item, depth + 1)?;
                 if sub.len() != 1 {
                     return Err(self.error("lists nested deeper than rows of numbers"));
                 }
@@ -211,8 +230,8 @@ impl MatrixParser<'_> {
 
     /// MATLAB brackets: `;` separates rows, `,` (or spaces) columns; an element may itself be a
     /// bracketed matrix, concatenated in place.
-    fn matlab(&self, body: &str) -> Result<Rows, PasteError> {
-        let inner = &body[1..body.len() - 1];
+    fn matlab(&self, body: &str, depth: usize) -> Result<Rows, PasteError> {
+        let inner = self.inside(body, depth)?;
         let mut out: Rows = Vec::new();
         for row_text in split_top(inner, ';') {
             let row_text = row_text.trim();
@@ -230,7 +249,7 @@ impl MatrixParser<'_> {
                         Some(t) => (t.trim_end(), true),
                         None => (element, false),
                     };
-                    let m = self.matlab(text)?;
+                    let m = self.matlab(text, depth + 1)?;
                     if transposed { transpose(&m).ok_or_else(|| self.error("rows of different lengths"))? } else { m }
                 } else {
                     vec![vec![self.number(element)?]]
@@ -344,5 +363,13 @@ mod tests {
         let not_rigid = PYTHON.replace("[ 0, 1,  0, 6]", "[ 0, 2,  0, 6]");
         assert!(matches!(parse_pasted(&not_rigid, "p"), Err(PasteError::NotRigid(_))));
         assert!(matches!(parse_pasted("M = np.array([[1, 2]", "p"), Err(PasteError::Syntax { .. })));
+        // Text copied from web pages and PDFs: a zero-width space, a curly quote; deep brackets.
+        for text in [
+            "M = np.array([[1,0,0,0]\u{200B}, [0,1,0,0], [0,0,1,0], [0,0,0,1]])",
+            "M = [[1;0;0;0]’, [0;1;0;0]]",
+            &format!("M = {}1{}", "[".repeat(10_000), "]".repeat(10_000)),
+        ] {
+            assert!(matches!(parse_pasted(text, "p"), Err(PasteError::Syntax { .. })), "{text:.40}");
+        }
     }
 }

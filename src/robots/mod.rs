@@ -162,8 +162,8 @@ pub enum RobotError {
         /// Some of the links that exist.
         known: String,
     },
-    /// `--tip` is not below `--base` in the tree.
-    #[error("link '{tip}' is not a descendant of link '{base}'; pick a --tip below --base")]
+    /// The tip is not below the base in the tree.
+    #[error("link '{tip}' is not below link '{base}' in the URDF's tree; pick a tip below the base")]
     NotBelow {
         /// The base link.
         base: String,
@@ -205,6 +205,12 @@ pub enum RobotError {
     ZeroAxis {
         /// The joint.
         joint: String,
+    },
+    /// A non-finite number in a link's `<visual>`.
+    #[error("link '{link}': a visual origin is not a finite number")]
+    NonFiniteVisual {
+        /// The link.
+        link: String,
     },
     /// A non-finite number in the URDF.
     #[error("joint '{joint}': {what} is not a finite number")]
@@ -280,12 +286,21 @@ fn classify(spec: &str) -> Result<Spec<'_>, RobotError> {
 /// Loads a robot's chain: `spec` is a built-in name, a `.urdf` file, a folder or `.zip` holding
 /// URDFs and their meshes, or a robot definition `.json` ([`definition`]).
 pub fn load(spec: &str, options: &LoadOptions<'_>) -> Result<Chain, RobotError> {
-    Ok(load_robot(spec, options)?.chain)
+    Ok(load_kinematics(spec, options)?.chain)
 }
 
-/// Like [`load`], with the URDF's visual geometry (for drawing) and the notes of what was
-/// tolerated or chosen while loading (the command line prints them as warnings).
+/// Like [`load`], with the notes of what was tolerated or chosen while loading (the command
+/// line prints them as warnings), but no visuals: nothing of how the robot looks is read.
+pub fn load_kinematics(spec: &str, options: &LoadOptions<'_>) -> Result<Robot, RobotError> {
+    load_with(spec, options, false)
+}
+
+/// Like [`load_kinematics`], with the URDF's visual geometry (for drawing).
 pub fn load_robot(spec: &str, options: &LoadOptions<'_>) -> Result<Robot, RobotError> {
+    load_with(spec, options, true)
+}
+
+fn load_with(spec: &str, options: &LoadOptions<'_>, with_visuals: bool) -> Result<Robot, RobotError> {
     let kind = classify(spec)?;
     let is_urdf_source = matches!(kind, Spec::Folder(_) | Spec::Zip(_) | Spec::UrdfFile(_));
     if !options.params.is_empty() && !matches!(kind, Spec::Builtin(_)) {
@@ -298,6 +313,13 @@ pub fn load_robot(spec: &str, options: &LoadOptions<'_>) -> Result<Robot, RobotE
         return Err(RobotError::UrdfOnNonFolder { robot: spec.to_owned() });
     }
     let policy = urdf::TipPolicy::Strict;
+    let pick = |document: &urdf::UrdfDocument| {
+        if with_visuals {
+            document.pick(options.base, options.tip, policy)
+        } else {
+            document.pick_chain(options.base, options.tip, policy)
+        }
+    };
     match kind {
         Spec::Builtin(robot) => Ok(Robot::new(robot.chain(options.params)?)),
         Spec::Definition(path) => {
@@ -319,8 +341,7 @@ pub fn load_robot(spec: &str, options: &LoadOptions<'_>) -> Result<Robot, RobotE
             let name = dir.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
             let chosen = files::choose_urdf(&name, &names, options.urdf)?;
             let path = found.iter().find(|(_, n)| n == chosen).map(|(p, _)| p.clone()).unwrap_or_default();
-            let document = urdf::UrdfDocument::read_file_within(&path, dir)?;
-            let mut robot = document.pick(options.base, options.tip, policy)?.robot;
+            let mut robot = pick(&urdf::UrdfDocument::read_file_within(&path, dir)?)?.robot;
             robot.notes.extend(several_urdfs_note(
                 &name,
                 chosen,

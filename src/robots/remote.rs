@@ -42,6 +42,12 @@ pub struct RemoteUrdf {
     packages: Vec<(String, String)>,
 }
 
+/// Whether `url` starts with `http://` or `https://` (any case).
+fn is_http(url: &str) -> bool {
+    let lower = url.get(..8).unwrap_or(url).to_ascii_lowercase();
+    lower.starts_with("http://") || lower.starts_with("https://")
+}
+
 /// `scheme://authority` and the path (starting with `/`) of an absolute URL, without query and
 /// fragment.
 fn split(url: &str) -> Option<(&str, &str)> {
@@ -105,8 +111,10 @@ pub fn resolve_url(base: &str, reference: &str) -> Option<String> {
 impl RemoteUrdf {
     /// The URDF at the absolute `url`, with `packages` overrides (`NAME` → absolute base URL).
     pub fn new(url: &str, packages: Vec<(String, String)>) -> Result<Self, RemoteError> {
-        let http = |u: &str| u.starts_with("http://") || u.starts_with("https://");
-        if !http(url) || split(url).is_none() {
+        let has_host =
+            |u: &str| split(u).is_some_and(|(origin, _)| origin.len() > origin.find("://").map_or(0, |i| i + 3));
+        let http = |u: &str| is_http(u) && has_host(u);
+        if !http(url) {
             return Err(RemoteError::NotHttp { url: url.to_owned() });
         }
         for (_, base) in &packages {
@@ -189,11 +197,19 @@ impl RemoteUrdf {
             };
             return resolve_url(&root, inner);
         }
-        if uri.starts_with("http://") || uri.starts_with("https://") {
-            return resolve_url(uri, uri);
+        if uri.trim().is_empty() {
+            return None;
+        }
+        if is_http(uri) {
+            // Fetched as written, query and all (`…/m.stl?raw=true`).
+            return Some(uri.to_owned());
         }
         if let Some(path) = uri.strip_prefix("file://") {
             return aligned(path);
+        }
+        if uri.contains("://") {
+            // Another scheme (`model://`, Gazebo's): no URL for it.
+            return None;
         }
         resolve_url(&prefix(folders.len()), uri)
     }
@@ -236,7 +252,9 @@ mod tests {
             Some("http://h/shared/gripper_description/meshes/g.stl")
         );
         assert_eq!(m(&over, "../meshes/../meshes/b.stl").as_deref(), Some("http://h/x/meshes/b.stl"));
-        assert_eq!(m(&over, "https://cdn/m.stl").as_deref(), Some("https://cdn/m.stl"));
+        assert_eq!(m(&over, "https://cdn/m.stl?raw=true").as_deref(), Some("https://cdn/m.stl?raw=true"));
+        assert_eq!(m(&over, "model://gazebo_model/mesh.dae"), None);
+        assert_eq!(m(&over, ""), None);
         // xacro's absolute paths: the last folder that the URL also has.
         assert_eq!(
             m(&ros, "file:///home/me/ws/src/ur_description/meshes/ur5/visual/base.dae").as_deref(),
@@ -250,6 +268,8 @@ mod tests {
     fn bad_urls_and_packages() {
         assert!(matches!(RemoteUrdf::new("robots/a.urdf", vec![]), Err(RemoteError::NotHttp { .. })));
         assert!(matches!(RemoteUrdf::new("file:///a.urdf", vec![]), Err(RemoteError::NotHttp { .. })));
+        assert!(matches!(RemoteUrdf::new("http://", vec![]), Err(RemoteError::NotHttp { .. })));
+        assert!(RemoteUrdf::new("HTTPS://Host/a.urdf", vec![]).is_ok());
         assert!(matches!(RemoteUrdf::parse_packages("http://h/", "noequals"), Err(RemoteError::BadPackage { .. })));
         assert!(matches!(RemoteUrdf::parse_packages("http://h/", "=x"), Err(RemoteError::BadPackage { .. })));
         assert_eq!(

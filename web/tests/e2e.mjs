@@ -175,7 +175,7 @@ async function run(mode, args, backend) {
       if (how === "folder") await page.setInputFiles("#jaclab_folder", ur);
       else await page.setInputFiles("#jaclab_files", spec);
       let st = await opensAs(robot);
-      check(st.robot === robot && st.urdfs.length === 9 && st.tip === "tool0" && st.notes.some((n) => n.includes("chosen from ee_link, tool0")),
+      check(st.robot === robot && st.urdfs.length === 9 && st.tip === "tool0" && st.notes.some((n) => n.includes("several links end a longest chain (ee_link, tool0)")),
         `${mode}: ur_description by ${how} opens (URDF ${st.urdf}, tip ${st.tip}, ${st.urdfs.length} URDFs)`);
       for (const [urdf, tip] of [["urdf/ur5_robot.urdf", "tool0"], ["urdf/ur3_robot.urdf", "ee_link"]]) {
         const { error, state } = await switchTo({ urdf, tip, q: urQ, kind: "geometric" });

@@ -134,6 +134,13 @@ pub enum UrdfFiles {
     },
 }
 
+/// Whether a pick builds the visuals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Visuals {
+    Build,
+    Skip,
+}
+
 /// A URDF read once: its model and where its files are.
 #[derive(Debug, Clone)]
 pub struct UrdfDocument {
@@ -243,6 +250,26 @@ impl UrdfDocument {
     /// ([`TipPolicy::Strict`]) or [`LinkTree::default_base`] ([`TipPolicy::Lenient`]); without
     /// a tip: [`LinkTree::default_tip`] under `policy`.
     pub fn pick(&self, base: Option<&str>, tip: Option<&str>, policy: TipPolicy) -> Result<PickedChain, RobotError> {
+        self.pick_with(base, tip, policy, Visuals::Build)
+    }
+
+    /// [`UrdfDocument::pick`] without the visuals (for numbers only: no mesh is looked up).
+    pub fn pick_chain(
+        &self,
+        base: Option<&str>,
+        tip: Option<&str>,
+        policy: TipPolicy,
+    ) -> Result<PickedChain, RobotError> {
+        self.pick_with(base, tip, policy, Visuals::Skip)
+    }
+
+    fn pick_with(
+        &self,
+        base: Option<&str>,
+        tip: Option<&str>,
+        policy: TipPolicy,
+        visuals: Visuals,
+    ) -> Result<PickedChain, RobotError> {
         let tree = self.tree()?;
         let base = match (base, policy) {
             (Some(b), _) => tree.link(b)?,
@@ -257,6 +284,16 @@ impl UrdfDocument {
             }
         };
         let extraction = chain::extract(&tree, base, tip)?;
+        let picked = |robot| PickedChain {
+            robot,
+            base: tree.name(base).to_owned(),
+            tip: tree.name(tip).to_owned(),
+            alternatives,
+        };
+        if visuals == Visuals::Skip {
+            let robot = Robot { chain: extraction.chain, visuals: None, notes: self.model.notes.clone() };
+            return Ok(picked(robot));
+        }
         let lookup = match &self.files {
             UrdfFiles::Folder { dir, search_root } => {
                 visuals::MeshLookup::Folder { dir, search_root, listing: std::cell::OnceCell::new() }
@@ -264,13 +301,8 @@ impl UrdfDocument {
             UrdfFiles::Upload { files, urdf_path } => visuals::MeshLookup::Upload { files, urdf_path },
             UrdfFiles::Remote { files, remote } => visuals::MeshLookup::Remote { files, remote },
         };
-        let visuals = visuals::visuals(&tree, &extraction, &lookup)?;
-        Ok(PickedChain {
-            robot: Robot { chain: extraction.chain, visuals: Some(visuals), notes: self.model.notes.clone() },
-            base: tree.name(base).to_owned(),
-            tip: tree.name(tip).to_owned(),
-            alternatives,
-        })
+        let shapes = visuals::visuals(&tree, &extraction, &lookup)?;
+        Ok(picked(Robot { chain: extraction.chain, visuals: Some(shapes), notes: self.model.notes.clone() }))
     }
 
     /// Only the chain from `base` to `tip` (defaults as [`UrdfDocument::pick`] with

@@ -238,7 +238,7 @@ impl<'a> LinkTree<'a> {
         let walk = self.walk(base);
         let leaves: Vec<(usize, usize)> = walk
             .iter()
-            .filter(|&&(link, _, movable)| movable > 0 && self.child_joints[link].is_empty())
+            .filter(|&&(link, _, movable)| movable > 0 && self.is_walk_leaf(link))
             .map(|&(link, _, movable)| (link, movable))
             .collect();
         let best = leaves.iter().map(|&(_, m)| m).max().unwrap_or(0);
@@ -268,6 +268,12 @@ impl<'a> LinkTree<'a> {
                 Ok(TipChoice { tip: self.name(tip).to_owned(), alternatives })
             }
         }
+    }
+
+    /// Whether `link` ends every path of [`LinkTree::walk`] through it: it has no children, or
+    /// only ones behind floating, planar or spherical joints.
+    fn is_walk_leaf(&self, link: usize) -> bool {
+        self.child_joints[link].iter().all(|&j| is_unsupported(self.model.joints[j].joint_type))
     }
 
     /// The best-ranked conventional tool frame ([`TOOL_FRAME_NAMES`]) among the links fixed to
@@ -412,6 +418,19 @@ mod tests {
         let tree = LinkTree::new(&m).unwrap();
         assert_eq!(tree.name(tree.default_base()), "body");
         assert!(tree.tips(tree.link("world").unwrap()).is_empty());
+    }
+
+    #[test]
+    fn a_link_whose_only_child_floats_is_a_tip() {
+        let m = parse(
+            "<robot name='t'><link name='base'/><link name='l1'/><link name='object'/>\
+             <joint name='j' type='revolute'><parent link='base'/><child link='l1'/><limit effort='1' velocity='1'/></joint>\
+             <joint name='free' type='floating'><parent link='l1'/><child link='object'/></joint></robot>",
+            "t",
+        )
+        .unwrap();
+        let tree = LinkTree::new(&m).unwrap();
+        assert_eq!(tree.default_tip(tree.link("base").unwrap(), TipPolicy::Strict).unwrap().tip, "l1");
     }
 
     #[test]

@@ -119,7 +119,7 @@ pub fn visuals(
         for visual in &link.visuals {
             let (xyz, rpy) = (visual.origin.xyz, visual.origin.rpy);
             if !xyz.iter().chain(rpy.iter()).all(|x| x.is_finite()) {
-                return Err(RobotError::NonFinite { joint: link.name.clone(), what: "visual origin" });
+                return Err(RobotError::NonFiniteVisual { link: link.name.clone() });
             }
             let color = visual
                 .material

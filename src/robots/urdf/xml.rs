@@ -303,10 +303,8 @@ fn line_of(doc: &roxmltree::Document<'_>, node: roxmltree::Node<'_, '_>) -> u32 
 /// Reads `text` as URDF; a robot without a name is called `fallback_name`.
 pub fn parse(text: &str, fallback_name: &str) -> Result<UrdfModel, UrdfParseError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    if let Some(line) = too_deep(text) {
-        return Err(UrdfParseError::Xml {
-            message: format!("elements nest more than {MAX_XML_DEPTH} deep (line {line})"),
-        });
+    if let Some(message) = refuse_before_parsing(text) {
+        return Err(UrdfParseError::Xml { message });
     }
     let options = roxmltree::ParsingOptions { allow_dtd: true, nodes_limit: MAX_XML_NODES };
     let mut notes = Vec::new();
@@ -325,9 +323,11 @@ pub fn parse(text: &str, fallback_name: &str) -> Result<UrdfModel, UrdfParseErro
     read_robot(&doc, fallback_name, notes)
 }
 
-/// The line where element nesting first exceeds [`MAX_XML_DEPTH`], if it does. A scan of the
-/// markup only (tags, comments, CDATA, declarations, quoted attribute values), before parsing.
-fn too_deep(text: &str) -> Option<u32> {
+/// Why `text` must not reach the XML parser, if it must not: elements nesting deeper than
+/// [`MAX_XML_DEPTH`] (with the line), or an entity whose value holds markup (its expansion
+/// could nest without limit; ROS's parser expands no entities at all). A scan of the markup only
+/// (tags, comments, CDATA, processing instructions, the DTD, quoted attribute values).
+fn refuse_before_parsing(text: &str) -> Option<String> {
     let b = text.as_bytes();
     let skip_to = |from: usize, end: &[u8]| -> usize {
         b[from..].windows(end.len()).position(|w| w == end).map_or(b.len(), |p| from + p + end.len())
@@ -346,10 +346,10 @@ fn too_deep(text: &str) -> Option<u32> {
         } else if rest.starts_with(b"<?") {
             i = skip_to(i, b"?>");
         } else if rest.starts_with(b"<!") {
-            // A declaration; an internal DTD subset ends with `]>`.
-            let close = skip_to(i, b">");
-            let bracket = b[i..close].contains(&b'[');
-            i = if bracket { skip_to(i, b"]>") } else { close };
+            match skip_declaration(b, i) {
+                Ok(end) => i = end,
+                Err(why) => return Some(why),
+            }
         } else if rest.starts_with(b"</") {
             depth = depth.saturating_sub(1);
             i = skip_to(i, b">");
@@ -369,13 +369,50 @@ fn too_deep(text: &str) -> Option<u32> {
             if j < b.len() && b[j - 1] != b'/' {
                 depth += 1;
                 if depth > MAX_XML_DEPTH {
-                    return Some(text[..i].matches('\n').count() as u32 + 1);
+                    let line = text[..i].matches('\n').count() + 1;
+                    return Some(format!("elements nest more than {MAX_XML_DEPTH} deep (line {line})"));
                 }
             }
             i = j + 1;
         }
     }
     None
+}
+
+/// Skips a `<!…>` declaration starting at `i` (a `<!DOCTYPE …>` with its internal subset
+/// `[…]`, quotes and comments respected); refuses an `<!ENTITY>` whose value holds markup.
+fn skip_declaration(b: &[u8], i: usize) -> Result<usize, String> {
+    let mut j = i + 2;
+    let mut quote: Option<(u8, usize)> = None;
+    let mut subset = false;
+    while j < b.len() {
+        let c = b[j];
+        match quote {
+            Some((q, start)) => {
+                if c == q {
+                    quote = None;
+                    let declaration_start = b[..start].windows(2).rposition(|w| w == b"<!").unwrap_or(0);
+                    let is_entity = b[declaration_start..].starts_with(b"<!ENTITY");
+                    if subset && is_entity && b[start..j].contains(&b'<') {
+                        return Err("a DTD entity holds markup, which is not supported in URDF".to_owned());
+                    }
+                }
+            }
+            None if subset && b[j..].starts_with(b"<!--") => {
+                j = b[j..].windows(3).position(|w| w == b"-->").map_or(b.len(), |p| j + p + 3);
+                continue;
+            }
+            None => match c {
+                b'"' | b'\'' => quote = Some((c, j + 1)),
+                b'[' if !subset => subset = true,
+                b']' if subset => subset = false,
+                b'>' if !subset => return Ok(j + 1),
+                _ => {}
+            },
+        }
+        j += 1;
+    }
+    Ok(b.len())
 }
 
 /// `text` with a declaration on the top element for each namespace prefix that is used but
@@ -854,8 +891,23 @@ mod tests {
         }
         text.push_str("]><robot name='&a9;'><link name='a'/></robot>");
         assert!(matches!(read(&text), Err(UrdfParseError::Xml { .. })));
-        // Deep nesting is an error, not a stack overflow.
-        let deep = format!("<robot>{}{}</robot>", "<a>".repeat(100_000), "</a>".repeat(100_000));
-        assert!(read(&deep).is_err());
+        // Deep nesting is an error, not a stack overflow, however the DTD before it looks.
+        let deep = format!("{}{}</robot>", "<a>".repeat(100_000), "</a>".repeat(100_000));
+        for head in ["<robot>", "<!DOCTYPE robot [ ] ><robot>", "<!DOCTYPE robot SYSTEM \"a[1].dtd\"><robot>"] {
+            let err = read(&format!("{head}{deep}")).unwrap_err();
+            assert!(err.to_string().contains("nest more than 256 deep"), "{head}: {err}");
+        }
+        // An entity that expands to markup is refused before it can nest.
+        let nested = format!(
+            "<!DOCTYPE r [<!ENTITY e \"{}{}\">]><robot>&e;<link name='x'/></robot>",
+            "<a>".repeat(10),
+            "</a>".repeat(10)
+        );
+        let err = read(&nested).unwrap_err();
+        assert!(err.to_string().contains("entity holds markup"), "{err}");
+        // A harmless DTD with a comment and quotes still reads.
+        let fine =
+            "<!DOCTYPE robot [ <!-- it's fine --> <!ENTITY len '0.5'> ]><robot name='r'><link name='a'/></robot>";
+        assert_eq!(read(fine).unwrap().links.len(), 1);
     }
 }
