@@ -86,7 +86,8 @@ fn every_kind_and_overlay_draws_and_representation_singularities_are_named() {
 
 #[test]
 fn resolved_rate_moves_the_tool_along_the_desired_direction() {
-    let mut h = harness();
+    // Tall enough that the motion panel under the matrix and the read-outs is on screen.
+    let mut h = harness_sized(1500.0, 1400.0);
     h.run();
     let start = h.state().state().q.clone();
     let p0 = jaclab::robots::builtin::find("puma560").unwrap().chain(&[]).unwrap().base_from_tool(&start).unwrap();
@@ -279,4 +280,121 @@ fn defining_a_robot_shows_it_live() {
     h.run();
     assert_eq!(h.state().robot().chain.dof_count(), 6, "Lynch–Park's UR5 screw list");
     assert!(h.state().state().to_hash().starts_with("def=poe;space;wv;my_arm;home,-1.0,0.0,0.0,0.817,"));
+}
+
+/// The layout of the last frame, from the app's side of `window.jaclab.layout()`.
+fn layout(h: &Harness<'_, JaclabApp>) -> serde_json::Value {
+    serde_json::from_str(&h.state().layout_json()).unwrap()
+}
+
+/// `[x, y, w, h]` as numbers.
+fn rect(value: &serde_json::Value) -> [f64; 4] {
+    let v: Vec<f64> = value.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    [v[0], v[1], v[2], v[3]]
+}
+
+/// The panels shown (not null), each checked to lie inside the window.
+fn visible_panels(layout: &serde_json::Value) -> Vec<String> {
+    let (width, height) = (layout["width"].as_f64().unwrap(), layout["height"].as_f64().unwrap());
+    let mut shown = Vec::new();
+    for (name, r) in layout["panels"].as_object().unwrap() {
+        if r.is_null() {
+            continue;
+        }
+        let [x, y, w, hh] = rect(r);
+        assert!(
+            x >= 0.0 && y >= 0.0 && x + w <= width + 0.5 && y + hh <= height + 0.5,
+            "{name} {r} in {width}×{height}"
+        );
+        shown.push(name.clone());
+    }
+    shown
+}
+
+#[test]
+fn each_width_class_has_its_own_layout_and_snapshot() {
+    let ur5 = r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, -1.4, 0.2]}"#;
+    for (width, height, class, name) in [
+        (1366.0, 768.0, "wide", "app_wide"),
+        (1024.0, 768.0, "medium", "app_medium"),
+        (390.0, 844.0, "narrow", "app_narrow"),
+    ] {
+        let mut h = harness_sized(width, height);
+        h.state_mut().set_json(ur5).unwrap();
+        h.run();
+        let layout = layout(&h);
+        assert_eq!(layout["class"], class, "{width}×{height}");
+        let [_, _, vw, vh] = rect(&layout["view"]);
+        let shown = visible_panels(&layout);
+        match class {
+            "wide" => {
+                assert!(vw >= 0.35 * f64::from(width), "view {vw} wide");
+                assert!(shown.contains(&"robot".to_owned()) && shown.contains(&"jacobian".to_owned()), "{shown:?}");
+            }
+            "medium" => {
+                assert!(vw >= 0.6 * f64::from(width) && vh >= 0.8 * f64::from(height), "the view dominates: {vw}×{vh}");
+                assert_eq!(shown, ["joints"], "one tab in the drawer");
+            }
+            _ => {
+                assert!(vh >= 0.45 * f64::from(height) && vw >= f64::from(width) - 1.0, "view on top: {vw}×{vh}");
+                assert_eq!(shown, ["joints"], "one panel under the tab bar");
+            }
+        }
+        screen_snapshot(&mut h, name);
+    }
+}
+
+#[test]
+fn a_tap_on_a_tab_shows_its_panel_and_a_resize_keeps_the_state() {
+    let mut h = harness_sized(390.0, 844.0);
+    h.run();
+    h.get_by_role_and_label(Role::Slider, "q2").set_value_accesskit(0.7);
+    h.run();
+    h.get_by_label("Singular").click();
+    h.run();
+    assert_eq!(visible_panels(&layout(&h)), ["singularities"]);
+    assert!(h.query_by_label_contains("condition number").is_some());
+    let tabs = layout(&h)["tabs"].clone();
+    for name in ["robot", "joints", "jacobian", "singularities", "move"] {
+        let [_, _, w, hh] = rect(&tabs[name]);
+        assert!(w >= 60.0 && hh >= 32.0, "the {name} tab is finger-sized: {w}×{hh}");
+    }
+    let before = h.state().state().clone();
+    // Narrow → wide → medium: the pose, the robot and the tab stay.
+    h.set_size(egui::vec2(1400.0, 900.0));
+    h.run();
+    assert_eq!(layout(&h)["class"], "wide");
+    assert_eq!(h.state().state(), &before);
+    h.set_size(egui::vec2(1000.0, 700.0));
+    h.run();
+    assert_eq!(layout(&h)["class"], "medium");
+    assert_eq!(visible_panels(&layout(&h)), ["singularities"]);
+    assert_eq!(h.state().state().q[1], 0.7);
+    // The drawer hides: the view takes the whole width, no panel is shown.
+    h.get_by_label("hide panels").click();
+    h.run();
+    let hidden = layout(&h);
+    assert!(visible_panels(&hidden).is_empty());
+    assert!(rect(&hidden["view"])[2] >= 0.95 * 1000.0, "{hidden}");
+    h.get_by_label("show panels").click();
+    h.run();
+    assert_eq!(visible_panels(&layout(&h)), ["singularities"]);
+}
+
+#[test]
+fn a_tap_on_a_matrix_column_lights_its_joint_until_the_next_tap() {
+    let mut h = harness();
+    h.run();
+    let lit = |h: &Harness<'_, JaclabApp>| -> serde_json::Value {
+        serde_json::from_str::<serde_json::Value>(&h.state().state_json()).unwrap()["lit_column"].clone()
+    };
+    let tap_header = |h: &mut Harness<'_, JaclabApp>| {
+        h.query_all_by_label("q3").find(|n| n.accesskit_node().role() == Role::Label).unwrap().click();
+        h.event(egui::Event::PointerGone);
+        h.run();
+    };
+    tap_header(&mut h);
+    assert_eq!(lit(&h), 2, "q3 stays lit after the finger has gone");
+    tap_header(&mut h);
+    assert!(lit(&h).is_null(), "a second tap clears it");
 }

@@ -18,7 +18,8 @@ impl JaclabApp {
     /// base, sorted; `null`/empty for other robots); plus `analysis_rows` (the rows the
     /// singularity read-outs use), `missing_meshes` (mesh URIs not found), `tip_dofs` (each
     /// tip's degrees of freedom), `notes` (what was chosen or tolerated while loading),
-    /// `loading` (files still being fetched) and `error` (the app's error line, or `null`).
+    /// `loading` (files still being fetched), `lit_column` (the Jacobian column lit by a tap,
+    /// 0-based, or `null`) and `error` (the app's error line, or `null`).
     pub fn state_json(&self) -> String {
         let jacobian = self.jacobian().ok().map(|j| {
             (0..j.nrows()).map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>()
@@ -48,6 +49,7 @@ impl JaclabApp {
             "tip_dofs": tip_dofs,
             "notes": self.notes,
             "loading": self.loading(),
+            "lit_column": self.lit_column,
             "error": self.error,
         });
         value.to_string()

@@ -319,48 +319,55 @@ impl JaclabApp {
         let mut open = true;
         let mut changed = false;
         let mut download = false;
-        egui::Window::new("Define a robot").open(&mut open).default_width(560.0).show(ctx, |ui| {
-            let editor = &mut self.define;
-            ui.horizontal(|ui| {
-                changed |= ui.radio_value(&mut editor.kind, DefineKind::Dh, "DH table").changed();
-                changed |= ui.radio_value(&mut editor.kind, DefineKind::Screws, "screw list (PoE)").changed();
-                ui.label("name");
-                changed |= cell(ui, &mut editor.name, 120.0, "robot name");
-            });
-            ui.label(egui::RichText::new("Values in metres and radians; pi/2, 30deg and 2*pi/3 work.").small());
-            egui::ScrollArea::both().max_height(320.0).show(ui, |ui| match editor.kind {
-                DefineKind::Dh => changed |= dh_table(ui, editor),
-                DefineKind::Screws => changed |= screw_table(ui, editor),
-            });
-            if editor.kind == DefineKind::Screws {
-                ui.collapsing("paste Slist and M (Lynch–Park's Python or MATLAB)", |ui| {
-                    ui.add(
-                        egui::TextEdit::multiline(&mut editor.paste)
-                            .hint_text("M = np.array([[...], ...])\nSlist = np.array([[...], ...]).T")
-                            .desired_rows(5)
-                            .code_editor(),
-                    )
-                    .accessible_name("pasted Slist and M");
-                    if ui.button("read Slist and M").clicked() {
-                        match editor.read_paste() {
-                            Ok(()) => changed = true,
-                            Err(e) => editor.problem = Some(e),
-                        }
-                    }
+        let screen = ctx.content_rect();
+        egui::Window::new("Define a robot")
+            .open(&mut open)
+            .default_width(560.0_f32.min(screen.width() - 16.0))
+            .max_width(screen.width() - 16.0)
+            .max_height(screen.height() - 16.0)
+            .scroll([true, true])
+            .show(ctx, |ui| {
+                let editor = &mut self.define;
+                ui.horizontal(|ui| {
+                    changed |= ui.radio_value(&mut editor.kind, DefineKind::Dh, "DH table").changed();
+                    changed |= ui.radio_value(&mut editor.kind, DefineKind::Screws, "screw list (PoE)").changed();
+                    ui.label("name");
+                    changed |= cell(ui, &mut editor.name, 120.0, "robot name");
                 });
-            }
-            match &editor.problem {
-                Some(problem) => {
-                    ui.colored_label(ui.visuals().warn_fg_color, format!("not shown yet: {problem}"));
+                ui.label(egui::RichText::new("Values in metres and radians; pi/2, 30deg and 2*pi/3 work.").small());
+                egui::ScrollArea::both().max_height(320.0).show(ui, |ui| match editor.kind {
+                    DefineKind::Dh => changed |= dh_table(ui, editor),
+                    DefineKind::Screws => changed |= screw_table(ui, editor),
+                });
+                if editor.kind == DefineKind::Screws {
+                    ui.collapsing("paste Slist and M (Lynch–Park's Python or MATLAB)", |ui| {
+                        ui.add(
+                            egui::TextEdit::multiline(&mut editor.paste)
+                                .hint_text("M = np.array([[...], ...])\nSlist = np.array([[...], ...]).T")
+                                .desired_rows(5)
+                                .code_editor(),
+                        )
+                        .accessible_name("pasted Slist and M");
+                        if ui.button("read Slist and M").clicked() {
+                            match editor.read_paste() {
+                                Ok(()) => changed = true,
+                                Err(e) => editor.problem = Some(e),
+                            }
+                        }
+                    });
                 }
-                None => {
-                    ui.label(egui::RichText::new("shown live; copy link carries it").small());
+                match &editor.problem {
+                    Some(problem) => {
+                        ui.colored_label(ui.visuals().warn_fg_color, format!("not shown yet: {problem}"));
+                    }
+                    None => {
+                        ui.label(egui::RichText::new("shown live; copy link carries it").small());
+                    }
                 }
-            }
-            ui.horizontal(|ui| {
-                download = ui.button("download JSON").on_hover_text("the file --robot FILE.json reads").clicked();
+                ui.horizontal(|ui| {
+                    download = ui.button("download JSON").on_hover_text("the file --robot FILE.json reads").clicked();
+                });
             });
-        });
         self.define.open = open;
         if changed {
             self.apply_definition();

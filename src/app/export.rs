@@ -62,6 +62,16 @@ impl TextExport {
             TextExport::AnalysisJson => "analysis JSON",
         }
     }
+
+    /// The copy button's label (beside "copy:").
+    pub fn short_label(self) -> &'static str {
+        match self {
+            TextExport::JacobianJson => "JSON",
+            TextExport::JacobianCsv => "CSV",
+            TextExport::JacobianLatex => "LaTeX",
+            TextExport::AnalysisJson => "analysis",
+        }
+    }
 }
 
 /// Keeps file names to letters, digits, `-` and `_` (anything else becomes `_`).
@@ -194,23 +204,37 @@ impl JaclabApp {
                 self.error = Some(e);
             }
         });
+        // Save by a click; copy by the second row (touch screens have no right click) or a
+        // right click on the first.
+        let mut asked: Option<(TextExport, bool)> = None;
         ui.horizontal_wrapped(|ui| {
             for what in TextExport::ALL {
                 let response = ui.button(what.label()).on_hover_text("save the file; right-click copies the text");
-                let save = response.clicked();
-                let copy = response.secondary_clicked();
-                if save || copy {
-                    match self.export_text(what) {
-                        Ok(file) if copy => {
-                            ui.ctx().copy_text(String::from_utf8_lossy(&file.bytes).into_owned());
-                            self.notice = Some(format!("copied {}", what.label()));
-                        }
-                        Ok(file) => self.deliver(file),
-                        Err(e) => self.error = Some(format!("nothing to export: {e}")),
-                    }
+                if response.clicked() {
+                    asked = Some((what, false));
+                } else if response.secondary_clicked() {
+                    asked = Some((what, true));
                 }
             }
         });
+        ui.horizontal_wrapped(|ui| {
+            ui.label("copy:");
+            for what in TextExport::ALL {
+                if ui.button(what.short_label()).clicked() {
+                    asked = Some((what, true));
+                }
+            }
+        });
+        if let Some((what, copy)) = asked {
+            match self.export_text(what) {
+                Ok(file) if copy => {
+                    ui.ctx().copy_text(String::from_utf8_lossy(&file.bytes).into_owned());
+                    self.notice = Some(format!("copied {}", what.label()));
+                }
+                Ok(file) => self.deliver(file),
+                Err(e) => self.error = Some(format!("nothing to export: {e}")),
+            }
+        }
         #[cfg(not(target_arch = "wasm32"))]
         ui.horizontal(|ui| {
             let label = ui.label("save into");

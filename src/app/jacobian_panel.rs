@@ -1,10 +1,10 @@
-//! The Jacobian panel: the kind shown, the matrix (rows `[v; ω]`, joint columns; hovering or
-//! tapping a column lights its joint in 3-D) and the singularity read-outs.
+//! The Jacobian panel: the kind shown, the matrix (rows `[v; ω]`, joint columns; hovering a
+//! column lights its joint in 3-D, a tap or click keeps it lit until the next tap).
 
 use eframe::egui;
 
 use super::{JaclabApp, cell_text};
-use crate::kinematics::{JacobianKind, KinematicsError, ReferenceFrame, SingularityAnalysis};
+use crate::kinematics::{JacobianKind, KinematicsError, ReferenceFrame};
 
 impl JaclabApp {
     pub(super) fn jacobian_panel(&mut self, ui: &mut egui::Ui) {
@@ -28,28 +28,59 @@ impl JaclabApp {
         });
         ui.checkbox(&mut self.compare, "side by side: spatial, body and geometric, with Ad(g)");
         self.hovered_column = None;
+        if self.lit_column.is_some_and(|c| c >= self.robot.chain.dof_count()) {
+            self.lit_column = None;
+        }
         match self.jacobian() {
             Ok(j) => {
                 let names = self.robot.chain.dof_names();
                 let labels = self.state.kind.row_labels();
-                egui::Grid::new("jacobian").striped(true).show(ui, |ui| {
-                    ui.label("");
-                    for (c, name) in names.iter().enumerate() {
-                        if ui.strong(name).hovered() {
-                            self.hovered_column = Some(c);
-                        }
-                    }
-                    ui.end_row();
-                    for (r, label) in labels.iter().enumerate() {
-                        ui.strong(*label);
-                        for c in 0..j.ncols() {
-                            if ui.monospace(cell_text(j[(r, c)])).hovered() {
-                                self.hovered_column = Some(c);
+                let mut tapped = None;
+                let (lit, mut hovered) = (self.lit_column, None);
+                let mut grid = |ui: &mut egui::Ui| {
+                    egui::Grid::new("jacobian").striped(true).show(ui, |ui| {
+                        ui.label("");
+                        for (c, name) in names.iter().enumerate() {
+                            let text = egui::RichText::new(name).strong();
+                            let text = if lit == Some(c) { text.underline() } else { text };
+                            let response = ui.add(egui::Label::new(text).sense(egui::Sense::click()));
+                            if response.hovered() {
+                                hovered = Some(c);
+                            }
+                            if response.clicked() {
+                                tapped = Some(c);
                             }
                         }
                         ui.end_row();
-                    }
-                });
+                        for (r, label) in labels.iter().enumerate() {
+                            ui.strong(*label);
+                            for c in 0..j.ncols() {
+                                let cell = egui::Label::new(egui::RichText::new(cell_text(j[(r, c)])).monospace())
+                                    .sense(egui::Sense::click());
+                                let response = ui.add(cell);
+                                if response.hovered() {
+                                    hovered = Some(c);
+                                }
+                                if response.clicked() {
+                                    tapped = Some(c);
+                                }
+                            }
+                            ui.end_row();
+                        }
+                    });
+                };
+                if self.touch_layout() {
+                    // Sideways scrolling when the columns do not fit (7 joints on a phone); on
+                    // a desktop the column widens to the matrix instead.
+                    egui::ScrollArea::horizontal().id_salt("matrix").show(ui, grid);
+                } else {
+                    grid(ui);
+                }
+                self.hovered_column = hovered;
+                if let Some(c) = tapped {
+                    self.lit_column = if self.lit_column == Some(c) { None } else { Some(c) };
+                }
+                ui.label(egui::RichText::new("tap or hover a column: its joint glows in the view").small());
             }
             Err(e @ KinematicsError::RepresentationSingular { .. }) => {
                 ui.colored_label(ui.visuals().warn_fg_color, format!("Euler-angle representation singularity: {e}"));
@@ -57,48 +88,6 @@ impl JaclabApp {
             Err(e) => {
                 ui.colored_label(ui.visuals().error_fg_color, e.to_string());
             }
-        }
-
-        ui.separator();
-        ui.heading("Singularities");
-        match self.analysis() {
-            Ok(a) => self.analysis_panel(ui, &a),
-            Err(e) => {
-                ui.colored_label(ui.visuals().error_fg_color, e.to_string());
-            }
-        }
-    }
-
-    fn analysis_panel(&self, ui: &mut egui::Ui, a: &SingularityAnalysis) {
-        let full = a.rows.labels().len().min(self.robot.chain.dof_count());
-        ui.label(format!("rows analysed: {} [{}]", a.rows.name(), a.rows.labels().join(", ")));
-        if a.singular {
-            ui.colored_label(
-                ui.visuals().warn_fg_color,
-                format!("Kinematic singularity: rank {} of {} (tolerance {:e})", a.rank, full, a.tolerance),
-            );
-        } else {
-            ui.label(format!("rank {} of {}: regular", a.rank, full));
-        }
-        let largest = a.singular_values.first().copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
-        for (i, s) in a.singular_values.iter().enumerate() {
-            ui.horizontal(|ui| {
-                ui.monospace(format!("σ{} {s:.4}", i + 1));
-                ui.add(egui::ProgressBar::new((s / largest) as f32).desired_width(120.0));
-            });
-        }
-        ui.label(format!("manipulability {:.4e}", a.manipulability));
-        ui.label(if a.condition_number.is_finite() {
-            format!("condition number {:.3}", a.condition_number)
-        } else {
-            "condition number infinite".to_owned()
-        });
-        for p in &a.patterns {
-            let joints: Vec<&str> = p.joints.iter().map(|&j| self.robot.chain.joints()[j].name.as_str()).collect();
-            ui.colored_label(ui.visuals().warn_fg_color, format!("pattern {}: {}", p.kind.name(), joints.join(", ")));
-        }
-        if let Some(w) = a.wrist {
-            ui.label(format!("spherical wrist: det J₁₁ (arm) {:.3e}, det J₂₂ (wrist) {:.3e}", w.det_j11, w.det_j22));
         }
     }
 }

@@ -15,11 +15,14 @@ mod contract;
 mod define;
 mod export;
 mod jacobian_panel;
+mod joints_panel;
+pub mod layout;
 mod open;
 mod rate;
 mod remote;
 mod robot_panel;
 mod robot_source;
+mod singularities_panel;
 mod url_state;
 mod viewport;
 #[cfg(target_arch = "wasm32")]
@@ -33,7 +36,7 @@ use crate::kinematics::{
     AnalysisOptions, DEFAULT_REPRESENTATION_TOLERANCE, Jacobian, JacobianKind, KinematicsError, ReferenceFrame,
     SingularityAnalysis,
 };
-use crate::render::scene::{MeshLibrary, SceneOptions, Show, build_scene};
+use crate::render::scene::{MeshLibrary, Show};
 use crate::robots::{Robot, RobotError};
 pub use define::{DefineEditor, DefineKind, DhText, ScrewText};
 pub use export::{ExportFile, TextExport};
@@ -62,7 +65,12 @@ pub struct JaclabApp {
     library: MeshLibrary,
     viewport: Option<Viewport>,
     camera: CameraControl,
+    /// The Jacobian column under the pointer this frame (its joint glows).
     hovered_column: Option<usize>,
+    /// The Jacobian column lit by a tap or click (tap again to clear).
+    lit_column: Option<usize>,
+    /// The layout by width class, the tab shown, where everything was last frame.
+    layout: layout::LayoutState,
     /// The side-by-side window of Jˢ, Jᵇ and J is open.
     compare: bool,
     rate: RateControl,
@@ -146,6 +154,8 @@ impl JaclabApp {
             viewport: None,
             camera: CameraControl::default(),
             hovered_column: None,
+            lit_column: None,
+            layout: layout::LayoutState::default(),
             compare: false,
             rate: RateControl::default(),
             define: DefineEditor::default(),
@@ -272,60 +282,7 @@ impl eframe::App for JaclabApp {
             }
             ui.ctx().request_repaint();
         }
-        egui::Panel::top("title").show(ui, |ui| {
-            ui.horizontal(|ui| {
-                ui.heading("Jacobian Lab");
-                ui.label(format!("{} · {} DOF", self.robot.chain.name(), self.robot.chain.dof_count()));
-                if let Some(error) = &self.error {
-                    ui.colored_label(ui.visuals().error_fg_color, error);
-                }
-            });
-        });
-        egui::Panel::left("robot").resizable(true).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| self.robot_panel(ui));
-        });
-        egui::Panel::right("jacobian").resizable(true).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                self.jacobian_panel(ui);
-                ui.separator();
-                self.rate_panel(ui);
-                ui.separator();
-                self.export_panel(ui);
-            });
-        });
-        self.compare_window(ui.ctx());
-        self.define_window(ui.ctx());
-        egui::CentralPanel::default().show(ui, |ui| {
-            let analysis = self.analysis().ok();
-            let options = SceneOptions {
-                show: self.state.show,
-                qdot: Some(self.state.qdot.clone()),
-                highlight_joints: analysis
-                    .map(|a| a.patterns.iter().flat_map(|p| p.joints.iter().copied()).collect())
-                    .unwrap_or_default(),
-                highlight_column: self.hovered_column,
-                target: self.rate.target,
-                ..Default::default()
-            };
-            let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);
-            #[cfg(target_arch = "wasm32")]
-            if !self.drawn {
-                web::mark("jaclab:scene-built");
-            }
-            match (scene, self.viewport.as_mut(), frame.wgpu_render_state()) {
-                (Ok(scene), Some(viewport), Some(render_state)) => {
-                    viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, self.rate.target.as_mut());
-                    self.drawn = true;
-                    self.after_frame_drawn();
-                }
-                (Err(e), _, _) => {
-                    ui.colored_label(ui.visuals().error_fg_color, e.to_string());
-                }
-                _ => {
-                    ui.label("3-D view needs a GPU (wgpu) renderer");
-                }
-            }
-        });
+        self.lay_out(ui, frame);
         // While a link's URDF is on its way the address keeps the link (a failed fetch can be
         // corrected or reloaded).
         #[cfg(target_arch = "wasm32")]

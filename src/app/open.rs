@@ -88,8 +88,12 @@ impl JaclabApp {
         if let Some(visuals) = &self.robot.visuals
             && !visuals.missing_meshes.is_empty()
         {
-            ui.label(egui::RichText::new(format!("{} mesh files not found", visuals.missing_meshes.len())).small())
-                .on_hover_text(visuals.missing_meshes.join("\n"));
+            // A collapsing list rather than a hover, so that touch screens can read it too.
+            ui.collapsing(format!("{} mesh files not found", visuals.missing_meshes.len()), |ui| {
+                for uri in &visuals.missing_meshes {
+                    ui.label(egui::RichText::new(uri).small());
+                }
+            });
         }
     }
 }

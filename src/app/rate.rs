@@ -158,6 +158,7 @@ impl JaclabApp {
             };
             self.rate.running = false;
         }
+        self.fit_sliders(ui, TWIST_LABELS.iter().copied().chain(["gain k (1/s)", "damping λ"]));
         if self.rate.target.is_some() {
             ui.add(egui::Slider::new(&mut self.rate.gain, 0.2..=10.0).logarithmic(true).text("gain k (1/s)"));
             if let Some(error) = self.rate.target.and_then(|t| self.target_error(&t)) {
@@ -177,7 +178,7 @@ impl JaclabApp {
                 ui.add(egui::Slider::new(&mut self.rate.twist[i], range).text(*label));
             }
         }
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.radio_value(&mut self.rate.damped, false, "pseudo-inverse");
             ui.radio_value(&mut self.rate.damped, true, "damped least squares");
         });

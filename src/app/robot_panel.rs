@@ -1,12 +1,11 @@
 //! The robot panel: which robot (a built-in, your own files, a robot you define), its chain
-//! (URDF, base and tip pickers), its parameters and joints, named poses, joint rates, overlays.
+//! (URDF, base and tip pickers), its parameters, overlays. What a pointer's hover tells on a
+//! desktop is also written out, for touch screens.
 
 use eframe::egui;
 
 use super::JaclabApp;
-use super::open::start_pose;
 use super::robot_source::RobotSource;
-use crate::kinematics::JointKind;
 use crate::robots::builtin::BUILTINS;
 
 impl JaclabApp {
@@ -21,8 +20,11 @@ impl JaclabApp {
         if chosen != self.state.robot {
             self.load_robot(&chosen);
         }
+        if let RobotSource::Builtin(spec) = self.source {
+            ui.label(egui::RichText::new(spec.description).small());
+        }
         self.open_controls(ui);
-        if ui.button("define a robot…").on_hover_text("your own DH table or screw list").clicked() {
+        if ui.button("define a robot…").on_hover_text("your own DH table or screw list (PoE)").clicked() {
             // Edit the defined robot that is shown (from a link or file), else the last tables.
             if let RobotSource::Defined(definition) = &self.source {
                 let definition = definition.as_ref().clone();
@@ -32,6 +34,7 @@ impl JaclabApp {
         }
         self.chain_picker(ui);
         if let RobotSource::Builtin(spec) = self.source {
+            self.fit_sliders(ui, spec.params.iter().map(|p| p.name));
             let mut changed = false;
             for (p, value) in spec.params.iter().zip(self.state.params.iter_mut()) {
                 let range = if p.min < 0.0 { -2.0..=2.0 } else { 0.0..=2.0 };
@@ -43,53 +46,18 @@ impl JaclabApp {
         }
 
         ui.separator();
-        ui.heading("Joints (rad, m)");
-        let dofs = self.robot.chain.dofs().to_vec();
-        for (i, dof) in dofs.iter().enumerate() {
-            let (lo, hi) = match dof.limits {
-                Some(l) => (l.lower, l.upper),
-                None => match dof.kind {
-                    JointKind::Revolute => (-std::f64::consts::PI, std::f64::consts::PI),
-                    JointKind::Prismatic => (-1.0, 1.0),
-                },
-            };
-            if let Some(q) = self.state.q.get_mut(i) {
-                ui.add(egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4));
-            }
-        }
-        ui.horizontal_wrapped(|ui| {
-            let poses = match self.source {
-                RobotSource::Builtin(r) => r.poses,
-                _ => &[],
-            };
-            if poses.is_empty() && ui.button("home").clicked() {
-                self.state.q = start_pose(&self.robot);
-            }
-            for (name, q) in poses {
-                if ui.button(*name).on_hover_text("named pose (singular unless 'home')").clicked() {
-                    self.state.q = q.to_vec();
-                }
-            }
-        });
-        ui.collapsing("Joint rates dq/dt (twist arrows)", |ui| {
-            for (i, name) in self.robot.chain.dof_names().iter().enumerate() {
-                if let Some(v) = self.state.qdot.get_mut(i) {
-                    ui.add(egui::Slider::new(v, -1.0..=1.0).text(format!("{name} rate")));
-                }
-            }
-        });
-
-        ui.separator();
         ui.heading("Overlays");
         let show = &mut self.state.show;
-        ui.checkbox(&mut show.arm, "arm");
-        ui.checkbox(&mut show.axes, "joint axes");
-        ui.checkbox(&mut show.frames, "frames");
-        ui.checkbox(&mut show.link_frames, "link frames");
-        ui.checkbox(&mut show.screws, "screw axes");
-        ui.checkbox(&mut show.ellipsoids, "velocity ellipsoids");
-        ui.checkbox(&mut show.force_ellipsoid, "force ellipsoid");
-        ui.checkbox(&mut show.twist, "twist arrows");
+        ui.horizontal_wrapped(|ui| {
+            ui.checkbox(&mut show.arm, "arm");
+            ui.checkbox(&mut show.axes, "joint axes");
+            ui.checkbox(&mut show.frames, "frames");
+            ui.checkbox(&mut show.link_frames, "link frames");
+            ui.checkbox(&mut show.screws, "screw axes");
+            ui.checkbox(&mut show.ellipsoids, "velocity ellipsoids");
+            ui.checkbox(&mut show.force_ellipsoid, "force ellipsoid");
+            ui.checkbox(&mut show.twist, "twist arrows");
+        });
     }
 }
 

@@ -1,6 +1,7 @@
 //! The 3-D view inside egui: the scene is drawn by `render::renderer::SceneRenderer` into the
 //! renderer's own offscreen target (depth, MSAA), which egui then shows as a native texture.
-//! Dragging orbits, right-dragging (or two fingers) pans, scrolling or pinching zooms; in
+//! Dragging (one finger) orbits, right-dragging (or two fingers) pans, scrolling or pinching
+//! zooms, a double click or double tap frames the robot again; in
 //! resolved-rate target mode, dragging the target ball moves it in the view plane.
 
 use eframe::egui;
@@ -8,9 +9,10 @@ use eframe::egui_wgpu::RenderState;
 
 use nalgebra::Point3;
 
+use super::JaclabApp;
 use crate::render::camera::{DEFAULT_PITCH, DEFAULT_YAW, OrbitCamera};
 use crate::render::renderer::SceneRenderer;
-use crate::render::scene::{MeshLibrary, Scene};
+use crate::render::scene::{MeshLibrary, Scene, SceneOptions, build_scene};
 use crate::render::target::{OffscreenTarget, PendingReadback};
 use crate::render::wgpu;
 
@@ -94,6 +96,43 @@ fn project(camera: &OrbitCamera, aspect: f64, rect: egui::Rect, point: &nalgebra
         rect.left() + rect.width() * ((x as f32 + 1.0) / 2.0),
         rect.top() + rect.height() * ((1.0 - y as f32) / 2.0),
     ))
+}
+
+impl JaclabApp {
+    /// The 3-D view, filling `ui`: the scene of the current pose with the joints of singular
+    /// patterns and the lit Jacobian column highlighted.
+    pub(super) fn view(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.layout.current.view = ui.max_rect();
+        let analysis = self.analysis().ok();
+        let options = SceneOptions {
+            show: self.state.show,
+            qdot: Some(self.state.qdot.clone()),
+            highlight_joints: analysis
+                .map(|a| a.patterns.iter().flat_map(|p| p.joints.iter().copied()).collect())
+                .unwrap_or_default(),
+            highlight_column: self.hovered_column.or(self.lit_column),
+            target: self.rate.target,
+            ..Default::default()
+        };
+        let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);
+        #[cfg(target_arch = "wasm32")]
+        if !self.drawn {
+            super::web::mark("jaclab:scene-built");
+        }
+        match (scene, self.viewport.as_mut(), frame.wgpu_render_state()) {
+            (Ok(scene), Some(viewport), Some(render_state)) => {
+                viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, self.rate.target.as_mut());
+                self.drawn = true;
+                self.after_frame_drawn();
+            }
+            (Err(e), _, _) => {
+                ui.colored_label(ui.visuals().error_fg_color, e.to_string());
+            }
+            _ => {
+                ui.label("3-D view needs a GPU (wgpu) renderer");
+            }
+        }
+    }
 }
 
 impl Viewport {
@@ -182,8 +221,9 @@ impl Viewport {
         if response.drag_stopped() {
             self.dragging_target = false;
         }
-        if self.dragging_target {
-            // The target drag owns the pointer.
+        let several_fingers = ui.input(|i| i.multi_touch().is_some());
+        if self.dragging_target || several_fingers {
+            // The target drag owns the pointer; two fingers pan and pinch, they do not orbit.
         } else if response.dragged_by(egui::PointerButton::Primary) {
             let d = response.drag_delta();
             control.yaw -= f64::from(d.x) * 0.01;

@@ -193,6 +193,17 @@ pub fn jaclab_state() -> String {
     })
 }
 
+/// `window.jaclab.layout()`: where the 3-D view and each panel are (CSS pixels), as JSON.
+#[wasm_bindgen]
+pub fn jaclab_layout() -> String {
+    RUNNER.with(|r| {
+        r.borrow()
+            .as_ref()
+            .and_then(|runner| runner.app_mut::<JaclabApp>().map(|app| app.layout_json()))
+            .unwrap_or_else(|| "null".to_owned())
+    })
+}
+
 /// `window.jaclab.set({robot, urdf, base, tip, q, kind})`: changes what is shown.
 #[wasm_bindgen]
 pub fn jaclab_set(json: &str) -> Result<(), JsValue> {

@@ -1,0 +1,55 @@
+//! The joints panel: a slider per joint (radians, metres; the limits of the robot, else ±π or
+//! ±1 m), the robot's named poses, and joint rates for the twist arrows.
+
+use eframe::egui;
+
+use super::JaclabApp;
+use super::open::start_pose;
+use super::robot_source::RobotSource;
+use crate::kinematics::JointKind;
+
+impl JaclabApp {
+    pub(super) fn joints_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Joints (rad, m)");
+        let dofs = self.robot.chain.dofs().to_vec();
+        self.fit_sliders(ui, dofs.iter().map(|d| d.name.as_str()));
+        for (i, dof) in dofs.iter().enumerate() {
+            let (lo, hi) = match dof.limits {
+                Some(l) => (l.lower, l.upper),
+                None => match dof.kind {
+                    JointKind::Revolute => (-std::f64::consts::PI, std::f64::consts::PI),
+                    JointKind::Prismatic => (-1.0, 1.0),
+                },
+            };
+            if let Some(q) = self.state.q.get_mut(i) {
+                ui.add(egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4));
+            }
+        }
+        ui.horizontal_wrapped(|ui| {
+            let poses = match self.source {
+                RobotSource::Builtin(r) => r.poses,
+                _ => &[],
+            };
+            if poses.is_empty() && ui.button("home").clicked() {
+                self.state.q = start_pose(&self.robot);
+            }
+            if !poses.is_empty() {
+                ui.label("named poses (singular unless 'home'):");
+            }
+            for (name, q) in poses {
+                if ui.button(*name).clicked() {
+                    self.state.q = q.to_vec();
+                }
+            }
+        });
+        ui.collapsing("Joint rates dq/dt (twist arrows)", |ui| {
+            let names: Vec<String> = self.robot.chain.dof_names().iter().map(|n| format!("{n} rate")).collect();
+            self.fit_sliders(ui, names.iter().map(String::as_str));
+            for (i, name) in self.robot.chain.dof_names().iter().enumerate() {
+                if let Some(v) = self.state.qdot.get_mut(i) {
+                    ui.add(egui::Slider::new(v, -1.0..=1.0).text(format!("{name} rate")));
+                }
+            }
+        });
+    }
+}

@@ -1,0 +1,53 @@
+//! The singularities panel: the rows analysed, rank against an explicit tolerance, singular
+//! values, manipulability, condition number, the detected patterns (their joints glow in the
+//! view) and, for a spherical wrist, the arm and wrist determinants.
+
+use eframe::egui;
+
+use super::JaclabApp;
+use crate::kinematics::SingularityAnalysis;
+
+impl JaclabApp {
+    pub(super) fn singularities_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Singularities");
+        match self.analysis() {
+            Ok(a) => self.analysis_panel(ui, &a),
+            Err(e) => {
+                ui.colored_label(ui.visuals().error_fg_color, e.to_string());
+            }
+        }
+    }
+
+    fn analysis_panel(&self, ui: &mut egui::Ui, a: &SingularityAnalysis) {
+        let full = a.rows.labels().len().min(self.robot.chain.dof_count());
+        ui.label(format!("rows analysed: {} [{}]", a.rows.name(), a.rows.labels().join(", ")));
+        if a.singular {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                format!("Kinematic singularity: rank {} of {} (tolerance {:e})", a.rank, full, a.tolerance),
+            );
+        } else {
+            ui.label(format!("rank {} of {}: regular", a.rank, full));
+        }
+        let largest = a.singular_values.first().copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
+        for (i, s) in a.singular_values.iter().enumerate() {
+            ui.horizontal(|ui| {
+                ui.monospace(format!("σ{} {s:.4}", i + 1));
+                ui.add(egui::ProgressBar::new((s / largest) as f32).desired_width(120.0));
+            });
+        }
+        ui.label(format!("manipulability {:.4e}", a.manipulability));
+        ui.label(if a.condition_number.is_finite() {
+            format!("condition number {:.3}", a.condition_number)
+        } else {
+            "condition number infinite".to_owned()
+        });
+        for p in &a.patterns {
+            let joints: Vec<&str> = p.joints.iter().map(|&j| self.robot.chain.joints()[j].name.as_str()).collect();
+            ui.colored_label(ui.visuals().warn_fg_color, format!("pattern {}: {}", p.kind.name(), joints.join(", ")));
+        }
+        if let Some(w) = a.wrist {
+            ui.label(format!("spherical wrist: det J₁₁ (arm) {:.3e}, det J₂₂ (wrist) {:.3e}", w.det_j11, w.det_j22));
+        }
+    }
+}
