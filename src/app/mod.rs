@@ -265,8 +265,11 @@ impl JaclabApp {
 impl eframe::App for JaclabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         #[cfg(target_arch = "wasm32")]
-        if !self.drawn {
-            web::mark("jaclab:first-ui");
+        {
+            if !self.drawn {
+                web::mark("jaclab:first-ui");
+            }
+            web::keep_canvas_at_device_pixels(ui.ctx());
         }
         self.poll_png(frame);
         #[cfg(not(target_arch = "wasm32"))]

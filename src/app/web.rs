@@ -193,6 +193,29 @@ pub fn jaclab_state() -> String {
     })
 }
 
+/// Keeps the canvas at devicePixelRatio pixels per CSS pixel, so that egui lays out for the
+/// window's CSS size and text stays sharp. Some browsers (seen: Chromium's device emulation)
+/// report the canvas's devicePixelContentBoxSize in CSS pixels; eframe then sizes the canvas
+/// one pixel per CSS pixel and lays out for a window 1/dpr as wide. Where the canvas is that
+/// far off (more than a pixel of rounding), this puts it right and asks for another frame.
+pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) {
+    let Some(window) = web_sys::window() else { return };
+    let canvas = window
+        .document()
+        .and_then(|d| d.get_element_by_id("jaclab_canvas"))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+    let Some(canvas) = canvas else { return };
+    let dpr = window.device_pixel_ratio();
+    let want = |css: i32| (f64::from(css) * dpr).round();
+    let (width, height) = (want(canvas.client_width()), want(canvas.client_height()));
+    let off = |have: u32, want: f64| (f64::from(have) - want).abs() > dpr + 1.0;
+    if width >= 1.0 && height >= 1.0 && (off(canvas.width(), width) || off(canvas.height(), height)) {
+        canvas.set_width(width as u32);
+        canvas.set_height(height as u32);
+        ctx.request_repaint();
+    }
+}
+
 /// `window.jaclab.layout()`: where the 3-D view and each panel are (CSS pixels), as JSON.
 #[wasm_bindgen]
 pub fn jaclab_layout() -> String {

@@ -3,38 +3,19 @@
 // CLI binary (target/debug/jaclab, or JACLAB_BIN) to compare numbers with, and the real robot
 // descriptions of tests/fetch-descriptions.sh (target/robot-descriptions).
 import { chromium } from "playwright-core";
-import { spawn, execFileSync } from "node:child_process";
+import { execFileSync } from "node:child_process";
 import { existsSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { fileURLToPath } from "node:url";
+import { backends, check, common, finish, firstSlider, root, serveDist } from "./harness.mjs";
 
-const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
-const dist = path.join(root, "web", "dist");
 const cli = process.env.JACLAB_BIN ?? path.join(root, "target", "debug", "jaclab");
-const port = 8000 + Math.floor(Math.random() * 900);
-const base = `http://127.0.0.1:${port}/`;
-const common = ["--no-sandbox", "--no-first-run", "--disable-background-networking",
-  "--disable-component-update", "--disable-sync", "--disable-quic"];
-const webgpu = ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader",
-  "--use-angle=swiftshader"];
-
-let passed = 0;
-let failed = 0;
-const check = (ok, what) => {
-  if (ok) { passed += 1; console.log(`ok   ${what}`); } else { failed += 1; console.log(`FAIL ${what}`); }
-};
-
-const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dist],
-  { stdio: "ignore" });
-for (let i = 0; i < 100; i += 1) {
-  try { if ((await fetch(base)).ok) break; } catch { /* not up yet */ }
-  await new Promise((r) => setTimeout(r, 100));
-}
+const { base, stop } = await serveDist();
 
 const descriptions = path.join(root, "target", "robot-descriptions");
 if (!existsSync(path.join(descriptions, "robots", "ur_description", "urdf", "ur5_robot.urdf"))) {
   console.log(`FAIL the real robot descriptions are not in ${descriptions}: run bash tests/fetch-descriptions.sh`);
+  stop();
   process.exit(1);
 }
 const cliNumbers = (args) => JSON.parse(execFileSync(cli, [...args, "--format", "json"], { stdio: ["ignore", "pipe", "ignore"] }).toString());
@@ -77,12 +58,13 @@ async function run(mode, args, backend) {
     check(worst <= 1e-12, `${mode}: state().jacobian matches the CLI (max difference ${worst})`);
     check(JSON.stringify(state.rows) === JSON.stringify(expected.rows), `${mode}: rows ${state.rows}`);
 
-    // Drag the q1 slider (its row of the left panel at y = 315 in this 1400×900 window): the pose
-    // and the picture change.
+    // Drag the q1 slider (the first row under the joints panel's heading, found by layout()):
+    // the pose and the picture change.
+    const slider = firstSlider(await page.evaluate(() => window.jaclab.layout()));
     const before = await page.screenshot();
-    await page.mouse.move(30, 315);
+    await page.mouse.move(slider.x + 22, slider.y);
     await page.mouse.down();
-    await page.mouse.move(95, 315, { steps: 8 });
+    await page.mouse.move(slider.x + 87, slider.y, { steps: 8 });
     await page.mouse.up();
     await page.waitForFunction((q1) => window.jaclab.state().q[0] !== q1, q[0], { timeout: 10000 }).catch(() => {});
     await page.waitForTimeout(200);
@@ -224,14 +206,6 @@ async function run(mode, args, backend) {
   }
 }
 
-try {
-  await run("WebGPU", webgpu, "webgpu");
-  await run("WebGL2", [], "webgl2");
-} catch (e) {
-  failed += 1;
-  console.log(`FAIL ${e}`);
-} finally {
-  server.kill();
-}
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed === 0 ? 0 : 1);
+await finish(async () => {
+  for (const [mode, args, backend] of backends) await run(mode, args, backend);
+}, stop);

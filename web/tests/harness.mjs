@@ -1,0 +1,55 @@
+// What the browser tests share: the Chromium flags of this project (WebGPU on SwiftShader, or
+// the WebGL2 fallback without them), a static server for web/dist, and the ok/FAIL tally.
+import { spawn } from "node:child_process";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
+export const dist = path.join(root, "web", "dist");
+export const common = ["--no-sandbox", "--no-first-run", "--disable-background-networking",
+  "--disable-component-update", "--disable-sync", "--disable-quic"];
+export const webgpu = ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader",
+  "--use-angle=swiftshader"];
+/** Each backend the tests run on: its name, its flags, what state().backend then says. */
+export const backends = [["WebGPU", webgpu, "webgpu"], ["WebGL2", [], "webgl2"]];
+
+/** Where the first joint slider's row is, in CSS pixels, from layout(): under the joints
+ * panel's heading (egui's compact rows in the wide class, finger-sized ones otherwise). */
+export const firstSlider = (layout) => {
+  const [x, y, w] = layout.panels.joints;
+  return { x, y: y + (layout.class === "wide" ? 34 : 43), w };
+};
+
+let passed = 0;
+let failed = 0;
+/** Counts and prints one check. */
+export const check = (ok, what) => {
+  if (ok) { passed += 1; console.log(`ok   ${what}`); } else { failed += 1; console.log(`FAIL ${what}`); }
+};
+
+/** Serves web/dist on a random local port; returns its base URL and a stop function. */
+export async function serveDist() {
+  const port = 8000 + Math.floor(Math.random() * 900);
+  const base = `http://127.0.0.1:${port}/`;
+  const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dist],
+    { stdio: "ignore" });
+  for (let i = 0; i < 100; i += 1) {
+    try { if ((await fetch(base)).ok) break; } catch { /* not up yet */ }
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  return { base, stop: () => server.kill() };
+}
+
+/** Runs `body`, counts an exception as a failure, prints the tally and exits with it. */
+export async function finish(body, cleanup) {
+  try {
+    await body();
+  } catch (e) {
+    failed += 1;
+    console.log(`FAIL ${e?.stack ?? e}`);
+  } finally {
+    cleanup();
+  }
+  console.log(`${passed} passed, ${failed} failed`);
+  process.exit(failed === 0 ? 0 : 1);
+}
