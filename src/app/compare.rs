@@ -52,13 +52,14 @@ impl Comparison {
 }
 
 /// Text with raised pieces (`true`): `Jˢ` is `[("J", false), ("s", true)]`. The default fonts
-/// lack the superscript letters, so they are drawn as small raised text.
+/// lack the superscript letters, so they are drawn as raised text, no smaller than the least
+/// text size of the layouts.
 pub(super) fn math(ui: &egui::Ui, pieces: &[(&str, bool)]) -> egui::text::LayoutJob {
     let color = ui.visuals().strong_text_color();
     let size = egui::TextStyle::Body.resolve(ui.style()).size;
     let mut job = egui::text::LayoutJob::default();
     for (text, raised) in pieces {
-        let (size, valign) = if *raised { (size * 0.7, egui::Align::TOP) } else { (size, egui::Align::BOTTOM) };
+        let (size, valign) = if *raised { ((size * 0.7).max(super::layout::MIN_TEXT), egui::Align::TOP) } else { (size, egui::Align::BOTTOM) };
         job.append(
             text,
             0.0,
