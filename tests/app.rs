@@ -398,3 +398,56 @@ fn a_tap_on_a_matrix_column_lights_its_joint_until_the_next_tap() {
     tap_header(&mut h);
     assert!(lit(&h).is_null(), "a second tap clears it");
 }
+
+#[test]
+fn two_fingers_pan_and_pinch_in_the_view_without_orbiting() {
+    let mut h = harness_sized(1024.0, 768.0);
+    h.run();
+    let [x, y, w, hh] = rect(&layout(&h)["view"]);
+    let center = egui::pos2((x + w / 2.0) as f32, (y + hh / 2.0) as f32);
+    h.hover_at(center);
+    h.run();
+    // As the web backend sends them: every touch, and the first finger as the pointer too.
+    let fingers = |h: &mut Harness<'_, JaclabApp>, phase: egui::TouchPhase, a: egui::Pos2, b: egui::Pos2| {
+        let button = |pressed| egui::Event::PointerButton {
+            pos: a,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        };
+        match phase {
+            egui::TouchPhase::Start => h.event(button(true)),
+            egui::TouchPhase::End | egui::TouchPhase::Cancel => h.event(button(false)),
+            egui::TouchPhase::Move => h.event(egui::Event::PointerMoved(a)),
+        }
+        for (id, pos) in [(1, a), (2, b)] {
+            h.event(egui::Event::Touch {
+                device_id: egui::TouchDeviceId(1),
+                id: egui::TouchId(id),
+                phase,
+                pos,
+                force: None,
+            });
+        }
+        h.step();
+    };
+    let before = *h.state().camera();
+    let (left, right) = (center - egui::vec2(60.0, 0.0), center + egui::vec2(60.0, 0.0));
+    fingers(&mut h, egui::TouchPhase::Start, left, right);
+    for i in 1..=6 {
+        let shift = egui::vec2(10.0 * i as f32, 6.0 * i as f32);
+        fingers(&mut h, egui::TouchPhase::Move, left + shift, right + shift);
+    }
+    let panned = *h.state().camera();
+    assert_ne!(panned.pan, before.pan, "two fingers moving together pan");
+    assert_eq!((panned.yaw, panned.pitch), (before.yaw, before.pitch), "and do not orbit");
+    let shift = egui::vec2(60.0, 36.0);
+    for i in 1..=6 {
+        let spread = egui::vec2(12.0 * i as f32, 0.0);
+        fingers(&mut h, egui::TouchPhase::Move, left + shift - spread, right + shift + spread);
+    }
+    fingers(&mut h, egui::TouchPhase::End, left + shift, right + shift);
+    let pinched = *h.state().camera();
+    assert!(pinched.zoom < panned.zoom, "fingers spreading apart zoom in: {} -> {}", panned.zoom, pinched.zoom);
+    assert_eq!((pinched.yaw, pinched.pitch), (before.yaw, before.pitch));
+}

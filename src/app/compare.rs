@@ -59,7 +59,11 @@ pub(super) fn math(ui: &egui::Ui, pieces: &[(&str, bool)]) -> egui::text::Layout
     let size = egui::TextStyle::Body.resolve(ui.style()).size;
     let mut job = egui::text::LayoutJob::default();
     for (text, raised) in pieces {
-        let (size, valign) = if *raised { ((size * 0.7).max(super::layout::MIN_TEXT), egui::Align::TOP) } else { (size, egui::Align::BOTTOM) };
+        let (size, valign) = if *raised {
+            ((size * 0.7).max(super::layout::MIN_TEXT), egui::Align::TOP)
+        } else {
+            (size, egui::Align::BOTTOM)
+        };
         job.append(
             text,
             0.0,

@@ -43,7 +43,8 @@ pub use export::{ExportFile, TextExport};
 pub use rate::RateControl;
 pub use robot_source::{RobotSource, UrdfOrigin, UrdfSource};
 pub use url_state::AppState;
-use viewport::{CameraControl, Viewport};
+pub use viewport::CameraControl;
+use viewport::Viewport;
 
 /// The Jacobian Lab app.
 pub struct JaclabApp {
@@ -172,6 +173,11 @@ impl JaclabApp {
     /// Where the resolved-rate target ball was drawn in the last frame (egui points).
     pub fn target_on_screen(&self) -> Option<egui::Pos2> {
         self.viewport.as_ref().and_then(|v| v.target_on_screen)
+    }
+
+    /// Where the user has moved the camera (orbit, zoom, pan).
+    pub fn camera(&self) -> &CameraControl {
+        &self.camera
     }
 
     /// The folder native exports are written into.

@@ -43,6 +43,14 @@ impl JaclabApp {
             if changed {
                 self.rebuild_with_params();
             }
+            if !spec.params.is_empty() {
+                // The sliders' hover texts, also for touch screens.
+                ui.collapsing("what the parameters are", |ui| {
+                    for p in spec.params {
+                        ui.label(egui::RichText::new(format!("{}: {}", p.name, p.description)).small());
+                    }
+                });
+            }
         }
 
         ui.separator();

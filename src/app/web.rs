@@ -185,10 +185,15 @@ pub fn check_panics() {
 /// `window.jaclab.state()`: what is shown, as JSON.
 #[wasm_bindgen]
 pub fn jaclab_state() -> String {
+    read_app(JaclabApp::state_json)
+}
+
+/// What `read` says of the running app, or `null` while it is not running or is busy drawing.
+fn read_app(read: impl FnOnce(&JaclabApp) -> String) -> String {
     RUNNER.with(|r| {
         r.borrow()
             .as_ref()
-            .and_then(|runner| runner.app_mut::<JaclabApp>().map(|app| app.state_json()))
+            .and_then(|runner| runner.app_mut::<JaclabApp>().map(|app| read(&app)))
             .unwrap_or_else(|| "null".to_owned())
     })
 }
@@ -219,12 +224,7 @@ pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) {
 /// `window.jaclab.layout()`: where the 3-D view and each panel are (CSS pixels), as JSON.
 #[wasm_bindgen]
 pub fn jaclab_layout() -> String {
-    RUNNER.with(|r| {
-        r.borrow()
-            .as_ref()
-            .and_then(|runner| runner.app_mut::<JaclabApp>().map(|app| app.layout_json()))
-            .unwrap_or_else(|| "null".to_owned())
-    })
+    read_app(JaclabApp::layout_json)
 }
 
 /// `window.jaclab.set({robot, urdf, base, tip, q, kind})`: changes what is shown.

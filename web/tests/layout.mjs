@@ -55,12 +55,19 @@ async function touchDrag(page, from, to) {
 
 const center = ([x, y, w, h]) => ({ x: x + w / 2, y: y + h / 2 });
 
-async function phone(browser, mode) {
-  const context = await browser.newContext({
-    viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true,
-  });
+/** Runs `body` on a new page of a fresh browser context with `options`, then closes it. */
+async function withPage(browser, options, body) {
+  const context = await browser.newContext(options);
   try {
-    const page = await context.newPage();
+    await body(await context.newPage());
+  } finally {
+    await context.close();
+  }
+}
+
+async function phone(browser, mode) {
+  const options = { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true };
+  await withPage(browser, options, async (page) => {
     await page.goto(link);
     await ready(page);
     await laidOutAt(page, 390, 844);
@@ -107,15 +114,11 @@ async function phone(browser, mode) {
     const orbited = await page.screenshot({ clip });
     const samePose = await page.evaluate(() => JSON.stringify(window.jaclab.state().q));
     check(!shot.equals(orbited) && pose === samePose, `${mode} phone: a one-finger drag in the view orbits the camera`);
-  } finally {
-    await context.close();
-  }
+  });
 }
 
 async function desktop(browser, mode) {
-  const context = await browser.newContext({ viewport: { width: 1366, height: 768 } });
-  try {
-    const page = await context.newPage();
+  await withPage(browser, { viewport: { width: 1366, height: 768 } }, async (page) => {
     await page.goto(link);
     await ready(page);
     for (const [width, height, expected] of [[1366, 768, "wide"], [1920, 1080, "wide"], [1024, 768, "medium"]]) {
@@ -134,24 +137,18 @@ async function desktop(browser, mode) {
     check(narrow.layout.class === "narrow" && JSON.stringify(narrow.state.q) === JSON.stringify(wide.q) &&
       narrow.state.kind === "body" && narrow.state.robot === "ur5",
       `${mode}: a resize from wide to narrow keeps the state (${narrow.layout.class}, q ${narrow.state.q})`);
-  } finally {
-    await context.close();
-  }
+  });
 }
 
 async function iframe(browser, mode) {
-  const context = await browser.newContext({ viewport: { width: 900, height: 600 } });
-  try {
-    const page = await context.newPage();
+  await withPage(browser, { viewport: { width: 900, height: 600 } }, async (page) => {
     await page.setContent(`<!doctype html><h1 style="font:16px sans-serif">Lecture 4: the Jacobian</h1>
       <iframe id="lab" src="${link}" width="640" height="400" style="border:0"></iframe>`);
     const frame = await (await page.waitForSelector("#lab")).contentFrame();
     await ready(frame);
     await laidOutAt(frame, 640, 400);
     checkLayout(`${mode} iframe 640×400`, await frame.evaluate(() => window.jaclab.layout()), 640, 400, "narrow");
-  } finally {
-    await context.close();
-  }
+  });
 }
 
 await finish(async () => {
