@@ -84,7 +84,10 @@ impl JaclabApp {
                 self.load_robot(&path);
             }
         });
-        ui.label(egui::RichText::new("or drop a URDF, its folder or a .zip here").small());
+        // Phones have nothing to drop from.
+        if self.layout().class != super::layout::WidthClass::Narrow {
+            ui.label(egui::RichText::new("or drop a URDF, its folder or a .zip here").small());
+        }
         if let Some(visuals) = &self.robot.visuals
             && !visuals.missing_meshes.is_empty()
         {
