@@ -108,7 +108,7 @@ impl JaclabApp {
             .default_height(ctx.content_rect().height() * 0.8)
             .max_height(ctx.content_rect().height() * 0.9)
             .max_width(ctx.content_rect().width() * 0.95)
-            .vscroll(true);
+            .scroll([true, true]);
         window.show(ctx, |ui| {
             let c = match comparison {
                 Ok(c) => c,
