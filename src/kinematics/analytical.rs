@@ -19,7 +19,7 @@
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use super::KinematicsError;
-use super::jacobian::{Jacobian, rotate_rows_block};
+use super::jacobian_matrix::{Jacobian, rotate_rows_block};
 
 /// An Euler-angle convention for the analytical Jacobian.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -15,7 +15,7 @@
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use super::KinematicsError;
-use super::singularity::full_svd;
+use super::svd::full_svd;
 
 /// An ellipsoid `{centre + axes · diag(semi_axes) · u : |u| ≤ 1}` in base coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]

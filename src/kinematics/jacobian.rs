@@ -13,19 +13,14 @@
 //! finite differences in the tests. The `_into` forms write into a caller-owned matrix and
 //! allocate nothing.
 
-use nalgebra::{Matrix3, Matrix6xX, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::KinematicsError;
 use super::analytical::{EulerConvention, analytical_from_geometric};
 use super::chain::{Chain, JointDrive, JointKind};
 use super::forward::transform_from_matrix;
+pub use super::jacobian_matrix::{Jacobian, TWIST_ROWS, rotate_rows, rotate_rows_block};
 use super::se3::{Transform, twist_from_parts};
-
-/// A 6×n Jacobian; rows are `[v; ω]` (or `[ḋ; α̇]` for the analytical kinds).
-pub type Jacobian = Matrix6xX<f64>;
-
-/// Row labels of every twist Jacobian, linear first.
-pub const TWIST_ROWS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
 
 /// Which Jacobian.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -378,20 +373,5 @@ pub fn shift_reference_point(j: &mut Jacobian, offset_in_base: &Vector3<f64>) {
         col[0] += dv.x;
         col[1] += dv.y;
         col[2] += dv.z;
-    }
-}
-
-/// Re-expresses every column in other axes: `[v; ω] ↦ [R v; R ω]` with `R = new_from_old`
-/// (the block-diagonal rotation of the seed note).
-pub fn rotate_rows(j: &mut Jacobian, new_from_old: &Matrix3<f64>) {
-    rotate_rows_block(j, new_from_old, new_from_old);
-}
-
-/// Multiplies every column by `diag(linear, angular)`: `[v; ω] ↦ [A v; B ω]`.
-pub fn rotate_rows_block(j: &mut Jacobian, linear: &Matrix3<f64>, angular: &Matrix3<f64>) {
-    for mut col in j.column_iter_mut() {
-        let v = linear * Vector3::new(col[0], col[1], col[2]);
-        let w = angular * Vector3::new(col[3], col[4], col[5]);
-        col.copy_from_slice(&[v.x, v.y, v.z, w.x, w.y, w.z]);
     }
 }

@@ -13,9 +13,11 @@ pub mod chain;
 pub mod ellipsoid;
 pub mod forward;
 pub mod jacobian;
+pub mod jacobian_matrix;
 pub mod resolved_rate;
 pub mod se3;
 pub mod singularity;
+pub mod svd;
 
 pub use analytical::EulerConvention;
 pub use chain::{Chain, Dof, Joint, JointDrive, JointKind, JointLimits};
