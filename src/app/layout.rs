@@ -110,13 +110,9 @@ impl PanelName {
         }
     }
 
+    /// Its place in [`PanelName::ALL`] (the declaration order).
     fn index(self) -> usize {
-        PanelName::ALL.iter().position(|p| *p == self).unwrap_or(0)
-    }
-
-    /// The panel named `key`, if any.
-    pub fn from_key(key: &str) -> Option<Self> {
-        PanelName::ALL.into_iter().find(|p| p.key() == key)
+        self as usize
     }
 }
 
@@ -263,12 +259,6 @@ impl JaclabApp {
         self.layout.last.to_json(self.layout.drawer_open).to_string()
     }
 
-    /// Shows panel `name` in the medium drawer and under the narrow tab bar (opens the drawer).
-    pub fn show_tab(&mut self, name: PanelName) {
-        self.layout.tab = name;
-        self.layout.drawer_open = true;
-    }
-
     /// Lays out the frame for the window's class: panels, then the 3-D view in what is left.
     pub(super) fn lay_out(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let screen = ui.max_rect();
@@ -409,9 +399,6 @@ impl JaclabApp {
         }
         self.windows(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| self.view(ui, frame));
-        if !self.layout.drawer_open {
-            self.layout.current.panels = [None; 5];
-        }
     }
 
     fn narrow(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
@@ -480,6 +467,8 @@ mod tests {
             assert!(json["panels"][name].is_null(), "{name}");
         }
         assert_eq!(json["drawer"], false, "no drawer in the narrow layout");
-        assert_eq!(PanelName::from_key("move"), Some(PanelName::Move));
+        for (i, name) in PanelName::ALL.into_iter().enumerate() {
+            assert_eq!(name.index(), i, "{name:?}");
+        }
     }
 }

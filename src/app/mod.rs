@@ -275,7 +275,11 @@ impl eframe::App for JaclabApp {
             if !self.drawn {
                 web::mark("jaclab:first-ui");
             }
-            web::keep_canvas_at_device_pixels(ui.ctx());
+            // The canvas goes wrong only when it is sized: at the start and on a resize.
+            let size = ui.max_rect().size();
+            if !self.drawn || size != egui::vec2(self.layout().width, self.layout().height) {
+                web::keep_canvas_at_device_pixels(ui.ctx());
+            }
         }
         self.poll_png(frame);
         #[cfg(not(target_arch = "wasm32"))]
