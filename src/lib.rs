@@ -6,6 +6,7 @@
 //! - [`robots`]: the built-in robots, DH tables and URDF loading;
 //! - [`render`]: the wgpu renderer (on screen and off screen);
 //! - [`app`]: the egui app (native window and web page);
+//! - [`lesson`]: lesson files (guided steps with checked questions) and their text format;
 //! - [`report`]: tables, JSON, CSV and LaTeX of Jacobians and analyses;
 //! - [`units`]: numbers as people type them (`pi/2`, `90deg`);
 //! - [`cli`]: the `jaclab` command line (not in the web build).
@@ -17,6 +18,7 @@ pub mod app;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod kinematics;
+pub mod lesson;
 pub mod render;
 pub mod report;
 pub mod robots;

@@ -6,6 +6,7 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
+use crate::kinematics::conventions::RowOrder;
 use crate::kinematics::ellipsoid::Ellipsoid;
 use crate::kinematics::jacobian::GeometricReference;
 use crate::kinematics::singularity::SingularityPattern;
@@ -87,11 +88,24 @@ fn kind_description(kind: JacobianKind, reference: &GeometricReference) -> Strin
     }
 }
 
-fn row_order(kind: JacobianKind) -> &'static str {
-    match kind {
-        JacobianKind::AnalyticalZyz => "[d; α] = (x, y, z, φ, θ, ψ): position rates first, then Euler-angle rates",
-        JacobianKind::AnalyticalRpy => "[d; α] = (x, y, z, roll, pitch, yaw): position rates first, then angle rates",
-        _ => "[v; ω], linear first (m/s, then rad/s, per unit joint rate)",
+fn row_order_description(kind: JacobianKind, order: RowOrder) -> &'static str {
+    match (kind, order) {
+        (JacobianKind::AnalyticalZyz, RowOrder::LinearFirst) => {
+            "[d; α] = (x, y, z, φ, θ, ψ): position rates first, then Euler-angle rates"
+        }
+        (JacobianKind::AnalyticalZyz, RowOrder::AngularFirst) => {
+            "[α; d] = (φ, θ, ψ, x, y, z): Euler-angle rates first, then position rates (--row-order wv)"
+        }
+        (JacobianKind::AnalyticalRpy, RowOrder::LinearFirst) => {
+            "[d; α] = (x, y, z, roll, pitch, yaw): position rates first, then angle rates"
+        }
+        (JacobianKind::AnalyticalRpy, RowOrder::AngularFirst) => {
+            "[α; d] = (roll, pitch, yaw, x, y, z): angle rates first, then position rates (--row-order wv)"
+        }
+        (_, RowOrder::LinearFirst) => "[v; ω], linear first (m/s, then rad/s, per unit joint rate)",
+        (_, RowOrder::AngularFirst) => {
+            "[ω; v], angular first as Modern Robotics and MATLAB write it (--row-order wv; ours is [v; ω])"
+        }
     }
 }
 
@@ -109,6 +123,8 @@ pub struct JacobianReport<'a> {
     pub jacobian: &'a Jacobian,
     /// The tool pose.
     pub base_from_tool: Transform,
+    /// The order the rows are printed in (`[v; ω]` unless asked otherwise).
+    pub row_order: RowOrder,
 }
 
 impl JacobianReport<'_> {
@@ -118,10 +134,11 @@ impl JacobianReport<'_> {
         let _ = writeln!(out, "robot   {}", self.chain.name());
         let _ = writeln!(out, "kind    {}", kind_description(self.kind, &self.reference));
         let _ = writeln!(out, "q       {}  (rad, m)", q_text(self.chain, self.q));
-        let _ = writeln!(out, "rows    {}", row_order(self.kind));
+        let _ = writeln!(out, "rows    {}", row_order_description(self.kind, self.row_order));
         out.push('\n');
         let columns = self.chain.dof_names();
-        matrix_table(&mut out, &self.kind.row_labels(), &columns, |r, c| self.jacobian[(r, c)]);
+        let j = self.row_order.apply(self.jacobian);
+        matrix_table(&mut out, &self.row_order.labels(self.kind), &columns, |r, c| j[(r, c)]);
         out.push('\n');
         let _ = writeln!(out, "base_from_tool");
         let h = self.base_from_tool.to_homogeneous();
@@ -138,11 +155,12 @@ impl JacobianReport<'_> {
         let mut object = json!({
             "robot": self.chain.name(),
             "kind": self.kind.name(),
-            "rows": self.kind.row_labels(),
-            "row_order": row_order(self.kind),
+            "rows": self.row_order.labels(self.kind),
+            "row_order": self.row_order.name(),
+            "row_order_description": row_order_description(self.kind, self.row_order),
             "joints": self.chain.dof_names(),
             "q": vector_json(self.q),
-            "jacobian": rows_json(self.jacobian),
+            "jacobian": rows_json(&self.row_order.apply(self.jacobian)),
             "base_from_tool": transform_json(&self.base_from_tool),
         });
         if matches!(self.kind, JacobianKind::Geometric | JacobianKind::AnalyticalZyz | JacobianKind::AnalyticalRpy) {
@@ -168,11 +186,12 @@ impl JacobianReport<'_> {
             out.push_str(&name);
         }
         out.push('\n');
-        for (r, label) in self.kind.row_labels().iter().enumerate() {
+        let j = self.row_order.apply(self.jacobian);
+        for (r, label) in self.row_order.labels(self.kind).iter().enumerate() {
             out.push_str(label);
-            for c in 0..self.jacobian.ncols() {
+            for c in 0..j.ncols() {
                 out.push(',');
-                out.push_str(&exact(self.jacobian[(r, c)]));
+                out.push_str(&exact(j[(r, c)]));
             }
             out.push('\n');
         }
@@ -181,7 +200,7 @@ impl JacobianReport<'_> {
 
     /// A LaTeX `bmatrix` with a comment naming robot, kind, rows and q.
     pub fn latex(&self) -> String {
-        let (symbol, rows) = match self.kind {
+        let (symbol, linear_first) = match self.kind {
             JacobianKind::Spatial => ("J^{s}", r"(v_x, v_y, v_z, \omega_x, \omega_y, \omega_z)"),
             JacobianKind::Body => ("J^{b}", r"(v_x, v_y, v_z, \omega_x, \omega_y, \omega_z)"),
             JacobianKind::Geometric => ("J", r"(v_x, v_y, v_z, \omega_x, \omega_y, \omega_z)"),
@@ -191,10 +210,20 @@ impl JacobianReport<'_> {
         let mut out = String::new();
         let _ = writeln!(out, "% Jacobian Lab: {} Jacobian of {}", self.kind.name(), self.chain.name());
         let _ = writeln!(out, "% q = ({})", self.q.iter().map(|v| exact(*v)).collect::<Vec<_>>().join(", "));
+        let rows = match self.row_order {
+            RowOrder::LinearFirst => linear_first.to_owned(),
+            RowOrder::AngularFirst => {
+                // The same six symbols, angular ones first.
+                let inner = linear_first.trim_start_matches('(').trim_end_matches(')');
+                let parts: Vec<&str> = inner.split(", ").collect();
+                format!("({}, {})", parts[3..].join(", "), parts[..3].join(", "))
+            }
+        };
         let _ = writeln!(out, "% rows {rows}; columns {}", self.chain.dof_names().join(", "));
         let _ = writeln!(out, "{symbol} = \\begin{{bmatrix}}");
+        let j = self.row_order.apply(self.jacobian);
         for r in 0..6 {
-            let cells: Vec<String> = (0..self.jacobian.ncols()).map(|c| fixed(self.jacobian[(r, c)])).collect();
+            let cells: Vec<String> = (0..j.ncols()).map(|c| fixed(j[(r, c)])).collect();
             let _ = writeln!(out, "  {} \\\\", cells.join(" & "));
         }
         out.push_str("\\end{bmatrix}\n");

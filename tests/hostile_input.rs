@@ -21,6 +21,16 @@ Slist = np.array([[0, 0, 1, 4, 0, 0], [0, 0, 0, 0, 1, 0], [0, 0, -1, -6, 0, -0.1
 const HASH: &str = "robot=ur5&q=0.1,0.2,pi/2,30deg,-1,0&kind=body&frame=tool&point=0,0,0.1&show=arm,axes,frames";
 
 /// Where the parsers' errors are typed: every chain that comes out is used.
+/// A lesson with every question kind and carried-over fields.
+const LESSON: &str = r#"{"version": 1, "title": "t", "steps": [
+  {"title": "a", "text": "**b** `c` *d*\n\n- e\n1. f", "robot": "ur5", "q": [0.3, -1.2, 0, -1.2, 1.4, 0.2], "kind": "body", "build_step": 3,
+   "question": {"kind": "joints", "prompt": "?", "compute": "pattern:parallel-coplanar"}},
+  {"title": "g", "text": "h", "params": {"d1": 0.1}, "show": "arm,screws", "camera": [0.1, 0.2, 1.5], "highlight_column": 2,
+   "question": {"kind": "single", "prompt": "?", "choices": ["yes", "no"], "compute": "singular"}},
+  {"title": "i", "text": "j", "robot": "scara", "qdot": [1, 0, 0, 0], "point": [0, 0, "0.1"], "frame": "tool",
+   "question": {"kind": "numeric", "prompt": "?", "answer": "pi/2", "tolerance": 0.01}}
+]}"#;
+
 fn exercise(chain: &Chain) {
     let q = vec![0.3; chain.dof_count()];
     for kind in JacobianKind::ALL {
@@ -121,6 +131,30 @@ proptest! {
     }
 
     #[test]
+    fn lesson_files_and_texts_never_panic(edit in any::<u8>(), a in any::<usize>(), b in any::<usize>(), p in piece(), noise in any::<String>()) {
+        let example = include_str!("../web/lessons/scara-columns.json");
+        for text in [mutate(example, edit, a, b, &p), mutate(LESSON, edit, a, b, &p), noise.clone()] {
+            if let Ok(lesson) = jaclab::lesson::Lesson::parse("fuzz.json", &text) {
+                // Every step of a lesson that parsed resolves and its robot computes.
+                for k in 1..=lesson.len() {
+                    let state = lesson.resolve(k);
+                    prop_assert!(state.is_ok(), "step {k}: {state:?}");
+                    if let Ok(state) = state {
+                        let chain = state.chain();
+                        prop_assert!(chain.is_ok());
+                        if let Ok(chain) = chain {
+                            prop_assert_eq!(state.q.len(), chain.dof_count());
+                            exercise(&chain);
+                        }
+                    }
+                }
+            }
+            let _ = jaclab::lesson::markdown::to_html(&text);
+        }
+        let _ = jaclab::lesson::markdown::parse(&noise);
+    }
+
+    #[test]
     fn numbers_with_units_never_panic(edit in any::<u8>(), a in any::<usize>(), b in any::<usize>(), p in piece(), noise in any::<String>()) {
         // `nan`, `inf` and `pi/0` do parse (module docs): what takes the number refuses it.
         for text in [mutate("-2*pi/3 + 30deg", edit, a, b, &p), noise] {
@@ -148,6 +182,16 @@ proptest! {
         let _ = app.jacobian();
         let _ = app.analysis();
         let _ = app.state_json();
+        // Lessons by link, moved by set() and answered with anything.
+        app.apply_hash(&mutate("lesson=note&step=4&embed=1&build=2", edit, a, b, &p));
+        let _ = app.set_json(&mutate(r#"{"lesson": "note", "step": 26, "build_step": 3, "row_order": "wv"}"#, edit, a, b, &p));
+        let _ = app.answer_json(&noise);
+        let _ = app.answer_json(&mutate("[4, 6]", edit, a, b, &p));
+        let _ = app.lesson_json();
+        let _ = app.shown_matrix();
+        prop_assert_eq!(app.state().q.len(), app.robot().chain.dof_count());
+        prop_assert!(app.state().q.iter().all(|x| x.is_finite()), "{:?}", app.state().q);
+        prop_assert!(app.state().build_step.is_none_or(|k| k >= 1 && k <= app.construction_steps()));
     }
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the static web app into web/dist/ (index.html, jaclab.js, jaclab_bg.wasm, and the
-# sample description robots/jaclab_sample_description/; relative paths, deployable as-is to any
+# sample description robots/jaclab_sample_description/, the example lesson lessons/; relative paths, deployable as-is to any
 # static host). Installs the wasm target and the wasm-bindgen CLI
 # matching Cargo.lock when they are missing.
 set -euo pipefail
@@ -34,5 +34,8 @@ fi
 cp web/index.html web/dist/index.html
 # A sample description beside the app, so that robots by link (#urdf=robots/…) work out of the box.
 cp -r web/robots web/dist/robots
+# An example lesson of a teacher's own, beside the app (#lesson=lessons/scara-columns.json).
+rm -rf web/dist/lessons
+cp -r web/lessons web/dist/lessons
 ls -l web/dist
 echo "gzipped wasm: $(gzip -9 -c web/dist/jaclab_bg.wasm | wc -c) bytes"

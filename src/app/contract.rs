@@ -8,7 +8,7 @@ use super::robot_source::{Prepared, RobotSource};
 use crate::kinematics::JacobianKind;
 
 /// The keys `set()` takes.
-const SET_KEYS: [&str; 6] = ["robot", "urdf", "base", "tip", "q", "kind"];
+const SET_KEYS: [&str; 10] = ["lesson", "step", "robot", "urdf", "base", "tip", "q", "kind", "build_step", "row_order"];
 
 impl JaclabApp {
     /// What is shown, as the JSON object of `window.jaclab.state()`: `robot`, `q`, `kind`,
@@ -19,7 +19,11 @@ impl JaclabApp {
     /// singularity read-outs use), `missing_meshes` (mesh URIs not found), `tip_dofs` (each
     /// tip's degrees of freedom), `notes` (what was chosen or tolerated while loading),
     /// `loading` (files still being fetched), `lit_column` (the Jacobian column lit by a tap,
-    /// 0-based, or `null`) and `error` (the app's error line, or `null`).
+    /// 0-based, or `null`), `error` (the app's error line, or `null`), `row_order` (`vw`: the
+    /// order of `rows` and `jacobian` here, always), `display_row_order` (the order the panel
+    /// and exports use), `build_step` (construction mode's step, from 1, or `null`) with
+    /// `construction_steps`, `lesson` and `step` (the open lesson, or `null`) and
+    /// `finite_difference_gap` (max |J − FD| while the finite-difference view is on).
     pub fn state_json(&self) -> String {
         let jacobian = self.jacobian().ok().map(|j| {
             (0..j.nrows()).map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>()
@@ -51,12 +55,20 @@ impl JaclabApp {
             "loading": self.loading(),
             "lit_column": self.lit_column,
             "error": self.error,
+            "row_order": "vw",
+            "display_row_order": self.state.row_order.name(),
+            "build_step": self.state.build_step,
+            "construction_steps": self.construction_steps(),
+            "lesson": self.lesson.as_ref().map(|r| r.lesson.name.clone()),
+            "step": self.lesson.as_ref().map(|r| r.step),
+            "finite_difference_gap": self.finite_difference_gap(),
         });
         value.to_string()
     }
 
-    /// `window.jaclab.set({robot, urdf, base, tip, q, kind})`: any subset, applied in that
-    /// order. Everything is checked before anything changes: an unknown robot, URDF or link, a
+    /// `window.jaclab.set({lesson, step, robot, urdf, base, tip, q, kind, build_step,
+    /// row_order})`: any subset, applied in that order (a lesson's step first, so the other keys
+    /// change what the step shows). Everything is checked before anything changes: an unknown robot, URDF or link, a
     /// wrong number of joint values or an unknown kind is a readable error and leaves what is
     /// shown as it was. A new `robot` starts a fresh view; a new `urdf`, `base` or `tip` keeps
     /// the camera and the joint values whose names match.
@@ -66,6 +78,54 @@ impl JaclabApp {
         if let Some(key) = object.keys().find(|k| !SET_KEYS.contains(&k.as_str())) {
             return Err(format!("set(): unknown key '{key}' (keys: {})", SET_KEYS.join(", ")));
         }
+        let step = match object.get("step") {
+            None | Some(Value::Null) => None,
+            Some(v) => {
+                Some(v.as_u64().filter(|k| *k >= 1).ok_or("set(): 'step' must be a whole number from 1")? as usize)
+            }
+        };
+        match object.get("lesson") {
+            None | Some(Value::Null) => {
+                if let Some(step) = step {
+                    let run = self.lesson.as_ref().ok_or("set(): 'step' needs an open lesson (set 'lesson' too)")?;
+                    run.lesson.resolve(step).map_err(|e| e.to_string())?;
+                    self.go_to_step(step)?;
+                }
+            }
+            Some(Value::String(name)) => {
+                let step = step.unwrap_or(1);
+                if crate::lesson::BUILTIN_LESSONS.iter().any(|(n, _)| n == name) {
+                    // Checked before anything changes.
+                    crate::lesson::Lesson::builtin(name)
+                        .and_then(|l| l.resolve(step).map(|_| ()))
+                        .map_err(|e| e.to_string())?;
+                }
+                let before = self.error.clone();
+                self.error = None;
+                self.open_lesson(name, step);
+                if let Some(e) = self.error.take() {
+                    self.error = before;
+                    return Err(e);
+                }
+            }
+            Some(_) => return Err("set(): 'lesson' must be a string".to_owned()),
+        }
+        let build_step = match object.get("build_step") {
+            None => None,
+            Some(Value::Null) => Some(None),
+            Some(v) => Some(Some(
+                v.as_u64().filter(|k| *k >= 1).ok_or("set(): 'build_step' must be a whole number from 1 or null")?
+                    as usize,
+            )),
+        };
+        let row_order = match object.get("row_order") {
+            None | Some(Value::Null) => None,
+            Some(Value::String(s)) => Some(
+                crate::kinematics::conventions::RowOrder::from_name(s)
+                    .ok_or_else(|| format!("set(): row_order is 'vw' or 'wv', not '{s}'"))?,
+            ),
+            Some(_) => return Err("set(): 'row_order' must be 'vw' or 'wv'".to_owned()),
+        };
         let text = |key: &str| -> Result<Option<&str>, String> {
             match object.get(key) {
                 None | Some(Value::Null) => Ok(None),
@@ -117,12 +177,27 @@ impl JaclabApp {
         if let Some(kind) = kind {
             self.state.kind = kind;
         }
+        if let Some(order) = row_order {
+            self.state.row_order = order;
+        }
+        if let Some(build) = build_step {
+            if let Some(k) = build
+                && k > self.construction_steps()
+            {
+                return Err(format!(
+                    "set(): the {} Jacobian of this robot is built in steps 1 to {}",
+                    self.state.kind.name(),
+                    self.construction_steps()
+                ));
+            }
+            self.state.build_step = build;
+        }
         if let Some(ctx) = &self.ctx {
             ctx.request_repaint();
         }
         #[cfg(target_arch = "wasm32")]
         {
-            self.last_hash = self.state.to_hash();
+            self.last_hash = self.hash();
             super::web::write_hash(&self.last_hash);
         }
         Ok(())

@@ -112,6 +112,7 @@ impl JaclabApp {
             reference: self.reference(),
             jacobian: &jacobian,
             base_from_tool,
+            row_order: self.state.row_order,
         };
         let kind = self.state.kind.name();
         let (text, extension, mime) = match what {
@@ -125,7 +126,7 @@ impl JaclabApp {
     /// The shareable link: on the web the page's address with the state in its fragment,
     /// natively the fragment alone (`#robot=…`), which the web app and `apply_hash` take.
     pub fn share_link(&self) -> String {
-        let fragment = format!("#{}", self.state.to_hash());
+        let fragment = format!("#{}", self.hash());
         #[cfg(target_arch = "wasm32")]
         {
             super::web::page_address() + &fragment

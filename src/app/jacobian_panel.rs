@@ -1,19 +1,26 @@
-//! The Jacobian panel: the kind shown, the matrix (rows `[v; ω]`, joint columns; hovering a
-//! column lights its joint in 3-D, a tap or click keeps it lit until the next tap).
+//! The Jacobian panel: the kind shown, construction mode, the matrix (rows `[v; ω]` or, when
+//! switched, `[ω; v]`; joint columns; hovering a column lights its joint in 3-D, a tap or click
+//! keeps it lit until the next tap), the finite-difference columns beside it, the reference
+//! point, and what other tools call the matrix.
 
 use eframe::egui;
 
 use super::{JaclabApp, cell_text};
+use crate::kinematics::conventions::RowOrder;
 use crate::kinematics::{JacobianKind, KinematicsError, ReferenceFrame};
 
 impl JaclabApp {
     pub(super) fn jacobian_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("Jacobian");
+        let before = self.state.kind;
         egui::ComboBox::from_label("kind").selected_text(self.state.kind.name()).show_ui(ui, |ui| {
             for kind in JacobianKind::ALL {
                 ui.selectable_value(&mut self.state.kind, kind, kind.name());
             }
         });
+        if before != self.state.kind && self.state.build_step.is_some() {
+            self.set_build_step(self.state.build_step);
+        }
         if self.state.kind == JacobianKind::Geometric {
             ui.horizontal(|ui| {
                 ui.label("axes");
@@ -21,20 +28,77 @@ impl JaclabApp {
                 ui.radio_value(&mut self.state.frame, ReferenceFrame::Tool, "tool");
             });
         }
-        ui.label(match self.state.kind {
-            JacobianKind::AnalyticalZyz => "rows: rates of (x, y, z, φ, θ, ψ); R = Rz(φ)Ry(θ)Rz(ψ)",
-            JacobianKind::AnalyticalRpy => "rows: rates of (x, y, z, roll, pitch, yaw); R = Rz(yaw)Ry(pitch)Rx(roll)",
-            _ => "rows [v; ω], linear first",
+        if matches!(
+            self.state.kind,
+            JacobianKind::Geometric | JacobianKind::AnalyticalZyz | JacobianKind::AnalyticalRpy
+        ) || self.state.show.point_velocity
+        {
+            ui.horizontal_wrapped(|ui| {
+                ui.label("point on the tool (m, tool frame)").on_hover_text(
+                    "the reference point of the geometric and analytical Jacobians, and the point whose velocity \
+                     v_p = v + ω × r the point-velocity overlay draws",
+                );
+                for (axis, value) in ["x", "y", "z"].iter().zip(self.state.point.iter_mut()) {
+                    ui.add(egui::DragValue::new(value).speed(0.005).max_decimals(4).prefix(format!("{axis} ")));
+                }
+            });
+        }
+        ui.horizontal(|ui| {
+            ui.label("rows");
+            ui.radio_value(&mut self.state.row_order, RowOrder::LinearFirst, "[v; ω]")
+                .on_hover_text("linear first: ours, the note's, Pinocchio's, Robotics Toolbox's");
+            ui.radio_value(&mut self.state.row_order, RowOrder::AngularFirst, "[ω; v]")
+                .on_hover_text("angular first: Modern Robotics, MATLAB (display and exports)");
+        });
+        ui.label(match (self.state.kind, self.state.row_order) {
+            (JacobianKind::AnalyticalZyz, _) => "rows: rates of (x, y, z, φ, θ, ψ); R = Rz(φ)Ry(θ)Rz(ψ)",
+            (JacobianKind::AnalyticalRpy, _) => {
+                "rows: rates of (x, y, z, roll, pitch, yaw); R = Rz(yaw)Ry(pitch)Rx(roll)"
+            }
+            (_, RowOrder::LinearFirst) => "rows [v; ω], linear first",
+            (_, RowOrder::AngularFirst) => "rows [ω; v], angular first (as Modern Robotics writes them)",
         });
         ui.checkbox(&mut self.compare, "side by side: spatial, body and geometric, with Ad(g)");
+        self.construction_panel(ui);
+        self.matrix_view(ui);
+        self.conventions_panel(ui);
+    }
+
+    /// The matrix shown (construction mode: the columns built so far), with the
+    /// finite-difference columns beside each column when that overlay is on.
+    pub(super) fn matrix_view(&mut self, ui: &mut egui::Ui) {
         self.hovered_column = None;
         if self.lit_column.is_some_and(|c| c >= self.robot.chain.dof_count()) {
             self.lit_column = None;
         }
-        match self.jacobian() {
-            Ok(j) => {
+        let fd_on = self.state.show.finite_differences;
+        if fd_on {
+            ui.add(
+                egui::Slider::new(&mut self.fd_epsilon, 1e-8..=1e-2).logarithmic(true).text("finite-difference step ε"),
+            );
+        }
+        match self.shown_matrix() {
+            Ok((j, filled)) => {
+                let order = self.state.row_order;
+                let j = order.apply(&j);
+                let fd = if fd_on {
+                    match self.robot.chain.finite_difference_jacobian(
+                        self.state.kind,
+                        &self.state.q,
+                        &self.reference(),
+                        self.fd_epsilon,
+                    ) {
+                        Ok(fd) => Some(order.apply(&fd)),
+                        Err(e) => {
+                            ui.colored_label(ui.visuals().error_fg_color, e.to_string());
+                            None
+                        }
+                    }
+                } else {
+                    None
+                };
                 let names = self.robot.chain.dof_names();
-                let labels = self.state.kind.row_labels();
+                let labels = order.labels(self.state.kind);
                 let mut tapped = None;
                 let (lit, mut hovered) = (self.lit_column, None);
                 let mut grid = |ui: &mut egui::Ui| {
@@ -50,13 +114,17 @@ impl JaclabApp {
                             if response.clicked() {
                                 tapped = Some(c);
                             }
+                            if fd.is_some() {
+                                ui.label(egui::RichText::new("FD").small());
+                            }
                         }
                         ui.end_row();
                         for (r, label) in labels.iter().enumerate() {
                             ui.strong(*label);
                             for c in 0..j.ncols() {
-                                let cell = egui::Label::new(egui::RichText::new(cell_text(j[(r, c)])).monospace())
-                                    .sense(egui::Sense::click());
+                                let text = if filled[c] { cell_text(j[(r, c)]) } else { "·".to_owned() };
+                                let cell =
+                                    egui::Label::new(egui::RichText::new(text).monospace()).sense(egui::Sense::click());
                                 let response = ui.add(cell);
                                 if response.hovered() {
                                     hovered = Some(c);
@@ -64,14 +132,27 @@ impl JaclabApp {
                                 if response.clicked() {
                                     tapped = Some(c);
                                 }
+                                if let Some(fd) = &fd {
+                                    ui.label(egui::RichText::new(cell_text(fd[(r, c)])).monospace().weak());
+                                }
+                            }
+                            ui.end_row();
+                        }
+                        if let Some(fd) = &fd {
+                            ui.label("max |J − FD|");
+                            for (c, built) in filled.iter().enumerate() {
+                                let worst = (j.column(c) - fd.column(c)).abs().max();
+                                let text = if *built { format!("{worst:.1e}") } else { "·".to_owned() };
+                                ui.label(egui::RichText::new(text).monospace().small());
+                                ui.label("");
                             }
                             ui.end_row();
                         }
                     });
                 };
-                if self.touch_layout() {
-                    // Sideways scrolling when the columns do not fit (7 joints on a phone); on
-                    // a desktop the column widens to the matrix instead.
+                if self.touch_layout() || fd.is_some() {
+                    // Sideways scrolling when the columns do not fit (7 joints on a phone, or
+                    // the finite-difference columns); on a desktop the panel widens otherwise.
                     egui::ScrollArea::horizontal().id_salt("matrix").show(ui, grid);
                 } else {
                     grid(ui);
@@ -89,5 +170,22 @@ impl JaclabApp {
                 ui.colored_label(ui.visuals().error_fg_color, e.to_string());
             }
         }
+        ui.checkbox(&mut self.state.show.finite_differences, "the Jacobian is a derivative: finite differences")
+            .on_hover_text("central differences of forward kinematics beside each column, and their difference");
+    }
+
+    /// The largest difference between the shown matrix and its finite differences (the
+    /// check the `finite-differences` view shows), or `None` when that view is off.
+    pub fn finite_difference_gap(&self) -> Option<f64> {
+        if !self.state.show.finite_differences {
+            return None;
+        }
+        let j = self.jacobian().ok()?;
+        let fd = self
+            .robot
+            .chain
+            .finite_difference_jacobian(self.state.kind, &self.state.q, &self.reference(), self.fd_epsilon)
+            .ok()?;
+        Some((j - fd).abs().max())
     }
 }

@@ -22,7 +22,11 @@ impl JaclabApp {
                 },
             };
             if let Some(q) = self.state.q.get_mut(i) {
-                ui.add(egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4));
+                // Clamped and rounded only when edited: a pose from a link or a lesson stays exact
+                // to the bit (the default clamping rewrites the value, rounded, every frame).
+                ui.add(
+                    egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4).clamping(egui::SliderClamping::Edits),
+                );
             }
         }
         ui.horizontal_wrapped(|ui| {
@@ -47,7 +51,11 @@ impl JaclabApp {
             self.fit_sliders(ui, names.iter().map(String::as_str));
             for (i, name) in self.robot.chain.dof_names().iter().enumerate() {
                 if let Some(v) = self.state.qdot.get_mut(i) {
-                    ui.add(egui::Slider::new(v, -1.0..=1.0).text(format!("{name} rate")));
+                    ui.add(
+                        egui::Slider::new(v, -1.0..=1.0)
+                            .text(format!("{name} rate"))
+                            .clamping(egui::SliderClamping::Edits),
+                    );
                 }
             }
         });

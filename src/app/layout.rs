@@ -71,6 +71,8 @@ impl WidthClass {
 /// The app's panels, in tab order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PanelName {
+    /// The lesson being followed (shown only while one is open).
+    Lesson,
     /// Which robot, its chain, parameters, overlays.
     Robot,
     /// Joint values, named poses, joint rates.
@@ -85,12 +87,19 @@ pub enum PanelName {
 
 impl PanelName {
     /// Every panel, in tab order.
-    pub const ALL: [PanelName; 5] =
-        [PanelName::Robot, PanelName::Joints, PanelName::Jacobian, PanelName::Singularities, PanelName::Move];
+    pub const ALL: [PanelName; 6] = [
+        PanelName::Lesson,
+        PanelName::Robot,
+        PanelName::Joints,
+        PanelName::Jacobian,
+        PanelName::Singularities,
+        PanelName::Move,
+    ];
 
     /// The contract's name of the panel (`layout().panels` keys).
     pub fn key(self) -> &'static str {
         match self {
+            PanelName::Lesson => "lesson",
             PanelName::Robot => "robot",
             PanelName::Joints => "joints",
             PanelName::Jacobian => "jacobian",
@@ -102,6 +111,7 @@ impl PanelName {
     /// The tab's label.
     pub fn title(self) -> &'static str {
         match self {
+            PanelName::Lesson => "Lesson",
             PanelName::Robot => "Robot",
             PanelName::Joints => "Joints",
             PanelName::Jacobian => "Jacobian",
@@ -129,9 +139,9 @@ pub struct Layout {
     pub view: egui::Rect,
     /// Each panel's visible part, `None` while it is collapsed, on a hidden tab or scrolled out
     /// of its column (index: [`PanelName::ALL`]).
-    pub panels: [Option<egui::Rect>; 5],
+    pub panels: [Option<egui::Rect>; 6],
     /// Each tab button (medium and narrow), `None` where there are no tabs.
-    pub tabs: [Option<egui::Rect>; 5],
+    pub tabs: [Option<egui::Rect>; 6],
 }
 
 impl Default for Layout {
@@ -141,8 +151,8 @@ impl Default for Layout {
             height: 0.0,
             class: WidthClass::Wide,
             view: egui::Rect::NOTHING,
-            panels: [None; 5],
-            tabs: [None; 5],
+            panels: [None; 6],
+            tabs: [None; 6],
         }
     }
 }
@@ -158,10 +168,18 @@ impl Layout {
     /// `window.jaclab.layout()`: `{width, height, class, view: [x, y, w, h], panels: {robot,
     /// joints, jacobian, singularities, move: [x, y, w, h] | null}}`, plus `tabs` (each tab
     /// button's `[x, y, w, h]`, or `null` where there are no tabs) and `drawer` (medium: whether
-    /// the drawer is open).
+    /// the drawer is open). While a lesson is shown, `panels` and `tabs` have a `lesson` entry
+    /// too.
     pub fn to_json(&self, drawer_open: bool) -> Value {
-        let by_name = |rects: &[Option<egui::Rect>; 5]| -> serde_json::Map<String, Value> {
-            PanelName::ALL.iter().zip(rects).map(|(p, r)| (p.key().to_owned(), rect_json(*r))).collect()
+        let lesson_shown =
+            self.panels[PanelName::Lesson.index()].is_some() || self.tabs[PanelName::Lesson.index()].is_some();
+        let by_name = |rects: &[Option<egui::Rect>; 6]| -> serde_json::Map<String, Value> {
+            PanelName::ALL
+                .iter()
+                .zip(rects)
+                .filter(|(p, _)| **p != PanelName::Lesson || lesson_shown)
+                .map(|(p, r)| (p.key().to_owned(), rect_json(*r)))
+                .collect()
         };
         json!({
             "width": self.width,
@@ -270,11 +288,18 @@ impl JaclabApp {
             ui.ctx().request_repaint();
         }
         self.layout.current = Layout { width: screen.width(), height: screen.height(), class, ..Layout::default() };
-        self.title_bar(ui, class);
-        match class {
-            WidthClass::Wide => self.wide(ui, frame),
-            WidthClass::Medium => self.medium(ui, frame),
-            WidthClass::Narrow => self.narrow(ui, frame),
+        if self.lesson.is_none() && self.layout.tab == PanelName::Lesson {
+            self.layout.tab = PanelName::Joints;
+        }
+        if self.embedded() {
+            self.embedded_layout(ui, frame);
+        } else {
+            self.title_bar(ui, class);
+            match class {
+                WidthClass::Wide => self.wide(ui, frame),
+                WidthClass::Medium => self.medium(ui, frame),
+                WidthClass::Narrow => self.narrow(ui, frame),
+            }
         }
         self.layout.last = self.layout.current.clone();
     }
@@ -326,6 +351,7 @@ impl JaclabApp {
     /// One panel's contents.
     fn panel_contents(&mut self, ui: &mut egui::Ui, name: PanelName) {
         match name {
+            PanelName::Lesson => self.lesson_panel(ui),
             PanelName::Robot => self.robot_panel(ui),
             PanelName::Joints => self.joints_panel(ui),
             PanelName::Jacobian => {
@@ -352,9 +378,18 @@ impl JaclabApp {
         });
     }
 
+    /// The panels shown as tabs (the lesson's only while one is open).
+    fn tabs(&self) -> Vec<PanelName> {
+        PanelName::ALL.into_iter().filter(|p| *p != PanelName::Lesson || self.lesson.is_some()).collect()
+    }
+
     fn wide(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         egui::Panel::left("robot").resizable(true).show(ui, |ui| {
-            self.column(ui, &[PanelName::Robot, PanelName::Joints]);
+            if self.lesson.is_some() {
+                self.column(ui, &[PanelName::Lesson, PanelName::Robot, PanelName::Joints]);
+            } else {
+                self.column(ui, &[PanelName::Robot, PanelName::Joints]);
+            }
         });
         egui::Panel::right("jacobian").resizable(true).show(ui, |ui| {
             self.column(ui, &[PanelName::Jacobian, PanelName::Singularities, PanelName::Move]);
@@ -365,7 +400,7 @@ impl JaclabApp {
 
     /// The tab buttons, `width` points each (or as wide as their labels).
     fn tab_bar(&mut self, ui: &mut egui::Ui, width: Option<f32>) {
-        for name in PanelName::ALL {
+        for name in self.tabs() {
             let button = egui::Button::selectable(self.layout.tab == name, name.title());
             let response = match width {
                 Some(w) => ui.add_sized([w, TOUCH_TARGET + 4.0], button),
@@ -411,12 +446,38 @@ impl JaclabApp {
         egui::Panel::top("tabs").resizable(false).show(ui, |ui| {
             ui.horizontal(|ui| {
                 let gap = ui.spacing().item_spacing.x;
-                let each = ((ui.available_width() - gap * 4.0) / 5.0).floor();
+                let count = self.tabs().len() as f32;
+                let each = ((ui.available_width() - gap * (count - 1.0)) / count).floor();
                 self.tab_bar(ui, Some(each));
             });
         });
         self.windows(ui.ctx());
         egui::CentralPanel::default().show(ui, |ui| self.tab_panel(ui));
+    }
+
+    /// `&embed=1`: the lesson panel and the 3-D view only, side by side from 640 points wide,
+    /// else the view above the lesson.
+    fn embedded_layout(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let screen = ui.max_rect();
+        let lesson = |app: &mut Self, ui: &mut egui::Ui| {
+            let output = egui::ScrollArea::vertical()
+                .id_salt("embedded lesson")
+                .auto_shrink([false, false])
+                .show(ui, |ui| app.lesson_panel(ui));
+            app.layout.current.panel(PanelName::Lesson, output.inner_rect);
+        };
+        if screen.width() >= 640.0 {
+            let width = (screen.width() * 0.42).clamp(300.0, 520.0);
+            egui::Panel::left("lesson").resizable(false).exact_size(width).show(ui, |ui| lesson(self, ui));
+        } else {
+            let height = (ui.ctx().content_rect().height() * 0.45).round();
+            egui::Panel::top("view").resizable(false).exact_size(height).frame(egui::Frame::NONE).show(ui, |ui| {
+                self.view(ui, frame);
+            });
+            egui::CentralPanel::default().show(ui, |ui| lesson(self, ui));
+            return;
+        }
+        egui::CentralPanel::default().show(ui, |ui| self.view(ui, frame));
     }
 
     /// The floating windows (side-by-side Jacobians, define a robot).
@@ -463,7 +524,7 @@ mod tests {
         assert_eq!(json["class"], "narrow");
         assert_eq!(json["view"], json!([0.0, 30.0, 390.0, 422.0]));
         assert_eq!(json["panels"]["joints"], json!([0.0, 500.0, 390.0, 344.0]));
-        for name in ["robot", "jacobian", "singularities", "move"] {
+        for name in ["lesson", "robot", "jacobian", "singularities", "move"] {
             assert!(json["panels"][name].is_null(), "{name}");
         }
         assert_eq!(json["drawer"], false, "no drawer in the narrow layout");

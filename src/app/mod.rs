@@ -5,18 +5,24 @@
 //! that fails to load leaves the previous one in place and shows the reason.
 //!
 //! One file per part: the panels (`robot_panel`, `chain_picker`, `jacobian_panel`, `define`,
-//! `rate`, `compare`, `export`), where the robot comes from and switching it (`robot_source`,
+//! `rate`, `compare`, `export`, `construction_panel`, `conventions_panel`, `lesson_panel`), the
+//! lesson being followed (`lesson`), where the robot comes from and switching it (`robot_source`,
 //! `open`, `remote`), the URL fragment (`url_state`), the page contract (`contract`), the 3-D
 //! view (`viewport`) and the web entry (`web`).
 
 mod chain_picker;
 mod compare;
+mod construction_panel;
 mod contract;
+mod conventions_panel;
 mod define;
 mod export;
+mod fonts;
 mod jacobian_panel;
 mod joints_panel;
 pub mod layout;
+mod lesson;
+mod lesson_panel;
 mod open;
 mod rate;
 mod remote;
@@ -31,6 +37,7 @@ pub mod web;
 use eframe::egui;
 use nalgebra::Vector3;
 
+use crate::kinematics::conventions::RowOrder;
 use crate::kinematics::jacobian::GeometricReference;
 use crate::kinematics::{
     AnalysisOptions, DEFAULT_REPRESENTATION_TOLERANCE, Jacobian, JacobianKind, KinematicsError, ReferenceFrame,
@@ -40,6 +47,7 @@ use crate::render::scene::{MeshLibrary, Show};
 use crate::robots::{Robot, RobotError};
 pub use define::{DefineEditor, DefineKind, DhText, ScrewText};
 pub use export::{ExportFile, TextExport};
+pub use lesson::LessonRun;
 pub use rate::RateControl;
 pub use robot_source::{RobotSource, UrdfOrigin, UrdfSource};
 pub use url_state::AppState;
@@ -92,6 +100,18 @@ pub struct JaclabApp {
     drawn: bool,
     /// The egui context, to repaint after a change from outside (`window.jaclab.set`).
     ctx: Option<egui::Context>,
+    /// The lesson being followed.
+    lesson: Option<lesson::LessonRun>,
+    /// A lesson by URL on its way.
+    pending_lesson: Option<lesson::PendingLesson>,
+    /// Only the lesson and the 3-D view (`&embed=1`).
+    embed: bool,
+    /// Construction mode plays one step per [`construction_panel::PLAY_STEP_SECONDS`].
+    construction_playing: bool,
+    /// Seconds since the last played step.
+    play_clock: f64,
+    /// The finite-difference step ε of the `finite-differences` view.
+    fd_epsilon: f64,
 }
 
 impl JaclabApp {
@@ -104,6 +124,7 @@ impl JaclabApp {
     /// snapshots use 1, so they are deterministic.
     pub fn with_samples(cc: &eframe::CreationContext<'_>, samples: u32) -> Result<Self, RobotError> {
         let mut app = Self::headless()?;
+        fonts::install(&cc.egui_ctx);
         app.ctx = Some(cc.egui_ctx.clone());
         if let Some(render_state) = cc.wgpu_render_state.as_ref() {
             app.viewport = Some(Viewport::new(render_state, samples));
@@ -143,6 +164,8 @@ impl JaclabApp {
                 frame: ReferenceFrame::Base,
                 point: [0.0; 3],
                 show: Show { arm: true, axes: true, ellipsoids: true, ..Show::default() },
+                row_order: RowOrder::LinearFirst,
+                build_step: None,
             },
             robot,
             source: RobotSource::Builtin(robot_spec),
@@ -167,6 +190,12 @@ impl JaclabApp {
             last_hash: String::new(),
             drawn: false,
             ctx: None,
+            lesson: None,
+            pending_lesson: None,
+            embed: false,
+            construction_playing: false,
+            play_clock: 0.0,
+            fd_epsilon: construction_panel::DEFAULT_FD_EPSILON,
         })
     }
 
@@ -224,7 +253,9 @@ impl JaclabApp {
                 web::fetch(url, ctx.clone());
             }
             for (url, result) in web::take_fetched() {
-                self.fetched(&url, result);
+                if !self.lesson_fetched(&url, &result) {
+                    self.fetched(&url, result);
+                }
             }
         }
         #[cfg(not(target_arch = "wasm32"))]
@@ -233,8 +264,10 @@ impl JaclabApp {
             let asked = self.take_fetch_requests();
             if let Some(url) = asked.first() {
                 self.remote = None;
-                self.error =
-                    Some(format!("robots by link ({url}) open in the web app; natively, open the file or folder"));
+                self.pending_lesson = None;
+                self.error = Some(format!(
+                    "robots and lessons by link ({url}) open in the web app; natively, open the file or folder"
+                ));
             }
         }
     }
@@ -295,18 +328,20 @@ impl eframe::App for JaclabApp {
             }
             ui.ctx().request_repaint();
         }
+        self.play_construction(ui.ctx());
+        self.construction_keys(ui.ctx());
         self.lay_out(ui, frame);
         // While a link's URDF is on its way the address keeps the link (a failed fetch can be
         // corrected or reloaded).
         #[cfg(target_arch = "wasm32")]
         {
-            let hash = self.state.to_hash();
-            if hash != self.last_hash && !self.waiting_for_urdf() {
+            let hash = self.hash();
+            if hash != self.last_hash && !self.waiting_for_urdf() && !self.waiting_for_lesson() {
                 web::write_hash(&hash);
                 self.last_hash = hash;
             }
             // A robot by link is `ready` once its URDF is shown (or failed, and said why).
-            if self.drawn && !self.waiting_for_urdf() {
+            if self.drawn && !self.waiting_for_urdf() && !self.waiting_for_lesson() {
                 web::set_status("ready");
             }
             web::check_panics();

@@ -38,7 +38,8 @@ impl JaclabApp {
             let mut changed = false;
             for (p, value) in spec.params.iter().zip(self.state.params.iter_mut()) {
                 let range = if p.min < 0.0 { -2.0..=2.0 } else { 0.0..=2.0 };
-                changed |= ui.add(egui::Slider::new(value, range).text(p.name)).on_hover_text(p.description).changed();
+                let slider = egui::Slider::new(value, range).text(p.name).clamping(egui::SliderClamping::Edits);
+                changed |= ui.add(slider).on_hover_text(p.description).changed();
             }
             if changed {
                 self.rebuild_with_params();
@@ -65,7 +66,14 @@ impl JaclabApp {
             ui.checkbox(&mut show.ellipsoids, "velocity ellipsoids");
             ui.checkbox(&mut show.force_ellipsoid, "force ellipsoid");
             ui.checkbox(&mut show.twist, "twist arrows");
+            ui.checkbox(&mut show.point_velocity, "point velocity")
+                .on_hover_text("the point (Jacobian panel) and v_p = v + ω × r for the joint rates");
+            ui.checkbox(&mut show.frame_twists, "twist in base and tool frames")
+                .on_hover_text("one twist of the joint rates: Vˢ at the base origin, Vᵇ at the tool, Vˢ = Ad(g) Vᵇ");
         });
+        if (show.twist || show.point_velocity || show.frame_twists) && self.state.qdot.iter().all(|x| *x == 0.0) {
+            ui.label(egui::RichText::new("set joint rates q̇ (Joints panel) to see the arrows").small());
+        }
     }
 }
 

@@ -4,12 +4,15 @@
 //! cannot carry), `urdf` (robots by link: a URDF's URL, relative to the page or absolute) with
 //! `packages=NAME=URL,…`, `def` (a robot defined in the app, [`RobotDefinition::to_compact`]),
 //! `file` (the URDF shown inside an opened folder or `.zip`), `base`, `tip` (links of a URDF),
-//! `params` (a built-in's parameters), `q`, `kind`, `frame`, `point`, `show`. Numbers are
-//! written in shortest round-trip form, so a link restores the same pose to the bit.
+//! `params` (a built-in's parameters), `q`, `kind`, `frame`, `point`, `show`, `rows` (`wv` for
+//! `[ω; v]`), `build` (the construction step), and for a lesson `lesson` (a built-in name or a
+//! URL), `step` (from 1) and `embed=1`. Numbers are written in shortest round-trip form, so a
+//! link restores the same pose to the bit.
 
 use super::JaclabApp;
 use super::open::UPLOAD_PREFIX;
 use super::robot_source::{DEFINED_PREFIX, URL_PREFIX};
+use crate::kinematics::conventions::RowOrder;
 use crate::kinematics::{JacobianKind, ReferenceFrame};
 use crate::render::scene::Show;
 use crate::robots::definition::RobotDefinition;
@@ -44,6 +47,10 @@ pub struct AppState {
     pub point: [f64; 3],
     /// Overlays of the 3-D view.
     pub show: Show,
+    /// The order the matrix rows are shown and exported in.
+    pub row_order: RowOrder,
+    /// Construction mode: the step shown (from 1), or off.
+    pub build_step: Option<usize>,
 }
 
 impl AppState {
@@ -83,6 +90,12 @@ impl AppState {
             parts.push(format!("point={}", list(&self.point)));
         }
         parts.push(format!("show={}", self.show.names().join(",")));
+        if self.row_order != RowOrder::LinearFirst {
+            parts.push(format!("rows={}", self.row_order.name()));
+        }
+        if let Some(step) = self.build_step {
+            parts.push(format!("build={step}"));
+        }
         parts.join("&")
     }
 }
@@ -167,6 +180,19 @@ impl Fragment {
 }
 
 impl JaclabApp {
+    /// The URL fragment of what is shown: the lesson and step (and `embed=1`) first when a
+    /// lesson is open, then [`AppState::to_hash`].
+    pub fn hash(&self) -> String {
+        let state = self.state.to_hash();
+        match &self.lesson {
+            Some(run) => {
+                let embed = if self.embed { "&embed=1" } else { "" };
+                format!("lesson={}&step={}{embed}&{state}", encode(&run.lesson.name), run.step)
+            }
+            None => state,
+        }
+    }
+
     /// Applies a URL fragment written by [`AppState::to_hash`] (or typed by hand). Unknown keys
     /// are ignored; a bad value leaves that part of the state as it was and is reported. A
     /// `urdf=URL` starts fetching the robot (web); the rest of the fragment is applied when
@@ -180,6 +206,21 @@ impl JaclabApp {
                 .collect()
         };
         let mut problems: Vec<String> = Vec::new();
+        if let Some(lesson) = fragment.get("lesson") {
+            let step = match fragment.get("step").map(|s| s.trim().parse::<usize>()) {
+                None => Ok(1),
+                Some(Ok(k)) if k >= 1 => Ok(k),
+                Some(_) => Err(()),
+            };
+            match step {
+                Ok(step) => self.open_lesson(&lesson, step),
+                Err(()) => problems.push("step".to_owned()),
+            }
+            self.embed = fragment.get("embed").is_some_and(|e| e == "1" || e == "true");
+            if self.error.is_some() {
+                return;
+            }
+        }
         if let Some(url) = fragment.get("urdf") {
             let packages = fragment.get("packages").unwrap_or_default();
             let shown =
@@ -253,6 +294,18 @@ impl JaclabApp {
             match Show::parse(&show) {
                 Ok(s) => self.state.show = s,
                 Err(_) => problems.push("show".to_owned()),
+            }
+        }
+        if let Some(rows) = fragment.get("rows") {
+            match RowOrder::from_name(&rows) {
+                Some(order) => self.state.row_order = order,
+                None => problems.push("rows".to_owned()),
+            }
+        }
+        if let Some(build) = fragment.get("build") {
+            match build.trim().parse::<usize>() {
+                Ok(k) if k >= 1 && k <= self.construction_steps() => self.state.build_step = Some(k),
+                _ => problems.push("build".to_owned()),
             }
         }
         if !problems.is_empty() {

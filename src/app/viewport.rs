@@ -112,6 +112,8 @@ impl JaclabApp {
                 .unwrap_or_default(),
             highlight_column: self.hovered_column.or(self.lit_column),
             target: self.rate.target,
+            construction: self.state.build_step.map(|step| (self.state.kind, self.reference(), step)),
+            point_in_tool: nalgebra::Vector3::from(self.state.point),
             ..Default::default()
         };
         let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);

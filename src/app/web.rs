@@ -227,10 +227,24 @@ pub fn jaclab_layout() -> String {
     read_app(JaclabApp::layout_json)
 }
 
-/// `window.jaclab.set({robot, urdf, base, tip, q, kind})`: changes what is shown.
+/// `window.jaclab.set({lesson, step, robot, urdf, base, tip, q, kind, build_step,
+/// row_order})`: changes what is shown.
 #[wasm_bindgen]
 pub fn jaclab_set(json: &str) -> Result<(), JsValue> {
     with_app(|app| app.set_json(json))
+}
+
+/// `window.jaclab.lesson()`: the open lesson and step, as JSON (`null` when none).
+#[wasm_bindgen]
+pub fn jaclab_lesson() -> String {
+    read_app(JaclabApp::lesson_json)
+}
+
+/// `window.jaclab.answer(value)`: checks an answer to the step's question (`value` as JSON);
+/// returns `{correct, explanation}` as JSON.
+#[wasm_bindgen]
+pub fn jaclab_answer(value: &str) -> Result<String, JsValue> {
+    with_app(|app| app.answer_json(value))
 }
 
 /// Clicks the page element `id` (the hidden file and folder inputs of `index.html`); the

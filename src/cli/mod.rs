@@ -1,15 +1,18 @@
-//! The `jaclab` command line: `robots`, `jacobian`, `analyze`.
+//! The `jaclab` command line: `robots`, `jacobian`, `analyze`, `render`, `lesson`, `gui`.
 //!
 //! Every subcommand builds its whole output before printing, so bad input prints one line on
 //! stderr, nothing on stdout, and exits with status 1.
 
+mod lesson;
 mod parse;
+mod render;
 
 use std::io::Write;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+use crate::kinematics::conventions::RowOrder;
 use crate::kinematics::jacobian::GeometricReference;
 use crate::kinematics::{
     AnalysisOptions, DEFAULT_GEOMETRY_TOLERANCE, DEFAULT_RANK_TOLERANCE, DEFAULT_REPRESENTATION_TOLERANCE,
@@ -61,9 +64,22 @@ pub enum CliError {
         /// eframe's reason.
         reason: String,
     },
-    /// `--show twist` without `--qdot`.
-    #[error("--show twist needs joint rates: add --qdot D1,D2,...")]
+    /// `--show twist` (or point-velocity, frame-twists) without `--qdot`.
+    #[error("--show twist, point-velocity and frame-twists need joint rates: add --qdot D1,D2,...")]
     MissingQdot,
+    /// `--build-step` out of range.
+    #[error("--build-step {step}: the {kind} Jacobian of this robot is built in steps 1 to {steps}")]
+    BuildStep {
+        /// The step asked for.
+        step: usize,
+        /// How many there are.
+        steps: usize,
+        /// The kind.
+        kind: &'static str,
+    },
+    /// A lesson could not be read or rendered.
+    #[error(transparent)]
+    Lesson(#[from] crate::lesson::LessonError),
     /// An output file could not be written.
     #[error("cannot write '{path}': {source}")]
     WriteFile {
@@ -105,39 +121,12 @@ enum Command {
     /// Singularity analysis of the geometric Jacobian at a configuration.
     Analyze(AnalyzeArgs),
     /// Render the robot to a PNG (headless GPU).
-    Render(RenderArgs),
+    Render(render::RenderArgs),
+    /// Render every step of a lesson to DIR/step-NN.png plus DIR/index.html (an offline
+    /// handout).
+    Lesson(lesson::LessonArgs),
     /// Open the interactive app in a native window.
     Gui,
-}
-
-#[derive(Args, Debug)]
-struct RenderArgs {
-    #[command(flatten)]
-    robot: RobotArgs,
-    /// The PNG file to write.
-    #[arg(long)]
-    out: std::path::PathBuf,
-    /// Image width in pixels.
-    #[arg(long, default_value_t = 1024)]
-    width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = 768)]
-    height: u32,
-    /// Camera yaw,pitch,distance (radians, metres; default: frame the robot).
-    #[arg(long, allow_hyphen_values = true)]
-    camera: Option<String>,
-    /// Overlays: arm, axes, frames, link-frames, screws, ellipsoids, force-ellipsoid, twist.
-    #[arg(long, default_value = "arm,axes")]
-    show: String,
-    /// Joint rates for the twist arrows, comma separated.
-    #[arg(long, allow_hyphen_values = true)]
-    qdot: Option<String>,
-    /// Glow the joint axis and screw of this Jacobian column (0-based).
-    #[arg(long)]
-    highlight_column: Option<usize>,
-    /// Multisampling: 1 (exact pixels, for snapshots) or 4.
-    #[arg(long, default_value_t = 4)]
-    msaa: u32,
 }
 
 #[derive(Args, Debug)]
@@ -183,6 +172,9 @@ struct JacobianArgs {
     /// Analytical kinds: refuse where |det B(α)| is at most this.
     #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_REPRESENTATION_TOLERANCE)]
     tol: f64,
+    /// Row order of the output: vw = [v; ω] (linear first, the default) or wv = [ω; v].
+    #[arg(long, value_enum, default_value_t = RowOrderArg::Vw)]
+    row_order: RowOrderArg,
 }
 
 #[derive(Args, Debug)]
@@ -228,6 +220,44 @@ impl From<KindArg> for JacobianKind {
 enum FrameArg {
     Base,
     Tool,
+}
+
+impl From<FrameArg> for ReferenceFrame {
+    fn from(f: FrameArg) -> Self {
+        match f {
+            FrameArg::Base => ReferenceFrame::Base,
+            FrameArg::Tool => ReferenceFrame::Tool,
+        }
+    }
+}
+
+/// Row order of printed matrices.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum RowOrderArg {
+    /// `[v; ω]`, linear first (ours, the note's, Pinocchio's, Robotics Toolbox's).
+    Vw,
+    /// `[ω; v]`, angular first (Modern Robotics, MATLAB).
+    Wv,
+}
+
+impl From<RowOrderArg> for RowOrder {
+    fn from(r: RowOrderArg) -> Self {
+        match r {
+            RowOrderArg::Vw => RowOrder::LinearFirst,
+            RowOrderArg::Wv => RowOrder::AngularFirst,
+        }
+    }
+}
+
+/// `--point x,y,z` (zero when absent).
+fn point_arg(text: Option<&str>) -> Result<nalgebra::Vector3<f64>, CliError> {
+    Ok(match text {
+        Some(text) => {
+            let p = parse_vector("--point", text, Some(3))?;
+            nalgebra::Vector3::new(p[0], p[1], p[2])
+        }
+        None => nalgebra::Vector3::zeros(),
+    })
 }
 
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -295,21 +325,13 @@ fn run_jacobian(args: &JacobianArgs) -> Result<Printed, CliError> {
     let Loaded { robot, q } = load(&args.robot, robots::load_kinematics)?;
     let chain = &robot.chain;
     let kind = JacobianKind::from(args.kind);
-    let point = match &args.point {
-        Some(text) => {
-            let p = parse_vector("--point", text, Some(3))?;
-            nalgebra::Vector3::new(p[0], p[1], p[2])
-        }
-        None => nalgebra::Vector3::zeros(),
-    };
-    let frame = match args.frame {
-        FrameArg::Base => ReferenceFrame::Base,
-        FrameArg::Tool => ReferenceFrame::Tool,
-    };
-    let reference = GeometricReference { frame, point_in_tool: point };
+    let point = point_arg(args.point.as_deref())?;
+    let reference = GeometricReference { frame: args.frame.into(), point_in_tool: point };
     let jacobian = chain.jacobian(kind, &q, &reference, args.tol)?;
     let base_from_tool = chain.base_from_tool(&q)?;
-    let report = crate::report::JacobianReport { chain, q: &q, kind, reference, jacobian: &jacobian, base_from_tool };
+    let row_order = RowOrder::from(args.row_order);
+    let report =
+        crate::report::JacobianReport { chain, q: &q, kind, reference, jacobian: &jacobian, base_from_tool, row_order };
     let text = match args.format {
         MatrixFormat::Table => report.table(),
         MatrixFormat::Json => report.json(),
@@ -346,52 +368,6 @@ fn run_gui() -> Result<Printed, CliError> {
     Ok(Printed { text: String::new(), warnings: Vec::new() })
 }
 
-fn run_render(args: &RenderArgs) -> Result<Printed, CliError> {
-    use crate::render::{HeadlessRenderer, ImageRequest, scene::SceneOptions, scene::Show};
-    let Loaded { robot, q } = load(&args.robot, robots::load_robot)?;
-    let camera = match &args.camera {
-        Some(text) => {
-            let c = parse_vector("--camera", text, Some(3))?;
-            if c[2] <= 0.0 {
-                return Err(CliError::BadNumber { what: "--camera distance", text: text.clone() });
-            }
-            Some((c[0], c[1], c[2]))
-        }
-        None => None,
-    };
-    let qdot = match &args.qdot {
-        Some(text) => Some(parse_vector("--qdot", text, Some(robot.chain.dof_count()))?),
-        None => None,
-    };
-    let show = Show::parse(&args.show)?;
-    if show.twist && qdot.is_none() {
-        return Err(CliError::MissingQdot);
-    }
-    // Joints of detected singularity patterns glow.
-    let analysis = robot.chain.analyze(&q, &AnalysisOptions::default())?;
-    let highlight_joints = analysis.patterns.iter().flat_map(|p| p.joints.iter().copied()).collect();
-    if let Some(column) = args.highlight_column
-        && column >= robot.chain.dof_count()
-    {
-        return Err(CliError::WrongLength {
-            what: "--highlight-column",
-            expected: robot.chain.dof_count(),
-            got: column,
-        });
-    }
-    let options =
-        SceneOptions { show, qdot, highlight_joints, highlight_column: args.highlight_column, ..Default::default() };
-    let request = ImageRequest { width: args.width, height: args.height, camera, sample_count: args.msaa };
-    let mut renderer = HeadlessRenderer::new()?;
-    let image = renderer.render(&robot, &q, &options, &request)?;
-    let png = image.png()?;
-    std::fs::write(&args.out, png).map_err(|source| CliError::WriteFile { path: args.out.clone(), source })?;
-    let mut warnings = robot.notes;
-    warnings
-        .extend(image.missing_meshes.iter().map(|m| format!("mesh not found or unreadable, drawn as primitives: {m}")));
-    Ok(Printed { text: String::new(), warnings })
-}
-
 fn run(cli: &Cli) -> Result<Printed, CliError> {
     let Some(command) = &cli.command else {
         return run_gui();
@@ -407,7 +383,8 @@ fn run(cli: &Cli) -> Result<Printed, CliError> {
         }),
         Command::Jacobian(args) => run_jacobian(args),
         Command::Analyze(args) => run_analyze(args),
-        Command::Render(args) => run_render(args),
+        Command::Render(args) => render::run_render(args),
+        Command::Lesson(args) => lesson::run_lesson(args),
     }
 }
 

@@ -56,7 +56,8 @@ impl EulerConvention {
         }
     }
 
-    fn singular_condition(self) -> &'static str {
+    /// Where `det B(α) = 0` for this convention, in words.
+    pub fn singular_condition(self) -> &'static str {
         match self {
             EulerConvention::Zyz => "sin θ = 0, i.e. θ = 0 or π",
             EulerConvention::Rpy => "cos(pitch) = 0, i.e. pitch = ±π/2",

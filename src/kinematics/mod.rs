@@ -10,7 +10,10 @@
 
 pub mod analytical;
 pub mod chain;
+pub mod construction;
+pub mod conventions;
 pub mod ellipsoid;
+pub mod finite_difference;
 pub mod forward;
 pub mod jacobian;
 pub mod jacobian_matrix;
@@ -18,6 +21,7 @@ pub mod resolved_rate;
 pub mod se3;
 pub mod singularity;
 pub mod svd;
+pub mod velocity;
 
 pub use analytical::EulerConvention;
 pub use chain::{Chain, Dof, Joint, JointDrive, JointKind, JointLimits};

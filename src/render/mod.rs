@@ -14,6 +14,7 @@ pub mod mesh;
 pub mod renderer;
 pub mod scene;
 pub mod target;
+pub mod teaching;
 
 /// The wgpu this renderer is built on (the same crate eframe re-exports as `eframe::wgpu`).
 pub use wgpu;

@@ -16,6 +16,8 @@ use nalgebra::{Matrix3, Matrix4, Point3, Rotation3, Translation3, Vector3};
 
 use super::RenderError;
 use super::mesh::MeshData;
+use super::teaching::{self, Shape};
+use crate::kinematics::jacobian::{GeometricReference, JacobianKind};
 use crate::kinematics::{Chain, JointKind, Transform};
 use crate::robots::Robot;
 use crate::robots::visual::{Attachment, Geometry, MeshSource};
@@ -67,12 +69,29 @@ pub struct Show {
     pub force_ellipsoid: bool,
     /// Twist arrows for `q̇`.
     pub twist: bool,
+    /// The reference point attached to the tool and its velocity `v_p = v + ω × r` for `q̇`.
+    pub point_velocity: bool,
+    /// The one twist of `q̇` seen in the base frame (at the base origin) and in the tool frame.
+    pub frame_twists: bool,
+    /// Finite-difference columns beside the matrix (the app's matrix view; nothing in 3-D).
+    pub finite_differences: bool,
 }
 
 impl Show {
     /// The overlay names accepted by [`Show::parse`].
-    pub const NAMES: [&'static str; 8] =
-        ["arm", "axes", "frames", "link-frames", "screws", "ellipsoids", "force-ellipsoid", "twist"];
+    pub const NAMES: [&'static str; 11] = [
+        "arm",
+        "axes",
+        "frames",
+        "link-frames",
+        "screws",
+        "ellipsoids",
+        "force-ellipsoid",
+        "twist",
+        "point-velocity",
+        "frame-twists",
+        "finite-differences",
+    ];
 
     /// The names of the overlays that are on, in [`Show::NAMES`] order (the inverse of
     /// [`Show::parse`]).
@@ -86,6 +105,9 @@ impl Show {
             self.ellipsoids,
             self.force_ellipsoid,
             self.twist,
+            self.point_velocity,
+            self.frame_twists,
+            self.finite_differences,
         ];
         Self::NAMES.iter().zip(on).filter(|(_, on)| *on).map(|(name, _)| *name).collect()
     }
@@ -103,6 +125,9 @@ impl Show {
                 "ellipsoids" => show.ellipsoids = true,
                 "force-ellipsoid" => show.force_ellipsoid = true,
                 "twist" => show.twist = true,
+                "point-velocity" => show.point_velocity = true,
+                "frame-twists" => show.frame_twists = true,
+                "finite-differences" => show.finite_differences = true,
                 other => {
                     return Err(RenderError::UnknownOverlay { name: other.to_owned(), known: Self::NAMES.join(", ") });
                 }
@@ -127,6 +152,10 @@ pub struct SceneOptions {
     pub rank_tolerance: f64,
     /// A resolved-rate target point (base frame), drawn as a ball joined to the tool origin.
     pub target: Option<Point3<f64>>,
+    /// Construction mode: the kind built, its reference and the step drawn (1-based).
+    pub construction: Option<(JacobianKind, GeometricReference, usize)>,
+    /// The point attached to the tool (tool coordinates) of the `point-velocity` overlay.
+    pub point_in_tool: Vector3<f64>,
 }
 
 impl Default for SceneOptions {
@@ -138,6 +167,8 @@ impl Default for SceneOptions {
             highlight_column: None,
             rank_tolerance: crate::kinematics::DEFAULT_RANK_TOLERANCE,
             target: None,
+            construction: None,
+            point_in_tool: Vector3::zeros(),
         }
     }
 }
@@ -216,14 +247,7 @@ pub struct Scene {
     pub missing_meshes: Vec<String>,
 }
 
-/// An sRGB colour (0–255 per channel, as designers give them) in linear RGBA.
-pub fn srgb(r: u8, g: u8, b: u8, alpha: f32) -> [f32; 4] {
-    let lin = |c: u8| {
-        let c = f32::from(c) / 255.0;
-        if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
-    };
-    [lin(r), lin(g), lin(b), alpha]
-}
+pub use super::teaching::srgb;
 
 const NO_GLOW: [f32; 3] = [0.0; 3];
 const PATTERN_GLOW: [f32; 3] = [0.75, 0.02, 0.08];
@@ -278,6 +302,19 @@ impl Builder {
         self.cylinder(from, &neck, radius, color, glow);
         if let Some(m) = along(&neck, &(from + vector), radius * 2.4) {
             self.item(MeshKey::Cone, m, color, glow);
+        }
+    }
+
+    fn shapes(&mut self, shapes: &[Shape]) {
+        for shape in shapes {
+            match shape {
+                Shape::Arrow { from, vector, radius, color } => self.arrow(from, vector, *radius, *color, NO_GLOW),
+                Shape::Rod { a, b, radius, color } => self.cylinder(a, b, *radius, *color, NO_GLOW),
+                Shape::Ball { centre, radius, color } => {
+                    self.item(MeshKey::Sphere, sphere_at(centre, *radius), *color, NO_GLOW);
+                }
+                Shape::Triad { frame, length } => self.triad(frame, *length),
+            }
         }
     }
 
@@ -562,6 +599,22 @@ pub fn build_scene(
             let tool = Point3::from(base_from_tool.translation.vector);
             b.arrow(&tool, &(v * k), 0.009 * size, srgb(250, 200, 20, 1.0), NO_GLOW);
             b.arrow(&tool, &(w * k), 0.009 * size, srgb(200, 40, 200, 1.0), NO_GLOW);
+        }
+    }
+
+    if let Some((kind, reference, step)) = options.construction {
+        let tolerance = crate::kinematics::DEFAULT_REPRESENTATION_TOLERANCE;
+        b.shapes(&teaching::construction_shapes(chain, q, kind, &reference, step, tolerance, size)?);
+    }
+    if let Some(qdot) = options.qdot.as_deref().filter(|_| options.show.point_velocity || options.show.frame_twists) {
+        if qdot.len() != chain.dof_count() || !qdot.iter().all(|x| x.is_finite()) {
+            return Err(RenderError::BadQdot { expected: chain.dof_count(), got: qdot.len() });
+        }
+        if options.show.point_velocity {
+            b.shapes(&teaching::point_velocity_shapes(chain, q, qdot, &options.point_in_tool, size)?);
+        }
+        if options.show.frame_twists {
+            b.shapes(&teaching::frame_twist_shapes(chain, q, qdot, size)?);
         }
     }
 

@@ -1,0 +1,168 @@
+//! The lesson panel: the lesson's title and progress, the step's text (markdown subset), its
+//! construction step and matrix, its question with feedback at once, prev / next and *back to
+//! the step*.
+
+use eframe::egui;
+
+use super::JaclabApp;
+use crate::lesson::markdown::{Block, Span, parse};
+use crate::lesson::{Given, QuestionKind};
+
+fn spans(ui: &mut egui::Ui, spans: &[Span], prefix: Option<String>) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 0.0;
+        if let Some(prefix) = prefix {
+            ui.label(prefix);
+        }
+        for span in spans {
+            let mut text = egui::RichText::new(&span.text);
+            if span.bold {
+                text = text.strong();
+            }
+            if span.italic {
+                text = text.italics();
+            }
+            if span.code {
+                text = text.code();
+            }
+            ui.label(text);
+        }
+    });
+}
+
+/// Draws a lesson text.
+pub(super) fn lesson_text(ui: &mut egui::Ui, text: &str) {
+    for block in parse(text) {
+        match block {
+            Block::Paragraph(s) => spans(ui, &s, None),
+            Block::Bullet(s) => spans(ui, &s, Some("  • ".to_owned())),
+            Block::Numbered(n, s) => spans(ui, &s, Some(format!("  {n}. "))),
+        }
+        ui.add_space(4.0);
+    }
+}
+
+impl JaclabApp {
+    pub(super) fn lesson_panel(&mut self, ui: &mut egui::Ui) {
+        let Some(run) = &self.lesson else {
+            ui.label("no lesson is open");
+            return;
+        };
+        let (title, step, steps) = (run.lesson.title.clone(), run.step, run.lesson.len());
+        let current = run.lesson.steps[step - 1].clone();
+        ui.heading(&title);
+        ui.horizontal_wrapped(|ui| {
+            if ui.add_enabled(step > 1, egui::Button::new("◀ previous")).clicked() {
+                let _ = self.go_to_step(step - 1);
+            }
+            ui.label(format!("step {step} of {steps}"));
+            if ui.add_enabled(step < steps, egui::Button::new("next ▶")).clicked() {
+                let _ = self.go_to_step(step + 1);
+            }
+        });
+        ui.add(egui::ProgressBar::new(step as f32 / steps as f32).desired_height(6.0));
+        ui.horizontal_wrapped(|ui| {
+            if ui
+                .button("back to the step")
+                .on_hover_text("the step's robot, pose, overlays and camera again")
+                .clicked()
+            {
+                let _ = self.go_to_step(step);
+            }
+            if !self.embed && ui.button("close the lesson").clicked() {
+                self.close_lesson();
+            }
+        });
+        if let Some(error) = &self.error
+            && self.embedded()
+        {
+            ui.colored_label(ui.visuals().error_fg_color, error);
+        }
+        ui.separator();
+        ui.strong(&current.title);
+        lesson_text(ui, &current.text);
+        if self.state.build_step.is_some() {
+            ui.separator();
+            self.construction_panel(ui);
+        }
+        if self.embedded() {
+            ui.separator();
+            ui.label(format!("{} Jacobian, rows {}", self.state.kind.name(), self.state.row_order.symbol()));
+            self.matrix_view(ui);
+        }
+        if let Some(question) = &current.question {
+            ui.separator();
+            ui.strong("Question");
+            ui.add(egui::Label::new(&question.prompt).wrap());
+            let mut submit: Option<Given> = None;
+            let Some(run) = self.lesson.as_mut() else { return };
+            match question.kind {
+                QuestionKind::Numeric => {
+                    ui.horizontal(|ui| {
+                        let label = ui.label("your answer");
+                        let response = ui
+                            .add(
+                                egui::TextEdit::singleline(&mut run.typed)
+                                    .hint_text("a number, pi/2, 30deg")
+                                    .desired_width(140.0),
+                            )
+                            .labelled_by(label.id);
+                        let enter = response.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+                        if ui.button("check").clicked() || enter {
+                            match crate::units::parse_number("answer", &run.typed) {
+                                Ok(x) => submit = Some(Given::Number(x)),
+                                Err(e) => {
+                                    run.verdict =
+                                        Some(crate::lesson::Verdict { correct: false, explanation: e.to_string() })
+                                }
+                            }
+                        }
+                    });
+                }
+                QuestionKind::Single => {
+                    for (i, choice) in question.choices.iter().enumerate() {
+                        if ui.radio(run.picked.get(i).copied().unwrap_or(false), choice).clicked() {
+                            run.picked.iter_mut().enumerate().for_each(|(k, p)| *p = k == i);
+                            submit = Some(Given::Choice(i + 1));
+                        }
+                    }
+                }
+                QuestionKind::Multiple | QuestionKind::Joints => {
+                    let labels: Vec<String> = if question.kind == QuestionKind::Joints {
+                        self.robot
+                            .chain
+                            .joints()
+                            .iter()
+                            .enumerate()
+                            .map(|(i, j)| format!("{} ({})", i + 1, j.name))
+                            .collect()
+                    } else {
+                        question.choices.clone()
+                    };
+                    if run.picked.len() != labels.len() {
+                        run.picked = vec![false; labels.len()];
+                    }
+                    ui.horizontal_wrapped(|ui| {
+                        for (i, label) in labels.iter().enumerate() {
+                            ui.checkbox(&mut run.picked[i], label);
+                        }
+                    });
+                    if ui.button("check").clicked() {
+                        let set = run.picked.iter().enumerate().filter(|(_, p)| **p).map(|(i, _)| i + 1).collect();
+                        submit = Some(Given::Set(set));
+                    }
+                }
+            }
+            if let Some(given) = submit
+                && let Err(e) = self.answer(&given)
+            {
+                self.error = Some(e);
+            }
+            if let Some(verdict) = self.lesson.as_ref().and_then(|r| r.verdict.clone()) {
+                let color =
+                    if verdict.correct { egui::Color32::from_rgb(46, 160, 67) } else { ui.visuals().warn_fg_color };
+                ui.add(egui::Label::new(egui::RichText::new(&verdict.explanation).color(color)).wrap());
+            }
+        }
+    }
+}

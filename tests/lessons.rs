@@ -1,0 +1,259 @@
+//! Teaching in the app (egui_kittest on a wgpu device): every step of every built-in lesson,
+//! construction mode column by column, the finite-difference view, questions answered right
+//! and wrong, the embedded layout, and snapshots of construction steps.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
+
+use eframe::egui;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use jaclab::app::JaclabApp;
+use jaclab::kinematics::JacobianKind;
+use jaclab::lesson::{BUILTIN_LESSONS, Lesson};
+
+mod common;
+
+fn harness_sized(width: f32, height: f32) -> Harness<'static, JaclabApp> {
+    Harness::builder()
+        .with_size(egui::vec2(width, height))
+        .wgpu()
+        .build_eframe(|cc| JaclabApp::with_samples(cc, 1).unwrap())
+}
+
+fn screen_snapshot(h: &mut Harness<'_, JaclabApp>, name: &str) {
+    let image = h.render().unwrap();
+    let (width, height) = (image.width(), image.height());
+    let image = jaclab::render::RenderedImage { width, height, rgba: image.into_raw(), missing_meshes: Vec::new() };
+    let dir = common::snapshot::snapshot_dir();
+    common::snapshot::check_snapshot(&dir, name, &image, common::snapshot::updating()).unwrap();
+}
+
+fn state(h: &Harness<'_, JaclabApp>) -> serde_json::Value {
+    serde_json::from_str(&h.state().state_json()).unwrap()
+}
+
+#[test]
+fn every_step_of_every_built_in_lesson_shows_its_state() {
+    let mut h = harness_sized(1500.0, 1000.0);
+    h.run();
+    for (name, _) in BUILTIN_LESSONS {
+        let lesson = Lesson::builtin(name).unwrap();
+        h.state_mut().open_lesson(name, 1);
+        h.run();
+        for k in 1..=lesson.len() {
+            let expected = lesson.resolve(k).unwrap();
+            let s = h.state().state();
+            assert_eq!(s.robot, expected.robot.name, "{name} step {k}");
+            assert_eq!(s.q, expected.q, "{name} step {k}");
+            assert_eq!(s.kind, expected.kind, "{name} step {k}");
+            assert_eq!(s.show, expected.show, "{name} step {k}");
+            assert_eq!(s.build_step, expected.build_step, "{name} step {k}");
+            assert!(h.query_by_label_contains(&format!("step {k} of {}", lesson.len())).is_some());
+            assert!(h.state().error().is_none(), "{name} step {k}: {:?}", h.state().error());
+            if k < lesson.len() {
+                h.get_by_label("next ▶").click();
+                h.run();
+            }
+        }
+        let json: serde_json::Value = serde_json::from_str(&h.state().lesson_json()).unwrap();
+        assert_eq!(json["step"], lesson.len());
+        h.get_by_label("◀ previous").click();
+        h.run();
+        assert_eq!(h.state().lesson_run().unwrap().step, lesson.len() - 1);
+    }
+}
+
+#[test]
+fn construction_mode_fills_the_columns_and_ends_at_the_full_jacobian() {
+    let mut h = harness_sized(1500.0, 1100.0);
+    h.run();
+    for kind in JacobianKind::ALL {
+        let set = format!(
+            r#"{{"robot": "puma560", "q": [0.1, 0.5, -0.3, 0.2, 0.4, 0.1], "kind": "{}", "build_step": null}}"#,
+            kind.name()
+        );
+        h.state_mut().set_json(&set).unwrap();
+        h.run();
+        h.get_by_label("build it step by step").click();
+        h.run();
+        assert_eq!(h.state().state().build_step, Some(1));
+        let steps = h.state().construction_steps();
+        assert_eq!(steps, 6 + usize::from(kind.euler_convention().is_some()));
+        let (first, filled) = h.state().shown_matrix().unwrap();
+        assert_eq!(filled.iter().filter(|f| **f).count(), 1, "{kind:?}: one column after step 1");
+        assert!(h.query_all_by_label("·").count() >= 6 * 5, "blank cells for the columns to come");
+        let column = if kind == JacobianKind::Body { 5 } else { 0 };
+        let full = h.state().jacobian().unwrap();
+        if kind.euler_convention().is_none() {
+            assert!((first.column(column) - full.column(column)).abs().max() < 1e-14);
+        }
+        for _ in 1..steps {
+            h.get_by_label("▶").click();
+            h.run();
+        }
+        assert_eq!(h.state().state().build_step, Some(steps));
+        let (last, filled) = h.state().shown_matrix().unwrap();
+        assert!(filled.iter().all(|f| *f));
+        assert!((last - full).abs().max() < 1e-13, "{kind:?}: the last step is the Jacobian");
+        assert!(h.query_by_label_contains(&format!("step {steps} of {steps}")).is_some());
+    }
+    // The formula of a step reads in the note's notation with the live numbers.
+    h.state_mut()
+        .set_json(r#"{"robot": "scara", "q": [0.4, 0.6, 0.2, -0.1], "kind": "spatial", "build_step": 2}"#)
+        .unwrap();
+    h.run();
+    assert!(h.query_by_label_contains("ξ'₂ = Ad(e^{ξ̂₁θ₁}) ξ₂").is_some());
+    assert!(h.query_by_label_contains("θ₁ = 0.4000").is_some());
+    h.get_by_label("build it step by step").click();
+    h.run();
+    assert_eq!(h.state().state().build_step, None);
+}
+
+#[test]
+fn the_arrow_keys_and_play_step_through_the_construction() {
+    let mut h = harness_sized(1500.0, 1000.0);
+    h.run();
+    h.state_mut().set_json(r#"{"robot": "scara", "kind": "geometric", "build_step": 1}"#).unwrap();
+    h.run();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    assert_eq!(h.state().state().build_step, Some(2));
+    h.key_press(egui::Key::ArrowLeft);
+    h.run();
+    assert_eq!(h.state().state().build_step, Some(1));
+    h.get_by_label("play").click();
+    for _ in 0..120 {
+        h.step();
+    }
+    assert!(h.state().state().build_step.unwrap() > 1, "play moves on by itself");
+}
+
+#[test]
+fn the_finite_difference_view_agrees_with_the_closed_form() {
+    let mut h = harness_sized(1500.0, 1100.0);
+    h.run();
+    for kind in ["spatial", "body", "geometric", "analytical-rpy"] {
+        h.state_mut()
+            .set_json(&format!(r#"{{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, -1.4, 0.2], "kind": "{kind}"}}"#))
+            .unwrap();
+        h.run();
+        if state(&h)["finite_difference_gap"].is_null() {
+            h.get_by_label("the Jacobian is a derivative: finite differences").click();
+            h.run();
+        }
+        let gap = state(&h)["finite_difference_gap"].as_f64().unwrap();
+        assert!(gap < 1e-6, "{kind}: max |J − FD| = {gap:e}");
+        assert!(h.query_by_label_contains("max |J − FD|").is_some());
+    }
+}
+
+/// The first step of the note whose question has this kind, computed or not.
+fn step_with_question(lesson: &Lesson, kind: &str, computed: bool) -> usize {
+    lesson
+        .steps
+        .iter()
+        .position(|s| s.question.as_ref().is_some_and(|q| q.kind.name() == kind && q.compute.is_some() == computed))
+        .map(|i| i + 1)
+        .unwrap_or_else(|| panic!("the note has no {kind} question (computed: {computed})"))
+}
+
+#[test]
+fn questions_check_right_and_wrong_answers_from_the_live_state() {
+    let mut h = harness_sized(1500.0, 1100.0);
+    h.run();
+    let lesson = Lesson::builtin("note").unwrap();
+    let numeric = step_with_question(&lesson, "numeric", true);
+    h.state_mut().open_lesson("note", numeric);
+    h.run();
+    let question = lesson.steps[numeric - 1].question.clone().unwrap();
+    // The right answer, typed into the field.
+    let right: serde_json::Value = serde_json::from_str(&h.state_mut().answer_json("0").unwrap()).unwrap();
+    let expected = {
+        let text = right["explanation"].as_str().unwrap();
+        let after = text.split("the answer is ").nth(1).unwrap();
+        after.split([' ', '(']).next().unwrap().trim_end_matches('.').to_owned()
+    };
+    h.get_by_label(&question.prompt);
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "your answer").click();
+    h.run();
+    h.get_by_role_and_label(egui::accesskit::Role::TextInput, "your answer").type_text(&expected);
+    h.run();
+    h.get_by_label("check").click();
+    h.run();
+    assert!(h.state().lesson_run().unwrap().verdict.as_ref().unwrap().correct, "typed {expected}");
+    assert!(h.query_by_label_contains("Right: the answer is").is_some());
+    let wrong: serde_json::Value = serde_json::from_str(
+        &h.state_mut().answer_json(&format!("{}", expected.parse::<f64>().unwrap() + 7.0)).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(wrong["correct"], false);
+    h.run();
+    assert!(h.query_by_label_contains("Not quite").is_some());
+
+    // A joints question by the check boxes.
+    let joints = step_with_question(&lesson, "joints", true);
+    h.state_mut().go_to_step(joints).unwrap();
+    h.run();
+    let asked: serde_json::Value = serde_json::from_str(&h.state_mut().answer_json("[]").unwrap()).unwrap();
+    let text = asked["explanation"].as_str().unwrap().to_owned();
+    let list = text.split("the answer is ").nth(1).unwrap().split(" (").next().unwrap().to_owned();
+    let picks: Vec<usize> = list.split(", ").filter_map(|k| k.parse().ok()).collect();
+    assert!(!picks.is_empty(), "{text}");
+    let names: Vec<String> = h.state().robot().chain.joints().iter().map(|j| j.name.clone()).collect();
+    for k in &picks {
+        h.get_by_label(&format!("{k} ({})", names[k - 1])).click();
+        h.run();
+    }
+    h.get_by_label("check").click();
+    h.run();
+    assert!(h.state().lesson_run().unwrap().verdict.as_ref().unwrap().correct, "picked {picks:?}");
+
+    // A single choice question with a computed answer changes its key when the arm moves.
+    let single = step_with_question(&lesson, "single", true);
+    h.state_mut().go_to_step(single).unwrap();
+    h.run();
+    let now: serde_json::Value = serde_json::from_str(&h.state_mut().answer_json("\"yes\"").unwrap()).unwrap();
+    let q = h.state().state().q.clone();
+    let moved: Vec<f64> = q.iter().enumerate().map(|(i, x)| x + 0.3 + 0.1 * i as f64).collect();
+    h.state_mut().set_json(&serde_json::json!({ "q": moved }).to_string()).unwrap();
+    let later: serde_json::Value = serde_json::from_str(&h.state_mut().answer_json("\"yes\"").unwrap()).unwrap();
+    assert_ne!(now["correct"], later["correct"], "the same answer checks differently at another pose");
+}
+
+#[test]
+fn the_embedded_lesson_shows_only_the_lesson_and_the_view() {
+    let mut h = harness_sized(900.0, 600.0);
+    h.state_mut().apply_hash("lesson=note&step=3&embed=1");
+    h.run();
+    assert!(h.state().embedded());
+    let layout: serde_json::Value = serde_json::from_str(&h.state().layout_json()).unwrap();
+    assert!(!layout["panels"]["lesson"].is_null(), "{layout}");
+    for other in ["robot", "joints", "jacobian", "singularities", "move"] {
+        assert!(layout["panels"][other].is_null(), "{other} is hidden when embedded");
+    }
+    assert!(h.query_by_label_contains("step 3 of").is_some());
+    assert!(h.query_by_label("close the lesson").is_none());
+    assert!(h.state().hash().starts_with("lesson=note&step=3&embed=1&"));
+    screen_snapshot(&mut h, "app_lesson_embed");
+}
+
+#[test]
+fn construction_steps_match_their_snapshots() {
+    let mut h = harness_sized(1280.0, 800.0);
+    h.run();
+    h.state_mut()
+        .set_json(r#"{"robot": "scara", "q": [0.4, 0.6, 0.2, -0.1], "kind": "spatial", "build_step": 2}"#)
+        .unwrap();
+    h.run();
+    screen_snapshot(&mut h, "app_build_spatial");
+    h.state_mut().set_json(r#"{"robot": "planar2r", "q": [0.3, 1.2], "kind": "geometric", "build_step": 1}"#).unwrap();
+    h.run();
+    screen_snapshot(&mut h, "app_build_geometric");
+    h.state_mut()
+        .set_json(
+            r#"{"robot": "elbow", "q": [0.3, 0.6, -1.2, 0.4, 0.8, 0.2], "kind": "analytical-zyz", "build_step": 7}"#,
+        )
+        .unwrap();
+    h.run();
+    assert!(h.query_by_label_contains("det B(α) = −sin θ").is_some());
+    screen_snapshot(&mut h, "app_build_analytical");
+}
