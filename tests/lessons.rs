@@ -257,3 +257,39 @@ fn construction_steps_match_their_snapshots() {
     assert!(h.query_by_label_contains("det B(α) = −sin θ").is_some());
     screen_snapshot(&mut h, "app_build_analytical");
 }
+
+#[test]
+fn the_point_on_the_tool_is_dragged_in_the_view_and_its_velocity_is_the_points_jacobian() {
+    let mut h = harness_sized(1500.0, 950.0);
+    h.run();
+    h.state_mut().set_json(r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, -1.4, 0.2], "kind": "geometric"}"#).unwrap();
+    h.state_mut().apply_hash("point=0,0,0.08&show=arm,point-velocity");
+    h.run();
+    let before = h.state().state().point;
+    let at = h.state().target_on_screen().expect("the point is drawn and can be grabbed");
+    h.hover_at(at);
+    h.step();
+    h.drag_at(at);
+    h.step();
+    for k in 1..=8 {
+        h.hover_at(at + egui::vec2(6.0 * k as f32, -3.0 * k as f32));
+        h.step();
+    }
+    h.drop_at(at + egui::vec2(48.0, -24.0));
+    h.step();
+    let after = h.state().state().point;
+    let moved = nalgebra::Vector3::from(after) - nalgebra::Vector3::from(before);
+    assert!(moved.norm() > 0.005, "the drag moved the point by {} m", moved.norm());
+    assert_eq!(
+        h.state().state().q,
+        [0.3, -1.2, 1.4, -1.6, -1.4, 0.2],
+        "dragging the point does not orbit or move the arm"
+    );
+    // The Jacobian shown is the one of the dragged point: v_p = J(p) q̇ for any q̇.
+    let chain = h.state().robot().chain.clone();
+    let q = h.state().state().q.clone();
+    let qdot = [0.2, -0.4, 0.5, 0.1, 0.7, -0.3];
+    let v = chain.point_velocity(&q, &qdot, &nalgebra::Vector3::from(after)).unwrap().velocity;
+    let jv = h.state().jacobian().unwrap() * nalgebra::DVector::from_column_slice(&qdot);
+    assert!((v - jv.fixed_rows::<3>(0)).norm() < 1e-14);
+}

@@ -4,10 +4,11 @@
 //! origin to the tool origin `p`).
 
 use eframe::egui;
-use nalgebra::{Matrix6, Vector3};
+use nalgebra::Matrix6;
 
 use super::JaclabApp;
-use crate::kinematics::se3::{adjoint, skew};
+use crate::kinematics::construction::twist_text;
+use crate::kinematics::conventions::kind_maps;
 use crate::kinematics::{Chain, Jacobian, KinematicsError, Transform};
 
 /// The three Jacobians of one pose and the residuals of their relations.
@@ -29,10 +30,6 @@ pub struct Comparison {
     pub shift_residual: f64,
 }
 
-fn max_abs(m: &Jacobian) -> f64 {
-    m.iter().fold(0.0f64, |a, x| a.max(x.abs()))
-}
-
 impl Comparison {
     /// Computes all three Jacobians independently (PoE for Jˢ and Jᵇ, Spong's cross products
     /// for J), so the residuals test the identities rather than restate them.
@@ -41,12 +38,9 @@ impl Comparison {
         let body = chain.body_jacobian(q)?;
         let geometric = chain.geometric_jacobian(q)?;
         let base_from_tool = chain.base_from_tool(q)?;
-        let adjoint = adjoint(&base_from_tool);
-        let adjoint_residual = max_abs(&(&spatial - adjoint * &body));
-        let mut shift = Matrix6::identity();
-        let p: Vector3<f64> = base_from_tool.translation.vector;
-        shift.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&p)));
-        let shift_residual = max_abs(&(&geometric - shift * &spatial));
+        // [Jˢ = Ad(g) Jᵇ, J = diag(R, R) Jᵇ, J = [I −[p]×; 0 I] Jˢ]
+        let maps = kind_maps(&base_from_tool, &spatial, &body, &geometric);
+        let (adjoint, adjoint_residual, shift_residual) = (maps[0].matrix, maps[0].residual, maps[2].residual);
         Ok(Self { spatial, body, geometric, base_from_tool, adjoint, adjoint_residual, shift_residual })
     }
 }
@@ -157,6 +151,31 @@ impl JaclabApp {
                 });
             }
             ui.separator();
+            ui.checkbox(&mut self.state.show.frame_twists, "draw the twist of q̇ in both frames")
+                .on_hover_text("Vˢ at the base origin, Vᵇ at the tool, and their common screw axis, in the view");
+            match self.robot.chain.tool_velocity(&self.state.q, &self.state.qdot) {
+                Ok(t) if t.spatial.iter().any(|x| *x != 0.0) => {
+                    ui.label(math(
+                        ui,
+                        &[("V", false), ("s", true), (&format!(" = Jˢ q̇ = {}", twist_text(&t.spatial)), false)],
+                    ));
+                    ui.label(math(
+                        ui,
+                        &[("V", false), ("b", true), (&format!(" = Jᵇ q̇ = {}", twist_text(&t.body)), false)],
+                    ));
+                    ui.label(math(
+                        ui,
+                        &[("Ad(g) V", false), ("b", true), (&format!(" = {}", twist_text(&t.body_in_base)), false)],
+                    ));
+                    ui.label("one motion: the same screw, its coordinates in two frames");
+                }
+                Ok(_) => {
+                    ui.label("set joint rates q̇ (Joints panel, dq/dt) to see one twist in both frames");
+                }
+                Err(e) => {
+                    ui.colored_label(ui.visuals().error_fg_color, e.to_string());
+                }
+            }
             ui.collapsing("Ad(g)", |ui| {
                 let ad = Jacobian::from_column_slice(c.adjoint.as_slice());
                 let columns: Vec<String> = rows.iter().map(|r| (*r).to_owned()).collect();
@@ -180,7 +199,7 @@ mod tests {
             assert!(c.adjoint_residual < 1e-12, "{}: {}", robot.name, c.adjoint_residual);
             assert!(c.shift_residual < 1e-12, "{}: {}", robot.name, c.shift_residual);
             assert!(
-                max_abs(&(&c.spatial - &c.geometric)) > 1e-3,
+                (&c.spatial - &c.geometric).abs().max() > 1e-3,
                 "{}: Jˢ and J differ off the base origin",
                 robot.name
             );

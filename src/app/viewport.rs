@@ -2,7 +2,8 @@
 //! renderer's own offscreen target (depth, MSAA), which egui then shows as a native texture.
 //! Dragging (one finger) orbits, right-dragging (or two fingers) pans, scrolling or pinching
 //! zooms, a double click or double tap frames the robot again; in
-//! resolved-rate target mode, dragging the target ball moves it in the view plane.
+//! resolved-rate target mode, dragging the target ball moves it in the view plane, and with
+//! the point-velocity overlay (no target) dragging the point moves it on the tool.
 
 use eframe::egui;
 use eframe::egui_wgpu::RenderState;
@@ -121,11 +122,30 @@ impl JaclabApp {
         if !self.drawn {
             super::web::mark("jaclab:scene-built");
         }
+        // The point of the point-velocity overlay is dragged like the target ball (when there
+        // is no target), in the view plane, and kept in tool coordinates.
+        let base_from_tool = self.robot.chain.base_from_tool(&self.state.q).ok();
+        let dragged_point = base_from_tool
+            .filter(|_| self.rate.target.is_none() && self.state.show.point_velocity)
+            .map(|g| g * Point3::from(nalgebra::Vector3::from(self.state.point)));
+        let mut point = dragged_point;
         match (scene, self.viewport.as_mut(), frame.wgpu_render_state()) {
             (Ok(scene), Some(viewport), Some(render_state)) => {
-                viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, self.rate.target.as_mut());
+                let hold = self.rate.target.is_some();
+                let draggable = match self.rate.target.as_mut() {
+                    Some(target) => Some(target),
+                    None => point.as_mut(),
+                };
+                let draggable = draggable.map(|p| (p, hold));
+                viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, draggable);
                 self.drawn = true;
                 self.after_frame_drawn();
+                if let (Some(moved), Some(before), Some(g)) = (point, dragged_point, base_from_tool)
+                    && moved != before
+                {
+                    let in_tool = g.inverse() * moved;
+                    self.state.point = [in_tool.x, in_tool.y, in_tool.z];
+                }
             }
             (Err(e), _, _) => {
                 ui.colored_label(ui.visuals().error_fg_color, e.to_string());
@@ -182,7 +202,9 @@ impl Viewport {
         }))
     }
 
-    /// Draws `scene` to fill `ui`'s available space and handles camera input.
+    /// Draws `scene` to fill `ui`'s available space and handles camera input; `target` (the
+    /// resolved-rate target, or the point on the tool) can be dragged in the view plane, and its
+    /// flag keeps the framing still while it exists (not only while it is dragged).
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
@@ -190,13 +212,18 @@ impl Viewport {
         scene: &Scene,
         library: &MeshLibrary,
         control: &mut CameraControl,
-        target: Option<&mut nalgebra::Point3<f64>>,
+        target: Option<(&mut nalgebra::Point3<f64>, bool)>,
     ) {
+        let (target, hold_framing) = match target {
+            Some((point, hold)) => (Some(point), hold),
+            None => (None, false),
+        };
         let size = ui.available_size();
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         let aspect = f64::from(rect.width().max(1.0)) / f64::from(rect.height().max(1.0));
         let drawn_target = target.as_deref().copied();
-        if drawn_target.is_none() {
+        // Target mode holds the framing all along; a dragged point only while it is dragged.
+        if drawn_target.is_none() || !(hold_framing || self.dragging_target) {
             self.held_framing = None;
         } else if self.held_framing.is_none() {
             let framed = camera_for(scene, &CameraControl { pan: (0.0, 0.0), zoom: 1.0, ..*control }, aspect, None);
