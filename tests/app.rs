@@ -11,16 +11,10 @@ use jaclab::app::JaclabApp;
 
 mod common;
 
+use common::screen::{harness_sized, screen_snapshot};
+
 fn harness() -> Harness<'static, JaclabApp> {
     harness_sized(1500.0, 950.0)
-}
-
-/// The app in a window of `width` × `height` points, its 3-D view without MSAA.
-fn harness_sized(width: f32, height: f32) -> Harness<'static, JaclabApp> {
-    Harness::builder()
-        .with_size(egui::vec2(width, height))
-        .wgpu()
-        .build_eframe(|cc| JaclabApp::with_samples(cc, 1).unwrap())
 }
 
 fn cell(h: &Harness<'_, JaclabApp>, r: usize, c: usize) -> String {
@@ -186,15 +180,6 @@ fn exports_write_the_cli_text_and_the_view_png() {
     assert!(info.width > 300 && info.height > 300, "{}×{}", info.width, info.height);
     assert!(h.query_by_label_contains("saved").is_some());
     std::fs::remove_dir_all(&dir).unwrap();
-}
-
-/// Renders the whole window and compares it with `tests/snapshots/NAME.png`.
-fn screen_snapshot(h: &mut Harness<'_, JaclabApp>, name: &str) {
-    let image = h.render().unwrap();
-    let (width, height) = (image.width(), image.height());
-    let image = jaclab::render::RenderedImage { width, height, rgba: image.into_raw(), missing_meshes: Vec::new() };
-    let dir = common::snapshot::snapshot_dir();
-    common::snapshot::check_snapshot(&dir, name, &image, common::snapshot::updating()).unwrap();
 }
 
 #[test]

@@ -12,20 +12,7 @@ use jaclab::lesson::{BUILTIN_LESSONS, Lesson};
 
 mod common;
 
-fn harness_sized(width: f32, height: f32) -> Harness<'static, JaclabApp> {
-    Harness::builder()
-        .with_size(egui::vec2(width, height))
-        .wgpu()
-        .build_eframe(|cc| JaclabApp::with_samples(cc, 1).unwrap())
-}
-
-fn screen_snapshot(h: &mut Harness<'_, JaclabApp>, name: &str) {
-    let image = h.render().unwrap();
-    let (width, height) = (image.width(), image.height());
-    let image = jaclab::render::RenderedImage { width, height, rgba: image.into_raw(), missing_meshes: Vec::new() };
-    let dir = common::snapshot::snapshot_dir();
-    common::snapshot::check_snapshot(&dir, name, &image, common::snapshot::updating()).unwrap();
-}
+use common::screen::{harness_sized, screen_snapshot};
 
 fn state(h: &Harness<'_, JaclabApp>) -> serde_json::Value {
     serde_json::from_str(&h.state().state_json()).unwrap()

@@ -56,33 +56,16 @@ fn the_row_order_switch_swaps_the_blocks_and_says_so() {
     for r in 0..6 {
         assert_eq!(wv["jacobian"][r], vw["jacobian"][(r + 3) % 6], "row {r}");
     }
-    let (_, csv, _) = run(&[
-        "jacobian",
-        "--robot",
-        "scara",
-        "--q",
-        "0,0,0,0",
-        "--kind",
-        "spatial",
-        "--format",
-        "csv",
-        "--row-order",
-        "wv",
-    ]);
+    let scara_wv = |format: &str| {
+        let args =
+            ["jacobian", "--robot", "scara", "--q", "0,0,0,0", "--kind", "spatial", "--row-order", "wv", "--format"];
+        let mut args = args.to_vec();
+        args.push(format);
+        run(&args).1
+    };
+    let csv = scara_wv("csv");
     assert!(csv.lines().nth(1).unwrap().starts_with("wx,"), "{csv}");
-    let (_, latex, _) = run(&[
-        "jacobian",
-        "--robot",
-        "scara",
-        "--q",
-        "0,0,0,0",
-        "--kind",
-        "spatial",
-        "--format",
-        "latex",
-        "--row-order",
-        "wv",
-    ]);
+    let latex = scara_wv("latex");
     assert!(latex.contains(r"% rows (\omega_x, \omega_y, \omega_z, v_x, v_y, v_z)"), "{latex}");
     let (code, _, stderr) =
         run(&["jacobian", "--robot", "scara", "--q", "0,0,0,0", "--kind", "spatial", "--row-order", "xyz"]);
