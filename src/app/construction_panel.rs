@@ -8,7 +8,7 @@ use eframe::egui;
 use super::JaclabApp;
 use crate::kinematics::DEFAULT_REPRESENTATION_TOLERANCE;
 use crate::kinematics::construction::Construction;
-use crate::kinematics::{Jacobian, KinematicsError};
+use crate::kinematics::{Jacobian, JacobianKind, KinematicsError};
 
 /// Seconds per step while playing.
 pub const PLAY_STEP_SECONDS: f64 = 1.5;
@@ -42,12 +42,30 @@ impl JaclabApp {
     /// blank), else the whole Jacobian. `filled[c]` says whether column `c` is there.
     pub fn shown_matrix(&self) -> Result<(Jacobian, Vec<bool>), KinematicsError> {
         match self.state.build_step {
-            Some(step) => Ok(self.construction()?.partial(step)),
+            Some(step) => {
+                let construction = self.construction()?;
+                if construction.refusal.is_some() && step >= construction.len() {
+                    // The B(α) step cannot be taken: no Jₐ, and the reason (the kind's error).
+                    self.jacobian()?;
+                }
+                Ok(construction.partial(step))
+            }
             None => {
                 let j = self.jacobian()?;
                 let n = j.ncols();
                 Ok((j, vec![true; n]))
             }
+        }
+    }
+
+    /// The kind of the matrix the view shows: the analytical kinds' construction shows the
+    /// geometric columns until its last step (`B(α)`).
+    pub fn shown_kind(&self) -> JacobianKind {
+        match self.state.build_step {
+            Some(step) if self.state.kind.euler_convention().is_some() && step < self.construction_steps() => {
+                JacobianKind::Geometric
+            }
+            _ => self.state.kind,
         }
     }
 

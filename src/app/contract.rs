@@ -68,9 +68,10 @@ impl JaclabApp {
 
     /// `window.jaclab.set({lesson, step, robot, urdf, base, tip, q, kind, build_step,
     /// row_order})`: any subset, applied in that order (a lesson's step first, so the other keys
-    /// change what the step shows). Everything is checked before anything changes: an unknown robot, URDF or link, a
-    /// wrong number of joint values or an unknown kind is a readable error and leaves what is
-    /// shown as it was. A new `robot` starts a fresh view; a new `urdf`, `base` or `tip` keeps
+    /// change what the step shows; a lesson by URL is set alone). Everything is checked before
+    /// anything changes, against what the step will show: an unknown robot, URDF or link, a
+    /// wrong number of joint values, an unknown kind or a step out of range is a readable
+    /// error and leaves what is shown as it was. A new `robot` starts a fresh view; a new `urdf`, `base` or `tip` keeps
     /// the camera and the joint values whose names match.
     pub fn set_json(&mut self, json: &str) -> Result<(), String> {
         let value: Value = serde_json::from_str(json).map_err(|e| format!("not JSON: {e}"))?;
@@ -78,38 +79,19 @@ impl JaclabApp {
         if let Some(key) = object.keys().find(|k| !SET_KEYS.contains(&k.as_str())) {
             return Err(format!("set(): unknown key '{key}' (keys: {})", SET_KEYS.join(", ")));
         }
+        let text = |key: &str| -> Result<Option<&str>, String> {
+            match object.get(key) {
+                None | Some(Value::Null) => Ok(None),
+                Some(Value::String(s)) => Ok(Some(s.as_str())),
+                Some(_) => Err(format!("set(): '{key}' must be a string")),
+            }
+        };
         let step = match object.get("step") {
             None | Some(Value::Null) => None,
             Some(v) => {
                 Some(v.as_u64().filter(|k| *k >= 1).ok_or("set(): 'step' must be a whole number from 1")? as usize)
             }
         };
-        match object.get("lesson") {
-            None | Some(Value::Null) => {
-                if let Some(step) = step {
-                    let run = self.lesson.as_ref().ok_or("set(): 'step' needs an open lesson (set 'lesson' too)")?;
-                    run.lesson.resolve(step).map_err(|e| e.to_string())?;
-                    self.go_to_step(step)?;
-                }
-            }
-            Some(Value::String(name)) => {
-                let step = step.unwrap_or(1);
-                if crate::lesson::BUILTIN_LESSONS.iter().any(|(n, _)| n == name) {
-                    // Checked before anything changes.
-                    crate::lesson::Lesson::builtin(name)
-                        .and_then(|l| l.resolve(step).map(|_| ()))
-                        .map_err(|e| e.to_string())?;
-                }
-                let before = self.error.clone();
-                self.error = None;
-                self.open_lesson(name, step);
-                if let Some(e) = self.error.take() {
-                    self.error = before;
-                    return Err(e);
-                }
-            }
-            Some(_) => return Err("set(): 'lesson' must be a string".to_owned()),
-        }
         let build_step = match object.get("build_step") {
             None => None,
             Some(Value::Null) => Some(None),
@@ -118,24 +100,46 @@ impl JaclabApp {
                     as usize,
             )),
         };
-        let row_order = match object.get("row_order") {
-            None | Some(Value::Null) => None,
-            Some(Value::String(s)) => Some(
+        let row_order = match text("row_order")? {
+            None => None,
+            Some(s) => Some(
                 crate::kinematics::conventions::RowOrder::from_name(s)
                     .ok_or_else(|| format!("set(): row_order is 'vw' or 'wv', not '{s}'"))?,
             ),
-            Some(_) => return Err("set(): 'row_order' must be 'vw' or 'wv'".to_owned()),
         };
-        let text = |key: &str| -> Result<Option<&str>, String> {
-            match object.get(key) {
-                None | Some(Value::Null) => Ok(None),
-                Some(Value::String(s)) => Ok(Some(s.as_str())),
-                Some(_) => Err(format!("set(): '{key}' must be a string")),
+        let kind = match text("kind")? {
+            Some(kind) => Some(JacobianKind::from_name(kind).ok_or_else(|| format!("unknown kind '{kind}'"))?),
+            None => None,
+        };
+        // The lesson step asked for, resolved (not shown) so the other keys are checked against
+        // what it will show.
+        let lesson = text("lesson")?;
+        let by_url = lesson.filter(|name| !crate::lesson::BUILTIN_LESSONS.iter().any(|(n, _)| n == name));
+        if by_url.is_some() && object.keys().any(|k| k != "lesson" && k != "step") {
+            return Err(
+                "set(): a lesson by URL is set alone ({lesson, step}); set the rest once lesson() shows it".to_owned()
+            );
+        }
+        let target = match (lesson, step) {
+            (Some(name), _) if by_url.is_none() => Some(
+                crate::lesson::Lesson::builtin(name)
+                    .and_then(|l| l.resolve(step.unwrap_or(1)))
+                    .map_err(|e| e.to_string())?,
+            ),
+            (None, Some(step)) => {
+                let run = self.lesson.as_ref().ok_or("set(): 'step' needs an open lesson (set 'lesson' too)")?;
+                Some(run.lesson.resolve(step).map_err(|e| e.to_string())?)
             }
+            _ => None,
+        };
+        let target_chain = match &target {
+            Some(t) => Some(t.chain().map_err(|e| e.to_string())?),
+            None => None,
         };
         let mut prepared: Option<(Prepared, bool)> = None;
+        let shown_robot = target.as_ref().map_or(self.state.robot.as_str(), |t| t.robot.name);
         if let Some(robot) = text("robot")?
-            && robot != self.state.robot
+            && robot != shown_robot
         {
             let fresh = Self::prepare_robot(robot).map_err(|e| format!("could not load '{robot}': {e}"))?;
             prepared = Some((fresh, true));
@@ -144,6 +148,9 @@ impl JaclabApp {
         if urdf.is_some() || base.is_some() || tip.is_some() {
             let (label, source) = match &prepared {
                 Some((p, _)) => (p.label.clone(), &p.source),
+                None if target.is_some() => {
+                    return Err(format!("'{shown_robot}' is not a URDF robot: it has no URDF, base or tip to pick"));
+                }
                 None => (self.state.robot.clone(), &self.source),
             };
             let Some(current) = source.urdf() else {
@@ -153,19 +160,41 @@ impl JaclabApp {
             let fresh = prepared.as_ref().is_some_and(|(_, fresh)| *fresh);
             prepared = Some((Prepared { label, source: RobotSource::Urdf(Box::new(picked)), robot }, fresh));
         }
+        // The chain the rest applies to: the new robot, else the step's, else the one shown.
+        let chain = match (&prepared, &target_chain) {
+            (Some((p, _)), _) => &p.robot.chain,
+            (None, Some(chain)) => chain,
+            (None, None) => &self.robot.chain,
+        };
         let q = match object.get("q") {
             Some(q) => {
                 let q: Vec<f64> = serde_json::from_value(q.clone()).map_err(|e| format!("q: {e}"))?;
-                let chain = prepared.as_ref().map_or(&self.robot.chain, |(p, _)| &p.robot.chain);
                 chain.check_q(&q).map_err(|e| e.to_string())?;
                 Some(q)
             }
             None => None,
         };
-        let kind = match text("kind")? {
-            Some(kind) => Some(JacobianKind::from_name(kind).ok_or_else(|| format!("unknown kind '{kind}'"))?),
-            None => None,
-        };
+        let final_kind = kind.or(target.as_ref().map(|t| t.kind)).unwrap_or(self.state.kind);
+        let steps = chain.joints().len() + usize::from(final_kind.euler_convention().is_some());
+        if let Some(Some(k)) = build_step
+            && k > steps
+        {
+            return Err(format!(
+                "set(): the {} Jacobian of this robot is built in steps 1 to {steps}",
+                final_kind.name()
+            ));
+        }
+        // Everything is checked: apply.
+        if let Some(name) = lesson {
+            let before = self.error.take();
+            self.open_lesson(name, step.unwrap_or(1));
+            if let Some(e) = self.error.take() {
+                self.error = before;
+                return Err(e);
+            }
+        } else if let Some(step) = step {
+            self.go_to_step(step)?;
+        }
         match prepared {
             Some((p, true)) => self.adopt(p),
             Some((p, false)) => self.adopt_in_place(p),
@@ -181,16 +210,12 @@ impl JaclabApp {
             self.state.row_order = order;
         }
         if let Some(build) = build_step {
-            if let Some(k) = build
-                && k > self.construction_steps()
-            {
-                return Err(format!(
-                    "set(): the {} Jacobian of this robot is built in steps 1 to {}",
-                    self.state.kind.name(),
-                    self.construction_steps()
-                ));
-            }
             self.state.build_step = build;
+        }
+        // A new robot or kind may have fewer construction steps than the one shown.
+        let steps = self.construction_steps();
+        if let Some(k) = self.state.build_step.filter(|k| *k > steps) {
+            self.state.build_step = Some(k.min(steps));
         }
         if let Some(ctx) = &self.ctx {
             ctx.request_repaint();

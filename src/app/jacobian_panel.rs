@@ -50,18 +50,35 @@ impl JaclabApp {
             ui.radio_value(&mut self.state.row_order, RowOrder::AngularFirst, "[ω; v]")
                 .on_hover_text("angular first: Modern Robotics, MATLAB (display and exports)");
         });
-        ui.label(match (self.state.kind, self.state.row_order) {
-            (JacobianKind::AnalyticalZyz, _) => "rows: rates of (x, y, z, φ, θ, ψ); R = Rz(φ)Ry(θ)Rz(ψ)",
-            (JacobianKind::AnalyticalRpy, _) => {
-                "rows: rates of (x, y, z, roll, pitch, yaw); R = Rz(yaw)Ry(pitch)Rx(roll)"
-            }
-            (_, RowOrder::LinearFirst) => "rows [v; ω], linear first",
-            (_, RowOrder::AngularFirst) => "rows [ω; v], angular first (as Modern Robotics writes them)",
-        });
+        ui.label(self.rows_caption());
         ui.checkbox(&mut self.compare, "side by side: spatial, body and geometric, with Ad(g)");
         self.construction_panel(ui);
         self.matrix_view(ui);
         self.conventions_panel(ui);
+    }
+
+    /// What the rows of the matrix shown are, in the order shown.
+    pub(super) fn rows_caption(&self) -> &'static str {
+        match (self.shown_kind(), self.state.row_order) {
+            (JacobianKind::AnalyticalZyz, RowOrder::LinearFirst) => {
+                "rows: rates of (x, y, z, φ, θ, ψ); R = Rz(φ)Ry(θ)Rz(ψ)"
+            }
+            (JacobianKind::AnalyticalZyz, RowOrder::AngularFirst) => {
+                "rows: rates of (φ, θ, ψ, x, y, z); R = Rz(φ)Ry(θ)Rz(ψ)"
+            }
+            (JacobianKind::AnalyticalRpy, RowOrder::LinearFirst) => {
+                "rows: rates of (x, y, z, roll, pitch, yaw); R = Rz(yaw)Ry(pitch)Rx(roll)"
+            }
+            (JacobianKind::AnalyticalRpy, RowOrder::AngularFirst) => {
+                "rows: rates of (roll, pitch, yaw, x, y, z); R = Rz(yaw)Ry(pitch)Rx(roll)"
+            }
+            (kind, order) if kind != self.state.kind => match order {
+                RowOrder::LinearFirst => "rows [v; ω]: the geometric columns so far; the last step turns ω into α̇",
+                RowOrder::AngularFirst => "rows [ω; v]: the geometric columns so far; the last step turns ω into α̇",
+            },
+            (_, RowOrder::LinearFirst) => "rows [v; ω], linear first",
+            (_, RowOrder::AngularFirst) => "rows [ω; v], angular first (as Modern Robotics writes them)",
+        }
     }
 
     /// The matrix shown (construction mode: the columns built so far), with the
@@ -83,7 +100,7 @@ impl JaclabApp {
                 let j = order.apply(&j);
                 let fd = if fd_on {
                     match self.robot.chain.finite_difference_jacobian(
-                        self.state.kind,
+                        self.shown_kind(),
                         &self.state.q,
                         &self.reference(),
                         self.fd_epsilon,
@@ -98,7 +115,7 @@ impl JaclabApp {
                     None
                 };
                 let names = self.robot.chain.dof_names();
-                let labels = order.labels(self.state.kind);
+                let labels = order.labels(self.shown_kind());
                 let mut tapped = None;
                 let (lit, mut hovered) = (self.lit_column, None);
                 let mut grid = |ui: &mut egui::Ui| {
@@ -180,12 +197,17 @@ impl JaclabApp {
         if !self.state.show.finite_differences {
             return None;
         }
-        let j = self.jacobian().ok()?;
+        let (j, filled) = self.shown_matrix().ok()?;
         let fd = self
             .robot
             .chain
-            .finite_difference_jacobian(self.state.kind, &self.state.q, &self.reference(), self.fd_epsilon)
+            .finite_difference_jacobian(self.shown_kind(), &self.state.q, &self.reference(), self.fd_epsilon)
             .ok()?;
-        Some((j - fd).abs().max())
+        let gaps = filled
+            .iter()
+            .enumerate()
+            .filter(|(_, built)| **built)
+            .map(|(c, _)| (j.column(c) - fd.column(c)).abs().max());
+        Some(gaps.fold(0.0, f64::max))
     }
 }

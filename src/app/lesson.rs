@@ -35,6 +35,8 @@ pub(super) struct PendingLesson {
     pub as_given: String,
     /// The step to open at.
     pub step: usize,
+    /// More of the link, applied once the lesson has set its step.
+    pub rest: String,
 }
 
 impl JaclabApp {
@@ -82,7 +84,7 @@ impl JaclabApp {
             return Ok(());
         }
         self.fetch_requests.push(url.clone());
-        self.pending_lesson = Some(PendingLesson { url, as_given: name.to_owned(), step });
+        self.pending_lesson = Some(PendingLesson { url, as_given: name.to_owned(), step, rest: String::new() });
         Ok(())
     }
 
@@ -98,8 +100,10 @@ impl JaclabApp {
                 Lesson::parse(&pending.as_given, text).map_err(|e| e.to_string())
             })
             .and_then(|lesson| self.show_lesson(lesson, pending.step));
-        if let Err(e) = opened {
-            self.error = Some(e);
+        match opened {
+            Ok(()) if !pending.rest.is_empty() => self.apply_hash(&pending.rest),
+            Ok(()) => {}
+            Err(e) => self.error = Some(e),
         }
         true
     }
@@ -203,6 +207,7 @@ impl JaclabApp {
             kind: self.state.kind,
             reference: self.reference(),
             rows,
+            point: nalgebra::Vector3::from(self.state.point),
         }
     }
 
@@ -271,6 +276,7 @@ impl JaclabApp {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::KinematicsError;
 
     #[test]
     fn steps_set_the_state_and_back_to_the_step_restores_it() {
@@ -328,5 +334,66 @@ mod tests {
         assert_eq!(app.lesson_run().map(|r| r.step), Some(2));
         assert_eq!(app.state().q, [0.0, 0.5, 0.0, 0.1]);
         assert!(!app.lesson_fetched("http://elsewhere/x.json", &Err("HTTP 404".to_owned())));
+    }
+
+    #[test]
+    fn a_lesson_link_restores_what_the_student_changed_after_the_step() {
+        let mut app = JaclabApp::headless().unwrap();
+        let lesson = Lesson::builtin("note").unwrap();
+        let built = lesson.steps.iter().position(|s| s.build_step.is_some()).unwrap() + 1;
+        app.open_lesson("note", built);
+        assert!(app.state().build_step.is_some());
+        app.state.build_step = None;
+        app.state.q[0] += 0.25;
+        let hash = app.hash();
+        assert!(hash.contains("&build=off"), "{hash}");
+        let mut other = JaclabApp::headless().unwrap();
+        other.apply_hash(&hash);
+        assert_eq!(other.state(), app.state());
+        assert_eq!(other.lesson_run().map(|r| r.step), Some(built));
+    }
+
+    #[test]
+    fn set_checks_everything_against_the_step_before_moving() {
+        let mut app = JaclabApp::headless().unwrap();
+        app.open_lesson("note", 1);
+        let before = app.state().clone();
+        for bad in [
+            r#"{"lesson": "note", "step": 5, "row_order": "xy"}"#,
+            r#"{"step": 12, "q": [0, 0, 0, 0]}"#,
+            r#"{"step": 3, "build_step": 9}"#,
+            r#"{"lesson": "lessons/x.json", "q": [0, 0]}"#,
+            r#"{"step": 3, "tip": "tool0"}"#,
+        ] {
+            assert!(app.set_json(bad).is_err(), "{bad}");
+            assert_eq!(app.state(), &before, "{bad} changed nothing");
+            assert_eq!(app.lesson_run().map(|r| r.step), Some(1), "{bad}");
+        }
+        // The step's robot is what q is checked against (step 12 shows the planar arm).
+        let planar = Lesson::builtin("note").unwrap().resolve(12).unwrap();
+        assert_eq!(planar.robot.name, "planar2r");
+        app.set_json(r#"{"step": 12, "q": [0.1, 0.2], "build_step": 2}"#).unwrap();
+        assert_eq!((app.state().q.clone(), app.state().build_step), (vec![0.1, 0.2], Some(2)));
+    }
+
+    #[test]
+    fn the_rest_of_a_link_waits_for_its_lesson_and_a_refused_b_step_shows_no_matrix() {
+        let mut app = JaclabApp::headless().unwrap();
+        app.set_page_address("http://127.0.0.1:8000/index.html");
+        app.apply_hash("lesson=lessons/mine.json&step=2&q=0.5,0.25,0,0");
+        let _ = app.take_fetch_requests();
+        let good = br#"{"version": 1, "title": "Mine", "steps": [
+            {"title": "a", "text": "b", "robot": "scara"},
+            {"title": "c", "text": "d", "q": [0, 0.5, 0, 0.1]}]}"#;
+        assert!(app.lesson_fetched("http://127.0.0.1:8000/lessons/mine.json", &Ok(good.to_vec())));
+        assert_eq!(app.state().q, [0.5, 0.25, 0.0, 0.0], "the link's pose, applied after the step's");
+        // The planar arm keeps θ = 0 (ZYZ): the B(α) step is refused, and no matrix is shown.
+        app.set_json(r#"{"robot": "planar2r", "q": [0.3, 1.2], "kind": "analytical-zyz", "build_step": 3}"#).unwrap();
+        assert!(matches!(app.shown_matrix(), Err(KinematicsError::RepresentationSingular { .. })));
+        app.set_json(r#"{"build_step": 2}"#).unwrap();
+        let (j, filled) = app.shown_matrix().unwrap();
+        assert_eq!(filled, [true, true]);
+        assert_eq!(app.shown_kind(), crate::kinematics::JacobianKind::Geometric, "the geometric columns so far");
+        assert_eq!(j, app.robot.chain.geometric_jacobian(&[0.3, 1.2]).unwrap());
     }
 }

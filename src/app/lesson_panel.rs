@@ -87,7 +87,7 @@ impl JaclabApp {
         }
         if self.embedded() {
             ui.separator();
-            ui.label(format!("{} Jacobian, rows {}", self.state.kind.name(), self.state.row_order.symbol()));
+            ui.label(format!("{} Jacobian; {}", self.state.kind.name(), self.rows_caption()));
             self.matrix_view(ui);
         }
         if let Some(question) = &current.question {

@@ -186,8 +186,20 @@ impl JaclabApp {
         let state = self.state.to_hash();
         match &self.lesson {
             Some(run) => {
+                // The step sets these; the link says them even at their defaults, so that it
+                // restores what the student changed after the step.
+                let mut defaults = String::new();
+                if self.state.build_step.is_none() {
+                    defaults.push_str("&build=off");
+                }
+                if self.state.frame == ReferenceFrame::Base {
+                    defaults.push_str("&frame=base");
+                }
+                if self.state.point == [0.0; 3] {
+                    defaults.push_str("&point=0.0,0.0,0.0");
+                }
                 let embed = if self.embed { "&embed=1" } else { "" };
-                format!("lesson={}&step={}{embed}&{state}", encode(&run.lesson.name), run.step)
+                format!("lesson={}&step={}{embed}&{state}{defaults}", encode(&run.lesson.name), run.step)
             }
             None => state,
         }
@@ -220,13 +232,18 @@ impl JaclabApp {
             if self.error.is_some() {
                 return;
             }
+            // A lesson by URL: the rest of the link applies once the lesson has set its step.
+            if let Some(pending) = self.pending_lesson.as_mut() {
+                pending.rest = fragment.without(&["lesson", "step", "embed"]);
+                return;
+            }
         }
         if let Some(url) = fragment.get("urdf") {
             let packages = fragment.get("packages").unwrap_or_default();
             let shown =
                 self.state.robot.strip_prefix(URL_PREFIX) == Some(url.as_str()) && self.state.packages == packages;
             if !shown {
-                self.start_remote(&url, &packages, fragment.without(&["urdf", "packages"]));
+                self.start_remote(&url, &packages, fragment.without(&["urdf", "packages", "lesson", "step", "embed"]));
                 return;
             }
         } else if let Some(compact) = fragment.raw("def") {
@@ -304,6 +321,7 @@ impl JaclabApp {
         }
         if let Some(build) = fragment.get("build") {
             match build.trim().parse::<usize>() {
+                _ if build == "off" => self.state.build_step = None,
                 Ok(k) if k >= 1 && k <= self.construction_steps() => self.state.build_step = Some(k),
                 _ => problems.push("build".to_owned()),
             }

@@ -101,6 +101,7 @@ fn step_html(state: &StepState, lesson: &Lesson, image: &str) -> Result<String, 
             kind: state.kind,
             reference: state.reference(),
             rows: state.robot.task_rows,
+            point: nalgebra::Vector3::from(state.point),
         };
         let _ = writeln!(
             out,
@@ -158,7 +159,7 @@ pub(super) fn run_lesson(args: &LessonArgs) -> Result<Printed, CliError> {
         let mut request = ImageRequest { width: args.width, height: args.height, camera: None, sample_count: 4 };
         let scene = renderer.build_scene(&robot, &state.q, &options)?;
         if let Some([yaw, pitch, factor]) = state.camera {
-            let framed = HeadlessRenderer::camera_for(&scene, &ImageRequest { camera: None, ..request.clone() });
+            let framed = HeadlessRenderer::framing(&scene, &request, yaw, pitch);
             request.camera = Some((yaw, pitch, framed.distance * factor.max(1e-3)));
         }
         let image = renderer.render_scene(&scene, &request)?;

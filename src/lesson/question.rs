@@ -183,6 +183,9 @@ pub struct Live<'a> {
     pub reference: GeometricReference,
     /// The rows the singularity analysis uses.
     pub rows: RowSet,
+    /// The point attached to the tool (tool coordinates) of the point-velocity overlay,
+    /// whatever the kind shown.
+    pub point: nalgebra::Vector3<f64>,
 }
 
 /// The verdict on an answer.
@@ -368,8 +371,7 @@ impl Question {
                 Answer::Number(live.chain.base_from_tool(live.q).map_err(|e| e.to_string())?.translation.vector[k])
             }
             Compute::PointSpeed => {
-                let point = live.reference.point_in_tool;
-                let v = live.chain.point_velocity(live.q, live.qdot, &point).map_err(|e| e.to_string())?;
+                let v = live.chain.point_velocity(live.q, live.qdot, &live.point).map_err(|e| e.to_string())?;
                 Answer::Number(v.velocity.norm())
             }
             Compute::Singular => yes_no(analysis()?.singular),
@@ -537,7 +539,15 @@ mod tests {
     }
 
     fn live<'a>(chain: &'a Chain, q: &'a [f64], qdot: &'a [f64], kind: JacobianKind) -> Live<'a> {
-        Live { chain, q, qdot, kind, reference: GeometricReference::default(), rows: RowSet::All }
+        Live {
+            chain,
+            q,
+            qdot,
+            kind,
+            reference: GeometricReference::default(),
+            rows: RowSet::All,
+            point: nalgebra::Vector3::zeros(),
+        }
     }
 
     #[test]

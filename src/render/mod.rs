@@ -157,15 +157,21 @@ impl HeadlessRenderer {
         Self { gpu, renderer: None, library: MeshLibrary::default() }
     }
 
-    /// The camera a request implies for a scene.
-    pub fn camera_for(scene: &Scene, request: &ImageRequest) -> OrbitCamera {
+    /// The camera framing `scene` from `yaw` and `pitch` for an image of `request`'s size (as
+    /// the app frames it before the user zooms).
+    pub fn framing(scene: &Scene, request: &ImageRequest, yaw: f64, pitch: f64) -> OrbitCamera {
         let aspect = f64::from(request.width) / f64::from(request.height);
-        let (yaw, pitch) = request.camera.map_or((camera::DEFAULT_YAW, camera::DEFAULT_PITCH), |(y, p, _)| (y, p));
-        let mut camera = if scene.frame_points.is_empty() {
+        if scene.frame_points.is_empty() {
             OrbitCamera::framing(&scene.bounds.0, &scene.bounds.1, aspect, yaw, pitch)
         } else {
             OrbitCamera::framing_points(&scene.frame_points, aspect, yaw, pitch)
-        };
+        }
+    }
+
+    /// The camera a request implies for a scene.
+    pub fn camera_for(scene: &Scene, request: &ImageRequest) -> OrbitCamera {
+        let (yaw, pitch) = request.camera.map_or((camera::DEFAULT_YAW, camera::DEFAULT_PITCH), |(y, p, _)| (y, p));
+        let mut camera = Self::framing(scene, request, yaw, pitch);
         if let Some((_, _, distance)) = request.camera {
             camera.distance = distance;
         }
