@@ -1,8 +1,9 @@
 // Browser tests of lessons, on both backends: #lesson=note&step=K for several K (the step's
 // robot, pose and kind in state(), lesson() answering), answer() right and wrong, set({lesson,
 // step}) and set({step}), &embed=1 inside a course page's <iframe> (only the lesson and the
-// view), a teacher's lesson fetched by URL from the served site, and a malformed lesson file
-// giving a readable error while the app keeps running.
+// view), the lesson as a tab on a phone and embedded in a narrow frame, a teacher's lesson
+// fetched by URL from the served site, and a malformed lesson file giving a readable error
+// while the app keeps running.
 import fs from "node:fs";
 import path from "node:path";
 import { chromium } from "playwright-core";
@@ -98,6 +99,24 @@ async function run(browser, mode) {
   } finally {
     await context.close();
   }
+
+  // On a phone: the lesson is a tab of its own (first), and embedded in a narrow iframe the
+  // view sits above the lesson.
+  await at(browser, `${base}#lesson=note&step=4`, async (page) => {
+    const layout = await page.evaluate(() => window.jaclab.layout());
+    const shown = Object.entries(layout.panels).filter(([, r]) => r !== null).map(([n]) => n);
+    const tabs = Object.keys(layout.tabs);
+    check(layout.class === "narrow" && tabs[0] === "lesson" && tabs.length === 6 && shown.join() === "lesson"
+      && Object.values(layout.tabs).every(([, , w, h]) => w >= 32 && h >= 32),
+      `${mode}: on a phone the lesson opens as the first of six tabs (${tabs.join(", ")}), and only it is shown`);
+  }, { width: 390, height: 844 });
+  await at(browser, `${base}#lesson=note&step=4&embed=1`, async (page) => {
+    const layout = await page.evaluate(() => window.jaclab.layout());
+    const [, vy, vw, vh] = layout.view;
+    const [, ly] = layout.panels.lesson;
+    check(vw >= 399 && vh >= 0.4 * 600 && ly >= vy + vh - 1,
+      `${mode}: embedded 400 px wide, the view is on top (${Math.round(vw)}×${Math.round(vh)}) and the lesson below it (y ${Math.round(ly)})`);
+  }, { width: 400, height: 600 });
 
   // A teacher's own lesson by URL, and a malformed one.
   await at(browser, `${base}#lesson=lessons/scara-columns.json&step=2`, async (page) => {
