@@ -51,6 +51,17 @@ fn a_singular_preset_shows_the_warning_and_the_pattern() {
 }
 
 #[test]
+fn a_pattern_on_a_redundant_arm_that_keeps_its_rank_is_not_called_singular() {
+    let mut h = harness();
+    // Panda with q2 = q3 = 0: axes 1 and 3 are collinear, and the other five joints keep rank 6.
+    h.state_mut().set_json(r#"{"robot": "panda", "q": [0, 0, 0, -1.5, 0, 1.571, 0.785]}"#).unwrap();
+    h.run();
+    assert!(h.query_by_label_contains("rank 6 of 6: regular").is_some());
+    let line = "pattern collinear-revolute: q1, q3 (present, but the other joints keep the rank: not singular)";
+    assert!(h.query_by_label(line).is_some(), "the pattern is named, not as a singularity");
+}
+
+#[test]
 fn every_kind_and_overlay_draws_and_representation_singularities_are_named() {
     let mut h = harness();
     h.run();

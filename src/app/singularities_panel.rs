@@ -44,7 +44,13 @@ impl JaclabApp {
         });
         for p in &a.patterns {
             let joints: Vec<&str> = p.joints.iter().map(|&j| self.robot.chain.joints()[j].name.as_str()).collect();
-            ui.colored_label(ui.visuals().warn_fg_color, format!("pattern {}: {}", p.kind.name(), joints.join(", ")));
+            let text = format!("pattern {}: {}", p.kind.name(), joints.join(", "));
+            if a.singular {
+                ui.colored_label(ui.visuals().warn_fg_color, text);
+            } else {
+                // A redundant chain (more joints than rows) can hold the pattern and keep its rank.
+                ui.label(format!("{text} (present, but the other joints keep the rank: not singular)"));
+            }
         }
         if let Some(w) = a.wrist {
             ui.label(format!("spherical wrist: det J₁₁ (arm) {:.3e}, det J₂₂ (wrist) {:.3e}", w.det_j11, w.det_j22));
