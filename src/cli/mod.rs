@@ -1,8 +1,10 @@
-//! The `jaclab` command line: `robots`, `jacobian`, `analyze`, `render`, `lesson`, `gui`.
+//! The `jaclab` command line: `robots`, `jacobian`, `analyze`, `snap`, `nullspace`, `render`, `lesson`,
+//! `gui`.
 //!
 //! Every subcommand builds its whole output before printing, so bad input prints one line on
 //! stderr, nothing on stdout, and exits with status 1.
 
+mod explore;
 mod lesson;
 mod parse;
 mod render;
@@ -77,6 +79,24 @@ pub enum CliError {
         /// The kind.
         kind: &'static str,
     },
+    /// An option outside what it accepts.
+    #[error("{what} must be {allowed}, got {value}")]
+    OutOfRange {
+        /// The option.
+        what: &'static str,
+        /// What it accepts.
+        allowed: &'static str,
+        /// What was given.
+        value: String,
+    },
+    /// `snap` found no singular pose.
+    #[error(
+        "no singular pose of the {rows} rows within the joint limits (the Jacobian keeps its rank everywhere searched)"
+    )]
+    NoSingularity {
+        /// The rows.
+        rows: &'static str,
+    },
     /// A lesson could not be read or rendered.
     #[error(transparent)]
     Lesson(#[from] crate::lesson::LessonError),
@@ -120,6 +140,10 @@ enum Command {
     Jacobian(JacobianArgs),
     /// Singularity analysis of the geometric Jacobian at a configuration.
     Analyze(AnalyzeArgs),
+    /// The nearest singular pose in joint space, within the joint limits.
+    Snap(explore::SnapArgs),
+    /// Self-motion: the joints move along the null space while the tool stays put.
+    Nullspace(explore::NullspaceArgs),
     /// Render the robot to a PNG (headless GPU).
     Render(render::RenderArgs),
     /// Render every step of a lesson to DIR/step-NN.png plus DIR/index.html (an offline
@@ -383,6 +407,8 @@ fn run(cli: &Cli) -> Result<Printed, CliError> {
         }),
         Command::Jacobian(args) => run_jacobian(args),
         Command::Analyze(args) => run_analyze(args),
+        Command::Snap(args) => explore::run_snap(args),
+        Command::Nullspace(args) => explore::run_nullspace(args),
         Command::Render(args) => render::run_render(args),
         Command::Lesson(args) => lesson::run_lesson(args),
     }

@@ -19,7 +19,9 @@ pub mod jacobian;
 pub mod jacobian_matrix;
 pub mod resolved_rate;
 pub mod se3;
+pub mod self_motion;
 pub mod singularity;
+pub mod snap;
 pub mod svd;
 pub mod velocity;
 
@@ -168,5 +170,17 @@ pub enum KinematicsError {
     NonFiniteInput {
         /// Which argument.
         what: &'static str,
+    },
+    /// Self-motion asked of a chain without a null space at the pose.
+    #[error(
+        "no null space: the Jacobian's rows [{rows}] have rank {rank} with {dof} joints here, so no joint can move without moving the tool (hold fewer rows, e.g. --rows linear, or take a redundant arm such as the panda)"
+    )]
+    NoNullSpace {
+        /// The rows held (labels, comma separated).
+        rows: String,
+        /// Degrees of freedom.
+        dof: usize,
+        /// The rank there.
+        rank: usize,
     },
 }

@@ -1,0 +1,289 @@
+//! The nearest singular pose in joint space: from `Q`, the `q` within the joint limits with
+//! `σ_min(J(q)) ≤ tol` (geometric `J`, the rows asked for) that minimises `|q − Q|` (radians and
+//! metres, Euclidean).
+//!
+//! Candidates: every single-joint move that reaches a singular pose (a scan of `σ_min` along
+//! each joint, refined by golden-section search), and minimum-norm Newton projections
+//! `q ← Q − ∇σ (σ + ∇σ·(Q − q)) / |∇σ|²` onto the linearised singular set, started from `Q`, from
+//! each single-joint candidate and from seeded perturbations of `Q`. A projection that
+//! converges satisfies the optimality condition (`q − Q` parallel to `∇σ`). The gradient is
+//! `∂σ/∂q_k = u_minᵀ (∂J/∂q_k) v_min` with `∂J/∂q_k` by central differences of the closed-form
+//! Jacobian. The nearest candidate wins, so no single-joint singular move is nearer.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::KinematicsError;
+use super::chain::Chain;
+use super::singularity::RowSet;
+
+/// Options of [`Chain::nearest_singularity`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SnapOptions {
+    /// Rows of the geometric Jacobian.
+    pub rows: RowSet,
+    /// A pose is singular where `σ_min ≤ tolerance`.
+    pub tolerance: f64,
+    /// Seeded random starts besides the deterministic ones.
+    pub random_starts: usize,
+}
+
+impl Default for SnapOptions {
+    fn default() -> Self {
+        Self { rows: RowSet::All, tolerance: super::DEFAULT_RANK_TOLERANCE, random_starts: 6 }
+    }
+}
+
+/// The nearest singular pose found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snap {
+    /// The singular pose.
+    pub q: Vec<f64>,
+    /// `|q − Q|`.
+    pub distance: f64,
+    /// Newton iterations spent on the winning candidate.
+    pub iterations: usize,
+    /// `σ_min` there.
+    pub sigma_min: f64,
+}
+
+/// The rows of the geometric Jacobian asked for, as a dense matrix.
+pub fn task_jacobian(chain: &Chain, q: &[f64], rows: RowSet) -> Result<DMatrix<f64>, KinematicsError> {
+    let j = chain.geometric_jacobian(q)?;
+    let (start, count) = rows.range();
+    Ok(DMatrix::from_fn(count, j.ncols(), |r, c| j[(start + r, c)]))
+}
+
+/// `σ_min` of the task Jacobian (the min(m, n)-th singular value) with its singular vectors.
+fn smallest(j: &DMatrix<f64>) -> (f64, DVector<f64>, DVector<f64>) {
+    let (m, n) = j.shape();
+    let k = m.min(n);
+    let svd = j.clone().svd(true, true);
+    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
+        return (0.0, DVector::zeros(m), DVector::zeros(n));
+    };
+    let mut best = 0;
+    for i in 0..k {
+        if svd.singular_values[i] < svd.singular_values[best] {
+            best = i;
+        }
+    }
+    (svd.singular_values[best], u.column(best).into_owned(), v_t.row(best).transpose())
+}
+
+struct Limits {
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl Limits {
+    fn of(chain: &Chain, q0: &[f64]) -> Self {
+        let (mut lower, mut upper) = (Vec::new(), Vec::new());
+        for (dof, q) in chain.dofs().iter().zip(q0) {
+            let (lo, hi) = match dof.limits {
+                Some(l) => (l.lower, l.upper),
+                None => match dof.kind {
+                    super::JointKind::Revolute => (q - std::f64::consts::PI, q + std::f64::consts::PI),
+                    super::JointKind::Prismatic => (q - 1.0, q + 1.0),
+                },
+            };
+            lower.push(lo);
+            upper.push(hi);
+        }
+        Self { lower, upper }
+    }
+
+    fn contains(&self, q: &[f64]) -> bool {
+        q.iter().zip(self.lower.iter().zip(&self.upper)).all(|(x, (lo, hi))| *x >= lo - 1e-12 && *x <= hi + 1e-12)
+    }
+
+    fn clamp(&self, q: &mut [f64]) {
+        for (x, (lo, hi)) in q.iter_mut().zip(self.lower.iter().zip(&self.upper)) {
+            *x = x.clamp(*lo, *hi);
+        }
+    }
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+}
+
+/// `σ_min` and its gradient at `q`.
+fn sigma_and_gradient(chain: &Chain, q: &[f64], rows: RowSet) -> Result<(f64, DVector<f64>), KinematicsError> {
+    let j = task_jacobian(chain, q, rows)?;
+    let (sigma, u, v) = smallest(&j);
+    let h = 1e-7;
+    let mut gradient = DVector::zeros(q.len());
+    let mut moved = q.to_vec();
+    for k in 0..q.len() {
+        moved[k] = q[k] + h;
+        let plus = task_jacobian(chain, &moved, rows)?;
+        moved[k] = q[k] - h;
+        let minus = task_jacobian(chain, &moved, rows)?;
+        moved[k] = q[k];
+        let dj = (plus - minus) / (2.0 * h);
+        gradient[k] = (u.transpose() * dj * &v)[(0, 0)];
+    }
+    Ok((sigma, gradient))
+}
+
+/// The smallest `σ_min` along joint `k` from `q0` within `[lo, hi]`: the sample minima refined
+/// by golden-section search; returns the singular ones.
+fn single_joint_candidates(
+    chain: &Chain,
+    q0: &[f64],
+    k: usize,
+    (lo, hi): (f64, f64),
+    options: &SnapOptions,
+) -> Result<Vec<Vec<f64>>, KinematicsError> {
+    let sigma_at = |t: f64| -> Result<f64, KinematicsError> {
+        let mut q = q0.to_vec();
+        q[k] = t;
+        Ok(smallest(&task_jacobian(chain, &q, options.rows)?).0)
+    };
+    let samples = 121;
+    let ts: Vec<f64> = (0..samples).map(|i| lo + (hi - lo) * i as f64 / (samples - 1) as f64).collect();
+    let values: Vec<f64> = ts.iter().map(|t| sigma_at(*t)).collect::<Result<_, _>>()?;
+    let mut out = Vec::new();
+    for i in 0..samples {
+        let left = if i == 0 { f64::INFINITY } else { values[i - 1] };
+        let right = if i + 1 == samples { f64::INFINITY } else { values[i + 1] };
+        if values[i] > left || values[i] > right {
+            continue;
+        }
+        // Golden-section search on [t_{i−1}, t_{i+1}].
+        let (mut a, mut b) = (ts[i.saturating_sub(1)], ts[(i + 1).min(samples - 1)]);
+        let ratio = (5f64.sqrt() - 1.0) / 2.0;
+        let (mut c, mut d) = (b - ratio * (b - a), a + ratio * (b - a));
+        let (mut fc, mut fd) = (sigma_at(c)?, sigma_at(d)?);
+        for _ in 0..90 {
+            if (b - a).abs() < 1e-14 {
+                break;
+            }
+            if fc < fd {
+                b = d;
+                d = c;
+                fd = fc;
+                c = b - ratio * (b - a);
+                fc = sigma_at(c)?;
+            } else {
+                a = c;
+                c = d;
+                fc = fd;
+                d = a + ratio * (b - a);
+                fd = sigma_at(d)?;
+            }
+        }
+        let t = if fc < fd { c } else { d };
+        if sigma_at(t)? <= options.tolerance {
+            let mut q = q0.to_vec();
+            q[k] = t;
+            out.push(q);
+        }
+    }
+    Ok(out)
+}
+
+/// Newton projections from `start` towards the point of the singular set nearest `target`.
+fn project(
+    chain: &Chain,
+    target: &[f64],
+    start: &[f64],
+    limits: &Limits,
+    options: &SnapOptions,
+) -> Result<Option<(Vec<f64>, usize, f64)>, KinematicsError> {
+    let mut q = start.to_vec();
+    for iteration in 1..=100 {
+        let (sigma, g) = sigma_and_gradient(chain, &q, options.rows)?;
+        let g2 = g.norm_squared();
+        if g2.is_nan() || g2 <= 1e-24 {
+            return Ok((sigma <= options.tolerance).then(|| (q.clone(), iteration, sigma)));
+        }
+        let offset: f64 = target.iter().zip(&q).zip(g.iter()).map(|((t, x), gk)| gk * (t - x)).sum();
+        let scale = (sigma + offset) / g2;
+        let mut next: Vec<f64> = target.iter().zip(g.iter()).map(|(t, gk)| t - gk * scale).collect();
+        // At most half a radian (or half a metre) per step.
+        let step = distance(&next, &q);
+        if step > 0.5 {
+            for (x, n) in next.iter_mut().zip(&q) {
+                *x = n + (*x - n) * 0.5 / step;
+            }
+        }
+        limits.clamp(&mut next);
+        let moved = distance(&next, &q);
+        q = next;
+        if moved < 1e-12 {
+            let sigma = smallest(&task_jacobian(chain, &q, options.rows)?).0;
+            return Ok((sigma <= options.tolerance).then(|| (q.clone(), iteration, sigma)));
+        }
+    }
+    let sigma = smallest(&task_jacobian(chain, &q, options.rows)?).0;
+    Ok((sigma <= options.tolerance).then_some((q, 100, sigma)))
+}
+
+impl Chain {
+    /// The nearest singular pose to `q0` within the joint limits (see the module
+    /// documentation), or `None` where none was found (a Cartesian robot has none).
+    pub fn nearest_singularity(&self, q0: &[f64], options: &SnapOptions) -> Result<Option<Snap>, KinematicsError> {
+        self.check_q(q0)?;
+        if !(options.tolerance.is_finite() && options.tolerance >= 0.0) {
+            return Err(KinematicsError::BadTolerance { what: "the rank tolerance", value: options.tolerance });
+        }
+        let limits = Limits::of(self, q0);
+        let mut candidates: Vec<(Vec<f64>, usize, f64)> = Vec::new();
+        let sigma0 = smallest(&task_jacobian(self, q0, options.rows)?).0;
+        if sigma0 <= options.tolerance && limits.contains(q0) {
+            return Ok(Some(Snap { q: q0.to_vec(), distance: 0.0, iterations: 0, sigma_min: sigma0 }));
+        }
+        let mut starts: Vec<Vec<f64>> = vec![q0.to_vec()];
+        for k in 0..self.dof_count() {
+            for q in single_joint_candidates(self, q0, k, (limits.lower[k], limits.upper[k]), options)? {
+                let sigma = smallest(&task_jacobian(self, &q, options.rows)?).0;
+                candidates.push((q.clone(), 0, sigma));
+                starts.push(q);
+            }
+        }
+        // Seeded perturbations (xorshift), reproducible.
+        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..options.random_starts {
+            let start: Vec<f64> = q0
+                .iter()
+                .map(|x| {
+                    state ^= state << 13;
+                    state ^= state >> 7;
+                    state ^= state << 17;
+                    x + ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 1.0
+                })
+                .collect();
+            starts.push(start);
+        }
+        for start in &starts {
+            if let Some(found) = project(self, q0, start, &limits, options)? {
+                candidates.push(found);
+            }
+        }
+        let best = candidates
+            .into_iter()
+            .filter(|(q, _, _)| limits.contains(q))
+            .min_by(|a, b| distance(&a.0, q0).total_cmp(&distance(&b.0, q0)));
+        Ok(best.map(|(q, iterations, sigma_min)| Snap { distance: distance(&q, q0), q, iterations, sigma_min }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robots::builtin;
+
+    #[test]
+    fn the_puma_snaps_to_its_wrist_and_the_planar_arm_stretches() {
+        let puma = builtin::find("puma560").unwrap().chain(&[]).unwrap();
+        let q = [0.0, 0.5, -0.3, 0.2, 0.1, 0.1];
+        let snap = puma.nearest_singularity(&q, &SnapOptions::default()).unwrap().unwrap();
+        assert!(snap.sigma_min <= 1e-9, "{}", snap.sigma_min);
+        assert!(snap.distance <= 0.1 + 1e-9, "q5 → 0 is 0.1 away; found {}", snap.distance);
+        let planar = builtin::find("planar2r").unwrap().chain(&[]).unwrap();
+        let options = SnapOptions { rows: RowSet::Linear, ..Default::default() };
+        let snap = planar.nearest_singularity(&[0.3, 0.2], &options).unwrap().unwrap();
+        assert!((snap.q[1]).abs() < 1e-9 && (snap.distance - 0.2).abs() < 1e-9, "{snap:?}");
+    }
+}
