@@ -153,6 +153,34 @@ fn nullspace_keeps_the_tool_still_and_stops_where_it_must() {
     let (code, stdout, stderr) = run(&["nullspace", "--robot", "ur5", "--q", "0.3,-1.2,1.4,-1.6,-1.4,0.2"]);
     assert_eq!((code, stdout.as_str()), (1, ""));
     assert!(stderr.contains("no null space") && stderr.lines().count() == 1, "{stderr}");
-    let (code, _, stderr) = run(&["nullspace", "--robot", "panda", "--q", q, "--direction", "2"]);
+    for bad in [["--direction", "2"], ["--step", "0"], ["--step", "5"], ["--step", "nan"]] {
+        let mut args = vec!["nullspace", "--robot", "panda", "--q", q];
+        args.extend(bad);
+        let (code, stdout, stderr) = run(&args);
+        assert_eq!((code, stdout.as_str()), (1, ""), "{bad:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    }
+    // Rows that are always rank-deficient (a SCARA's orientation) still walk.
+    let angular =
+        json(&["nullspace", "--robot", "scara", "--q", "0.4,0.6,0.2,-0.1", "--rows", "angular", "--steps", "20"]);
+    assert!(angular["stopped"].is_null(), "{}", angular["stopped"]);
+    assert!(angular["tool_drift"]["orientation"].as_f64().unwrap() <= 1e-9);
+}
+
+#[test]
+fn snap_on_wide_and_tall_jacobians_finds_singular_poses_and_refuses_a_zero_tolerance() {
+    // Redundant (6 × 7), linear rows of a 6-joint arm (3 × 6) and a tall one (6 × 4).
+    for (robot, q, rows) in [
+        ("panda", "0,-0.785,0,-2.356,0,1.571,0.785", "all"),
+        ("ur5", "0.3,-1.2,1.4,-1.6,-1.4,0.2", "linear"),
+        ("scara", "0.4,0.6,0.2,-0.1", "all"),
+    ] {
+        let v = json(&["snap", "--robot", robot, "--q", q, "--rows", rows, "--format", "json"]);
+        let sigma = *numbers(&v["singular_values"]).last().unwrap();
+        assert!(sigma <= 1e-9, "{robot} {rows}: σ_min {sigma}");
+        assert!(v["distance"].as_f64().unwrap() > 0.0);
+    }
+    let (code, _, stderr) = run(&["snap", "--robot", "ur5", "--q", "0,0,0,0,0,0", "--tol", "0"]);
     assert_eq!(code, 1, "{stderr}");
+    assert!(stderr.contains("positive"), "{stderr}");
 }

@@ -5,7 +5,9 @@
 //! that continues the previous step: the previous direction projected onto the new null
 //! space), then corrects the drift by Gauss–Newton on the task error
 //! (`q ← q + J⁺ e`, `e = [p₀ − p; log(R₀ Rᵀ)]`) until it is below 1e-13. The walk stops at a
-//! joint limit or where the task Jacobian loses rank.
+//! joint limit, or at a singularity: where the task Jacobian loses rank, where the correction
+//! fails or jumps, or where `det [J; Nᵀ]` changes sign between two steps (a singularity
+//! crossed between samples).
 
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 
@@ -64,38 +66,32 @@ fn rotation_vector(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> Vector3<
     (a * b.inverse()).scaled_axis()
 }
 
-/// The null space of `j` (columns), by SVD, and the rank.
-fn null_space(j: &DMatrix<f64>, tolerance: f64) -> (DMatrix<f64>, usize) {
+/// The null space of `j` (orthonormal columns: the right singular vectors beyond the rank,
+/// from the full SVD), the rank, and the smallest of the kept singular values.
+fn null_space(j: &DMatrix<f64>, tolerance: f64) -> Result<(DMatrix<f64>, usize, f64), KinematicsError> {
     let n = j.ncols();
-    let svd = j.clone().svd(false, true);
-    let Some(v_t) = svd.v_t else { return (DMatrix::zeros(n, 0), 0) };
+    let svd = super::svd::full_svd(j)?;
     let rank = svd.singular_values.iter().filter(|s| **s > tolerance).count();
-    // Rows of Vᵀ beyond the rank (the SVD of a wide matrix has min(m, n) of them: complete
-    // the basis by projecting the standard basis out of the row space).
-    let kept: Vec<DVector<f64>> =
-        (0..v_t.nrows()).filter(|&i| svd.singular_values[i] > tolerance).map(|i| v_t.row(i).transpose()).collect();
-    let mut basis: Vec<DVector<f64>> = Vec::new();
-    for i in 0..v_t.nrows() {
-        if svd.singular_values[i] <= tolerance {
-            basis.push(v_t.row(i).transpose());
+    let weakest = if rank == 0 { 0.0 } else { svd.singular_values[rank - 1] };
+    Ok((svd.v.columns(rank, n - rank).into_owned(), rank, weakest))
+}
+
+fn distance_between(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+}
+
+/// `null`'s columns with their signs chosen to follow `previous`'s (a one-dimensional null
+/// space keeps its orientation from step to step).
+fn align(null: &DMatrix<f64>, previous: &DMatrix<f64>) -> DMatrix<f64> {
+    let mut out = null.clone();
+    if null.ncols() == previous.ncols() {
+        for c in 0..null.ncols() {
+            if null.column(c).dot(&previous.column(c)) < 0.0 {
+                out.column_mut(c).neg_mut();
+            }
         }
     }
-    for e in 0..n {
-        let mut v = DVector::from_fn(n, |k, _| if k == e { 1.0 } else { 0.0 });
-        for b in kept.iter().chain(basis.iter()) {
-            let d = b.dot(&v);
-            v -= b * d;
-        }
-        let norm = v.norm();
-        if norm > 1e-8 && basis.len() + kept.len() < n {
-            basis.push(v / norm);
-        }
-    }
-    let columns: Vec<DVector<f64>> = basis.into_iter().take(n - rank).collect();
-    if columns.is_empty() {
-        return (DMatrix::zeros(n, 0), rank);
-    }
-    (DMatrix::from_columns(&columns), rank)
+    out
 }
 
 impl Chain {
@@ -103,12 +99,12 @@ impl Chain {
     /// there is no null space at `q0` ([`KinematicsError::NoNullSpace`]).
     pub fn self_motion(&self, q0: &[f64], options: &SelfMotionOptions) -> Result<SelfMotion, KinematicsError> {
         self.check_q(q0)?;
-        if !(options.step.is_finite() && options.step > 0.0) {
-            return Err(KinematicsError::BadTolerance { what: "the step", value: options.step });
+        if !(options.step.is_finite() && options.step > 0.0 && options.step <= 1.0) {
+            return Err(KinematicsError::BadTolerance { what: "the step (at most 1)", value: options.step });
         }
         let (_, m) = options.rows.range();
         let task = |q: &[f64]| -> Result<DMatrix<f64>, KinematicsError> { task_jacobian(self, q, options.rows) };
-        let (null0, rank0) = null_space(&task(q0)?, options.tolerance);
+        let (null0, rank0, _) = null_space(&task(q0)?, options.tolerance)?;
         if null0.ncols() == 0 {
             return Err(KinematicsError::NoNullSpace {
                 rows: options.rows.labels().join(", "),
@@ -141,9 +137,21 @@ impl Chain {
         let mut previous: Option<DVector<f64>> = None;
         let (mut position_drift, mut orientation_drift, mut path_length) = (0.0f64, 0.0f64, 0.0);
         let mut stopped = None;
+        // Crossing a singularity flips the sign of det [J; Nᵀ] (square when J has full row rank).
+        let side = |j: &DMatrix<f64>, null: &DMatrix<f64>| -> Option<f64> {
+            // Only for a one-dimensional null space, whose basis the walk keeps oriented.
+            (null.ncols() == 1 && j.nrows() + 1 == j.ncols() && rank0 == m).then(|| {
+                let mut stacked = DMatrix::zeros(j.ncols(), j.ncols());
+                stacked.rows_mut(0, j.nrows()).copy_from(j);
+                stacked.rows_mut(j.nrows(), null.ncols()).copy_from(&null.transpose());
+                stacked.determinant().signum()
+            })
+        };
+        let mut previous_null = null0.clone();
+        let mut previous_side = side(&task(q0)?, &null0);
         for _ in 0..options.steps {
-            let (null, rank) = null_space(&task(&q)?, options.tolerance);
-            if rank < m.min(self.dof_count()) || null.ncols() == 0 {
+            let (null, rank, _) = null_space(&task(&q)?, options.tolerance)?;
+            if rank < rank0 || null.ncols() == 0 {
                 stopped = Some(Stop::Singular);
                 break;
             }
@@ -160,24 +168,39 @@ impl Chain {
                 }
             };
             let mut next: Vec<f64> = q.iter().zip(direction.iter()).map(|(x, d)| x + options.step * d).collect();
+            let mut converged = false;
             for _ in 0..30 {
                 let e = error(&next)?;
                 if e.norm() < 1e-13 {
+                    converged = true;
                     break;
                 }
                 let j = task(&next)?;
-                let dq = j
-                    .pseudo_inverse(1e-12)
-                    .map_err(|_| KinematicsError::NonFiniteInput { what: "the task Jacobian" })?
-                    * e;
+                let Ok(j_pinv) = j.pseudo_inverse(options.tolerance) else { break };
+                let dq = j_pinv * e;
                 for (x, d) in next.iter_mut().zip(dq.iter()) {
                     *x += d;
                 }
             }
-            if !next.iter().all(|x| x.is_finite()) {
+            // The correction failed or jumped (to another branch): a singularity is near.
+            let jump = distance_between(&next, &q) > 2.0 * options.step;
+            if !converged || jump || !next.iter().all(|x| x.is_finite()) {
                 stopped = Some(Stop::Singular);
                 break;
             }
+            let j_next = task(&next)?;
+            let (null_next, _, _) = null_space(&j_next, options.tolerance)?;
+            // Keep the basis continuous before comparing sides (flip its columns to follow).
+            let aligned = align(&null_next, &previous_null);
+            let now_side = side(&j_next, &aligned);
+            if let (Some(before), Some(now)) = (previous_side, now_side)
+                && before != now
+            {
+                stopped = Some(Stop::Singular);
+                break;
+            }
+            previous_side = now_side;
+            previous_null = aligned;
             if let Some((dof, _)) = self
                 .dofs()
                 .iter()

@@ -5,9 +5,11 @@
 //! Candidates: every single-joint move that reaches a singular pose (a scan of `σ_min` along
 //! each joint, refined by golden-section search), and minimum-norm Newton projections
 //! `q ← Q − ∇σ (σ + ∇σ·(Q − q)) / |∇σ|²` onto the linearised singular set, started from `Q`, from
-//! each single-joint candidate and from seeded perturbations of `Q`. A projection that
-//! converges satisfies the optimality condition (`q − Q` parallel to `∇σ`). The gradient is
-//! `∂σ/∂q_k = u_minᵀ (∂J/∂q_k) v_min` with `∂J/∂q_k` by central differences of the closed-form
+//! each single-joint candidate and from seeded perturbations of `Q`. Where the Jacobian is not
+//! square the singular set has codimension `|n − m| + 1`, and every vanishing product
+//! `uᵀ J v` is a constraint of the projection (see `deficiency`). A projection that converges
+//! satisfies the optimality condition (`q − Q` in the span of the constraints' gradients). The
+//! gradients are `u_jᵀ (∂J/∂q_k) v_j` with `∂J/∂q_k` by central differences of the closed-form
 //! Jacobian. The nearest candidate wins, so no single-joint singular move is nearer.
 
 use nalgebra::{DMatrix, DVector};
@@ -53,21 +55,34 @@ pub fn task_jacobian(chain: &Chain, q: &[f64], rows: RowSet) -> Result<DMatrix<f
     Ok(DMatrix::from_fn(count, j.ncols(), |r, c| j[(start + r, c)]))
 }
 
-/// `σ_min` of the task Jacobian (the min(m, n)-th singular value) with its singular vectors.
-fn smallest(j: &DMatrix<f64>) -> (f64, DVector<f64>, DVector<f64>) {
+/// `σ_min` of the task Jacobian (the min(m, n)-th singular value).
+fn sigma_min(j: &DMatrix<f64>) -> Result<f64, KinematicsError> {
+    if !j.iter().all(|x| x.is_finite()) {
+        return Err(KinematicsError::NonFiniteInput { what: "the Jacobian" });
+    }
+    let svd = nalgebra::SVD::try_new(j.clone(), false, false, f64::EPSILON, 0).ok_or(KinematicsError::SvdFailed)?;
+    Ok(svd.singular_values.iter().copied().fold(f64::INFINITY, f64::min))
+}
+
+/// What must vanish for the task Jacobian to lose rank: `σ_min = u_minᵀ J v_min`, and where
+/// the matrix is not square the products `u_minᵀ J v` with the right null vectors `v` (wide)
+/// or `uᵀ J v_min` with the left null vectors `u` (tall), which are zero here and must stay
+/// zero: the singular set then has codimension `|n − m| + 1`. Returns `σ_min` and the pairs.
+type Pairs = Vec<(DVector<f64>, DVector<f64>)>;
+fn deficiency(j: &DMatrix<f64>) -> Result<(f64, Pairs), KinematicsError> {
     let (m, n) = j.shape();
     let k = m.min(n);
-    let svd = j.clone().svd(true, true);
-    let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-        return (0.0, DVector::zeros(m), DVector::zeros(n));
-    };
-    let mut best = 0;
-    for i in 0..k {
-        if svd.singular_values[i] < svd.singular_values[best] {
-            best = i;
-        }
+    let svd = super::svd::full_svd(j)?;
+    let sigma = svd.singular_values[k - 1];
+    let (u_min, v_min) = (svd.u.column(k - 1).into_owned(), svd.v.column(k - 1).into_owned());
+    let mut pairs = vec![(u_min.clone(), v_min.clone())];
+    for extra in k..n {
+        pairs.push((u_min.clone(), svd.v.column(extra).into_owned()));
     }
-    (svd.singular_values[best], u.column(best).into_owned(), v_t.row(best).transpose())
+    for extra in k..m {
+        pairs.push((svd.u.column(extra).into_owned(), v_min.clone()));
+    }
+    Ok((sigma, pairs))
 }
 
 struct Limits {
@@ -107,12 +122,14 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }
 
-/// `σ_min` and its gradient at `q`.
-fn sigma_and_gradient(chain: &Chain, q: &[f64], rows: RowSet) -> Result<(f64, DVector<f64>), KinematicsError> {
+/// The constraint values `c` (`σ_min`, then zeros) and their gradients `G` (one row each) at
+/// `q`: `G_jk = u_jᵀ (∂J/∂q_k) v_j`, with `∂J/∂q_k` by central differences of the closed-form
+/// Jacobian.
+fn constraints(chain: &Chain, q: &[f64], rows: RowSet) -> Result<(DVector<f64>, DMatrix<f64>), KinematicsError> {
     let j = task_jacobian(chain, q, rows)?;
-    let (sigma, u, v) = smallest(&j);
+    let (sigma, pairs) = deficiency(&j)?;
     let h = 1e-7;
-    let mut gradient = DVector::zeros(q.len());
+    let mut g = DMatrix::zeros(pairs.len(), q.len());
     let mut moved = q.to_vec();
     for k in 0..q.len() {
         moved[k] = q[k] + h;
@@ -121,9 +138,13 @@ fn sigma_and_gradient(chain: &Chain, q: &[f64], rows: RowSet) -> Result<(f64, DV
         let minus = task_jacobian(chain, &moved, rows)?;
         moved[k] = q[k];
         let dj = (plus - minus) / (2.0 * h);
-        gradient[k] = (u.transpose() * dj * &v)[(0, 0)];
+        for (row, (u, v)) in pairs.iter().enumerate() {
+            g[(row, k)] = (u.transpose() * &dj * v)[(0, 0)];
+        }
     }
-    Ok((sigma, gradient))
+    let mut c = DVector::zeros(pairs.len());
+    c[0] = sigma;
+    Ok((c, g))
 }
 
 /// The smallest `σ_min` along joint `k` from `q0` within `[lo, hi]`: the sample minima refined
@@ -138,12 +159,17 @@ fn single_joint_candidates(
     let sigma_at = |t: f64| -> Result<f64, KinematicsError> {
         let mut q = q0.to_vec();
         q[k] = t;
-        Ok(smallest(&task_jacobian(chain, &q, options.rows)?).0)
+        sigma_min(&task_jacobian(chain, &q, options.rows)?)
     };
     let samples = 121;
     let ts: Vec<f64> = (0..samples).map(|i| lo + (hi - lo) * i as f64 / (samples - 1) as f64).collect();
     let values: Vec<f64> = ts.iter().map(|t| sigma_at(*t)).collect::<Result<_, _>>()?;
     let mut out = Vec::new();
+    // A joint that does not change σ_min (the tool on its axis) reaches no singularity.
+    let (lowest, highest) = values.iter().fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(*x), b.max(*x)));
+    if highest - lowest <= options.tolerance && lowest > options.tolerance {
+        return Ok(out);
+    }
     for i in 0..samples {
         let left = if i == 0 { f64::INFINITY } else { values[i - 1] };
         let right = if i + 1 == samples { f64::INFINITY } else { values[i + 1] };
@@ -183,7 +209,8 @@ fn single_joint_candidates(
     Ok(out)
 }
 
-/// Newton projections from `start` towards the point of the singular set nearest `target`.
+/// Minimum-norm Newton projections from `start` towards the point of the singular set nearest
+/// `target`: `q ← Q − G⁺ (c + G (Q − q))`, every constraint linearised at once.
 fn project(
     chain: &Chain,
     target: &[f64],
@@ -192,15 +219,16 @@ fn project(
     options: &SnapOptions,
 ) -> Result<Option<(Vec<f64>, usize, f64)>, KinematicsError> {
     let mut q = start.to_vec();
+    let target_v = DVector::from_column_slice(target);
     for iteration in 1..=100 {
-        let (sigma, g) = sigma_and_gradient(chain, &q, options.rows)?;
-        let g2 = g.norm_squared();
-        if g2.is_nan() || g2 <= 1e-24 {
-            return Ok((sigma <= options.tolerance).then(|| (q.clone(), iteration, sigma)));
+        let (c, g) = constraints(chain, &q, options.rows)?;
+        if !g.iter().all(|x| x.is_finite()) || g.norm() <= 1e-12 {
+            break;
         }
-        let offset: f64 = target.iter().zip(&q).zip(g.iter()).map(|((t, x), gk)| gk * (t - x)).sum();
-        let scale = (sigma + offset) / g2;
-        let mut next: Vec<f64> = target.iter().zip(g.iter()).map(|(t, gk)| t - gk * scale).collect();
+        let offset = &target_v - DVector::from_column_slice(&q);
+        let Ok(g_pinv) = g.clone().pseudo_inverse(1e-12) else { break };
+        let correction = g_pinv * (c + &g * offset);
+        let mut next: Vec<f64> = target.iter().zip(correction.iter()).map(|(t, d)| t - d).collect();
         // At most half a radian (or half a metre) per step.
         let step = distance(&next, &q);
         if step > 0.5 {
@@ -212,11 +240,11 @@ fn project(
         let moved = distance(&next, &q);
         q = next;
         if moved < 1e-12 {
-            let sigma = smallest(&task_jacobian(chain, &q, options.rows)?).0;
+            let sigma = sigma_min(&task_jacobian(chain, &q, options.rows)?)?;
             return Ok((sigma <= options.tolerance).then(|| (q.clone(), iteration, sigma)));
         }
     }
-    let sigma = smallest(&task_jacobian(chain, &q, options.rows)?).0;
+    let sigma = sigma_min(&task_jacobian(chain, &q, options.rows)?)?;
     Ok((sigma <= options.tolerance).then_some((q, 100, sigma)))
 }
 
@@ -225,19 +253,19 @@ impl Chain {
     /// documentation), or `None` where none was found (a Cartesian robot has none).
     pub fn nearest_singularity(&self, q0: &[f64], options: &SnapOptions) -> Result<Option<Snap>, KinematicsError> {
         self.check_q(q0)?;
-        if !(options.tolerance.is_finite() && options.tolerance >= 0.0) {
+        if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
             return Err(KinematicsError::BadTolerance { what: "the rank tolerance", value: options.tolerance });
         }
         let limits = Limits::of(self, q0);
         let mut candidates: Vec<(Vec<f64>, usize, f64)> = Vec::new();
-        let sigma0 = smallest(&task_jacobian(self, q0, options.rows)?).0;
+        let sigma0 = sigma_min(&task_jacobian(self, q0, options.rows)?)?;
         if sigma0 <= options.tolerance && limits.contains(q0) {
             return Ok(Some(Snap { q: q0.to_vec(), distance: 0.0, iterations: 0, sigma_min: sigma0 }));
         }
         let mut starts: Vec<Vec<f64>> = vec![q0.to_vec()];
         for k in 0..self.dof_count() {
             for q in single_joint_candidates(self, q0, k, (limits.lower[k], limits.upper[k]), options)? {
-                let sigma = smallest(&task_jacobian(self, &q, options.rows)?).0;
+                let sigma = sigma_min(&task_jacobian(self, &q, options.rows)?)?;
                 candidates.push((q.clone(), 0, sigma));
                 starts.push(q);
             }
