@@ -6,29 +6,12 @@ mod common;
 
 use std::process::Command;
 
+use common::cli::{BIN, json, ok, run};
 use common::robot;
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_jaclab");
-
 fn data(name: &str) -> String {
     format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(BIN).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
-}
-
-fn ok(args: &[&str]) -> String {
-    let (code, stdout, stderr) = run(args);
-    assert_eq!(code, 0, "{args:?}: {stderr}");
-    assert!(stderr.is_empty(), "{stderr}");
-    stdout
-}
-
-fn json(args: &[&str]) -> Value {
-    serde_json::from_str(&ok(args)).unwrap()
 }
 
 #[test]

@@ -2,22 +2,10 @@
 //! `lesson NAME --out DIR` (the slides and their offline handout).
 #![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
-use std::process::Command;
+mod common;
 
-use serde_json::Value;
-
-const BIN: &str = env!("CARGO_BIN_EXE_jaclab");
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(BIN).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8(out.stdout).unwrap(), String::from_utf8(out.stderr).unwrap())
-}
-
-fn json(args: &[&str]) -> Value {
-    let (code, stdout, stderr) = run(args);
-    assert_eq!(code, 0, "{args:?}: {stderr}");
-    serde_json::from_str(&stdout).unwrap()
-}
+use common::cli::json;
+use common::cli::run;
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("jaclab-{name}-{}", std::process::id()));

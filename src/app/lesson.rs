@@ -196,17 +196,13 @@ impl JaclabApp {
     }
 
     fn live(&self) -> Live<'_> {
-        let rows = match self.source {
-            RobotSource::Builtin(r) => r.task_rows,
-            _ => crate::kinematics::RowSet::All,
-        };
         Live {
             chain: &self.robot.chain,
             q: &self.state.q,
             qdot: &self.state.qdot,
             kind: self.state.kind,
             reference: self.reference(),
-            rows,
+            rows: self.task_rows(),
             point: nalgebra::Vector3::from(self.state.point),
         }
     }

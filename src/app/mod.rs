@@ -293,11 +293,16 @@ impl JaclabApp {
     /// The singularity analysis of the current pose, over the robot's task rows (all six, or
     /// the linear ones for a planar arm).
     pub fn analysis(&self) -> Result<SingularityAnalysis, KinematicsError> {
-        let rows = match self.source {
+        self.robot.chain.analyze(&self.state.q, &AnalysisOptions { rows: self.task_rows(), ..Default::default() })
+    }
+
+    /// The rows the singularity read-outs use: the robot's task rows (the linear ones for a
+    /// planar arm), all six for robots not built in.
+    pub fn task_rows(&self) -> crate::kinematics::RowSet {
+        match self.source {
             RobotSource::Builtin(r) => r.task_rows,
             _ => crate::kinematics::RowSet::All,
-        };
-        self.robot.chain.analyze(&self.state.q, &AnalysisOptions { rows, ..Default::default() })
+        }
     }
 }
 

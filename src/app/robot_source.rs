@@ -417,9 +417,7 @@ impl JaclabApp {
     /// Rebuilds a built-in with the parameters in the state.
     pub(super) fn rebuild_with_params(&mut self) {
         let RobotSource::Builtin(spec) = self.source else { return };
-        let overrides: Vec<(String, f64)> =
-            spec.params.iter().zip(&self.state.params).map(|(p, v)| (p.name.to_owned(), *v)).collect();
-        match spec.chain(&overrides) {
+        match spec.chain_with_values(&self.state.params) {
             Ok(chain) => {
                 self.robot = Robot::new(chain);
                 self.error = None;

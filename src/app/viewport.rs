@@ -124,10 +124,10 @@ impl JaclabApp {
         }
         // The point of the point-velocity overlay is dragged like the target ball (when there
         // is no target), in the view plane, and kept in tool coordinates.
-        let base_from_tool = self.robot.chain.base_from_tool(&self.state.q).ok();
-        let dragged_point = base_from_tool
-            .filter(|_| self.rate.target.is_none() && self.state.show.point_velocity)
-            .map(|g| g * Point3::from(nalgebra::Vector3::from(self.state.point)));
+        let base_from_tool = (self.rate.target.is_none() && self.state.show.point_velocity)
+            .then(|| self.robot.chain.base_from_tool(&self.state.q).ok())
+            .flatten();
+        let dragged_point = base_from_tool.map(|g| g * Point3::from(nalgebra::Vector3::from(self.state.point)));
         let mut point = dragged_point;
         match (scene, self.viewport.as_mut(), frame.wgpu_render_state()) {
             (Ok(scene), Some(viewport), Some(render_state)) => {

@@ -14,7 +14,7 @@ use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 use super::KinematicsError;
 use super::chain::Chain;
 use super::singularity::RowSet;
-use super::snap::task_jacobian;
+use super::snap::{distance, task_jacobian};
 
 /// Options of [`Chain::self_motion`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,10 +74,6 @@ fn null_space(j: &DMatrix<f64>, tolerance: f64) -> Result<(DMatrix<f64>, usize, 
     let rank = svd.singular_values.iter().filter(|s| **s > tolerance).count();
     let weakest = if rank == 0 { 0.0 } else { svd.singular_values[rank - 1] };
     Ok((svd.v.columns(rank, n - rank).into_owned(), rank, weakest))
-}
-
-fn distance_between(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }
 
 /// `null`'s columns with their signs chosen to follow `previous`'s (a one-dimensional null
@@ -183,7 +179,7 @@ impl Chain {
                 }
             }
             // The correction failed or jumped (to another branch): a singularity is near.
-            let jump = distance_between(&next, &q) > 2.0 * options.step;
+            let jump = distance(&next, &q) > 2.0 * options.step;
             if !converged || jump || !next.iter().all(|x| x.is_finite()) {
                 stopped = Some(Stop::Singular);
                 break;

@@ -118,7 +118,8 @@ impl Limits {
     }
 }
 
-fn distance(a: &[f64], b: &[f64]) -> f64 {
+/// The Euclidean distance between two joint vectors (rad, m).
+pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
 }
 

@@ -316,15 +316,10 @@ fn parse_step(lesson: &str, index: usize, value: &Value) -> Result<Step, LessonE
     })
 }
 
-/// `(name, value)` pairs of a built-in's parameter values, as [`BuiltinRobot::chain`] takes.
-fn overrides(robot: &BuiltinRobot, values: &[f64]) -> Vec<(String, f64)> {
-    robot.params.iter().zip(values).map(|(p, v)| (p.name.to_owned(), *v)).collect()
-}
-
 impl StepState {
     /// The step's chain (its robot with its parameters).
     pub fn chain(&self) -> Result<crate::kinematics::Chain, crate::robots::RobotError> {
-        self.robot.chain(&overrides(self.robot, &self.params))
+        self.robot.chain_with_values(&self.params)
     }
 
     /// The step's reference (frame and point) for its kind, as the app applies it.
@@ -445,7 +440,7 @@ impl Lesson {
             };
             params[i] = *value;
         }
-        let chain = robot.chain(&overrides(robot, &params)).map_err(|e| err("params", e.to_string()))?;
+        let chain = robot.chain_with_values(&params).map_err(|e| err("params", e.to_string()))?;
         let n = chain.dof_count();
         let home = robot.poses.first().map(|(_, q)| q.to_vec()).unwrap_or_else(|| vec![0.0; n]);
         let q = match (&step.q, previous) {

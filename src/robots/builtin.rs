@@ -224,6 +224,14 @@ impl BuiltinRobot {
         }
         Ok((self.build)(&values)?)
     }
+
+    /// The chain with every parameter given, in [`BuiltinRobot::params`] order (checked as
+    /// [`BuiltinRobot::chain`] checks overrides).
+    pub fn chain_with_values(&self, values: &[f64]) -> Result<Chain, RobotError> {
+        let overrides: Vec<(String, f64)> =
+            self.params.iter().zip(values).map(|(p, v)| (p.name.to_owned(), *v)).collect();
+        self.chain(&overrides)
+    }
 }
 
 /// Spong's two-link planar arm with link lengths `a1`, `a2`.

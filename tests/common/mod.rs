@@ -2,6 +2,7 @@
 //! finite-difference Jacobians computed from forward kinematics alone.
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
+pub mod cli;
 pub mod screen;
 pub mod snapshot;
 
