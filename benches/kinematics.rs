@@ -5,6 +5,9 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use jaclab::kinematics::dexterity::Measure;
+use jaclab::kinematics::joint_map::{MapJob, MapSpec};
+use jaclab::kinematics::workspace::CloudSpec;
 use jaclab::kinematics::{AnalysisOptions, Chain, Jacobian};
 use jaclab::robots::builtin;
 
@@ -41,5 +44,43 @@ fn jacobians(c: &mut Criterion) {
     c.bench_function("analyze/panda", |b| b.iter(|| panda.analyze(black_box(&PANDA_Q), &options).map(|a| a.rank)));
 }
 
-criterion_group!(benches, jacobians);
+/// A 256 × 256 UR5 map over q2, q3 (full turns), the curves included: on every core
+/// (`map/ur5/256`), on one (`map/ur5/256/one-thread`), and the cells alone on one
+/// (`map/ur5/256/cells`, whose time / 65 536 is the per-cell cost).
+fn maps(c: &mut Criterion) {
+    let ur5 = chain("ur5");
+    let pi = std::f64::consts::PI;
+    let spec = MapSpec {
+        x_range: Some((-pi, pi)),
+        y_range: Some((-pi, pi)),
+        ..MapSpec::new(1, 2, 256, Measure::Manipulability)
+    };
+    let mut group = c.benchmark_group("map");
+    group.sample_size(20);
+    group.bench_function("ur5/256", |b| {
+        b.iter(|| ur5.joint_map(black_box(&UR5_Q), &spec).map(|m| m.singular_curves.len()))
+    });
+    group.bench_function("ur5/256/one-thread", |b| {
+        b.iter(|| {
+            let Ok(mut job) = MapJob::new(&ur5, black_box(&UR5_Q), &spec) else { return 0 };
+            let _ = job.advance(usize::MAX);
+            job.finish().map_or(0, |m| m.singular_curves.len())
+        })
+    });
+    // The cells alone, one thread: time / 65 536 is the cost of one cell.
+    group.bench_function("ur5/256/cells", |b| {
+        b.iter(|| {
+            let Ok(mut job) = MapJob::new(&ur5, black_box(&UR5_Q), &spec) else { return false };
+            job.advance(usize::MAX).unwrap_or(false)
+        })
+    });
+    group.finish();
+    let mut group = c.benchmark_group("workspace");
+    group.sample_size(10);
+    let cloud = CloudSpec { samples: 100_000, ..Default::default() };
+    group.bench_function("ur5/100000", |b| b.iter(|| ur5.workspace_cloud(black_box(&cloud)).map(|p| p.len())));
+    group.finish();
+}
+
+criterion_group!(benches, jacobians, maps);
 criterion_main!(benches);

@@ -8,7 +8,48 @@ use super::robot_source::{Prepared, RobotSource};
 use crate::kinematics::JacobianKind;
 
 /// The keys `set()` takes.
-const SET_KEYS: [&str; 10] = ["lesson", "step", "robot", "urdf", "base", "tip", "q", "kind", "build_step", "row_order"];
+const SET_KEYS: [&str; 11] =
+    ["lesson", "step", "robot", "urdf", "base", "tip", "q", "kind", "build_step", "row_order", "map"];
+
+/// The map window asked for by `set({map})`: `None` closes it.
+type MapRequest = Option<(usize, usize, Option<crate::kinematics::dexterity::Measure>, Option<usize>)>;
+
+/// Reads `set({map: {joints: [I, J], measure?, size?}})` (joints from 1) against `chain`.
+fn map_request(value: &Value, chain: &crate::kinematics::Chain) -> Result<MapRequest, String> {
+    if value.is_null() {
+        return Ok(None);
+    }
+    let usage = "set(): map is null or {joints: [I, J], measure, size} with joints numbered from 1";
+    let object = value.as_object().ok_or(usage)?;
+    if let Some(key) = object.keys().find(|k| !["joints", "measure", "size"].contains(&k.as_str())) {
+        return Err(format!("set(): map has no key '{key}' ({usage})"));
+    }
+    let joints: Vec<u64> = object.get("joints").and_then(|j| serde_json::from_value(j.clone()).ok()).ok_or(usage)?;
+    let n = chain.dof_count() as u64;
+    let [i, j] = joints[..] else { return Err(usage.to_owned()) };
+    if !(1..=n).contains(&i) || !(1..=n).contains(&j) {
+        return Err(format!("set(): map joints must be 1 to {n}, got [{i}, {j}]"));
+    }
+    if i == j {
+        return Err(format!("set(): the map needs two different joints, got [{i}, {j}]"));
+    }
+    let measure = match object.get("measure").and_then(Value::as_str) {
+        None => None,
+        Some(name) => Some(crate::kinematics::dexterity::Measure::from_name(name).ok_or_else(|| {
+            format!("set(): unknown measure '{name}' (manipulability, sigma-min, condition, log-manipulability)")
+        })?),
+    };
+    let size = match object.get("size") {
+        None => None,
+        Some(v) => Some(
+            v.as_u64()
+                .map(|s| s as usize)
+                .filter(|s| super::map_panel::SIZES.contains(s))
+                .ok_or("set(): map size is 64, 128 or 256")?,
+        ),
+    };
+    Ok(Some((i as usize - 1, j as usize - 1, measure, size)))
+}
 
 impl JaclabApp {
     /// What is shown, as the JSON object of `window.jaclab.state()`: `robot`, `q`, `kind`,
@@ -23,7 +64,12 @@ impl JaclabApp {
     /// order of `rows` and `jacobian` here, always), `display_row_order` (the order the panel
     /// and exports use), `build_step` (construction mode's step, from 1, or `null`) with
     /// `construction_steps`, `lesson` and `step` (the open lesson, or `null`) and
-    /// `finite_difference_gap` (max |J − FD| while the finite-difference view is on).
+    /// `finite_difference_gap` (max |J − FD| while the finite-difference view is on), `map`
+    /// (the map window: `joints` from 1, `names`, `measure`, `size`, `progress` 0 to 1,
+    /// `x_range`, `y_range`, `singular_curves` (their number once done), `error`; or `null`),
+    /// `snap` (`from`, `to`, `distance`, `t` 0 to 1, `lost_direction` `[v; ω]`,
+    /// `null_space_preview`; or `null`) and `self_motion` (`rows`, `index`, `poses`,
+    /// `tool_drift`; or `null`).
     pub fn state_json(&self) -> String {
         let jacobian = self.jacobian().ok().map(|j| {
             (0..j.nrows()).map(|r| (0..j.ncols()).map(|c| j[(r, c)]).collect::<Vec<f64>>()).collect::<Vec<_>>()
@@ -62,12 +108,42 @@ impl JaclabApp {
             "lesson": self.lesson.as_ref().map(|r| r.lesson.name.clone()),
             "step": self.lesson.as_ref().map(|r| r.step),
             "finite_difference_gap": self.finite_difference_gap(),
+            "map": self.map.as_ref().map(|m| {
+                let names = self.robot.chain.dof_names();
+                let spec = m.spec();
+                json!({
+                    "joints": [m.x + 1, m.y + 1],
+                    "names": [names.get(m.x), names.get(m.y)],
+                    "measure": m.measure.name(),
+                    "size": m.size,
+                    "progress": m.progress(),
+                    "x_range": spec.and_then(|s| s.x_range).map(|r| [r.0, r.1]),
+                    "y_range": spec.and_then(|s| s.y_range).map(|r| [r.0, r.1]),
+                    "singular_curves": m.map().map(|map| map.singular_curves.len()),
+                    "error": m.error(),
+                })
+            }),
+            "snap": self.snap.as_ref().map(|r| json!({
+                "from": r.from,
+                "to": r.to,
+                "distance": r.distance,
+                "t": r.t,
+                "lost_direction": r.lost,
+                "null_space_preview": r.preview,
+            })),
+            "self_motion": self.self_motion.as_ref().map(|p| json!({
+                "rows": p.rows.name(),
+                "index": p.index,
+                "poses": p.poses.len(),
+                "tool_drift": {"position": p.drift.0, "orientation": p.drift.1},
+            })),
         });
         value.to_string()
     }
 
     /// `window.jaclab.set({lesson, step, robot, urdf, base, tip, q, kind, build_step,
-    /// row_order})`: any subset, applied in that order (a lesson's step first, so the other keys
+    /// row_order, map})`: any subset, applied in that order (`map`: `{joints: [I, J], measure,
+    /// size}` opens or changes the map window, `null` closes it) (a lesson's step first, so the other keys
     /// change what the step shows; a lesson by URL is set alone). Everything is checked before
     /// anything changes, against what the step will show: an unknown robot, URDF or link, a
     /// wrong number of joint values, an unknown kind or a step out of range is a readable
@@ -184,6 +260,10 @@ impl JaclabApp {
                 final_kind.name()
             ));
         }
+        let map = match object.get("map") {
+            Some(v) => Some(map_request(v, chain)?),
+            None => None,
+        };
         // Everything is checked: apply.
         if let Some(name) = lesson {
             let before = self.error.take();
@@ -211,6 +291,17 @@ impl JaclabApp {
         }
         if let Some(build) = build_step {
             self.state.build_step = build;
+        }
+        match map {
+            Some(Some((x, y, measure, size))) => {
+                let view = self.map.get_or_insert_with(|| super::map_panel::MapView::new(&self.robot.chain));
+                view.x = x;
+                view.y = y;
+                view.measure = measure.unwrap_or(view.measure);
+                view.size = size.unwrap_or(view.size);
+            }
+            Some(None) => self.map = None,
+            None => {}
         }
         // A new robot or kind may have fewer construction steps than the one shown.
         let steps = self.construction_steps();

@@ -142,6 +142,8 @@ pub struct Layout {
     pub panels: [Option<egui::Rect>; 6],
     /// Each tab button (medium and narrow), `None` where there are no tabs.
     pub tabs: [Option<egui::Rect>; 6],
+    /// The manipulability map's picture, while its window is open.
+    pub map: Option<egui::Rect>,
 }
 
 impl Default for Layout {
@@ -153,6 +155,7 @@ impl Default for Layout {
             view: egui::Rect::NOTHING,
             panels: [None; 6],
             tabs: [None; 6],
+            map: None,
         }
     }
 }
@@ -189,6 +192,7 @@ impl Layout {
             "panels": by_name(&self.panels),
             "tabs": by_name(&self.tabs),
             "drawer": self.class == WidthClass::Medium && drawer_open,
+            "map": rect_json(self.map),
         })
     }
 
@@ -484,6 +488,7 @@ impl JaclabApp {
     fn windows(&mut self, ctx: &egui::Context) {
         self.compare_window(ctx);
         self.define_window(ctx);
+        self.map_window(ctx);
     }
 }
 

@@ -5,7 +5,8 @@
 //! that fails to load leaves the previous one in place and shows the reason.
 //!
 //! One file per part: the panels (`robot_panel`, `chain_picker`, `jacobian_panel`, `define`,
-//! `rate`, `compare`, `export`, `construction_panel`, `conventions_panel`, `lesson_panel`), the
+//! `rate`, `compare`, `export`, `construction_panel`, `conventions_panel`, `lesson_panel`,
+//! `explore_panel` (snap, self-motion), `map_panel`), the
 //! lesson being followed (`lesson`), where the robot comes from and switching it (`robot_source`,
 //! `open`, `remote`), the URL fragment (`url_state`), the page contract (`contract`), the 3-D
 //! view (`viewport`) and the web entry (`web`).
@@ -16,6 +17,7 @@ mod construction_panel;
 mod contract;
 mod conventions_panel;
 mod define;
+mod explore_panel;
 mod export;
 mod fonts;
 mod jacobian_panel;
@@ -23,6 +25,7 @@ mod joints_panel;
 pub mod layout;
 mod lesson;
 mod lesson_panel;
+mod map_panel;
 mod open;
 mod rate;
 mod remote;
@@ -112,6 +115,12 @@ pub struct JaclabApp {
     play_clock: f64,
     /// The finite-difference step ε of the `finite-differences` view.
     fd_epsilon: f64,
+    /// A snap to the nearest singularity, moving or done.
+    snap: Option<explore_panel::SnapRun>,
+    /// A self-motion path being followed.
+    self_motion: Option<explore_panel::SelfMotionPath>,
+    /// The manipulability map window, while open.
+    map: Option<map_panel::MapView>,
 }
 
 impl JaclabApp {
@@ -196,6 +205,9 @@ impl JaclabApp {
             construction_playing: false,
             play_clock: 0.0,
             fd_epsilon: construction_panel::DEFAULT_FD_EPSILON,
+            snap: None,
+            self_motion: None,
+            map: None,
         })
     }
 
@@ -334,6 +346,7 @@ impl eframe::App for JaclabApp {
             ui.ctx().request_repaint();
         }
         self.play_construction(ui.ctx());
+        self.animate_explore(ui.ctx());
         self.construction_keys(ui.ctx());
         self.lay_out(ui, frame);
         // While a link's URDF is on its way the address keeps the link (a failed fetch can be

@@ -16,6 +16,7 @@ impl JaclabApp {
                 ui.colored_label(ui.visuals().error_fg_color, e.to_string());
             }
         }
+        self.explore_section(ui);
     }
 
     fn analysis_panel(&self, ui: &mut egui::Ui, a: &SingularityAnalysis) {

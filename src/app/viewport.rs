@@ -115,6 +115,7 @@ impl JaclabApp {
             target: self.rate.target,
             construction: self.state.build_step.map(|step| (self.state.kind, self.reference(), step)),
             point_in_tool: nalgebra::Vector3::from(self.state.point),
+            lost_direction: self.snap.as_ref().filter(|r| r.t >= 1.0).and_then(|r| r.lost),
             ..Default::default()
         };
         let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);

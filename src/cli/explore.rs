@@ -58,18 +58,10 @@ pub(super) enum PathFormat {
 /// The longest walk `nullspace` takes (its output grows with it).
 const MAX_STEPS: usize = 100_000;
 
-fn rows_of(arg: RowsArg) -> RowSet {
-    match arg {
-        RowsArg::All => RowSet::All,
-        RowsArg::Linear => RowSet::Linear,
-        RowsArg::Angular => RowSet::Angular,
-    }
-}
-
 pub(super) fn run_snap(args: &SnapArgs) -> Result<Printed, CliError> {
     let Loaded { robot, q } = load(&args.robot, robots::load_kinematics)?;
     let chain = &robot.chain;
-    let rows = rows_of(args.rows);
+    let rows = RowSet::from(args.rows);
     let options = SnapOptions { rows, tolerance: args.tol, ..Default::default() };
     let snap = chain.nearest_singularity(&q, &options)?.ok_or(CliError::NoSingularity { rows: rows.name() })?;
     let analysis = chain.analyze(&snap.q, &AnalysisOptions { rows, rank_tolerance: args.tol, ..Default::default() })?;
@@ -127,7 +119,7 @@ pub(super) fn run_nullspace(args: &NullspaceArgs) -> Result<Printed, CliError> {
             value: args.direction.to_string(),
         });
     }
-    let rows = rows_of(args.rows);
+    let rows = RowSet::from(args.rows);
     let options = SelfMotionOptions {
         rows,
         steps: args.steps,

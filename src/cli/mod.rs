@@ -1,11 +1,12 @@
-//! The `jaclab` command line: `robots`, `jacobian`, `analyze`, `snap`, `nullspace`, `render`, `lesson`,
-//! `gui`.
+//! The `jaclab` command line: `robots`, `jacobian`, `analyze`, `snap`, `nullspace`, `map`,
+//! `workspace`, `render`, `lesson`, `gui`.
 //!
 //! Every subcommand builds its whole output before printing, so bad input prints one line on
 //! stderr, nothing on stdout, and exits with status 1.
 
 mod explore;
 mod lesson;
+mod map;
 mod parse;
 mod render;
 
@@ -97,6 +98,23 @@ pub enum CliError {
         /// The rows.
         rows: &'static str,
     },
+    /// The map refused its joints, ranges or size.
+    #[error(transparent)]
+    Map(#[from] crate::kinematics::joint_map::MapError),
+    /// A joint named that is not in the chain.
+    #[error("no joint '{name}' in the chain (joints: {known}; or give numbers 1…n)")]
+    UnknownJoint {
+        /// The name given.
+        name: String,
+        /// The chain's joints.
+        known: String,
+    },
+    /// `--range` is not `LO:HI,LO:HI`.
+    #[error("--range: expected LO:HI,LO:HI (e.g. -pi:pi,-1.5:1.5), got '{text}'")]
+    BadRange {
+        /// The text given.
+        text: String,
+    },
     /// A lesson could not be read or rendered.
     #[error(transparent)]
     Lesson(#[from] crate::lesson::LessonError),
@@ -144,6 +162,11 @@ enum Command {
     Snap(explore::SnapArgs),
     /// Self-motion: the joints move along the null space while the tool stays put.
     Nullspace(explore::NullspaceArgs),
+    /// A manipulability map over two joints (the others at --q), with the singular curves:
+    /// PNG, JSON or CSV.
+    Map(map::MapArgs),
+    /// Tool positions of sampled joint values, each with a dexterity measure (CSV or JSON).
+    Workspace(map::WorkspaceArgs),
     /// Render the robot to a PNG (headless GPU).
     Render(render::RenderArgs),
     /// Render every step of a lesson to DIR/step-NN.png plus DIR/index.html (an offline
@@ -155,6 +178,16 @@ enum Command {
 
 #[derive(Args, Debug)]
 struct RobotArgs {
+    #[command(flatten)]
+    source: SourceArgs,
+    /// Joint values, comma separated (radians / metres; pi/2, 30deg also accepted).
+    #[arg(long, allow_hyphen_values = true)]
+    q: String,
+}
+
+/// Which robot: the options every subcommand shares (those with a pose add `--q`).
+#[derive(Args, Debug)]
+struct SourceArgs {
     /// A built-in robot (see `jaclab robots`), a .urdf file, a folder or .zip holding URDFs and
     /// meshes, or a robot definition .json (DH table or screw list).
     #[arg(long)]
@@ -172,9 +205,6 @@ struct RobotArgs {
     /// URDF: the tip link (default: the end of the longest movable chain).
     #[arg(long)]
     tip: Option<String>,
-    /// Joint values, comma separated (radians / metres; pi/2, 30deg also accepted).
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
 }
 
 #[derive(Args, Debug)]
@@ -291,6 +321,16 @@ enum RowsArg {
     Angular,
 }
 
+impl From<RowsArg> for RowSet {
+    fn from(rows: RowsArg) -> Self {
+        match rows {
+            RowsArg::All => RowSet::All,
+            RowsArg::Linear => RowSet::Linear,
+            RowsArg::Angular => RowSet::Angular,
+        }
+    }
+}
+
 /// Output formats of `jacobian`.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MatrixFormat {
@@ -330,8 +370,8 @@ struct Printed {
 /// [`robots::load_robot`] (with the visuals, to draw it).
 type Loader = fn(&str, &robots::LoadOptions<'_>) -> Result<robots::Robot, RobotError>;
 
-/// Loads the robot of `args` with `loader` and checks the joint values.
-fn load(args: &RobotArgs, loader: Loader) -> Result<Loaded, CliError> {
+/// Loads the robot of `args` with `loader`.
+fn load_source(args: &SourceArgs, loader: Loader) -> Result<robots::Robot, CliError> {
     let params = parse_params(&args.param)?;
     let options = robots::LoadOptions {
         params: &params,
@@ -339,7 +379,12 @@ fn load(args: &RobotArgs, loader: Loader) -> Result<Loaded, CliError> {
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
     };
-    let robot = loader(&args.robot, &options)?;
+    Ok(loader(&args.robot, &options)?)
+}
+
+/// Loads the robot of `args` with `loader` and checks the joint values.
+fn load(args: &RobotArgs, loader: Loader) -> Result<Loaded, CliError> {
+    let robot = load_source(&args.source, loader)?;
     let q = parse_vector("--q", &args.q, None)?;
     robot.chain.check_q(&q)?;
     Ok(Loaded { robot, q })
@@ -368,11 +413,7 @@ fn run_jacobian(args: &JacobianArgs) -> Result<Printed, CliError> {
 fn run_analyze(args: &AnalyzeArgs) -> Result<Printed, CliError> {
     let Loaded { robot, q } = load(&args.robot, robots::load_kinematics)?;
     let chain = &robot.chain;
-    let rows = match args.rows {
-        RowsArg::All => RowSet::All,
-        RowsArg::Linear => RowSet::Linear,
-        RowsArg::Angular => RowSet::Angular,
-    };
+    let rows = RowSet::from(args.rows);
     let options = AnalysisOptions { rows, rank_tolerance: args.tol, geometry_tolerance: args.geometry_tol };
     let analysis = chain.analyze(&q, &options)?;
     let report = crate::report::AnalysisReport { chain, q: &q, analysis: &analysis };
@@ -409,6 +450,8 @@ fn run(cli: &Cli) -> Result<Printed, CliError> {
         Command::Analyze(args) => run_analyze(args),
         Command::Snap(args) => explore::run_snap(args),
         Command::Nullspace(args) => explore::run_nullspace(args),
+        Command::Map(args) => map::run_map(args),
+        Command::Workspace(args) => map::run_workspace(args),
         Command::Render(args) => render::run_render(args),
         Command::Lesson(args) => lesson::run_lesson(args),
     }

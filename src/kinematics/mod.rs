@@ -1,5 +1,6 @@
 //! The kinematics core: serial chains, forward kinematics, every Jacobian of the seed note,
-//! singularity analysis, ellipsoids and resolved-rate motion.
+//! singularity analysis, ellipsoids and resolved-rate motion, snapping to singular poses,
+//! self-motion, manipulability maps and workspace clouds.
 //!
 //! Pure `f64` math on nalgebra. Nothing in this module may depend on the GPU, the UI or file
 //! formats: robots are turned into a [`Chain`] in `crate::robots`, and pictures are drawn in
@@ -11,19 +12,24 @@
 pub mod analytical;
 pub mod chain;
 pub mod construction;
+pub mod contour;
 pub mod conventions;
+pub mod dexterity;
 pub mod ellipsoid;
 pub mod finite_difference;
 pub mod forward;
 pub mod jacobian;
 pub mod jacobian_matrix;
+pub mod joint_map;
 pub mod resolved_rate;
+pub mod sampling;
 pub mod se3;
 pub mod self_motion;
 pub mod singularity;
 pub mod snap;
 pub mod svd;
 pub mod velocity;
+pub mod workspace;
 
 pub use analytical::EulerConvention;
 pub use chain::{Chain, Dof, Joint, JointDrive, JointKind, JointLimits};
@@ -126,6 +132,16 @@ pub enum KinematicsError {
         what: &'static str,
         /// The value given.
         value: f64,
+    },
+    /// A count (samples, steps) outside what is accepted.
+    #[error("{what} must be 1 to {max}, got {value}")]
+    BadCount {
+        /// Which count.
+        what: &'static str,
+        /// The value given.
+        value: usize,
+        /// The largest accepted.
+        max: usize,
     },
     /// A matrix or vector has the wrong shape for the operation.
     #[error("{what}: expected {expected}, got {got}")]

@@ -271,18 +271,10 @@ impl Chain {
                 starts.push(q);
             }
         }
-        // Seeded perturbations (xorshift), reproducible.
-        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        // Seeded perturbations, reproducible.
+        let mut rng = super::sampling::Xorshift64::new(0x9E37_79B9_7F4A_7C15);
         for _ in 0..options.random_starts {
-            let start: Vec<f64> = q0
-                .iter()
-                .map(|x| {
-                    state ^= state << 13;
-                    state ^= state >> 7;
-                    state ^= state << 17;
-                    x + ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 1.0
-                })
-                .collect();
+            let start: Vec<f64> = q0.iter().map(|x| x + (rng.next_unit() - 0.5)).collect();
             starts.push(start);
         }
         for start in &starts {

@@ -8,8 +8,10 @@
 //! about egui. WGSL lives in `shaders/`.
 
 pub mod camera;
+pub mod colormap;
 pub mod gpu;
 pub mod gpu_types;
+pub mod map_image;
 pub mod mesh;
 pub mod renderer;
 pub mod scene;

@@ -156,6 +156,9 @@ pub struct SceneOptions {
     pub construction: Option<(JacobianKind, GeometricReference, usize)>,
     /// The point attached to the tool (tool coordinates) of the `point-velocity` overlay.
     pub point_in_tool: Vector3<f64>,
+    /// A task direction `[v; ω]` the arm cannot move in (a unit lost direction at a singular
+    /// pose), drawn at the tool: `v` as a red arrow, `ω` as a purple one.
+    pub lost_direction: Option<[f64; 6]>,
 }
 
 impl Default for SceneOptions {
@@ -169,6 +172,7 @@ impl Default for SceneOptions {
             target: None,
             construction: None,
             point_in_tool: Vector3::zeros(),
+            lost_direction: None,
         }
     }
 }
@@ -615,6 +619,16 @@ pub fn build_scene(
         }
         if options.show.frame_twists {
             b.shapes(&teaching::frame_twist_shapes(chain, q, qdot, size)?);
+        }
+    }
+
+    if let Some(d) = options.lost_direction.filter(|d| d.iter().all(|x| x.is_finite())) {
+        let tool = Point3::from(base_from_tool.translation.vector);
+        let (v, w) = (Vector3::new(d[0], d[1], d[2]), Vector3::new(d[3], d[4], d[5]));
+        for (part, colour) in [(v, srgb(230, 57, 53, 1.0)), (w, srgb(142, 68, 173, 1.0))] {
+            if part.norm() > 1e-6 {
+                b.arrow(&tool, &(part * (0.35 * size)), 0.012 * size, colour, NO_GLOW);
+            }
         }
     }
 

@@ -1,0 +1,322 @@
+//! The manipulability map window: two joints, a measure, the map with the current pose as a
+//! crosshair and the singular curves; click or drag on the map to move those two joints. The
+//! map follows the other joints and the robot's parameters, computed a slice per frame (see
+//! [`MapJob`]) so no frame freezes.
+
+use eframe::egui;
+
+use super::JaclabApp;
+use crate::kinematics::Chain;
+use crate::kinematics::dexterity::Measure;
+use crate::kinematics::joint_map::{JointMap, MapJob, MapSpec};
+use crate::render::colormap::ColourScale;
+
+/// Cells computed per frame (a few milliseconds natively and in the browser).
+const CELLS_PER_FRAME: usize = 12_288;
+/// The map sizes offered.
+pub const SIZES: [usize; 3] = [64, 128, 256];
+/// The map's side on screen (points).
+const SIDE: f32 = 256.0;
+
+/// What the window shows and the map being computed.
+pub struct MapView {
+    /// The joint along x.
+    pub x: usize,
+    /// The joint along y.
+    pub y: usize,
+    /// The measure.
+    pub measure: Measure,
+    /// Samples per side.
+    pub size: usize,
+    /// The chain and the pose (other joints) the map is for.
+    made_for: Option<(Chain, Vec<f64>, MapSpec)>,
+    job: Option<MapJob>,
+    map: Option<JointMap>,
+    texture: Option<egui::TextureHandle>,
+    /// The error of the last attempt.
+    error: Option<String>,
+}
+
+impl MapView {
+    /// A map over the first two joints (the second and third for a six-joint arm: shoulder and
+    /// elbow), manipulability, 128 per side.
+    pub fn new(chain: &Chain) -> Self {
+        let (x, y) = if chain.dof_count() >= 3 { (1, 2) } else { (0, 1.min(chain.dof_count() - 1)) };
+        Self {
+            x,
+            y,
+            measure: Measure::Manipulability,
+            size: 128,
+            made_for: None,
+            job: None,
+            map: None,
+            texture: None,
+            error: None,
+        }
+    }
+
+    /// The fraction computed, 0 to 1.
+    pub fn progress(&self) -> f64 {
+        match (&self.job, &self.map) {
+            (_, Some(_)) => 1.0,
+            (Some(job), None) => job.progress(),
+            (None, None) => 0.0,
+        }
+    }
+
+    /// The finished map, if any.
+    pub fn map(&self) -> Option<&JointMap> {
+        self.map.as_ref()
+    }
+
+    /// The spec the map is computed for, its ranges resolved.
+    pub fn spec(&self) -> Option<&MapSpec> {
+        match (&self.map, &self.job) {
+            (Some(map), _) => Some(&map.spec),
+            (None, Some(job)) => Some(job.spec()),
+            _ => None,
+        }
+    }
+
+    /// The error that stopped the map, if any.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// Starts again when the chain, the other joints or the choices changed; then computes
+    /// one more slice. Returns true while there is more to compute.
+    pub fn update(&mut self, chain: &Chain, q: &[f64], rows: crate::kinematics::RowSet) -> bool {
+        let n = chain.dof_count();
+        if self.x >= n || self.y >= n || self.x == self.y {
+            *self = Self::new(chain);
+        }
+        let mut others = q.to_vec();
+        others[self.x] = 0.0;
+        others[self.y] = 0.0;
+        let spec = MapSpec { rows, ..MapSpec::new(self.x, self.y, self.size, self.measure) };
+        let same = self.made_for.as_ref().is_some_and(|(c, o, s)| c == chain && *o == others && *s == spec);
+        if !same {
+            self.made_for = Some((chain.clone(), others, spec.clone()));
+            self.map = None;
+            self.error = None;
+            match MapJob::new(chain, q, &spec) {
+                Ok(job) => self.job = Some(job),
+                Err(e) => {
+                    self.job = None;
+                    self.error = Some(e.to_string());
+                }
+            }
+        }
+        let Some(job) = &mut self.job else { return false };
+        let lines = (CELLS_PER_FRAME / self.size).max(1);
+        match job.advance(lines) {
+            Ok(false) => true,
+            Ok(true) => {
+                if let Some(job) = self.job.take() {
+                    match job.finish() {
+                        Ok(map) => self.map = Some(map),
+                        Err(e) => self.error = Some(e.to_string()),
+                    }
+                }
+                false
+            }
+            Err(e) => {
+                self.job = None;
+                self.error = Some(e.to_string());
+                false
+            }
+        }
+    }
+
+    /// The values so far and the axes.
+    fn values(&self) -> Option<(&[f64], &[f64], &[f64])> {
+        match (&self.map, &self.job) {
+            (Some(m), _) => Some((&m.values, &m.xs, &m.ys)),
+            (None, Some(job)) => {
+                let (xs, ys) = job.axes();
+                Some((job.values(), xs, ys))
+            }
+            _ => None,
+        }
+    }
+
+    /// The cells as an image, y up.
+    fn image(&self) -> Option<egui::ColorImage> {
+        let (values, xs, ys) = self.values()?;
+        let scale = ColourScale::spanning(self.measure, values);
+        let (w, h) = (xs.len(), ys.len());
+        let mut pixels = Vec::with_capacity(w * h);
+        for row in (0..h).rev() {
+            for col in 0..w {
+                let [r, g, b] = scale.colour(values[row * w + col]);
+                pixels.push(egui::Color32::from_rgb(r, g, b));
+            }
+        }
+        Some(egui::ColorImage::new([w, h], pixels))
+    }
+}
+
+impl JaclabApp {
+    /// The map window (open while `self.map` is set).
+    pub(super) fn map_window(&mut self, ctx: &egui::Context) {
+        let rows = self.task_rows();
+        let Some(view) = &mut self.map else { return };
+        if view.update(&self.robot.chain, &self.state.q, rows) {
+            ctx.request_repaint();
+        }
+        let names = self.robot.chain.dof_names();
+        let mut open = true;
+        let mut moved: Option<(f64, f64)> = None;
+        egui::Window::new("Manipulability map").open(&mut open).resizable(false).default_width(SIDE + 40.0).show(
+            ctx,
+            |ui| {
+                ui.horizontal_wrapped(|ui| {
+                    for (label, axis) in [("x joint", &mut view.x), ("y joint", &mut view.y)] {
+                        egui::ComboBox::new(("map-axis", label), label)
+                            .selected_text(format!("q{} {}", *axis + 1, names[*axis]))
+                            .show_ui(ui, |ui| {
+                                for (i, name) in names.iter().enumerate() {
+                                    ui.selectable_value(axis, i, format!("q{} {name}", i + 1));
+                                }
+                            });
+                    }
+                });
+                ui.horizontal_wrapped(|ui| {
+                    egui::ComboBox::new("map-measure", "measure").selected_text(view.measure.name()).show_ui(
+                        ui,
+                        |ui| {
+                            for m in Measure::ALL {
+                                ui.selectable_value(&mut view.measure, m, m.name());
+                            }
+                        },
+                    );
+                    egui::ComboBox::new("map-size", "size").selected_text(format!("{0}×{0}", view.size)).show_ui(
+                        ui,
+                        |ui| {
+                            for s in SIZES {
+                                ui.selectable_value(&mut view.size, s, format!("{s}×{s}"));
+                            }
+                        },
+                    );
+                });
+                if view.x == view.y {
+                    ui.colored_label(ui.visuals().warn_fg_color, "pick two different joints");
+                    return;
+                }
+                if let Some(e) = &view.error {
+                    ui.colored_label(ui.visuals().error_fg_color, e);
+                    return;
+                }
+                ui.label(format!("{}, rows {} [{}]", view.measure.formula(), rows.name(), rows.labels().join(", ")));
+                if let Some(image) = view.image() {
+                    match &mut view.texture {
+                        Some(t) => t.set(image, egui::TextureOptions::NEAREST),
+                        None => {
+                            view.texture =
+                                Some(ctx.load_texture("manipulability-map", image, egui::TextureOptions::NEAREST))
+                        }
+                    }
+                }
+                let (rect, response) = ui.allocate_exact_size(egui::vec2(SIDE, SIDE), egui::Sense::click_and_drag());
+                let Some(spec) = view.spec().cloned() else { return };
+                let (Some((x0, x1)), Some((y0, y1))) = (spec.x_range, spec.y_range) else { return };
+                let painter = ui.painter_at(rect);
+                if let Some(texture) = &view.texture {
+                    painter.image(
+                        texture.id(),
+                        rect,
+                        egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                        egui::Color32::WHITE,
+                    );
+                }
+                let to_screen = |x: f64, y: f64| {
+                    egui::pos2(
+                        rect.left() + ((x - x0) / (x1 - x0)) as f32 * rect.width(),
+                        rect.bottom() - ((y - y0) / (y1 - y0)) as f32 * rect.height(),
+                    )
+                };
+                if let Some(map) = &view.map {
+                    for curve in &map.singular_curves {
+                        let points: Vec<egui::Pos2> = curve.iter().map(|p| to_screen(p[0], p[1])).collect();
+                        painter.add(egui::Shape::line(points, egui::Stroke::new(1.5, egui::Color32::WHITE)));
+                    }
+                }
+                let here = to_screen(self.state.q[view.x], self.state.q[view.y]);
+                let cross = egui::Stroke::new(1.0, egui::Color32::from_rgb(255, 80, 80));
+                painter.line_segment([egui::pos2(rect.left(), here.y), egui::pos2(rect.right(), here.y)], cross);
+                painter.line_segment([egui::pos2(here.x, rect.top()), egui::pos2(here.x, rect.bottom())], cross);
+                if (response.clicked() || response.dragged())
+                    && let Some(p) = response.interact_pointer_pos()
+                {
+                    let fx = f64::from(((p.x - rect.left()) / rect.width()).clamp(0.0, 1.0));
+                    let fy = f64::from(((rect.bottom() - p.y) / rect.height()).clamp(0.0, 1.0));
+                    moved = Some((x0 + fx * (x1 - x0), y0 + fy * (y1 - y0)));
+                }
+                let scale = view.values().map(|(v, _, _)| ColourScale::spanning(view.measure, v));
+                ui.horizontal(|ui| {
+                    ui.label(format!(
+                        "x {} {:.2}…{:.2}, y {} {:.2}…{:.2}",
+                        names[view.x], x0, x1, names[view.y], y0, y1
+                    ));
+                });
+                if let Some(scale) = scale {
+                    ui.label(format!("dark {:.3e} → bright {:.3e} (viridis)", scale.dark, scale.bright));
+                }
+                match &view.map {
+                    Some(map) => {
+                        ui.label(format!(
+                            "{} singular curve(s) in white; {}",
+                            map.singular_curves.len(),
+                            map.curves.describe()
+                        ));
+                    }
+                    None => {
+                        ui.add(egui::ProgressBar::new(view.progress() as f32).desired_width(SIDE).show_percentage());
+                    }
+                }
+                self.layout.current.map = Some(rect);
+            },
+        );
+        if let Some((x, y)) = moved
+            && let Some(view) = &self.map
+        {
+            self.state.q[view.x] = x;
+            self.state.q[view.y] = y;
+        }
+        if !open {
+            self.map = None;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_view_computes_progressively_and_restarts_when_the_other_joints_move() {
+        let Some(Ok(ur5)) = crate::robots::builtin::find("ur5").map(|r| r.chain(&[])) else { panic!() };
+        let mut view = MapView::new(&ur5);
+        assert_eq!((view.x, view.y), (1, 2));
+        view.size = 128;
+        let q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
+        let rows = crate::kinematics::RowSet::All;
+        let mut frames = 0;
+        while view.update(&ur5, &q, rows) {
+            frames += 1;
+            assert!(view.progress() < 1.0);
+        }
+        assert!(frames >= 1, "a 128×128 map takes more than one frame's slice");
+        assert_eq!(view.progress(), 1.0);
+        // Moving the map's own joints keeps it; moving another restarts it.
+        let mut moved = q;
+        moved[1] = 0.5;
+        moved[2] = -0.5;
+        assert!(!view.update(&ur5, &moved, rows));
+        assert!(view.map().is_some());
+        moved[4] = 0.0;
+        view.update(&ur5, &moved, rows);
+        assert!(view.map().is_none() || view.progress() == 1.0);
+        assert!(view.image().is_some());
+    }
+}
