@@ -37,6 +37,20 @@ impl From<MeasureArg> for Measure {
     }
 }
 
+/// What is measured, on which rows, with which rank tolerance (`map` and `workspace`).
+#[derive(Args, Debug)]
+pub(super) struct MeasureArgs {
+    /// The measure at each cell or sample.
+    #[arg(long, value_enum, default_value_t = MeasureArg::Manipulability)]
+    measure: MeasureArg,
+    /// Rows of the geometric Jacobian.
+    #[arg(long, value_enum, default_value_t = RowsArg::All)]
+    rows: RowsArg,
+    /// Rank tolerance (the condition number is infinite where σ_min ≤ tol).
+    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_RANK_TOLERANCE)]
+    tol: f64,
+}
+
 #[derive(Args, Debug)]
 pub(super) struct MapArgs {
     #[command(flatten)]
@@ -50,15 +64,8 @@ pub(super) struct MapArgs {
     /// Samples per side: N or WxH (2 to 2048).
     #[arg(long, default_value = "256")]
     size: String,
-    /// What each cell shows.
-    #[arg(long, value_enum, default_value_t = MeasureArg::Manipulability)]
-    measure: MeasureArg,
-    /// Rows of the geometric Jacobian.
-    #[arg(long, value_enum, default_value_t = RowsArg::All)]
-    rows: RowsArg,
-    /// Rank tolerance (condition number infinite where σ_min ≤ tol).
-    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_RANK_TOLERANCE)]
-    tol: f64,
+    #[command(flatten)]
+    measured: MeasureArgs,
     /// The output: .png (viridis, singular curves, colour bar), .json or .csv (values only).
     #[arg(long)]
     out: PathBuf,
@@ -74,15 +81,8 @@ pub(super) struct WorkspaceArgs {
     /// Seed of the sampler (the same seed gives the same cloud).
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// The measure at each sample.
-    #[arg(long, value_enum, default_value_t = MeasureArg::Manipulability)]
-    measure: MeasureArg,
-    /// Rows of the geometric Jacobian.
-    #[arg(long, value_enum, default_value_t = RowsArg::All)]
-    rows: RowsArg,
-    /// Rank tolerance.
-    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_RANK_TOLERANCE)]
-    tol: f64,
+    #[command(flatten)]
+    measured: MeasureArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = CloudFormat::Csv)]
     format: CloudFormat,
@@ -208,9 +208,9 @@ pub(super) fn run_map(args: &MapArgs) -> Result<Printed, CliError> {
         y_range: ranges.map(|r| r[1]),
         width,
         height,
-        measure: args.measure.into(),
-        rows: RowSet::from(args.rows),
-        tolerance: args.tol,
+        measure: args.measured.measure.into(),
+        rows: RowSet::from(args.measured.rows),
+        tolerance: args.measured.tol,
     };
     let extension = args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     if !matches!(extension.as_deref(), Some("png" | "json" | "csv")) {
@@ -252,9 +252,9 @@ pub(super) fn run_workspace(args: &WorkspaceArgs) -> Result<Printed, CliError> {
     let spec = CloudSpec {
         samples: args.samples,
         seed: args.seed,
-        measure: args.measure.into(),
-        rows: RowSet::from(args.rows),
-        tolerance: args.tol,
+        measure: args.measured.measure.into(),
+        rows: RowSet::from(args.measured.rows),
+        tolerance: args.measured.tol,
     };
     let cloud = chain.workspace_cloud(&spec)?;
     let names = chain.dof_names();

@@ -4,7 +4,7 @@
 // moves those two joints and nothing else; a bad map request is refused with a readable error;
 // the snap button's state is reachable through state().
 import { chromium } from "playwright-core";
-import { backends, check, common, finish, serveDist } from "./harness.mjs";
+import { check, onEachBackend, serveDist } from "./harness.mjs";
 
 const { base, stop } = await serveDist();
 const UR5_Q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
@@ -63,13 +63,4 @@ async function run(browser, mode) {
   }
 }
 
-await finish(async () => {
-  for (const [mode, args] of backends) {
-    const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
-    try {
-      await run(browser, mode);
-    } finally {
-      await browser.close();
-    }
-  }
-}, stop);
+await onEachBackend(chromium, run, stop);

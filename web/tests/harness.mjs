@@ -53,3 +53,18 @@ export async function finish(body, cleanup) {
   console.log(`${passed} passed, ${failed} failed`);
   process.exit(failed === 0 ? 0 : 1);
 }
+
+/** Runs `run(browser, mode)` in a fresh Chromium for each backend, then prints the tally and
+ * exits with it (after `cleanup`). */
+export async function onEachBackend(chromium, run, cleanup) {
+  await finish(async () => {
+    for (const [mode, args] of backends) {
+      const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
+      try {
+        await run(browser, mode);
+      } finally {
+        await browser.close();
+      }
+    }
+  }, cleanup);
+}

@@ -7,7 +7,7 @@
 import fs from "node:fs";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { backends, check, common, dist, finish, serveDist } from "./harness.mjs";
+import { check, dist, onEachBackend, serveDist } from "./harness.mjs";
 
 // A malformed lesson beside the example one (step 2 gives the SCARA three joint values).
 fs.mkdirSync(path.join(dist, "lessons"), { recursive: true });
@@ -138,13 +138,4 @@ async function run(browser, mode) {
   });
 }
 
-await finish(async () => {
-  for (const [mode, args] of backends) {
-    const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
-    try {
-      await run(browser, mode);
-    } finally {
-      await browser.close();
-    }
-  }
-}, stop);
+await onEachBackend(chromium, run, stop);
