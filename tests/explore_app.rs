@@ -12,7 +12,7 @@ use serde_json::Value;
 
 mod common;
 
-use common::screen::harness_sized;
+use common::screen::{harness_sized, screen_snapshot};
 
 fn state(h: &Harness<'_, JaclabApp>) -> Value {
     serde_json::from_str(&h.state().state_json()).unwrap()
@@ -148,4 +148,14 @@ fn clicking_the_map_moves_its_two_joints() {
     h.state_mut().set_json(r#"{"map": null}"#).unwrap();
     h.run();
     assert!(state(&h)["map"].is_null());
+}
+
+#[test]
+fn the_map_window_and_the_lost_direction_match_their_snapshot() {
+    let mut h = harness_sized(1280.0, 800.0);
+    h.state_mut()
+        .set_json(r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, -1.4, 0.2], "map": {"joints": [2, 3], "size": 128}}"#)
+        .unwrap();
+    step_until(&mut h, 100, |s| s["map"]["progress"] == 1.0);
+    screen_snapshot(&mut h, "app_map");
 }

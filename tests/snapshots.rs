@@ -108,6 +108,23 @@ fn twist_arrows() {
 }
 
 #[test]
+fn the_workspace_cloud_and_a_lost_direction() {
+    // The planar arm stretched (singular): its cloud fills the disc of radius 2, and the lost
+    // direction (along the arm) is drawn at the tool.
+    let arm = robot("planar2r");
+    let spec = jaclab::kinematics::workspace::CloudSpec {
+        samples: 3000,
+        rows: jaclab::kinematics::RowSet::Linear,
+        ..Default::default()
+    };
+    let dots = jaclab::render::cloud::cloud_dots(&arm.chain, &spec).unwrap();
+    snapshot("planar2r_workspace_lost", &arm, &[0.4, 0.0], "arm,workspace", |o| {
+        o.lost_direction = Some([0.4f64.cos(), 0.4f64.sin(), 0.0, 0.0, 0.0, 0.0]);
+        o.cloud = Some(std::sync::Arc::new(dots));
+    });
+}
+
+#[test]
 fn stanford_with_a_highlighted_column() {
     let q = [0.3, -0.8, 0.6, 0.4, 0.7, 0.2];
     snapshot("stanford_column", &robot("stanford"), &q, "arm,axes,screws", |o| o.highlight_column = Some(2));

@@ -1,7 +1,8 @@
 //! Exploring singularities from the singularities panel: *snap to the nearest singularity*
 //! (the arm moves there and back, the lost direction is drawn at the tool, the null-space
 //! motion loops as a preview) and *self-motion* for chains with a null space (a slider and
-//! *play* along the path that keeps the tool still, with its drift).
+//! *play* along the path that keeps the tool still, with its drift); and the workspace
+//! overlay's cloud, sampled once per chain.
 
 use eframe::egui;
 
@@ -81,7 +82,34 @@ pub struct SelfMotionPath {
     pub heading: i64,
 }
 
+/// The workspace overlay's dots, kept while the chain and its task rows stay the same.
+pub struct CloudCache {
+    chain: crate::kinematics::Chain,
+    rows: RowSet,
+    dots: std::sync::Arc<Vec<crate::render::cloud::Dot>>,
+}
+
 impl JaclabApp {
+    /// The dots of the `workspace` overlay for the robot shown (sampled once per chain, coloured
+    /// by the manipulability of the task rows); `None` if sampling fails.
+    pub(super) fn workspace_dots(&mut self) -> Option<std::sync::Arc<Vec<crate::render::cloud::Dot>>> {
+        let rows = self.task_rows();
+        if let Some(cache) = &self.cloud
+            && cache.chain == self.robot.chain
+            && cache.rows == rows
+        {
+            return Some(cache.dots.clone());
+        }
+        let spec = crate::kinematics::workspace::CloudSpec {
+            samples: crate::render::cloud::DEFAULT_SAMPLES,
+            rows,
+            ..Default::default()
+        };
+        let dots = std::sync::Arc::new(crate::render::cloud::cloud_dots(&self.robot.chain, &spec).ok()?);
+        self.cloud = Some(CloudCache { chain: self.robot.chain.clone(), rows, dots: dots.clone() });
+        Some(dots)
+    }
+
     /// Snaps to the nearest singular pose of the task rows: computes it and starts moving there.
     pub fn start_snap(&mut self) {
         let rows = self.task_rows();

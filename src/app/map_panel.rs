@@ -167,9 +167,14 @@ impl JaclabApp {
         let names = self.robot.chain.dof_names();
         let mut open = true;
         let mut moved: Option<(f64, f64)> = None;
-        egui::Window::new("Manipulability map").open(&mut open).resizable(false).default_width(SIDE + 40.0).show(
-            ctx,
-            |ui| {
+        // Over the view's top-left corner, away from the panels' controls.
+        let corner = self.layout.last.view.left_top() + egui::vec2(8.0, 8.0);
+        egui::Window::new("Manipulability map")
+            .default_pos(corner)
+            .open(&mut open)
+            .resizable(false)
+            .default_width(SIDE + 40.0)
+            .show(ctx, |ui| {
                 ui.horizontal_wrapped(|ui| {
                     for (label, axis) in [("x joint", &mut view.x), ("y joint", &mut view.y)] {
                         egui::ComboBox::new(("map-axis", label), label)
@@ -275,8 +280,7 @@ impl JaclabApp {
                     }
                 }
                 self.layout.current.map = Some(rect);
-            },
-        );
+            });
         if let Some((x, y)) = moved
             && let Some(view) = &self.map
         {

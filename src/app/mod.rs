@@ -121,6 +121,8 @@ pub struct JaclabApp {
     self_motion: Option<explore_panel::SelfMotionPath>,
     /// The manipulability map window, while open.
     map: Option<map_panel::MapView>,
+    /// The workspace overlay's dots for the chain shown.
+    cloud: Option<explore_panel::CloudCache>,
 }
 
 impl JaclabApp {
@@ -208,6 +210,7 @@ impl JaclabApp {
             snap: None,
             self_motion: None,
             map: None,
+            cloud: None,
         })
     }
 

@@ -70,6 +70,9 @@ impl JaclabApp {
                 .on_hover_text("the point (Jacobian panel) and v_p = v + ω × r for the joint rates");
             ui.checkbox(&mut show.frame_twists, "twist in base and tool frames")
                 .on_hover_text("one twist of the joint rates: Vˢ at the base origin, Vᵇ at the tool, Vˢ = Ad(g) Vᵇ");
+            ui.checkbox(&mut show.workspace, "workspace cloud").on_hover_text(
+                "tool positions of 3000 sampled joint values, coloured by manipulability (viridis: yellow dexterous, purple near singular)",
+            );
         });
         if (show.twist || show.point_velocity || show.frame_twists) && self.state.qdot.iter().all(|x| *x == 0.0) {
             ui.label(egui::RichText::new("set joint rates q̇ (Joints panel) to see the arrows").small());

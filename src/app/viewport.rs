@@ -105,6 +105,7 @@ impl JaclabApp {
     pub(super) fn view(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.layout.current.view = ui.max_rect();
         let analysis = self.analysis().ok();
+        let cloud = if self.state.show.workspace { self.workspace_dots() } else { None };
         let options = SceneOptions {
             show: self.state.show,
             qdot: Some(self.state.qdot.clone()),
@@ -116,6 +117,7 @@ impl JaclabApp {
             construction: self.state.build_step.map(|step| (self.state.kind, self.reference(), step)),
             point_in_tool: nalgebra::Vector3::from(self.state.point),
             lost_direction: self.snap.as_ref().filter(|r| r.t >= 1.0).and_then(|r| r.lost),
+            cloud,
             ..Default::default()
         };
         let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);

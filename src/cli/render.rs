@@ -24,7 +24,7 @@ pub(super) struct RenderArgs {
     #[arg(long, allow_hyphen_values = true)]
     camera: Option<String>,
     /// Overlays: arm, axes, frames, link-frames, screws, ellipsoids, force-ellipsoid, twist,
-    /// point-velocity, frame-twists.
+    /// point-velocity, frame-twists, workspace.
     #[arg(long, default_value = "arm,axes")]
     show: String,
     /// Joint rates for the twist, point-velocity and frame-twists arrows, comma separated.
@@ -108,6 +108,7 @@ pub(super) fn run_render(args: &RenderArgs) -> Result<Printed, CliError> {
         highlight_column: args.highlight_column,
         construction,
         point_in_tool,
+        cloud: cloud(&args.robot.source.robot, &robot.chain, show)?,
         ..Default::default()
     };
     let request = ImageRequest { width: args.width, height: args.height, camera, sample_count: args.msaa };
@@ -119,4 +120,23 @@ pub(super) fn run_render(args: &RenderArgs) -> Result<Printed, CliError> {
     warnings
         .extend(image.missing_meshes.iter().map(|m| format!("mesh not found or unreadable, drawn as primitives: {m}")));
     Ok(Printed { text: String::new(), warnings })
+}
+
+/// The workspace overlay's dots over the robot's task rows (a built-in planar arm's linear
+/// rows, all six otherwise), as the app draws them.
+fn cloud(
+    name: &str,
+    chain: &crate::kinematics::Chain,
+    show: crate::render::scene::Show,
+) -> Result<Option<std::sync::Arc<Vec<crate::render::cloud::Dot>>>, CliError> {
+    if !show.workspace {
+        return Ok(None);
+    }
+    let rows = robots::builtin::find(name).map_or(crate::kinematics::RowSet::All, |r| r.task_rows);
+    let spec = crate::kinematics::workspace::CloudSpec {
+        samples: crate::render::cloud::DEFAULT_SAMPLES,
+        rows,
+        ..Default::default()
+    };
+    Ok(Some(std::sync::Arc::new(crate::render::cloud::cloud_dots(chain, &spec)?)))
 }

@@ -19,6 +19,7 @@ pub mod ellipsoid;
 pub mod finite_difference;
 pub mod forward;
 pub mod jacobian;
+pub mod jacobian_derivative;
 pub mod jacobian_matrix;
 pub mod joint_map;
 pub mod resolved_rate;

@@ -9,8 +9,8 @@
 //! square the singular set has codimension `|n − m| + 1`, and every vanishing product
 //! `uᵀ J v` is a constraint of the projection (see `deficiency`). A projection that converges
 //! satisfies the optimality condition (`q − Q` in the span of the constraints' gradients). The
-//! gradients are `u_jᵀ (∂J/∂q_k) v_j` with `∂J/∂q_k` by central differences of the closed-form
-//! Jacobian. The nearest candidate wins, so no single-joint singular move is nearer.
+//! gradients are `u_jᵀ (∂J/∂q_k) v_j` with `∂J/∂q_k` in closed form (`∂ξ'ᵢ/∂θ_k = ad(ξ'_k) ξ'ᵢ`,
+//! see [`super::jacobian_derivative`]). The nearest candidate wins, so no single-joint singular move is nearer.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -124,21 +124,16 @@ pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The constraint values `c` (`σ_min`, then zeros) and their gradients `G` (one row each) at
-/// `q`: `G_jk = u_jᵀ (∂J/∂q_k) v_j`, with `∂J/∂q_k` by central differences of the closed-form
-/// Jacobian.
+/// `q`: `G_jk = u_jᵀ (∂J/∂q_k) v_j`, with `∂J/∂q_k` in closed form
+/// ([`super::jacobian_derivative`]).
 fn constraints(chain: &Chain, q: &[f64], rows: RowSet) -> Result<(DVector<f64>, DMatrix<f64>), KinematicsError> {
     let j = task_jacobian(chain, q, rows)?;
     let (sigma, pairs) = deficiency(&j)?;
-    let h = 1e-7;
+    let (start, count) = rows.range();
+    let derivatives = super::jacobian_derivative::geometric_jacobian_derivatives(chain, q)?;
     let mut g = DMatrix::zeros(pairs.len(), q.len());
-    let mut moved = q.to_vec();
-    for k in 0..q.len() {
-        moved[k] = q[k] + h;
-        let plus = task_jacobian(chain, &moved, rows)?;
-        moved[k] = q[k] - h;
-        let minus = task_jacobian(chain, &moved, rows)?;
-        moved[k] = q[k];
-        let dj = (plus - minus) / (2.0 * h);
+    for (k, d) in derivatives.iter().enumerate() {
+        let dj = DMatrix::from_fn(count, d.ncols(), |r, c| d[(start + r, c)]);
         for (row, (u, v)) in pairs.iter().enumerate() {
             g[(row, k)] = (u.transpose() * &dj * v)[(0, 0)];
         }

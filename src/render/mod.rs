@@ -8,6 +8,7 @@
 //! about egui. WGSL lives in `shaders/`.
 
 pub mod camera;
+pub mod cloud;
 pub mod colormap;
 pub mod gpu;
 pub mod gpu_types;

@@ -75,11 +75,13 @@ pub struct Show {
     pub frame_twists: bool,
     /// Finite-difference columns beside the matrix (the app's matrix view; nothing in 3-D).
     pub finite_differences: bool,
+    /// The workspace cloud: tool positions of sampled joint values, coloured by manipulability.
+    pub workspace: bool,
 }
 
 impl Show {
     /// The overlay names accepted by [`Show::parse`].
-    pub const NAMES: [&'static str; 11] = [
+    pub const NAMES: [&'static str; 12] = [
         "arm",
         "axes",
         "frames",
@@ -91,6 +93,7 @@ impl Show {
         "point-velocity",
         "frame-twists",
         "finite-differences",
+        "workspace",
     ];
 
     /// The names of the overlays that are on, in [`Show::NAMES`] order (the inverse of
@@ -108,6 +111,7 @@ impl Show {
             self.point_velocity,
             self.frame_twists,
             self.finite_differences,
+            self.workspace,
         ];
         Self::NAMES.iter().zip(on).filter(|(_, on)| *on).map(|(name, _)| *name).collect()
     }
@@ -128,6 +132,7 @@ impl Show {
                 "point-velocity" => show.point_velocity = true,
                 "frame-twists" => show.frame_twists = true,
                 "finite-differences" => show.finite_differences = true,
+                "workspace" => show.workspace = true,
                 other => {
                     return Err(RenderError::UnknownOverlay { name: other.to_owned(), known: Self::NAMES.join(", ") });
                 }
@@ -159,6 +164,9 @@ pub struct SceneOptions {
     /// A task direction `[v; ω]` the arm cannot move in (a unit lost direction at a singular
     /// pose), drawn at the tool: `v` as a red arrow, `ω` as a purple one.
     pub lost_direction: Option<[f64; 6]>,
+    /// The dots of the `workspace` overlay; computed from the defaults
+    /// ([`super::cloud::DEFAULT_SAMPLES`], manipulability of all rows) when `None`.
+    pub cloud: Option<std::sync::Arc<Vec<super::cloud::Dot>>>,
 }
 
 impl Default for SceneOptions {
@@ -173,6 +181,7 @@ impl Default for SceneOptions {
             construction: None,
             point_in_tool: Vector3::zeros(),
             lost_direction: None,
+            cloud: None,
         }
     }
 }
@@ -632,6 +641,27 @@ pub fn build_scene(
         }
     }
 
+    // Before framing: the camera takes in the whole cloud, the arm's reach.
+    if options.show.workspace {
+        let computed;
+        let dots: &[super::cloud::Dot] = match &options.cloud {
+            Some(dots) => dots,
+            None => {
+                let spec = crate::kinematics::workspace::CloudSpec {
+                    samples: super::cloud::DEFAULT_SAMPLES,
+                    ..Default::default()
+                };
+                computed = super::cloud::cloud_dots(chain, &spec)?;
+                &computed
+            }
+        };
+        let side = 0.012 * size;
+        for dot in dots.iter().filter(|d| d.position.iter().all(|x| x.is_finite())) {
+            let model = Translation3::from(dot.position.coords).to_homogeneous()
+                * Matrix4::new_nonuniform_scaling(&Vector3::new(side, side, side));
+            b.item(MeshKey::Cube, model, dot.colour, NO_GLOW);
+        }
+    }
     let (points, box_bounds) = bounds(&b.scene, library, &key_points);
     b.scene.frame_points = points;
     b.scene.bounds = box_bounds;
