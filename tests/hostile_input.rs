@@ -155,6 +155,35 @@ proptest! {
     }
 
     #[test]
+    fn map_requests_never_panic(x in 0usize..9, y in 0usize..9, lo in prop::num::f64::ANY, hi in prop::num::f64::ANY,
+                               w in 0usize..40, h in 0usize..40, measure in 0usize..4, rows in 0usize..3, tol in prop::num::f64::ANY,
+                               robot in 0usize..7, q in prop::collection::vec(prop::num::f64::ANY, 0..8)) {
+        use jaclab::kinematics::dexterity::Measure;
+        use jaclab::kinematics::joint_map::MapSpec;
+        use jaclab::kinematics::RowSet;
+        let spec_robot = &jaclab::robots::builtin::BUILTINS[robot % jaclab::robots::builtin::BUILTINS.len()];
+        let chain = spec_robot.chain(&[]).unwrap();
+        let spec = MapSpec {
+            x,
+            y,
+            x_range: Some((lo, hi)),
+            y_range: None,
+            width: w,
+            height: h,
+            measure: Measure::ALL[measure],
+            rows: [RowSet::All, RowSet::Linear, RowSet::Angular][rows],
+            tolerance: tol,
+        };
+        // Garbage joint values, and then a valid pose: both are an Ok map or a typed error.
+        let _ = chain.joint_map(&q, &spec);
+        let valid = vec![0.3; chain.dof_count()];
+        if let Ok(map) = chain.joint_map(&valid, &spec) {
+            prop_assert_eq!(map.values.len(), w * h);
+            let _ = jaclab::render::map_image::map_image(&map, 1, Some([0.0, 0.0]));
+        }
+    }
+
+    #[test]
     fn numbers_with_units_never_panic(edit in any::<u8>(), a in any::<usize>(), b in any::<usize>(), p in piece(), noise in any::<String>()) {
         // `nan`, `inf` and `pi/0` do parse (module docs): what takes the number refuses it.
         for text in [mutate("-2*pi/3 + 30deg", edit, a, b, &p), noise] {

@@ -185,3 +185,70 @@ fn builtin_poses_are_what_they_are_named() {
         }
     }
 }
+
+/// `σ_min` of the task rows of `chain`'s geometric Jacobian at `q`, by nalgebra's SVD.
+fn task_sigma_min(chain: &jaclab::kinematics::Chain, q: &[f64], rows: RowSet) -> f64 {
+    let j = chain.geometric_jacobian(q).unwrap();
+    let (start, count) = rows.range();
+    let task = DMatrix::from_fn(count, j.ncols(), |r, c| j[(start + r, c)]);
+    task.singular_values().iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn snap_from_random_poses_of_every_built_in_is_singular_and_no_single_joint_move_is_nearer() {
+    use jaclab::kinematics::snap::SnapOptions;
+    let mut rng = common::Rng::new(2026);
+    for spec in jaclab::robots::builtin::BUILTINS {
+        let chain = spec.chain(&[]).unwrap();
+        let rows = spec.task_rows;
+        let limits: Vec<(f64, f64)> = chain.dofs().iter().map(jaclab::kinematics::joint_map::default_range).collect();
+        for _ in 0..2 {
+            let q: Vec<f64> = limits.iter().map(|&(lo, hi)| rng.uniform(lo.max(-3.0), hi.min(3.0))).collect();
+            let options = SnapOptions { rows, ..Default::default() };
+            let Some(snap) = chain.nearest_singularity(&q, &options).unwrap() else {
+                panic!("{}: every built-in has singular poses", spec.name)
+            };
+            assert!(task_sigma_min(&chain, &snap.q, rows) <= 1e-9, "{}: not singular at {:?}", spec.name, snap.q);
+            assert!(
+                snap.q.iter().zip(&limits).all(|(x, (lo, hi))| *x >= lo - 1e-12 && *x <= hi + 1e-12),
+                "{}: outside the limits",
+                spec.name
+            );
+            // An independent scan of every single-joint move: where det of a square task
+            // Jacobian changes sign between two samples, a singular pose lies between them.
+            let (_, m) = rows.range();
+            if m != chain.dof_count() {
+                continue;
+            }
+            let det = |p: &[f64]| {
+                let j = chain.geometric_jacobian(p).unwrap();
+                let (start, count) = rows.range();
+                DMatrix::from_fn(count, j.ncols(), |r, c| j[(start + r, c)]).determinant()
+            };
+            let samples = 1500;
+            for (k, &(lo, hi)) in limits.iter().enumerate() {
+                let spacing = (hi - lo) / samples as f64;
+                let mut moved = q.clone();
+                let mut previous: Option<f64> = None;
+                for s in 0..=samples {
+                    moved[k] = lo + spacing * s as f64;
+                    let d = det(&moved);
+                    if let Some(p) = previous
+                        && (p > 0.0) != (d > 0.0)
+                        && p.abs().max(d.abs()) > 1e-9
+                    {
+                        let far = (moved[k] - q[k]).abs().max((moved[k] - spacing - q[k]).abs());
+                        assert!(
+                            snap.distance <= far + 1e-9,
+                            "{}: moving q{} alone reaches a singular pose within {far}, snap found {}",
+                            spec.name,
+                            k + 1,
+                            snap.distance
+                        );
+                    }
+                    previous = Some(d);
+                }
+            }
+        }
+    }
+}

@@ -66,7 +66,8 @@ impl JaclabApp {
     /// `construction_steps`, `lesson` and `step` (the open lesson, or `null`) and
     /// `finite_difference_gap` (max |J − FD| while the finite-difference view is on), `map`
     /// (the map window: `joints` from 1, `names`, `measure`, `size`, `progress` 0 to 1,
-    /// `x_range`, `y_range`, `singular_curves` (their number once done), `error`; or `null`),
+    /// `x_range`, `y_range`, `singular_curves` (their number once done), `compute_ms` (time spent
+    /// computing it, not counting the frames between slices), `error`; or `null`),
     /// `snap` (`from`, `to`, `distance`, `t` 0 to 1, `lost_direction` `[v; ω]`,
     /// `null_space_preview`; or `null`) and `self_motion` (`rows`, `index`, `poses`,
     /// `tool_drift`; or `null`).
@@ -117,6 +118,7 @@ impl JaclabApp {
                     "measure": m.measure.name(),
                     "size": m.size,
                     "progress": m.progress(),
+                    "compute_ms": m.compute_ms(),
                     "x_range": spec.and_then(|s| s.x_range).map(|r| [r.0, r.1]),
                     "y_range": spec.and_then(|s| s.y_range).map(|r| [r.0, r.1]),
                     "singular_curves": m.map().map(|map| map.singular_curves.len()),
@@ -299,6 +301,8 @@ impl JaclabApp {
                 view.y = y;
                 view.measure = measure.unwrap_or(view.measure);
                 view.size = size.unwrap_or(view.size);
+                // state() reports the new map's progress from now on, not the old one's.
+                view.invalidate();
             }
             Some(None) => self.map = None,
             None => {}

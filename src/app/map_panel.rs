@@ -18,6 +18,18 @@ pub const SIZES: [usize; 3] = [64, 128, 256];
 /// The map's side on screen (points).
 const SIDE: f32 = 256.0;
 
+/// A clock in milliseconds (the page's `performance.now()` on the web).
+fn now_ms() -> f64 {
+    #[cfg(target_arch = "wasm32")]
+    return super::web::now_ms();
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use std::sync::OnceLock;
+        static START: OnceLock<std::time::Instant> = OnceLock::new();
+        START.get_or_init(std::time::Instant::now).elapsed().as_secs_f64() * 1000.0
+    }
+}
+
 /// What the window shows and the map being computed.
 pub struct MapView {
     /// The joint along x.
@@ -35,6 +47,9 @@ pub struct MapView {
     texture: Option<egui::TextureHandle>,
     /// The error of the last attempt.
     error: Option<String>,
+    /// Milliseconds spent computing the map shown (the cells and the curves, not the frames
+    /// between its slices).
+    compute_ms: f64,
 }
 
 impl MapView {
@@ -52,7 +67,16 @@ impl MapView {
             map: None,
             texture: None,
             error: None,
+            compute_ms: 0.0,
         }
+    }
+
+    /// Forgets the map so that the next frame computes it again (after its joints, measure or
+    /// size were changed from outside the window).
+    pub fn invalidate(&mut self) {
+        self.made_for = None;
+        self.map = None;
+        self.job = None;
     }
 
     /// The fraction computed, 0 to 1.
@@ -78,6 +102,11 @@ impl MapView {
         }
     }
 
+    /// Milliseconds spent computing the map so far.
+    pub fn compute_ms(&self) -> f64 {
+        self.compute_ms
+    }
+
     /// The error that stopped the map, if any.
     pub fn error(&self) -> Option<&str> {
         self.error.as_deref()
@@ -99,6 +128,7 @@ impl MapView {
             self.made_for = Some((chain.clone(), others, spec.clone()));
             self.map = None;
             self.error = None;
+            self.compute_ms = 0.0;
             match MapJob::new(chain, q, &spec) {
                 Ok(job) => self.job = Some(job),
                 Err(e) => {
@@ -107,8 +137,19 @@ impl MapView {
                 }
             }
         }
-        let Some(job) = &mut self.job else { return false };
+        if self.job.is_none() {
+            return false;
+        }
         let lines = (CELLS_PER_FRAME / self.size).max(1);
+        let started = now_ms();
+        let more = self.advance_job(lines);
+        self.compute_ms += now_ms() - started;
+        more
+    }
+
+    /// One slice of the job, and the curves once the cells are done.
+    fn advance_job(&mut self, lines: usize) -> bool {
+        let Some(job) = &mut self.job else { return false };
         match job.advance(lines) {
             Ok(false) => true,
             Ok(true) => {

@@ -27,6 +27,11 @@ pub fn set_status(status: &str) {
     }
 }
 
+/// Milliseconds since navigation start (`performance.now()`), for timing work in the page.
+pub fn now_ms() -> f64 {
+    web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
+}
+
 /// A `performance.mark` (start-up phases show in the browser's profiler and in the browser
 /// tests' timing line).
 pub fn mark(name: &str) {

@@ -5,7 +5,9 @@
 //! Candidates: every single-joint move that reaches a singular pose (a scan of `σ_min` along
 //! each joint, refined by golden-section search), and minimum-norm Newton projections
 //! `q ← Q − ∇σ (σ + ∇σ·(Q − q)) / |∇σ|²` onto the linearised singular set, started from `Q`, from
-//! each single-joint candidate and from seeded perturbations of `Q`. Where the Jacobian is not
+//! each single-joint candidate, from the lowest manipulability of every pair of joints moved
+//! together (on a grid; these reach the codimension-2 singular sets of wide Jacobians) and from
+//! seeded perturbations of `Q`. Where the Jacobian is not
 //! square the singular set has codimension `|n − m| + 1`, and every vanishing product
 //! `uᵀ J v` is a constraint of the projection (see `deficiency`). A projection that converges
 //! satisfies the optimality condition (`q − Q` in the span of the constraints' gradients). The
@@ -205,6 +207,58 @@ fn single_joint_candidates(
     Ok(out)
 }
 
+/// Seeds for the projections from every pair of joints moved together: on a grid over the two
+/// joints' ranges (the others at `q0`), the local minima of `w = sqrt(det(J Jᵀ))`, the two lowest
+/// per pair. Where the task Jacobian is wide its singular set has codimension 2 or more, and
+/// single-joint moves rarely reach it; a pair of joints often does (the Panda's `q2 = q6 = 0`).
+fn pair_seeds(
+    chain: &Chain,
+    q0: &[f64],
+    limits: &Limits,
+    options: &SnapOptions,
+) -> Result<Vec<Vec<f64>>, KinematicsError> {
+    let n = chain.dof_count();
+    let side = if n <= 8 { 41 } else { 21 };
+    let mut evaluator = super::dexterity::TaskEvaluator::new(chain, options.rows, q0)?;
+    let mut seeds = Vec::new();
+    let mut grid = vec![0.0; side * side];
+    for i in 0..n {
+        for j in i + 1..n {
+            let at = |k: usize, s: usize| {
+                limits.lower[k] + (limits.upper[k] - limits.lower[k]) * s as f64 / (side - 1) as f64
+            };
+            evaluator.set_all(q0);
+            for a in 0..side {
+                evaluator.set(i, at(i, a));
+                for b in 0..side {
+                    evaluator.set(j, at(j, b));
+                    grid[a * side + b] = evaluator.dexterity().manipulability;
+                }
+            }
+            let mut minima: Vec<(f64, usize, usize)> = Vec::new();
+            for a in 0..side {
+                for b in 0..side {
+                    let w = grid[a * side + b];
+                    let lowest = (a.saturating_sub(1)..=(a + 1).min(side - 1))
+                        .flat_map(|x| (b.saturating_sub(1)..=(b + 1).min(side - 1)).map(move |y| (x, y)))
+                        .all(|(x, y)| grid[x * side + y] >= w);
+                    if lowest && w.is_finite() {
+                        minima.push((w, a, b));
+                    }
+                }
+            }
+            minima.sort_by(|x, y| x.0.total_cmp(&y.0));
+            for &(_, a, b) in minima.iter().take(2) {
+                let mut seed = q0.to_vec();
+                seed[i] = at(i, a);
+                seed[j] = at(j, b);
+                seeds.push(seed);
+            }
+        }
+    }
+    Ok(seeds)
+}
+
 /// Minimum-norm Newton projections from `start` towards the point of the singular set nearest
 /// `target`: `q ← Q − G⁺ (c + G (Q − q))`, every constraint linearised at once.
 fn project(
@@ -266,6 +320,7 @@ impl Chain {
                 starts.push(q);
             }
         }
+        starts.extend(pair_seeds(self, q0, &limits, options)?);
         // Seeded perturbations, reproducible.
         let mut rng = super::sampling::Xorshift64::new(0x9E37_79B9_7F4A_7C15);
         for _ in 0..options.random_starts {

@@ -50,6 +50,14 @@ async function run(browser, mode) {
       `${mode}: a click on the map sets q2 = ${after.q[1].toFixed(3)}, q3 = ${after.q[2].toFixed(3)} (expected ≈ ${expectX.toFixed(3)}, ${expectY.toFixed(3)})`);
     check(after.q[0] === 0.3 && after.q[3] === -1.6 && after.q[4] === -1.4 && after.q[5] === 0.2 && after.map.progress === 1,
       `${mode}: the other joints stay and the map is kept`);
+    // A 256 × 256 map: the time spent computing it (cells and curves; the frames between its
+    // slices not counted) is printed for benches/README.md.
+    await page.evaluate(() => window.jaclab.set({ map: { joints: [2, 3], size: 256 } }));
+    await page.waitForFunction(() => window.jaclab.state().map?.progress === 1 && window.jaclab.state().map?.size === 256,
+      null, { timeout: 60000 });
+    const big = (await page.evaluate(() => window.jaclab.state())).map;
+    check(big.compute_ms > 0 && big.singular_curves >= 1,
+      `${mode}: a 256×256 map takes ${big.compute_ms.toFixed(1)} ms of computing in the browser (${big.singular_curves} curves)`);
     let refused = null;
     try { await page.evaluate(() => window.jaclab.set({ map: { joints: [3, 3] } })); } catch (e) { refused = `${e}`; }
     check(refused?.includes("two different joints"), `${mode}: set({map: {joints: [3, 3]}}) is refused: ${refused?.slice(0, 90)}`);
