@@ -54,6 +54,16 @@ fn the_snap_button_moves_to_the_nearest_singularity_and_back() {
     let lost = numbers(&s["snap"]["lost_direction"]);
     assert!((lost[0].abs() - 0.3f64.cos()).abs() < 1e-9 && (lost[1].abs() - 0.3f64.sin()).abs() < 1e-9, "{lost:?}");
     assert!(h.query_by_label_contains("lost direction [v; ω]").is_some());
+    // The null-space preview moves the arm; turned off, the arm is back at the singular pose.
+    h.get_by_label("null-space motion").click();
+    for _ in 0..20 {
+        h.step();
+    }
+    assert_ne!(numbers(&state(&h)["q"]), to, "the preview moves the joints");
+    h.get_by_label("null-space motion").click();
+    h.run();
+    assert_eq!(numbers(&state(&h)["q"]), to);
+    assert!(!state(&h)["snap"].is_null(), "turning the preview off keeps the snap");
     h.get_by_label("back").click();
     step_until(&mut h, 200, |s| s["snap"]["t"] == 0.0);
     assert_eq!(numbers(&state(&h)["q"]), [0.3, 0.4]);
@@ -151,7 +161,7 @@ fn clicking_the_map_moves_its_two_joints() {
 }
 
 #[test]
-fn the_map_window_and_the_lost_direction_match_their_snapshot() {
+fn the_map_window_matches_its_snapshot() {
     let mut h = harness_sized(1280.0, 800.0);
     h.state_mut()
         .set_json(r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, -1.4, 0.2], "map": {"joints": [2, 3], "size": 128}}"#)

@@ -33,11 +33,14 @@ fn map_request(value: &Value, chain: &crate::kinematics::Chain) -> Result<MapReq
     if i == j {
         return Err(format!("set(): the map needs two different joints, got [{i}, {j}]"));
     }
-    let measure = match object.get("measure").and_then(Value::as_str) {
-        None => None,
-        Some(name) => Some(crate::kinematics::dexterity::Measure::from_name(name).ok_or_else(|| {
-            format!("set(): unknown measure '{name}' (manipulability, sigma-min, condition, log-manipulability)")
-        })?),
+    let names = "manipulability, sigma-min, condition, log-manipulability";
+    let measure = match object.get("measure") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(name)) => Some(
+            crate::kinematics::dexterity::Measure::from_name(name)
+                .ok_or_else(|| format!("set(): unknown measure '{name}' ({names})"))?,
+        ),
+        Some(other) => return Err(format!("set(): map measure is a name ({names}), not {other}")),
     };
     let size = match object.get("size") {
         None => None,

@@ -42,6 +42,8 @@ pub struct SnapRun {
     pub preview: bool,
     /// Seconds into the preview loop.
     pub phase: f64,
+    /// The pose last written to the app (a pose changed by anything else ends the snap).
+    pub shown: Vec<f64>,
 }
 
 impl SnapRun {
@@ -91,23 +93,30 @@ pub struct CloudCache {
 
 impl JaclabApp {
     /// The dots of the `workspace` overlay for the robot shown (sampled once per chain, coloured
-    /// by the manipulability of the task rows); `None` if sampling fails.
-    pub(super) fn workspace_dots(&mut self) -> Option<std::sync::Arc<Vec<crate::render::cloud::Dot>>> {
+    /// by the manipulability of the task rows); none, and the reason in the error line, if
+    /// sampling fails.
+    pub(super) fn workspace_dots(&mut self) -> std::sync::Arc<Vec<crate::render::cloud::Dot>> {
         let rows = self.task_rows();
         if let Some(cache) = &self.cloud
             && cache.chain == self.robot.chain
             && cache.rows == rows
         {
-            return Some(cache.dots.clone());
+            return cache.dots.clone();
         }
         let spec = crate::kinematics::workspace::CloudSpec {
             samples: crate::render::cloud::DEFAULT_SAMPLES,
             rows,
             ..Default::default()
         };
-        let dots = std::sync::Arc::new(crate::render::cloud::cloud_dots(&self.robot.chain, &spec).ok()?);
+        let dots = match crate::render::cloud::cloud_dots(&self.robot.chain, &spec) {
+            Ok(dots) => std::sync::Arc::new(dots),
+            Err(e) => {
+                self.error = Some(format!("workspace cloud: {e}"));
+                std::sync::Arc::new(Vec::new())
+            }
+        };
         self.cloud = Some(CloudCache { chain: self.robot.chain.clone(), rows, dots: dots.clone() });
-        Some(dots)
+        dots
     }
 
     /// Snaps to the nearest singular pose of the task rows: computes it and starts moving there.
@@ -138,6 +147,7 @@ impl JaclabApp {
                     null,
                     preview: false,
                     phase: 0.0,
+                    shown: self.state.q.clone(),
                 });
                 self.error = None;
             }
@@ -153,7 +163,7 @@ impl JaclabApp {
         let dt = f64::from(ctx.input(|i| i.stable_dt)).min(0.1);
         if let Some(run) = &mut self.snap {
             // A pose changed by hand ends the snap (its arrow would describe another pose).
-            if self.state.q != run.pose() {
+            if self.state.q != run.shown {
                 self.snap = None;
             } else {
                 let moving = run.heading != 0.0 || run.preview;
@@ -165,7 +175,8 @@ impl JaclabApp {
                 } else if run.preview {
                     run.phase = (run.phase + dt) % PREVIEW_PERIOD;
                 }
-                self.state.q = run.pose();
+                run.shown = run.pose();
+                self.state.q = run.shown.clone();
                 if moving {
                     ctx.request_repaint();
                 }

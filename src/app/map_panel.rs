@@ -112,18 +112,27 @@ impl MapView {
         self.error.as_deref()
     }
 
-    /// Starts again when the chain, the other joints or the choices changed; then computes
-    /// one more slice. Returns true while there is more to compute.
-    pub fn update(&mut self, chain: &Chain, q: &[f64], rows: crate::kinematics::RowSet) -> bool {
+    /// Starts again when the chain, the other joints or the choices changed (unless `hold`:
+    /// while an animation moves every joint, the map shown stays until it stops); then computes
+    /// one more slice. Returns true while there is more to compute. Two equal joints compute
+    /// nothing (the window asks for two different ones).
+    pub fn update(&mut self, chain: &Chain, q: &[f64], rows: crate::kinematics::RowSet, hold: bool) -> bool {
         let n = chain.dof_count();
-        if self.x >= n || self.y >= n || self.x == self.y {
+        if self.x >= n || self.y >= n {
             *self = Self::new(chain);
+        }
+        if self.x == self.y {
+            return false;
         }
         let mut others = q.to_vec();
         others[self.x] = 0.0;
         others[self.y] = 0.0;
         let spec = MapSpec { rows, ..MapSpec::new(self.x, self.y, self.size, self.measure) };
         let same = self.made_for.as_ref().is_some_and(|(c, o, s)| c == chain && *o == others && *s == spec);
+        let shown = self.map.is_some() || self.job.is_some();
+        if !same && hold && shown && self.made_for.as_ref().is_some_and(|(c, _, s)| c == chain && *s == spec) {
+            return false;
+        }
         if !same {
             self.made_for = Some((chain.clone(), others, spec.clone()));
             self.map = None;
@@ -201,8 +210,10 @@ impl JaclabApp {
     /// The map window (open while `self.map` is set).
     pub(super) fn map_window(&mut self, ctx: &egui::Context) {
         let rows = self.task_rows();
+        let animating = self.snap.as_ref().is_some_and(|r| r.heading != 0.0 || r.preview)
+            || self.self_motion.as_ref().is_some_and(|p| p.playing);
         let Some(view) = &mut self.map else { return };
-        if view.update(&self.robot.chain, &self.state.q, rows) {
+        if view.update(&self.robot.chain, &self.state.q, rows, animating) {
             ctx.request_repaint();
         }
         let names = self.robot.chain.dof_names();
@@ -275,11 +286,12 @@ impl JaclabApp {
                         egui::Color32::WHITE,
                     );
                 }
+                // Sample i sits at the centre of texture cell i: (i + 0.5) / w of the picture.
+                let (w, h) = (spec.width as f64, spec.height as f64);
                 let to_screen = |x: f64, y: f64| {
-                    egui::pos2(
-                        rect.left() + ((x - x0) / (x1 - x0)) as f32 * rect.width(),
-                        rect.bottom() - ((y - y0) / (y1 - y0)) as f32 * rect.height(),
-                    )
+                    let fx = ((x - x0) / (x1 - x0) * (w - 1.0) + 0.5) / w;
+                    let fy = ((y - y0) / (y1 - y0) * (h - 1.0) + 0.5) / h;
+                    egui::pos2(rect.left() + fx as f32 * rect.width(), rect.bottom() - fy as f32 * rect.height())
                 };
                 if let Some(map) = &view.map {
                     for curve in &map.singular_curves {
@@ -294,8 +306,9 @@ impl JaclabApp {
                 if (response.clicked() || response.dragged())
                     && let Some(p) = response.interact_pointer_pos()
                 {
-                    let fx = f64::from(((p.x - rect.left()) / rect.width()).clamp(0.0, 1.0));
-                    let fy = f64::from(((rect.bottom() - p.y) / rect.height()).clamp(0.0, 1.0));
+                    let u = f64::from((p.x - rect.left()) / rect.width()) * w - 0.5;
+                    let v = f64::from((rect.bottom() - p.y) / rect.height()) * h - 0.5;
+                    let (fx, fy) = ((u / (w - 1.0)).clamp(0.0, 1.0), (v / (h - 1.0)).clamp(0.0, 1.0));
                     moved = Some((x0 + fx * (x1 - x0), y0 + fy * (y1 - y0)));
                 }
                 let scale = view.values().map(|(v, _, _)| ColourScale::spanning(view.measure, v));
@@ -347,7 +360,7 @@ mod tests {
         let q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
         let rows = crate::kinematics::RowSet::All;
         let mut frames = 0;
-        while view.update(&ur5, &q, rows) {
+        while view.update(&ur5, &q, rows, false) {
             frames += 1;
             assert!(view.progress() < 1.0);
         }
@@ -357,10 +370,13 @@ mod tests {
         let mut moved = q;
         moved[1] = 0.5;
         moved[2] = -0.5;
-        assert!(!view.update(&ur5, &moved, rows));
+        assert!(!view.update(&ur5, &moved, rows, false));
         assert!(view.map().is_some());
         moved[4] = 0.0;
-        view.update(&ur5, &moved, rows);
+        // While an animation holds it, the map shown stays; then it starts again.
+        assert!(!view.update(&ur5, &moved, rows, true));
+        assert!(view.map().is_some());
+        view.update(&ur5, &moved, rows, false);
         assert!(view.map().is_none() || view.progress() == 1.0);
         assert!(view.image().is_some());
     }

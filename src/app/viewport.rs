@@ -105,7 +105,7 @@ impl JaclabApp {
     pub(super) fn view(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.layout.current.view = ui.max_rect();
         let analysis = self.analysis().ok();
-        let cloud = if self.state.show.workspace { self.workspace_dots() } else { None };
+        let cloud = self.state.show.workspace.then(|| self.workspace_dots());
         let options = SceneOptions {
             show: self.state.show,
             qdot: Some(self.state.qdot.clone()),

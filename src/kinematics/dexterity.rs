@@ -3,11 +3,12 @@
 //! and the workspace cloud call this once per cell or sample.
 //!
 //! [`TaskEvaluator`] keeps the joint frames of the last pose and, when one joint value
-//! changes, recomputes only the frames from the first joint that value drives. The measures
-//! come from a Householder QR of `J` (or `Jᵀ`, whichever is tall): `A = Q R`, so
-//! `sqrt(det(J Jᵀ)) = ∏ |R_kk|` (the product of the singular values, backward stable even
-//! near a singularity), the signed `det J` of a square task Jacobian is `(−1)^reflections ∏ R_kk`,
-//! and the singular values of `J` are those of the small triangle `R`.
+//! changes, recomputes only the frames from the first joint that value drives. A square task
+//! Jacobian is factored by LU with partial pivoting: `det J = (−1)^swaps ∏ U_kk` and
+//! `w = |det J|`. Otherwise (and for the singular values) a Householder QR of `J` or `Jᵀ`,
+//! whichever is tall: `A = Q R`, so `sqrt(det(J Jᵀ)) = ∏ |R_kk|` (the product of the singular
+//! values, backward stable even near a singularity), and the singular values of `J` are those
+//! of the small triangle `R`.
 
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -89,7 +90,8 @@ pub struct Dexterity {
 }
 
 /// Evaluates the task Jacobian and its measures at many poses of one chain, reusing the frames
-/// that a change of joint values leaves alone. Allocates only when built.
+/// that a change of joint values leaves alone. [`TaskEvaluator::dexterity`] and the
+/// manipulability measures allocate nothing; the singular values (`σ_min`, `κ`) take an SVD.
 #[derive(Debug, Clone)]
 pub struct TaskEvaluator {
     joints: Vec<LocalJoint>,

@@ -1,8 +1,8 @@
 //! Joint-space manipulability maps: a measure of the task Jacobian over a 2-D slice of joint
 //! space (two joints vary, the others stay at `Q`), with the curves where the arm is singular.
 //!
-//! Values come from [`TaskEvaluator`] (frames reused along the inner loop, a QR per cell, no
-//! full analysis). The singular curves are the zero set of `det J`, found by marching squares
+//! Values come from [`TaskEvaluator`] (frames reused along the inner loop, one LU or QR per cell,
+//! no full analysis). The singular curves are the zero set of `det J`, found by marching squares
 //! on its sign and refined on each grid edge to the determinant's accuracy (see
 //! [`super::contour`]). `det(J Jᵀ) = (det J)²` for a square task Jacobian, so this is the zero set
 //! of `det(J Jᵀ)`; where the task Jacobian is not square the singular set has codimension
@@ -263,7 +263,7 @@ impl MapJob {
 
     /// Computes up to `lines` more outer lines; returns true when the map is complete.
     pub fn advance(&mut self, lines: usize) -> Result<bool, MapError> {
-        let end = (self.next_line + lines).min(self.lines());
+        let end = self.next_line.saturating_add(lines).min(self.lines());
         let results =
             compute_lines(&mut self.evaluator, &self.spec, &self.xs, &self.ys, self.outer_is_x, self.next_line..end)?;
         self.store(self.next_line, &results);

@@ -207,6 +207,9 @@ fn single_joint_candidates(
     Ok(out)
 }
 
+/// The most joints whose pairs [`pair_seeds`] scans (66 pairs).
+const MAX_PAIR_JOINTS: usize = 12;
+
 /// Seeds for the projections from every pair of joints moved together: on a grid over the two
 /// joints' ranges (the others at `q0`), the local minima of `w = sqrt(det(J Jᵀ))`, the two lowest
 /// per pair. Where the task Jacobian is wide its singular set has codimension 2 or more, and
@@ -218,6 +221,10 @@ fn pair_seeds(
     options: &SnapOptions,
 ) -> Result<Vec<Vec<f64>>, KinematicsError> {
     let n = chain.dof_count();
+    // The pairs grow as n²: beyond MAX_PAIR_JOINTS joints the search keeps the other seeds.
+    if n > MAX_PAIR_JOINTS {
+        return Ok(Vec::new());
+    }
     let side = if n <= 8 { 41 } else { 21 };
     let mut evaluator = super::dexterity::TaskEvaluator::new(chain, options.rows, q0)?;
     let mut seeds = Vec::new();

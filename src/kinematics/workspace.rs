@@ -11,8 +11,8 @@ use super::sampling::Xorshift64;
 use super::singularity::RowSet;
 use super::{DEFAULT_RANK_TOLERANCE, KinematicsError};
 
-/// The most samples one cloud takes.
-pub const MAX_SAMPLES: usize = 10_000_000;
+/// The most samples one cloud takes (each keeps its joint values; the CLI writes them all).
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// What to sample.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -133,7 +133,9 @@ pub fn map_image(map: &JointMap, pixels_per_cell: usize, crosshair: Option<[f64;
             canvas.line(to_pixel(pair[0]), to_pixel(pair[1]), thickness, [255, 255, 255]);
         }
     }
-    if let Some(c) = crosshair {
+    // The crosshair only where the pose lies on the map (a range may leave it out).
+    let on_map = |c: &[f64; 2]| c[0] >= x0 && c[0] <= x1 && c[1] >= y0 && c[1] <= y1;
+    if let Some(c) = crosshair.filter(on_map) {
         let p = to_pixel(c);
         let (left, right) = (MARGIN as f64, (MARGIN + map_w) as f64);
         let (top, bottom) = (MARGIN as f64, (MARGIN + map_h) as f64);
