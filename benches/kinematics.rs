@@ -82,5 +82,28 @@ fn maps(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, jacobians, maps);
+/// A 200-joint snake (standard DH, alternating twists) and its Jacobians: the cost per joint
+/// stays that of a 6-joint arm.
+fn long_chains(c: &mut Criterion) {
+    use jaclab::robots::dh::{DhConvention, DhRow, DhTable};
+    let rows: Vec<DhRow> = (0..200)
+        .map(|i| {
+            let alpha = if i % 2 == 0 { std::f64::consts::FRAC_PI_2 } else { -std::f64::consts::FRAC_PI_2 };
+            DhRow::revolute(&format!("j{i}"), 0.05, alpha, 0.0, None)
+        })
+        .collect();
+    let Ok(snake) = DhTable::new(DhConvention::Standard, rows).to_chain("snake200") else {
+        panic!("the 200-joint snake builds")
+    };
+    let q: Vec<f64> = (0..200).map(|i| 0.01 * f64::from(i)).collect();
+    let mut out = Jacobian::zeros(200);
+    c.bench_function("jacobian/spatial/chain200", |b| {
+        b.iter(|| snake.spatial_jacobian_into(black_box(&q), &mut out).map(|g| g.translation.x))
+    });
+    c.bench_function("jacobian/geometric/chain200", |b| {
+        b.iter(|| snake.geometric_jacobian_into(black_box(&q), &mut out).map(|g| g.translation.x))
+    });
+}
+
+criterion_group!(benches, jacobians, maps, long_chains);
 criterion_main!(benches);

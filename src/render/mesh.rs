@@ -169,14 +169,28 @@ impl MeshData {
         if !matches!(ext.as_str(), "stl" | "dae" | "obj") {
             return Err(RenderError::MeshFormat { path: path.to_owned() });
         }
-        let loader = mesh_loader::Loader::default().merge_meshes(true);
-        let scene = match source {
-            MeshSource::File(p) => loader.load(p),
-            MeshSource::Memory { files, .. } => loader.load_with_reader(path, |p: &Path| {
-                let key = p.to_string_lossy();
-                files.get(&key).map(<[u8]>::to_vec).ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
-            }),
+        let load = || {
+            let loader = mesh_loader::Loader::default().merge_meshes(true);
+            match source {
+                MeshSource::File(p) => loader.load(p),
+                MeshSource::Memory { files, .. } => loader.load_with_reader(path, |p: &Path| {
+                    let key = p.to_string_lossy();
+                    files
+                        .get(&key)
+                        .map(<[u8]>::to_vec)
+                        .ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
+                }),
+            }
         };
+        // mesh-loader's COLLADA reader panics on some malformed files (found by fuzzing: an
+        // accessor longer than its array); natively the panic becomes this mesh's error. The
+        // web build cannot unwind, so there the page stops (fuzz/README.md, open finding).
+        #[cfg(not(target_arch = "wasm32"))]
+        let scene = std::panic::catch_unwind(std::panic::AssertUnwindSafe(load)).unwrap_or_else(|_| {
+            Err(std::io::Error::new(std::io::ErrorKind::InvalidData, "the mesh reader failed on this file"))
+        });
+        #[cfg(target_arch = "wasm32")]
+        let scene = load();
         let scene = scene.map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?;
         let mut out = Self::default();
         for mesh in &scene.meshes {
@@ -211,6 +225,16 @@ impl MeshData {
         }
         if out.indices.iter().any(|&i| i as usize >= out.vertices.len()) {
             return Err(RenderError::EmptyMesh { path: path.to_owned() });
+        }
+        // Found by fuzzing: STL floats can be NaN or infinite, and would poison the bounds and
+        // the camera. Normals that overflow (huge but finite triangles) are only shading.
+        if !out.vertices.iter().all(|v| v.position.iter().all(|x| x.is_finite())) {
+            return Err(RenderError::NonFiniteMesh { path: path.to_owned() });
+        }
+        for v in &mut out.vertices {
+            if !v.normal.iter().all(|x| x.is_finite()) {
+                v.normal = [0.0, 0.0, 1.0];
+            }
         }
         Ok(out)
     }

@@ -108,6 +108,12 @@ pub enum RenderError {
         /// The file.
         path: PathBuf,
     },
+    /// A mesh with a vertex that is not a finite number (NaN or infinite coordinates).
+    #[error("mesh '{path}' has vertices that are not finite numbers")]
+    NonFiniteMesh {
+        /// The file.
+        path: PathBuf,
+    },
     /// Encoding the PNG failed.
     #[error("cannot encode PNG: {0}")]
     Png(#[from] png::EncodingError),

@@ -261,8 +261,14 @@ impl FileSet {
         if path.to_ascii_lowercase().ends_with(".zip") {
             let dir = parent(&path).to_owned();
             for (entry, data) in unzip(&path, &bytes, MAX_FILE_SET_BYTES.saturating_sub(self.bytes))? {
-                // Normalised first, so `../` in an entry cannot climb out of the zip's folder.
-                self.insert(join(&dir, &normalize(&entry)), data)?;
+                // Normalised first, so `../` in an entry cannot climb out of the zip's folder;
+                // an entry that normalises to nothing (`./`, `a/..`) names no file (found by
+                // fuzzing: it became a file named after the folder).
+                let entry = normalize(&entry);
+                if entry.is_empty() {
+                    continue;
+                }
+                self.insert(join(&dir, &entry), data)?;
             }
             return Ok(());
         }

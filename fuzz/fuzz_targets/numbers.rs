@@ -1,0 +1,7 @@
+//! cargo-fuzz target `numbers`: the properties in `fuzz/checks.rs`.
+#![no_main]
+
+#[path = "../checks.rs"]
+mod checks;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| checks::numbers(data));
