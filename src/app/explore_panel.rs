@@ -103,12 +103,7 @@ impl JaclabApp {
         {
             return cache.dots.clone();
         }
-        let spec = crate::kinematics::workspace::CloudSpec {
-            samples: crate::render::cloud::DEFAULT_SAMPLES,
-            rows,
-            ..Default::default()
-        };
-        let dots = match crate::render::cloud::cloud_dots(&self.robot.chain, &spec) {
+        let dots = match crate::render::cloud::overlay_dots(&self.robot.chain, rows) {
             Ok(dots) => std::sync::Arc::new(dots),
             Err(e) => {
                 self.error = Some(format!("workspace cloud: {e}"));

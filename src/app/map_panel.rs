@@ -10,6 +10,7 @@ use crate::kinematics::Chain;
 use crate::kinematics::dexterity::Measure;
 use crate::kinematics::joint_map::{JointMap, MapJob, MapSpec};
 use crate::render::colormap::ColourScale;
+use crate::render::map_image::{cell_centre, value_at};
 
 /// Cells computed per frame (a few milliseconds natively and in the browser).
 const CELLS_PER_FRAME: usize = 12_288;
@@ -286,11 +287,11 @@ impl JaclabApp {
                         egui::Color32::WHITE,
                     );
                 }
-                // Sample i sits at the centre of texture cell i: (i + 0.5) / w of the picture.
-                let (w, h) = (spec.width as f64, spec.height as f64);
+                // Sample i sits at the centre of texture cell i, as in the PNG.
+                let (w, h) = (spec.width, spec.height);
                 let to_screen = |x: f64, y: f64| {
-                    let fx = ((x - x0) / (x1 - x0) * (w - 1.0) + 0.5) / w;
-                    let fy = ((y - y0) / (y1 - y0) * (h - 1.0) + 0.5) / h;
+                    let fx = cell_centre(x, (x0, x1), w);
+                    let fy = cell_centre(y, (y0, y1), h);
                     egui::pos2(rect.left() + fx as f32 * rect.width(), rect.bottom() - fy as f32 * rect.height())
                 };
                 if let Some(map) = &view.map {
@@ -306,10 +307,9 @@ impl JaclabApp {
                 if (response.clicked() || response.dragged())
                     && let Some(p) = response.interact_pointer_pos()
                 {
-                    let u = f64::from((p.x - rect.left()) / rect.width()) * w - 0.5;
-                    let v = f64::from((rect.bottom() - p.y) / rect.height()) * h - 0.5;
-                    let (fx, fy) = ((u / (w - 1.0)).clamp(0.0, 1.0), (v / (h - 1.0)).clamp(0.0, 1.0));
-                    moved = Some((x0 + fx * (x1 - x0), y0 + fy * (y1 - y0)));
+                    let fx = f64::from((p.x - rect.left()) / rect.width());
+                    let fy = f64::from((rect.bottom() - p.y) / rect.height());
+                    moved = Some((value_at(fx, (x0, x1), w), value_at(fy, (y0, y1), h)));
                 }
                 let scale = view.values().map(|(v, _, _)| ColourScale::spanning(view.measure, v));
                 ui.horizontal(|ui| {

@@ -133,10 +133,5 @@ fn cloud(
         return Ok(None);
     }
     let rows = robots::builtin::find(name).map_or(crate::kinematics::RowSet::All, |r| r.task_rows);
-    let spec = crate::kinematics::workspace::CloudSpec {
-        samples: crate::render::cloud::DEFAULT_SAMPLES,
-        rows,
-        ..Default::default()
-    };
-    Ok(Some(std::sync::Arc::new(crate::render::cloud::cloud_dots(chain, &spec)?)))
+    Ok(Some(std::sync::Arc::new(crate::render::cloud::overlay_dots(chain, rows)?)))
 }

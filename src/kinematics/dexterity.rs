@@ -58,11 +58,6 @@ impl Measure {
             Measure::LogManipulability => "log10 w",
         }
     }
-
-    /// True when a larger value means a more dexterous pose (all but the condition number).
-    pub fn higher_is_better(self) -> bool {
-        self != Measure::Condition
-    }
 }
 
 /// One joint of the chain with the constants the evaluator needs, in its parent's frame.
@@ -164,11 +159,6 @@ impl TaskEvaluator {
             diagonal: vec![0.0; m.min(n)],
             joints,
         })
-    }
-
-    /// The rows evaluated.
-    pub fn rows(&self) -> RowSet {
-        self.rows
     }
 
     /// The current joint values.
@@ -374,17 +364,6 @@ impl TaskEvaluator {
         Dexterity { manipulability: product.abs(), determinant: square.then_some(sign * product) }
     }
 
-    /// The singular values of the task Jacobian, descending (from the SVD of `R`).
-    pub fn singular_values(&mut self) -> Result<Vec<f64>, KinematicsError> {
-        self.fill_jacobian();
-        self.singular_values_of_filled()
-    }
-
-    fn singular_values_of_filled(&mut self) -> Result<Vec<f64>, KinematicsError> {
-        let (c, _) = self.factor();
-        self.singular_values_of_factored(c)
-    }
-
     /// The singular values of `R` after [`Self::factor`].
     fn singular_values_of_factored(&self, c: usize) -> Result<Vec<f64>, KinematicsError> {
         let r_rows = self.work.len() / c.max(1);
@@ -407,27 +386,25 @@ impl TaskEvaluator {
     /// signed determinant of a square task Jacobian.
     pub fn measure(&mut self, measure: Measure, tolerance: f64) -> Result<(f64, Option<f64>), KinematicsError> {
         self.fill_jacobian();
-        let (dexterity, values) = match measure {
-            Measure::Manipulability | Measure::LogManipulability => (self.dexterity_of_filled(), None),
+        match measure {
+            Measure::Manipulability | Measure::LogManipulability => {
+                let dexterity = self.dexterity_of_filled();
+                let w = dexterity.manipulability;
+                Ok((if measure == Measure::Manipulability { w } else { w.log10() }, dexterity.determinant))
+            }
             Measure::SigmaMin | Measure::Condition => {
                 let (c, reflections) = self.factor();
-                (self.dexterity_of_factored(c, reflections), Some(self.singular_values_of_factored(c)?))
-            }
-        };
-        let value = match (measure, values) {
-            (Measure::Manipulability, _) => dexterity.manipulability,
-            (Measure::LogManipulability, _) => dexterity.manipulability.log10(),
-            (_, None) => f64::NAN,
-            (_, Some(values)) => {
+                let dexterity = self.dexterity_of_factored(c, reflections);
+                let values = self.singular_values_of_factored(c)?;
                 let (max, min) = (values[0], values[values.len() - 1]);
-                match measure {
+                let value = match measure {
                     Measure::SigmaMin => min,
                     _ if min <= tolerance => f64::INFINITY,
                     _ => max / min,
-                }
+                };
+                Ok((value, dexterity.determinant))
             }
-        };
-        Ok((value, dexterity.determinant))
+        }
     }
 }
 
@@ -515,6 +492,5 @@ mod tests {
             assert_eq!(Measure::from_name(m.name()), Some(m));
         }
         assert_eq!(Measure::from_name("dexterity"), None);
-        assert!(!Measure::Condition.higher_is_better());
     }
 }

@@ -171,7 +171,6 @@ fn samples(range: (f64, f64), count: usize) -> Vec<f64> {
 /// frame freezes). [`Chain::joint_map`] runs the same job to the end at once.
 #[derive(Debug, Clone)]
 pub struct MapJob {
-    chain: Chain,
     spec: MapSpec,
     q: Vec<f64>,
     xs: Vec<f64>,
@@ -179,10 +178,11 @@ pub struct MapJob {
     values: Vec<f64>,
     determinants: Vec<f64>,
     evaluator: TaskEvaluator,
-    /// The dof of the outer loop, and whether it is x.
+    /// Whether the outer loop runs over x.
     outer_is_x: bool,
     next_line: usize,
-    square: bool,
+    /// The chain's degrees of freedom (the task Jacobian's columns).
+    dofs: usize,
 }
 
 impl MapJob {
@@ -217,7 +217,6 @@ impl MapJob {
         let cells = spec.width * spec.height;
         let spec = MapSpec { x_range: Some(x_range), y_range: Some(y_range), ..spec.clone() };
         Ok(Self {
-            chain: chain.clone(),
             xs: samples(x_range, spec.width),
             ys: samples(y_range, spec.height),
             q: q.to_vec(),
@@ -226,7 +225,7 @@ impl MapJob {
             evaluator,
             outer_is_x: outer == spec.x,
             next_line: 0,
-            square: spec.rows.range().1 == count,
+            dofs: count,
             spec,
         })
     }
@@ -284,21 +283,18 @@ impl MapJob {
     /// Runs the rest (on every core natively) and traces the singular curves.
     pub fn finish(mut self) -> Result<JointMap, MapError> {
         self.run_parallel()?;
-        let curves = if self.square {
-            CurveSource::Determinant
-        } else {
-            CurveSource::NotSquare { rows: self.spec.rows.range().1, dofs: self.chain.dof_count() }
-        };
-        let singular_curves = if self.square {
+        let rows = self.spec.rows.range().1;
+        let square = rows == self.dofs;
+        let (curves, singular_curves) = if square {
             let grid = Grid { xs: &self.xs, ys: &self.ys, values: &self.determinants };
             let (evaluator, x, y) = (&self.evaluator, self.spec.x, self.spec.y);
             let mut locate = |roots: &[EdgeRoot]| refine_roots(evaluator, x, y, roots);
-            zero_contours(grid, self.spec.tolerance, &mut locate)
+            (CurveSource::Determinant, zero_contours(grid, self.spec.tolerance, &mut locate))
         } else {
-            Vec::new()
+            (CurveSource::NotSquare { rows, dofs: self.dofs }, Vec::new())
         };
         Ok(JointMap {
-            determinants: self.square.then(|| self.determinants.clone()),
+            determinants: square.then_some(self.determinants),
             spec: self.spec,
             q: self.q,
             xs: self.xs,
@@ -312,7 +308,7 @@ impl MapJob {
     #[cfg(not(target_arch = "wasm32"))]
     fn run_parallel(&mut self) -> Result<(), MapError> {
         let (start, lines) = (self.next_line, self.lines());
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 16).min(lines - start);
+        let threads = worker_threads().min(lines - start);
         if threads <= 1 {
             return self.advance(lines).map(|_| ());
         }
@@ -341,6 +337,12 @@ impl MapJob {
     }
 }
 
+/// The threads the map shares its work out to natively: one per core, at most 16.
+#[cfg(not(target_arch = "wasm32"))]
+fn worker_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 16)
+}
+
 /// The roots of `det J` on the crossed grid edges (on every core natively).
 fn refine_roots(evaluator: &TaskEvaluator, x: usize, y: usize, roots: &[EdgeRoot]) -> Vec<[f64; 2]> {
     let refine = |evaluator: &mut TaskEvaluator, roots: &[EdgeRoot]| -> Vec<[f64; 2]> {
@@ -357,7 +359,7 @@ fn refine_roots(evaluator: &TaskEvaluator, x: usize, y: usize, roots: &[EdgeRoot
     };
     #[cfg(not(target_arch = "wasm32"))]
     {
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 16);
+        let threads = worker_threads();
         if threads > 1 && roots.len() >= 64 {
             let chunk = roots.len().div_ceil(threads);
             let parts: Vec<Vec<[f64; 2]>> = std::thread::scope(|scope| {

@@ -21,6 +21,12 @@ pub struct Dot {
     pub colour: [f32; 4],
 }
 
+/// The overlay's cloud: [`DEFAULT_SAMPLES`] samples (seed 1), coloured by the manipulability of
+/// `rows` (the app, `jaclab render --show workspace` and a scene without dots all draw this).
+pub fn overlay_dots(chain: &Chain, rows: crate::kinematics::RowSet) -> Result<Vec<Dot>, KinematicsError> {
+    cloud_dots(chain, &CloudSpec { samples: DEFAULT_SAMPLES, rows, ..Default::default() })
+}
+
 /// The dots of `spec`'s cloud.
 pub fn cloud_dots(chain: &Chain, spec: &CloudSpec) -> Result<Vec<Dot>, KinematicsError> {
     let cloud = chain.workspace_cloud(spec)?;

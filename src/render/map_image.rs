@@ -11,6 +11,20 @@ const BAR_WIDTH: usize = 18;
 const LABEL_GAP: usize = 6;
 const GLYPH_SCALE: usize = 2;
 
+/// Where the sample value `v` of `n` samples over `[lo, hi]` sits across the picture, 0 to 1:
+/// at the centre of its cell, `(i + 0.5) / n` (the PNG and the app's map window both draw so).
+pub fn cell_centre(v: f64, (lo, hi): (f64, f64), n: usize) -> f64 {
+    let n = n as f64;
+    ((v - lo) / (hi - lo) * (n - 1.0) + 0.5) / n
+}
+
+/// The inverse of [`cell_centre`]: the value under the fraction `f` of the picture, within
+/// `[lo, hi]`.
+pub fn value_at(f: f64, (lo, hi): (f64, f64), n: usize) -> f64 {
+    let n = n as f64;
+    lo + ((f * n - 0.5) / (n - 1.0)).clamp(0.0, 1.0) * (hi - lo)
+}
+
 /// The 3 × 5 glyphs of the numbers on the colour bar, rows top first, bit 2 the left column.
 fn glyph(c: char) -> Option<[u8; 5]> {
     Some(match c {
@@ -120,11 +134,11 @@ pub fn map_image(map: &JointMap, pixels_per_cell: usize, crosshair: Option<[f64;
     }
     let (x0, x1) = (map.xs[0], map.xs[w - 1]);
     let (y0, y1) = (map.ys[0], map.ys[h - 1]);
-    // Cell centres sit at the sample values.
+    // Cell centres sit at the sample values; y up.
     let to_pixel = |p: [f64; 2]| {
         [
-            MARGIN as f64 + (p[0] - x0) / (x1 - x0) * (map_w - s) as f64 + s as f64 / 2.0,
-            MARGIN as f64 + (y1 - p[1]) / (y1 - y0) * (map_h - s) as f64 + s as f64 / 2.0,
+            MARGIN as f64 + cell_centre(p[0], (x0, x1), w) * map_w as f64,
+            MARGIN as f64 + (1.0 - cell_centre(p[1], (y0, y1), h)) * map_h as f64,
         ]
     };
     let thickness = if s >= 2 { 2 } else { 1 };
@@ -190,5 +204,10 @@ mod tests {
         assert_eq!(label(0.0), "0.000");
         assert_eq!(label(1.5e-5), "1.50e-5");
         assert_eq!(label(f64::INFINITY), "inf");
+        // Sample i sits at (i + 0.5) / n, and the inverse gives it back.
+        assert_eq!(cell_centre(-3.0, (-3.0, 3.0), 31), 0.5 / 31.0);
+        assert!((cell_centre(3.0, (-3.0, 3.0), 31) - 30.5 / 31.0).abs() < 1e-15);
+        assert!((value_at(cell_centre(1.2, (-3.0, 3.0), 31), (-3.0, 3.0), 31) - 1.2).abs() < 1e-14);
+        assert_eq!(value_at(0.0, (-3.0, 3.0), 31), -3.0);
     }
 }

@@ -647,11 +647,7 @@ pub fn build_scene(
         let dots: &[super::cloud::Dot] = match &options.cloud {
             Some(dots) => dots,
             None => {
-                let spec = crate::kinematics::workspace::CloudSpec {
-                    samples: super::cloud::DEFAULT_SAMPLES,
-                    ..Default::default()
-                };
-                computed = super::cloud::cloud_dots(chain, &spec)?;
+                computed = super::cloud::overlay_dots(chain, crate::kinematics::RowSet::All)?;
                 &computed
             }
         };
