@@ -86,6 +86,7 @@ pub fn mesh(data: &[u8]) {
     let source = jaclab::robots::visual::MeshSource::Memory { files: Arc::new(files), path: path.to_owned() };
     if let Ok(mesh) = jaclab::render::mesh::MeshData::load_source(&source) {
         assert_eq!(mesh.indices.len() % 3, 0);
+        assert!(mesh.indices.len() / 3 <= jaclab::render::mesh::MAX_MESH_TRIANGLES);
         assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.vertices.len()));
         assert!(mesh.vertices.iter().all(|v| v.position.iter().chain(&v.normal).all(|x| x.is_finite())));
     }

@@ -1,5 +1,6 @@
 //! Triangle meshes on the CPU: the unit primitives every generated robot is made of, and
-//! meshes loaded from STL, COLLADA (.dae) and OBJ files via `mesh-loader`.
+//! meshes loaded from STL and OBJ files (via `mesh-loader`) and COLLADA (.dae) files (our own
+//! reader, [`super::collada`]).
 
 use std::path::Path;
 
@@ -26,6 +27,10 @@ pub struct Bounds {
 }
 
 const SEGMENTS: u32 = 28;
+
+/// The most triangles one mesh file may hold (2 000 000: a 100 MB binary STL); a larger one is
+/// refused with [`RenderError::TooManyTriangles`] and its link drawn without it.
+pub const MAX_MESH_TRIANGLES: usize = 2_000_000;
 
 impl MeshData {
     fn push(&mut self, position: [f32; 3], normal: [f32; 3]) -> u32 {
@@ -169,28 +174,63 @@ impl MeshData {
         if !matches!(ext.as_str(), "stl" | "dae" | "obj") {
             return Err(RenderError::MeshFormat { path: path.to_owned() });
         }
-        let load = || {
-            let loader = mesh_loader::Loader::default().merge_meshes(true);
-            match source {
-                MeshSource::File(p) => loader.load(p),
-                MeshSource::Memory { files, .. } => loader.load_with_reader(path, |p: &Path| {
-                    let key = p.to_string_lossy();
-                    files
-                        .get(&key)
-                        .map(<[u8]>::to_vec)
-                        .ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
-                }),
+        let mut out = if ext == "dae" { Self::from_collada(source)? } else { Self::from_mesh_loader(source)? };
+        if out.indices.is_empty() {
+            return Err(RenderError::EmptyMesh { path: path.to_owned() });
+        }
+        if out.indices.iter().any(|&i| i as usize >= out.vertices.len()) {
+            return Err(RenderError::EmptyMesh { path: path.to_owned() });
+        }
+        // Found by fuzzing: STL floats can be NaN or infinite, and would poison the bounds and
+        // the camera. Normals that overflow (huge but finite triangles) are only shading.
+        if !out.vertices.iter().all(|v| v.position.iter().all(|x| x.is_finite())) {
+            return Err(RenderError::NonFiniteMesh { path: path.to_owned() });
+        }
+        for v in &mut out.vertices {
+            if !v.normal.iter().all(|x| x.is_finite()) {
+                v.normal = [0.0, 0.0, 1.0];
+            }
+        }
+        Ok(out)
+    }
+
+    /// A COLLADA file through [`super::collada`].
+    fn from_collada(source: &MeshSource) -> Result<Self, RenderError> {
+        let path = source.path();
+        let bytes = match source {
+            MeshSource::File(p) => {
+                std::fs::read(p).map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?
+            }
+            MeshSource::Memory { files, .. } => {
+                files.get(&path.to_string_lossy()).map(<[u8]>::to_vec).ok_or_else(|| RenderError::MeshLoad {
+                    path: path.to_owned(),
+                    source: std::io::ErrorKind::NotFound.into(),
+                })?
             }
         };
-        // mesh-loader's COLLADA reader panics on some malformed files (found by fuzzing: an
-        // accessor longer than its array); natively the panic becomes this mesh's error. The
-        // web build cannot unwind, so there the page stops (fuzz/README.md, open finding).
-        #[cfg(not(target_arch = "wasm32"))]
-        let scene = std::panic::catch_unwind(std::panic::AssertUnwindSafe(load)).unwrap_or_else(|_| {
-            Err(std::io::Error::new(std::io::ErrorKind::InvalidData, "the mesh reader failed on this file"))
-        });
-        #[cfg(target_arch = "wasm32")]
-        let scene = load();
+        let triangles = super::collada::read(&bytes, MAX_MESH_TRIANGLES)
+            .map_err(|source| RenderError::Collada { path: path.to_owned(), source })?;
+        let vertices: Vec<MeshVertex> = triangles
+            .positions
+            .iter()
+            .zip(&triangles.normals)
+            .map(|(p, n)| MeshVertex { position: *p, normal: *n })
+            .collect();
+        let indices = (0..vertices.len() as u32).collect();
+        Ok(Self { vertices, indices })
+    }
+
+    /// An STL or OBJ file through `mesh-loader`.
+    fn from_mesh_loader(source: &MeshSource) -> Result<Self, RenderError> {
+        let path = source.path();
+        let loader = mesh_loader::Loader::default().merge_meshes(true);
+        let scene = match source {
+            MeshSource::File(p) => loader.load(p),
+            MeshSource::Memory { files, .. } => loader.load_with_reader(path, |p: &Path| {
+                let key = p.to_string_lossy();
+                files.get(&key).map(<[u8]>::to_vec).ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
+            }),
+        };
         let scene = scene.map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?;
         let mut out = Self::default();
         for mesh in &scene.meshes {
@@ -220,21 +260,8 @@ impl MeshData {
                 }
             }
         }
-        if out.indices.is_empty() {
-            return Err(RenderError::EmptyMesh { path: path.to_owned() });
-        }
-        if out.indices.iter().any(|&i| i as usize >= out.vertices.len()) {
-            return Err(RenderError::EmptyMesh { path: path.to_owned() });
-        }
-        // Found by fuzzing: STL floats can be NaN or infinite, and would poison the bounds and
-        // the camera. Normals that overflow (huge but finite triangles) are only shading.
-        if !out.vertices.iter().all(|v| v.position.iter().all(|x| x.is_finite())) {
-            return Err(RenderError::NonFiniteMesh { path: path.to_owned() });
-        }
-        for v in &mut out.vertices {
-            if !v.normal.iter().all(|x| x.is_finite()) {
-                v.normal = [0.0, 0.0, 1.0];
-            }
+        if out.indices.len() / 3 > MAX_MESH_TRIANGLES {
+            return Err(RenderError::TooManyTriangles { path: path.to_owned(), limit: MAX_MESH_TRIANGLES });
         }
         Ok(out)
     }

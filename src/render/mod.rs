@@ -9,6 +9,7 @@
 
 pub mod camera;
 pub mod cloud;
+pub mod collada;
 pub mod colormap;
 pub mod gpu;
 pub mod gpu_types;
@@ -101,6 +102,23 @@ pub enum RenderError {
         /// Why.
         #[source]
         source: std::io::Error,
+    },
+    /// A COLLADA file that could not be read.
+    #[error("cannot read mesh '{path}': {source}")]
+    Collada {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: collada::ColladaError,
+    },
+    /// A mesh file with more triangles than [`mesh::MAX_MESH_TRIANGLES`].
+    #[error("mesh '{path}' has more than {limit} triangles")]
+    TooManyTriangles {
+        /// The file.
+        path: PathBuf,
+        /// The limit.
+        limit: usize,
     },
     /// A mesh file without triangles (or with bad indices).
     #[error("mesh '{path}' has no usable triangles")]

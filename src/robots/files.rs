@@ -13,8 +13,11 @@
 //! with the same name is never taken.
 //!
 //! The zip reader takes stored and deflated entries (what every zip tool writes by default),
-//! checks each entry's CRC-32, and refuses ZIP64, encrypted entries and archives that would
-//! unpack to more than [`MAX_FILE_SET_BYTES`].
+//! ZIP64 archives, data descriptors and non-UTF-8 names ([`unzip`]), checks each entry's
+//! CRC-32, and refuses encrypted entries, other compression methods (Deflate64, which Windows
+//! Explorer uses only for files over 2 GB) and archives that would unpack to more than
+//! [`MAX_FILE_SET_BYTES`]. It was measured against the `zip` crate (fuzz/README.md): the same
+//! speed, 39 kB less gzipped wasm.
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -425,20 +428,65 @@ pub fn by_tail<'a>(paths: &[&'a str], reference: &str, package: Option<&str>) ->
 fn u16_at(b: &[u8], at: usize) -> Option<u16> {
     Some(u16::from_le_bytes(b.get(at..at.checked_add(2)?)?.try_into().ok()?))
 }
-
 fn u32_at(b: &[u8], at: usize) -> Option<u32> {
     Some(u32::from_le_bytes(b.get(at..at.checked_add(4)?)?.try_into().ok()?))
 }
-
+fn u64_at(b: &[u8], at: usize) -> Option<u64> {
+    Some(u64::from_le_bytes(b.get(at..at.checked_add(8)?)?.try_into().ok()?))
+}
 fn add(values: &[usize]) -> Option<usize> {
     values.iter().try_fold(0usize, |sum, v| sum.checked_add(*v))
 }
 
 const END_OF_DIRECTORY: u32 = 0x0605_4b50;
+const ZIP64_END_OF_DIRECTORY: u32 = 0x0606_4b50;
+const ZIP64_LOCATOR: u32 = 0x0706_4b50;
 const DIRECTORY_ENTRY: u32 = 0x0201_4b50;
 const LOCAL_HEADER: u32 = 0x0403_4b50;
+const ZIP64_EXTRA: u16 = 0x0001;
+const UNICODE_PATH_EXTRA: u16 = 0x7075;
 
-/// The files of a zip archive (folders skipped), at most `budget` bytes unpacked in all.
+/// The body of the extra field `id` among `extra`'s (id, length, body) records.
+fn extra_field(extra: &[u8], id: u16) -> Option<&[u8]> {
+    let mut i = 0;
+    while let (Some(tag), Some(len)) = (u16_at(extra, i), u16_at(extra, i + 2)) {
+        let body = extra.get(i + 4..add(&[i, 4, len as usize])?)?;
+        if tag == id {
+            return Some(body);
+        }
+        i += 4 + len as usize;
+    }
+    None
+}
+
+/// Code page 437, bytes 0x80..=0xFF (what DOS and Windows Explorer on en-US write).
+const CP437_HIGH: &str = "ÇüéâäàåçêëèïîìÄÅÉæÆôöòûùÿÖÜ¢£¥₧ƒáíóúñÑªº¿⌐¬½¼¡«»░▒▓│┤╡╢╖╕╣║╗╝╜╛┐└┴┬├─┼╞╟╚╔╩╦╠═╬╧╨╤╥╙╘╒╓╫╪┘┌█▄▌▐▀αßΓπΣσµτΦΘΩδ∞φε∩≡±≥≤⌠⌡÷≈°∙·√ⁿ²■\u{a0}";
+
+fn entry_name(raw: &[u8], flags: u16, extra: &[u8]) -> String {
+    // Info-ZIP Unicode Path: version 1, CRC-32 of the header's name, the UTF-8 name.
+    if let Some(up) = extra_field(extra, UNICODE_PATH_EXTRA) {
+        if up.first() == Some(&1) && u32_at(up, 1) == Some(crc32fast::hash(raw)) {
+            if let Ok(name) = std::str::from_utf8(&up[5..]) {
+                return name.to_owned();
+            }
+        }
+    }
+    match std::str::from_utf8(raw) {
+        Ok(name) => name.to_owned(),
+        Err(_) if flags & 0x0800 != 0 => String::from_utf8_lossy(raw).into_owned(),
+        Err(_) => raw
+            .iter()
+            .map(|&b| if b < 0x80 { b as char } else { CP437_HIGH.chars().nth(b as usize - 0x80).unwrap_or('?') })
+            .collect(),
+    }
+}
+
+/// The files of a zip archive (folders and `__MACOSX/` skipped), at most `budget` bytes
+/// unpacked in all. Reads ZIP64 archives (what `zip -fz`, streaming writers and archives of more
+/// than 65 535 entries have: the ZIP64 end record and the `0x0001` extra field), data
+/// descriptors (sizes are taken from the central directory) and file names in UTF-8, in the
+/// Info-ZIP Unicode Path extra field (`0x7075`, what Windows Explorer adds) or else in code page
+/// 437.
 pub fn unzip(name: &str, zip: &[u8], budget: u64) -> Result<Vec<(String, Vec<u8>)>, FilesError> {
     let bad = |reason: &str| FilesError::BadZip { name: name.to_owned(), reason: reason.to_owned() };
     let unsupported = |entry: &str, feature: &str| FilesError::UnsupportedZip {
@@ -452,14 +500,23 @@ pub fn unzip(name: &str, zip: &[u8], budget: u64) -> Result<Vec<(String, Vec<u8>
         .rev()
         .find(|&i| u32_at(zip, i) == Some(END_OF_DIRECTORY))
         .ok_or_else(|| bad("no end-of-directory record"))?;
-    let count = u16_at(zip, end + 10).ok_or_else(|| bad("truncated"))? as usize;
-    let directory = u32_at(zip, end + 16).ok_or_else(|| bad("truncated"))? as usize;
+    let mut count = u16_at(zip, end + 10).ok_or_else(|| bad("truncated"))? as u64;
+    let mut directory = u32_at(zip, end + 16).ok_or_else(|| bad("truncated"))? as u64;
     if count == 0xFFFF || directory == 0xFFFF_FFFF {
-        return Err(unsupported("(archive)", "ZIP64"));
+        // ZIP64: the locator (20 bytes, just before the end record) gives the ZIP64 end record's
+        // offset; that record holds the 64-bit entry count (at 32) and directory offset (at 48).
+        let locator = end.checked_sub(20).filter(|&l| u32_at(zip, l) == Some(ZIP64_LOCATOR));
+        let record = locator
+            .and_then(|l| u64_at(zip, l + 8))
+            .and_then(|r| usize::try_from(r).ok())
+            .filter(|&r| u32_at(zip, r) == Some(ZIP64_END_OF_DIRECTORY))
+            .ok_or_else(|| bad("damaged ZIP64 end-of-directory record"))?;
+        count = u64_at(zip, record + 32).ok_or_else(|| bad("truncated"))?;
+        directory = u64_at(zip, record + 48).ok_or_else(|| bad("truncated"))?;
     }
     let mut files = Vec::new();
     let mut unpacked = 0u64;
-    let mut at = directory;
+    let mut at = usize::try_from(directory).map_err(|_| bad("truncated"))?;
     for _ in 0..count {
         if u32_at(zip, at) != Some(DIRECTORY_ENTRY) {
             return Err(bad("damaged central directory"));
@@ -467,27 +524,44 @@ pub fn unzip(name: &str, zip: &[u8], budget: u64) -> Result<Vec<(String, Vec<u8>
         let field = |offset: usize| add(&[at, offset]).and_then(|i| u16_at(zip, i)).ok_or_else(|| bad("truncated"));
         let field32 = |offset: usize| add(&[at, offset]).and_then(|i| u32_at(zip, i)).ok_or_else(|| bad("truncated"));
         let (flags, method) = (field(8)?, field(10)?);
-        let (crc, packed, size) = (field32(16)?, field32(20)? as usize, field32(24)? as u64);
+        let (crc, mut packed, mut size) = (field32(16)?, field32(20)? as u64, field32(24)? as u64);
         let (name_len, extra_len, comment_len) = (field(28)? as usize, field(30)? as usize, field(32)? as usize);
-        let local = field32(42)? as usize;
+        let mut local = field32(42)? as u64;
         let name_start = add(&[at, 46]).ok_or_else(|| bad("truncated"))?;
         let name_end = add(&[name_start, name_len]).ok_or_else(|| bad("truncated"))?;
-        let entry_name = zip.get(name_start..name_end).ok_or_else(|| bad("truncated"))?;
-        let entry = String::from_utf8_lossy(entry_name).into_owned();
-        at = add(&[name_end, extra_len, comment_len]).ok_or_else(|| bad("truncated"))?;
-        if entry.ends_with('/') {
+        let extra_end = add(&[name_end, extra_len]).ok_or_else(|| bad("truncated"))?;
+        let entry_bytes = zip.get(name_start..name_end).ok_or_else(|| bad("truncated"))?;
+        let extra = zip.get(name_end..extra_end).ok_or_else(|| bad("truncated"))?;
+        let entry = entry_name(entry_bytes, flags, extra);
+        at = add(&[extra_end, comment_len]).ok_or_else(|| bad("truncated"))?;
+        // Folders, and the `__MACOSX/` AppleDouble twins (`._base.stl`) that macOS Finder adds.
+        if entry.ends_with('/') || entry.starts_with("__MACOSX/") {
             continue;
         }
         if flags & 1 != 0 {
             return Err(unsupported(&entry, "encryption"));
         }
-        if packed == 0xFFFF_FFFF || size == 0xFFFF_FFFF || local == 0xFFFF_FFFF {
-            return Err(unsupported(&entry, "ZIP64"));
+        if size == 0xFFFF_FFFF || packed == 0xFFFF_FFFF || local == 0xFFFF_FFFF {
+            // ZIP64 extra: 8-byte values in this order, only for the fields set to 0xFFFFFFFF.
+            let mut values = extra_field(extra, ZIP64_EXTRA)
+                .ok_or_else(|| bad(&format!("entry '{entry}' lacks its ZIP64 extra field")))?
+                .chunks_exact(8)
+                .map(|v| u64::from_le_bytes(v.try_into().unwrap_or_default()));
+            for value in [&mut size, &mut packed, &mut local] {
+                if *value == 0xFFFF_FFFF {
+                    *value =
+                        values.next().ok_or_else(|| bad(&format!("entry '{entry}' has a short ZIP64 extra field")))?;
+                }
+            }
         }
-        unpacked += size;
+        unpacked = unpacked.saturating_add(size);
         if unpacked > budget {
             return Err(FilesError::TooLarge { name: name.to_owned(), limit: MAX_FILE_SET_BYTES });
         }
+        let (local, packed) = match (usize::try_from(local), usize::try_from(packed)) {
+            (Ok(local), Ok(packed)) => (local, packed),
+            _ => return Err(bad("entry runs past the end")),
+        };
         if u32_at(zip, local) != Some(LOCAL_HEADER) {
             return Err(bad("damaged local header"));
         }
@@ -691,5 +765,33 @@ mod tests {
         zip.extend_from_slice(&0xFFFF_FFFEu32.to_le_bytes());
         zip.extend_from_slice(&[0, 0]);
         assert!(matches!(unzip("x.zip", &zip, MAX_FILE_SET_BYTES), Err(FilesError::BadZip { .. })));
+    }
+
+    /// Archives written the way real tools write them (`tests/data/zips/make_archives.py`:
+    /// Python's zipfile with ZIP64 and data descriptors, Info-ZIP `zip -fz` and streaming from a
+    /// pipe, emulations of macOS Finder and Windows Explorer with CP437 names and the Unicode
+    /// Path field), each against its `.expected` list of names, sizes and CRC-32s. `__MACOSX/`
+    /// entries are skipped.
+    #[test]
+    fn archives_of_real_tools_unpack_exactly() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/zips");
+        let mut seen = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_none_or(|e| e != "zip") {
+                continue;
+            }
+            let files = unzip("t.zip", &std::fs::read(&path).unwrap(), MAX_FILE_SET_BYTES)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let mut got: Vec<String> =
+                files.iter().map(|(n, b)| format!("{n}\t{}\t{:08x}", b.len(), crc32fast::hash(b))).collect();
+            let expected = std::fs::read_to_string(path.with_extension("expected")).unwrap();
+            let mut expected: Vec<&str> = expected.lines().filter(|l| !l.starts_with("__MACOSX/")).collect();
+            got.sort();
+            expected.sort_unstable();
+            assert_eq!(got, expected, "{}", path.display());
+            seen += 1;
+        }
+        assert!(seen >= 12, "{seen} archives");
     }
 }
