@@ -103,6 +103,8 @@ fn long_chains(c: &mut Criterion) {
     c.bench_function("jacobian/geometric/chain200", |b| {
         b.iter(|| snake.geometric_jacobian_into(black_box(&q), &mut out).map(|g| g.translation.x))
     });
+    let options = jaclab::kinematics::AnalysisOptions::default();
+    c.bench_function("analyze/chain200", |b| b.iter(|| snake.analyze(black_box(&q), &options).map(|a| a.rank)));
 }
 
 criterion_group!(benches, jacobians, maps, long_chains);

@@ -24,9 +24,14 @@ impl JaclabApp {
             if let Some(q) = self.state.q.get_mut(i) {
                 // Clamped and rounded only when edited: a pose from a link or a lesson stays exact
                 // to the bit (the default clamping rewrites the value, rounded, every frame).
-                ui.add(
-                    egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4).clamping(egui::SliderClamping::Edits),
-                );
+                // An edit is rounded to four decimals after egui clamps it, which can step past
+                // a limit (2.96706 → 2.9671): clamp again, and keep the old value for a NaN.
+                let before = *q;
+                let slider =
+                    egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4).clamping(egui::SliderClamping::Edits);
+                if ui.add(slider).changed() {
+                    *q = if q.is_finite() { q.clamp(lo, hi) } else { before };
+                }
             }
         }
         ui.horizontal_wrapped(|ui| {
@@ -51,11 +56,13 @@ impl JaclabApp {
             self.fit_sliders(ui, names.iter().map(String::as_str));
             for (i, name) in self.robot.chain.dof_names().iter().enumerate() {
                 if let Some(v) = self.state.qdot.get_mut(i) {
-                    ui.add(
-                        egui::Slider::new(v, -1.0..=1.0)
-                            .text(format!("{name} rate"))
-                            .clamping(egui::SliderClamping::Edits),
-                    );
+                    let before = *v;
+                    let slider = egui::Slider::new(v, -1.0..=1.0)
+                        .text(format!("{name} rate"))
+                        .clamping(egui::SliderClamping::Edits);
+                    if ui.add(slider).changed() && !v.is_finite() {
+                        *v = before;
+                    }
                 }
             }
         });

@@ -78,7 +78,8 @@ impl JaclabApp {
                 egui::TextEdit::singleline(&mut self.urdf_path)
                     .hint_text(".urdf, folder, .zip or .json")
                     .desired_width(150.0),
-            );
+            )
+            .accessible_name("robot file path");
             if ui.button("Open").clicked() && !self.urdf_path.trim().is_empty() {
                 let path = self.urdf_path.trim().to_owned();
                 self.load_robot(&path);

@@ -57,6 +57,10 @@ impl Default for RateControl {
 const HISTORY: usize = 400;
 /// The longest time step integrated in one frame (s); slower frames slow the motion down.
 pub(super) const MAX_STEP: f64 = 0.05;
+/// The most any joint moves in one step (rad or m). Near a singularity the pseudo-inverse asks
+/// for rates that grow as `1/σ` (up to `1/tolerance`); the step is then shortened as a whole
+/// (the direction of `q̇` kept, `|q̇|` still plotted as computed), so the arm does not jump.
+pub const MAX_JOINT_STEP: f64 = 0.2;
 /// Target mode: the fastest the tool is asked to move (m/s).
 pub const MAX_TARGET_SPEED: f64 = 0.25;
 /// Target mode: closer than this (m) the target counts as reached and motion stops.
@@ -116,7 +120,16 @@ impl JaclabApp {
             }
             None => (DVector::from_column_slice(&self.rate.twist), RowSet::All),
         };
-        let (mut next, qd) = resolved_rate_step(&self.robot.chain, &self.state.q, &desired, rows, dt, solver)?;
+        let (_, qd) = resolved_rate_step(&self.robot.chain, &self.state.q, &desired, rows, dt, solver)?;
+        let largest = qd.amax() * dt;
+        let shorten = if !largest.is_finite() {
+            0.0
+        } else if largest > MAX_JOINT_STEP {
+            MAX_JOINT_STEP / largest
+        } else {
+            1.0
+        };
+        let mut next: Vec<f64> = self.state.q.iter().zip(qd.iter()).map(|(q, qd)| q + qd * dt * shorten).collect();
         self.rate.limited = false;
         for (value, dof) in next.iter_mut().zip(self.robot.chain.dofs()) {
             if let Some(l) = dof.limits {
@@ -279,5 +292,50 @@ mod tests {
         // Moving the target starts it again.
         app.set_rate_target(Some(Point3::new(1.0, 0.5, 0.0)));
         assert!(app.rate_active());
+    }
+    /// Every joint finite, inside its limits, and moved at most [`MAX_JOINT_STEP`] per step.
+    fn drive(app: &mut JaclabApp, steps: usize) {
+        for step in 0..steps {
+            let before = app.state.q.clone();
+            app.rate_step(0.05).unwrap();
+            let q = &app.state.q;
+            assert!(q.iter().all(|x| x.is_finite()), "step {step}: {q:?}");
+            for ((a, b), dof) in before.iter().zip(q).zip(app.robot.chain.dofs()) {
+                assert!((a - b).abs() <= MAX_JOINT_STEP + 1e-12, "step {step}: {a} → {b}");
+                if let Some(l) = dof.limits {
+                    assert!(l.lower <= *b && *b <= l.upper, "step {step}: {b} outside {l:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn straight_through_the_stretched_singularity_with_the_pseudo_inverse() {
+        // The two-link arm pulled outward along its own line: it stretches to q2 = 0, where the
+        // pseudo-inverse's rates grow without bound, and is pulled on for many steps.
+        let mut app = JaclabApp::headless().unwrap();
+        app.load_robot("planar2r");
+        app.state.q = vec![0.0, 0.6];
+        app.rate.twist = [0.2, 0.0, 0.0, 0.0, 0.0, 0.0];
+        drive(&mut app, 2000);
+        assert!(app.state.q[1].abs() < 0.3, "the arm reached the stretched pose: {:?}", app.state.q);
+        // Through the UR5's wrist singularity (q5 = 0) with an angular twist, and back.
+        app.load_robot("ur5");
+        app.state.q = vec![0.1, -1.0, 1.0, -0.8, 0.3, 0.4];
+        app.rate.twist = [0.0, 0.0, 0.0, 0.3, -0.2, 0.1];
+        drive(&mut app, 1000);
+        app.rate.twist = [0.0, 0.0, 0.0, -0.3, 0.2, -0.1];
+        drive(&mut app, 1000);
+    }
+
+    #[test]
+    fn target_mode_out_of_reach_stays_finite() {
+        let mut app = JaclabApp::headless().unwrap();
+        app.load_robot("puma560");
+        for target in [Point3::new(5.0, 0.0, 0.0), Point3::new(0.0, 0.0, 3.0), Point3::new(0.0, 0.0, 0.0)] {
+            app.set_rate_target(Some(target));
+            app.rate.stalled_at = None;
+            drive(&mut app, 1000);
+        }
     }
 }

@@ -268,6 +268,15 @@ impl JaclabApp {
                 self.error = Some(format!("the link names '{robot}' without its definition (def=…)"));
                 return;
             }
+            // A link is untrusted: it names a built-in, never a file or folder on this machine
+            // (found by fuzzing: `robot=..` made the native app read the folder above, ~15 s).
+            // Files come by URL (`urdf=…`) or through Open….
+            if crate::robots::builtin::find(&robot).is_none() {
+                self.error = Some(format!(
+                    "the link names robot '{robot}', which is not a built-in: open its files with Open…, or link them with urdf=URL"
+                ));
+                return;
+            }
             self.load_robot(&robot);
         }
         let (file, base, tip) = (fragment.get("file"), fragment.get("base"), fragment.get("tip"));
@@ -335,6 +344,17 @@ impl JaclabApp {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_link_never_opens_a_file_or_folder_of_this_machine() {
+        for robot in ["..", ".", "/", "tests/data/meshbot", "Cargo.toml"] {
+            let mut app = JaclabApp::headless().unwrap();
+            let before = app.state().clone();
+            app.apply_hash(&format!("robot={robot}&q=0.1"));
+            assert_eq!(app.state().robot, before.robot, "{robot}");
+            assert!(app.error.as_deref().is_some_and(|e| e.contains("not a built-in")), "{robot}: {:?}", app.error);
+        }
+    }
 
     #[test]
     fn the_url_fragment_round_trips_the_state() {

@@ -134,6 +134,16 @@ fn collinear(a: &JointAxis, b: &JointAxis, tol: f64) -> bool {
     parallel(a, b, tol) && distance_to_line(&b.point, a) <= tol
 }
 
+/// The distance between two lines, never more than the distance of either's point from the
+/// other (which is what it is for parallel lines, and what keeps nearly parallel ones, whose
+/// common normal is rounding noise, from reading farther apart than they are).
+fn line_distance(a: &JointAxis, b: &JointAxis) -> f64 {
+    let from_points = distance_to_line(&b.point, a).min(distance_to_line(&a.point, b));
+    let normal = a.direction.cross(&b.direction);
+    let sin = normal.norm();
+    if sin > 0.0 { from_points.min(((b.point - a.point).dot(&normal) / sin).abs()) } else { from_points }
+}
+
 /// The least-squares common point of some lines, if every line passes within `tol` of it.
 fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64>> {
     let mut a = Matrix3::zeros();
@@ -159,10 +169,17 @@ pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> 
         found.insert(SingularityPattern { kind, joints });
     };
 
+    // Collinear axes: each maximal set once (a pair already inside a set found adds nothing).
+    let mut collinear_sets: Vec<Vec<usize>> = Vec::new();
     for (ai, &i) in revolute.iter().enumerate() {
         for &j in &revolute[ai + 1..] {
+            if collinear_sets.iter().any(|set| set.contains(&i) && set.contains(&j)) {
+                continue;
+            }
             if collinear(&axes[i], &axes[j], tol) {
-                let set = revolute.iter().copied().filter(|&k| collinear(&axes[i], &axes[k], tol)).collect();
+                let set: Vec<usize> =
+                    revolute.iter().copied().filter(|&k| collinear(&axes[i], &axes[k], tol)).collect();
+                collinear_sets.push(set.clone());
                 add(&mut found, PatternKind::CollinearRevolute, set);
             }
         }
@@ -182,42 +199,81 @@ pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> 
         }
         let d = axes[class[0]].direction;
         // Points projected onto the plane normal to the common direction: coplanar parallel
-        // lines project onto one straight line.
+        // lines project onto one straight line. Each pair of distinct projections spans one
+        // such line; a pair inside a set already found spans that set's line again and is
+        // skipped (a class of 200 coplanar axes is one set, found once, not 200⁴ tests).
         let flat = |k: usize| {
             let p = axes[k].point;
             p - d * d.dot(&p)
         };
+        let mut coplanar_sets: Vec<Vec<bool>> = Vec::new();
         for (x, &a) in class.iter().enumerate() {
             for (y, &b) in class.iter().enumerate().skip(x + 1) {
                 let e = flat(b) - flat(a);
-                if e.norm() <= tol {
-                    continue; // collinear pair
+                if e.norm() <= tol || coplanar_sets.iter().any(|set| set[x] && set[y]) {
+                    continue; // a collinear pair, or a line already found
                 }
                 let e = e.normalize();
-                let in_plane = |k: usize| (flat(k) - flat(a)).cross(&e).norm() <= tol;
-                for &c in class.iter().skip(y + 1) {
-                    let pair_free = (flat(c) - flat(a)).norm() > tol && (flat(c) - flat(b)).norm() > tol;
-                    if pair_free && in_plane(c) {
-                        let set = class.iter().copied().filter(|&k| in_plane(k)).collect();
-                        add(&mut found, PatternKind::ParallelCoplanar, set);
-                    }
+                let in_plane: Vec<bool> = class.iter().map(|&k| (flat(k) - flat(a)).cross(&e).norm() <= tol).collect();
+                // A third axis in that plane, apart from both (a collinear pair is not three).
+                let third = class.iter().zip(&in_plane).any(|(&c, &inside)| {
+                    inside && (flat(c) - flat(a)).norm() > tol && (flat(c) - flat(b)).norm() > tol
+                });
+                if third {
+                    let set = class.iter().zip(&in_plane).filter(|(_, inside)| **inside).map(|(&k, _)| k).collect();
+                    add(&mut found, PatternKind::ParallelCoplanar, set);
+                    coplanar_sets.push(in_plane);
                 }
             }
         }
     }
 
-    // Four axes through one point.
+    // Four axes through one point. Identical lines (collinear axes) are taken once, with their
+    // count; every point where two distinct lines cross is a candidate, and its set is all the
+    // axes through it (the point refined to their least-squares common point); a pair inside a
+    // set found already crosses at that set's point and is skipped. A line held by four or
+    // more axes is a set by itself. Quadratic in the distinct lines, where trying every
+    // quadruple was quartic in the axes (a 200-joint chain: seconds).
     let n = revolute.len();
-    for a in 0..n {
-        for b in a + 1..n {
-            for c in b + 1..n {
-                for d in c + 1..n {
-                    let quad = [&axes[revolute[a]], &axes[revolute[b]], &axes[revolute[c]], &axes[revolute[d]]];
-                    if let Some(x) = common_point(&quad, tol) {
-                        let set = revolute.iter().copied().filter(|&k| distance_to_line(&x, &axes[k]) <= tol).collect();
-                        add(&mut found, PatternKind::FourIntersecting, set);
-                    }
-                }
+    let line = |k: usize| &axes[revolute[k]];
+    let mut same_as: Vec<usize> = (0..n).collect();
+    for k in 0..n {
+        if let Some(r) = (0..k).find(|&r| same_as[r] == r && collinear(line(r), line(k), tol)) {
+            same_as[k] = r;
+        }
+    }
+    let distinct: Vec<usize> = (0..n).filter(|&k| same_as[k] == k).collect();
+    let mut sets: Vec<Vec<bool>> = Vec::new();
+    let through_point = |x: Vector3<f64>, sets: &mut Vec<Vec<bool>>, found: &mut BTreeSet<SingularityPattern>| {
+        let near = |x: &Vector3<f64>| -> Vec<bool> { (0..n).map(|k| distance_to_line(x, line(k)) <= tol).collect() };
+        let mut through = near(&x);
+        let members: Vec<&JointAxis> = (0..n).filter(|&k| through[k]).map(line).collect();
+        if let Some(refined) = common_point(&members, tol) {
+            through = near(&refined);
+        }
+        if through.iter().filter(|t| **t).count() >= 4 {
+            add(found, PatternKind::FourIntersecting, (0..n).filter(|&k| through[k]).map(|k| revolute[k]).collect());
+            sets.push(through);
+        }
+    };
+    for &r in &distinct {
+        let copies: Vec<&JointAxis> = (0..n).filter(|&k| same_as[k] == r).map(line).collect();
+        if copies.len() >= 4
+            && let Some(x) = common_point(&copies, tol)
+        {
+            through_point(x, &mut sets, &mut found);
+        }
+    }
+    for (i, &a) in distinct.iter().enumerate() {
+        for &b in &distinct[i + 1..] {
+            if parallel(line(a), line(b), tol)
+                || line_distance(line(a), line(b)) > 2.0 * tol
+                || sets.iter().any(|set| set[a] && set[b])
+            {
+                continue;
+            }
+            if let Some(x) = common_point(&[line(a), line(b)], tol) {
+                through_point(x, &mut sets, &mut found);
             }
         }
     }

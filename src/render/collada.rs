@@ -20,6 +20,8 @@ use std::collections::HashMap;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use roxmltree::{Document, Node};
 
+use crate::robots::urdf::xml::{MAX_XML_NODES, refuse_before_parsing};
+
 /// Triangles with one position and one normal per corner (three corners per triangle,
 /// counter-clockwise seen from outside).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -68,7 +70,11 @@ pub const MAX_NODE_DEPTH: usize = 256;
 /// Reads the triangles of a COLLADA file, at most `max_triangles` of them.
 pub fn read(bytes: &[u8], max_triangles: usize) -> Result<Triangles, ColladaError> {
     let text = decode(bytes)?;
-    let options = roxmltree::ParsingOptions { allow_dtd: false, ..Default::default() };
+    // The XML parser recurses per nesting level: a hostile depth must not reach the stack's end.
+    if let Some(message) = refuse_before_parsing(&text) {
+        return Err(ColladaError::Xml(message));
+    }
+    let options = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: MAX_XML_NODES };
     let doc = Document::parse_with_options(&text, options).map_err(|e| ColladaError::Xml(e.to_string()))?;
     let root = doc.root_element();
     if root.tag_name().name() != "COLLADA" {
@@ -654,6 +660,16 @@ mod tests {
         }
         assert!(matches!(read(ok.as_bytes(), 1), Err(ColladaError::TooManyTriangles { limit: 1 })));
         assert!(matches!(read(&[0xFF, 0x00, 0xD8], 10), Err(ColladaError::Encoding)));
+    }
+
+    #[test]
+    fn deep_or_huge_xml_is_refused_before_parsing() {
+        let deep = dae(&format!("{}{}", "<node>".repeat(100_000), "</node>".repeat(100_000)));
+        let err = read(deep.as_bytes(), 100).unwrap_err().to_string();
+        assert!(err.contains("nest more than 256 deep"), "{err}");
+        let many = dae(&"<extra/>".repeat(9_000_000));
+        let err = read(many.as_bytes(), 100).unwrap_err().to_string();
+        assert!(err.contains("nodes limit"), "{err}");
     }
 
     #[test]

@@ -464,12 +464,12 @@ const CP437_HIGH: &str = "ÇüéâäàåçêëèïîìÄÅÉæÆôöòûùÿÖÜ
 
 fn entry_name(raw: &[u8], flags: u16, extra: &[u8]) -> String {
     // Info-ZIP Unicode Path: version 1, CRC-32 of the header's name, the UTF-8 name.
-    if let Some(up) = extra_field(extra, UNICODE_PATH_EXTRA) {
-        if up.first() == Some(&1) && u32_at(up, 1) == Some(crc32fast::hash(raw)) {
-            if let Ok(name) = std::str::from_utf8(&up[5..]) {
-                return name.to_owned();
-            }
-        }
+    if let Some(up) = extra_field(extra, UNICODE_PATH_EXTRA)
+        && up.first() == Some(&1)
+        && u32_at(up, 1) == Some(crc32fast::hash(raw))
+        && let Some(Ok(name)) = up.get(5..).map(std::str::from_utf8)
+    {
+        return name.to_owned();
     }
     match std::str::from_utf8(raw) {
         Ok(name) => name.to_owned(),

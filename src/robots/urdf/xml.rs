@@ -326,8 +326,9 @@ pub fn parse(text: &str, fallback_name: &str) -> Result<UrdfModel, UrdfParseErro
 /// Why `text` must not reach the XML parser, if it must not: elements nesting deeper than
 /// [`MAX_XML_DEPTH`] (with the line), or an entity whose value holds markup (its expansion
 /// could nest without limit; ROS's parser expands no entities at all). A scan of the markup only
-/// (tags, comments, CDATA, processing instructions, the DTD, quoted attribute values).
-fn refuse_before_parsing(text: &str) -> Option<String> {
+/// (tags, comments, CDATA, processing instructions, the DTD, quoted attribute values). The
+/// COLLADA reader uses it too.
+pub fn refuse_before_parsing(text: &str) -> Option<String> {
     let b = text.as_bytes();
     let skip_to = |from: usize, end: &[u8]| -> usize {
         b[from..].windows(end.len()).position(|w| w == end).map_or(b.len(), |p| from + p + end.len())
