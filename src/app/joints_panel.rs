@@ -30,7 +30,7 @@ impl JaclabApp {
                 let slider =
                     egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4).clamping(egui::SliderClamping::Edits);
                 if ui.add(slider).changed() {
-                    *q = if q.is_finite() { q.clamp(lo, hi) } else { before };
+                    *q = if q.is_finite() { q.max(lo).min(hi) } else { before };
                 }
             }
         }

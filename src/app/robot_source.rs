@@ -419,6 +419,13 @@ impl JaclabApp {
         let RobotSource::Builtin(spec) = self.source else { return };
         match spec.chain_with_values(&self.state.params) {
             Ok(chain) => {
+                // Limits can follow the parameters (the SCARA's stroke is l0; found by the UI
+                // event storm): keep every joint inside its new limits.
+                for (q, dof) in self.state.q.iter_mut().zip(chain.dofs()) {
+                    if let Some(l) = dof.limits {
+                        *q = q.max(l.lower).min(l.upper);
+                    }
+                }
                 self.robot = Robot::new(chain);
                 self.error = None;
             }
@@ -561,5 +568,20 @@ mod tests {
         app.open_files(set).unwrap();
         assert_eq!(app.state().base.as_deref(), Some("body"), "the default base is below the floating joint");
         assert_eq!(app.robot.chain.dof_names(), ["shoulder"]);
+    }
+
+    #[test]
+    fn a_parameter_that_moves_a_limit_keeps_the_joint_inside_it() {
+        // The SCARA's prismatic stroke is [−l0, 0]: a shorter l0 must pull q4 in with it.
+        let mut app = JaclabApp::headless().unwrap();
+        app.load_robot("scara");
+        app.state.q[3] = -0.4;
+        let l0 = app.robot.chain.dofs()[3].limits.unwrap().lower.abs();
+        assert!(l0 >= 0.4, "the default stroke {l0}");
+        app.state.params[0] = 0.1;
+        app.rebuild_with_params();
+        assert!(app.error.is_none(), "{:?}", app.error);
+        assert_eq!(app.robot.chain.dofs()[3].limits.unwrap().lower, -0.1);
+        assert_eq!(app.state.q[3], -0.1);
     }
 }
