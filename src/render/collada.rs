@@ -16,6 +16,7 @@
 //! such files; see `fuzz/README.md`.)
 
 use std::collections::HashMap;
+use std::rc::Rc;
 
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use roxmltree::{Document, Node};
@@ -215,6 +216,9 @@ struct Reader<'a, 'i> {
     by_id: HashMap<&'a str, Node<'a, 'i>>,
 }
 
+/// The vectors of the `<source>`s read, by their position in the file.
+type Sources = HashMap<usize, Rc<Vec<Vector3<f64>>>>;
+
 /// One input of a primitive: what it reads and where its index sits in each corner's group.
 struct Input<'a, 'i> {
     semantic: &'a str,
@@ -304,12 +308,15 @@ impl<'a, 'i> Reader<'a, 'i> {
     fn geometry(&self, geometry: Node<'a, 'i>, max_triangles: usize) -> Result<Soup, ColladaError> {
         let mut soup = Soup { positions: Vec::new(), normals: Vec::new() };
         let Some(mesh) = child(geometry, "mesh") else { return Ok(soup) };
+        // Sources read so far (by position in the file): a geometry's primitives (one per
+        // material) usually share one position and one normal source.
+        let mut sources = HashMap::new();
         for primitive in mesh.children().filter(Node::is_element) {
             let name = primitive.tag_name().name();
             if !matches!(name, "triangles" | "polylist" | "polygons" | "trifans" | "tristrips") {
                 continue;
             }
-            self.primitive(primitive, &mut soup, max_triangles)?;
+            self.primitive(primitive, &mut sources, &mut soup, max_triangles)?;
         }
         Ok(soup)
     }
@@ -326,7 +333,24 @@ impl<'a, 'i> Reader<'a, 'i> {
             .collect()
     }
 
-    fn primitive(&self, primitive: Node<'a, 'i>, soup: &mut Soup, max_triangles: usize) -> Result<(), ColladaError> {
+    /// [`Reader::vectors`] of `source`, read once per geometry.
+    fn cached(&self, sources: &mut Sources, source: Node<'a, 'i>) -> Result<Rc<Vec<Vector3<f64>>>, ColladaError> {
+        let key = source.range().start;
+        if let Some(vectors) = sources.get(&key) {
+            return Ok(Rc::clone(vectors));
+        }
+        let vectors = Rc::new(self.vectors(source)?);
+        sources.insert(key, Rc::clone(&vectors));
+        Ok(vectors)
+    }
+
+    fn primitive(
+        &self,
+        primitive: Node<'a, 'i>,
+        sources: &mut Sources,
+        soup: &mut Soup,
+        max_triangles: usize,
+    ) -> Result<(), ColladaError> {
         let inputs = self.inputs(primitive)?;
         let Some(vertex) = inputs.iter().find(|i| i.semantic == "VERTEX") else {
             return Err(malformed(primitive, "has no VERTEX input"));
@@ -338,13 +362,13 @@ impl<'a, 'i> Reader<'a, 'i> {
         let Some(position) = vertex_inputs.iter().find(|i| i.semantic == "POSITION") else {
             return Err(malformed(vertex.source, "has no POSITION input"));
         };
-        let positions = self.vectors(position.source)?;
+        let positions = self.cached(sources, position.source)?;
         // Normals: the primitive's own NORMAL input, else one inside <vertices> (indexed like
         // the positions).
         let (normals, normal_offset) = match inputs.iter().find(|i| i.semantic == "NORMAL") {
-            Some(n) => (Some(self.vectors(n.source)?), n.offset),
+            Some(n) => (Some(self.cached(sources, n.source)?), n.offset),
             None => match vertex_inputs.iter().find(|i| i.semantic == "NORMAL") {
-                Some(n) => (Some(self.vectors(n.source)?), vertex.offset),
+                Some(n) => (Some(self.cached(sources, n.source)?), vertex.offset),
                 None => (None, 0),
             },
         };

@@ -202,10 +202,7 @@ impl MeshData {
                 std::fs::read(p).map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?
             }
             MeshSource::Memory { files, .. } => {
-                files.get(&path.to_string_lossy()).map(<[u8]>::to_vec).ok_or_else(|| RenderError::MeshLoad {
-                    path: path.to_owned(),
-                    source: std::io::ErrorKind::NotFound.into(),
-                })?
+                in_upload(files, path).map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?
             }
         };
         let triangles = super::collada::read(&bytes, MAX_MESH_TRIANGLES)
@@ -226,10 +223,7 @@ impl MeshData {
         let loader = mesh_loader::Loader::default().merge_meshes(true);
         let scene = match source {
             MeshSource::File(p) => loader.load(p),
-            MeshSource::Memory { files, .. } => loader.load_with_reader(path, |p: &Path| {
-                let key = p.to_string_lossy();
-                files.get(&key).map(<[u8]>::to_vec).ok_or_else(|| std::io::Error::from(std::io::ErrorKind::NotFound))
-            }),
+            MeshSource::Memory { files, .. } => loader.load_with_reader(path, |p: &Path| in_upload(files, p)),
         };
         let scene = scene.map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?;
         let mut out = Self::default();
@@ -265,6 +259,11 @@ impl MeshData {
         }
         Ok(out)
     }
+}
+
+/// The bytes of the file at `path` in an upload (for mesh-loader also an OBJ's `.mtl`).
+fn in_upload(files: &crate::robots::files::FileSet, path: &Path) -> std::io::Result<Vec<u8>> {
+    files.get(&path.to_string_lossy()).map(<[u8]>::to_vec).ok_or_else(|| std::io::ErrorKind::NotFound.into())
 }
 
 #[cfg(test)]

@@ -16,8 +16,8 @@
 //! ZIP64 archives, data descriptors and non-UTF-8 names ([`unzip`]), checks each entry's
 //! CRC-32, and refuses encrypted entries, other compression methods (Deflate64, which Windows
 //! Explorer uses only for files over 2 GB) and archives that would unpack to more than
-//! [`MAX_FILE_SET_BYTES`]. It was measured against the `zip` crate (fuzz/README.md): the same
-//! speed, 39 kB less gzipped wasm.
+//! [`MAX_FILE_SET_BYTES`]. It was measured against the `zip` crate (fuzz/README.md): 10 % faster
+//! natively, the same in wasm, 39 kB less gzipped wasm.
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
