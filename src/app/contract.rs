@@ -57,7 +57,7 @@ fn map_request(value: &Value, chain: &crate::kinematics::Chain) -> Result<MapReq
 impl JaclabApp {
     /// What is shown, as the JSON object of `window.jaclab.state()`: `robot`, `q`, `kind`,
     /// `rows`, `jacobian` (rows of n numbers), `singular_values`, `manipulability`, `singular`,
-    /// `backend`; for URDF robots `urdf` (the URDF shown, its path inside the upload or
+    /// `backend`, `gpu_restarts` (how often the GPU was lost and the view started again); for URDF robots `urdf` (the URDF shown, its path inside the upload or
     /// folder), `urdfs` (all of them), `base`, `tip` and `tips` (every valid tip below the
     /// base, sorted; `null`/empty for other robots); plus `analysis_rows` (the rows the
     /// singularity read-outs use), `missing_meshes` (mesh URIs not found), `tip_dofs` (each
@@ -93,6 +93,7 @@ impl JaclabApp {
             "manipulability": analysis.as_ref().map(|a| a.manipulability),
             "singular": analysis.as_ref().map(|a| a.singular),
             "backend": self.backend,
+            "gpu_restarts": self.gpu_restarts,
             "urdf": urdf.map(|u| u.urdf.clone()),
             "urdfs": urdf.map(|u| u.urdfs.clone()).unwrap_or_default(),
             "base": urdf.map(|u| u.base.clone()),

@@ -191,6 +191,12 @@ impl MapView {
         }
     }
 
+    /// Forgets the picture's texture (it belonged to a renderer that is gone); the next frame
+    /// makes it again.
+    pub(super) fn forget_texture(&mut self) {
+        self.texture = None;
+    }
+
     /// The cells as an image, y up.
     fn image(&self) -> Option<egui::ColorImage> {
         let (values, xs, ys) = self.values()?;

@@ -36,6 +36,8 @@ mod url_state;
 mod viewport;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+#[cfg(target_arch = "wasm32")]
+mod web_recovery;
 
 use eframe::egui;
 use nalgebra::Vector3;
@@ -101,6 +103,8 @@ pub struct JaclabApp {
     last_hash: String,
     /// Whether a frame with the robot has been drawn (web: `data-status="ready"`).
     drawn: bool,
+    /// How often the GPU was lost and the renderer started again (web).
+    gpu_restarts: u32,
     /// The egui context, to repaint after a change from outside (`window.jaclab.set`).
     ctx: Option<egui::Context>,
     /// The lesson being followed.
@@ -135,21 +139,41 @@ impl JaclabApp {
     /// snapshots use 1, so they are deterministic.
     pub fn with_samples(cc: &eframe::CreationContext<'_>, samples: u32) -> Result<Self, RobotError> {
         let mut app = Self::headless()?;
-        fonts::install(&cc.egui_ctx);
-        app.ctx = Some(cc.egui_ctx.clone());
-        if let Some(render_state) = cc.wgpu_render_state.as_ref() {
-            app.viewport = Some(Viewport::new(render_state, samples));
-            app.backend = match render_state.adapter.get_info().backend {
-                crate::render::wgpu::Backend::BrowserWebGpu => "webgpu".to_owned(),
-                crate::render::wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "webgl2".to_owned(),
-                other => format!("{other:?}").to_lowercase(),
-            };
-        }
+        app.attach_gpu(cc, samples);
         #[cfg(target_arch = "wasm32")]
         {
             app.page_address = Some(web::page_address());
         }
         Ok(app)
+    }
+
+    /// Draws with the renderer and egui context of `cc` from now on (a new app, or one whose
+    /// GPU was lost and whose renderer started again); the view is drawn afresh.
+    fn attach_gpu(&mut self, cc: &eframe::CreationContext<'_>, samples: u32) {
+        // Panel widths, open sections and window places stay as they were; textures belong
+        // to the old renderer and are made again.
+        if let Some(old) = &self.ctx {
+            let memory = old.memory(|m| m.clone());
+            cc.egui_ctx.memory_mut(|m| {
+                *m = memory;
+                m.caches = Default::default();
+            });
+        }
+        if let Some(map) = &mut self.map {
+            map.forget_texture();
+        }
+        fonts::install(&cc.egui_ctx);
+        self.ctx = Some(cc.egui_ctx.clone());
+        self.viewport = None;
+        self.drawn = false;
+        if let Some(render_state) = cc.wgpu_render_state.as_ref() {
+            self.viewport = Some(Viewport::new(render_state, samples));
+            self.backend = match render_state.adapter.get_info().backend {
+                crate::render::wgpu::Backend::BrowserWebGpu => "webgpu".to_owned(),
+                crate::render::wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "webgl2".to_owned(),
+                other => format!("{other:?}").to_lowercase(),
+            };
+        }
     }
 
     /// The app without a GPU view (tests of the panels, or a GPU failure).
@@ -200,6 +224,7 @@ impl JaclabApp {
             backend: "none".to_owned(),
             last_hash: String::new(),
             drawn: false,
+            gpu_restarts: 0,
             ctx: None,
             lesson: None,
             pending_lesson: None,
@@ -325,6 +350,9 @@ impl eframe::App for JaclabApp {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         #[cfg(target_arch = "wasm32")]
         {
+            if web_recovery::take_test_panic() {
+                panic!("a deliberate test panic (in a frame)");
+            }
             if !self.drawn {
                 web::mark("jaclab:first-ui");
             }

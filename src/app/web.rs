@@ -8,19 +8,26 @@ use std::cell::RefCell;
 use wasm_bindgen::{JsCast, prelude::*};
 
 use super::JaclabApp;
+use super::web_recovery::{self, Carried};
 
 thread_local! {
-    static RUNNER: RefCell<Option<eframe::WebRunner>> = const { RefCell::new(None) };
+    /// The running app's runner (replaced when the GPU is lost and the renderer starts again).
+    pub(super) static RUNNER: RefCell<Option<eframe::WebRunner>> = const { RefCell::new(None) };
 }
 
 fn body() -> Option<web_sys::HtmlElement> {
     web_sys::window()?.document()?.body()
 }
 
-/// Sets `document.body.dataset.status`.
+/// Sets `document.body.dataset.status`; once it is `error` it stays so (the page's message
+/// says what to do).
 pub fn set_status(status: &str) {
     if let Some(body) = body() {
-        if body.dataset().get("status").as_deref() != Some(status) {
+        let now = body.dataset().get("status");
+        if now.as_deref() == Some("error") {
+            return;
+        }
+        if now.as_deref() != Some(status) {
             mark(&format!("jaclab:{status}"));
         }
         let _ = body.dataset().set("status", status);
@@ -40,13 +47,20 @@ pub fn mark(name: &str) {
     }
 }
 
-/// Shows `message` in `#jaclab_error` and sets the status to `error`.
+/// Shows `message` in `#jaclab_error` (its `#jaclab_error_text`, beside the Reload button)
+/// and sets the status to `error`. The first message stays: what follows a failure is its echo.
 pub fn show_error(message: &str) {
+    if body().and_then(|b| b.dataset().get("status")).as_deref() == Some("error") {
+        return;
+    }
     set_status("error");
-    if let Some(element) =
-        web_sys::window().and_then(|w| w.document()).and_then(|d| d.get_element_by_id("jaclab_error"))
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else { return };
+    if let Some(text) =
+        document.get_element_by_id("jaclab_error_text").or_else(|| document.get_element_by_id("jaclab_error"))
     {
-        element.set_text_content(Some(message));
+        text.set_text_content(Some(message));
+    }
+    if let Some(element) = document.get_element_by_id("jaclab_error") {
         let _ = element.remove_attribute("hidden");
     }
 }
@@ -146,27 +160,32 @@ pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
 #[wasm_bindgen(start)]
 pub fn start() {
     set_status("loading");
+    let canvas = web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id("jaclab_canvas"))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+    let Some(canvas) = canvas else {
+        show_error("Jacobian Lab: the page has no <canvas id=\"jaclab_canvas\">.");
+        return;
+    };
+    run_on(canvas, Carried::Fresh);
+}
+
+/// Starts a renderer on `canvas` with the app `carried` (a new one, or the one that ran
+/// before its GPU was lost) and keeps it in [`RUNNER`].
+pub(super) fn run_on(canvas: web_sys::HtmlCanvasElement, carried: Carried) {
     let runner = eframe::WebRunner::new();
+    web_recovery::install_panic_hook();
     RUNNER.with(|r| *r.borrow_mut() = Some(runner.clone()));
     wasm_bindgen_futures::spawn_local(async move {
-        let canvas = web_sys::window()
-            .and_then(|w| w.document())
-            .and_then(|d| d.get_element_by_id("jaclab_canvas"))
-            .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
-        let Some(canvas) = canvas else {
-            show_error("Jacobian Lab: the page has no <canvas id=\"jaclab_canvas\">.");
-            return;
-        };
+        let watched = canvas.clone();
         let result = runner
             .start(
                 canvas,
                 eframe::WebOptions::default(),
-                Box::new(|cc| {
+                Box::new(move |cc| {
                     mark("jaclab:gpu-ready");
-                    let mut app = JaclabApp::new(cc)?;
-                    mark("jaclab:app-created");
-                    app.apply_hash(&read_hash());
-                    Ok(Box::new(app))
+                    Ok(Box::new(carried.into_app(cc, &watched)?))
                 }),
             )
             .await;
