@@ -10,6 +10,7 @@ use std::sync::Arc;
 
 use jaclab::app::JaclabApp;
 use jaclab::kinematics::{AnalysisOptions, Chain};
+use jaclab::render::stl_slices::StlReader;
 use jaclab::robots::definition::RobotDefinition;
 use jaclab::robots::files::{FileSet, MAX_FILE_SET_BYTES};
 
@@ -84,7 +85,20 @@ pub fn mesh(data: &[u8]) {
         return;
     }
     let source = jaclab::robots::visual::MeshSource::Memory { files: Arc::new(files), path: path.to_owned() };
-    if let Ok(mesh) = jaclab::render::mesh::MeshData::load_source(&source) {
+    let whole = jaclab::render::mesh::MeshData::load_source(&source);
+    // A binary STL read in slices (as the app reads big ones) is the same mesh, or the same
+    // refusal.
+    if path == "m.stl"
+        && let Ok(Ok(mut reader)) = StlReader::start(Path::new(path), bytes.to_vec(), 1)
+    {
+        while !reader.step(7) {}
+        match (reader.finish(), &whole) {
+            (Ok(sliced), Ok(whole)) => assert_eq!(&sliced, whole, "sliced and whole reads differ"),
+            (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+            (sliced, whole) => panic!("sliced {sliced:?}, whole {whole:?}"),
+        }
+    }
+    if let Ok(mesh) = whole {
         assert_eq!(mesh.indices.len() % 3, 0);
         assert!(mesh.indices.len() / 3 <= jaclab::render::mesh::MAX_MESH_TRIANGLES);
         assert!(mesh.indices.iter().all(|&i| (i as usize) < mesh.vertices.len()));

@@ -226,6 +226,51 @@ fn sample_upload() -> jaclab::robots::files::FileSet {
     jaclab::robots::files::FileSet::read_dir(&dir).unwrap()
 }
 
+/// A binary STL of `n` triangles (a sheet of 1 mm triangles, 0.5 m wide), 84 + 50·n bytes.
+fn binary_stl(n: usize) -> Vec<u8> {
+    let mut bytes = vec![0u8; 80];
+    bytes.extend((n as u32).to_le_bytes());
+    for i in 0..n {
+        let (x, y) = ((i % 500) as f32 * 1e-3, (i / 500) as f32 * 1e-3);
+        for f in [0.0, 0.0, 1.0, x, y, 0.0, x + 1e-3, y, 0.0, x, y + 1e-3, 0.0] {
+            bytes.extend(f.to_le_bytes());
+        }
+        bytes.extend([0, 0]);
+    }
+    bytes
+}
+
+#[test]
+fn a_big_stl_is_read_a_slice_per_frame_while_the_app_keeps_working() {
+    let mut h = harness();
+    h.run();
+    let mut files = jaclab::robots::files::FileSet::new("big");
+    let urdf = r#"<robot name="big"><link name="base"/><link name="l1"><visual><geometry><mesh filename="big.stl"/></geometry></visual></link>
+        <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+        <limit lower="-3" upper="3" effort="1" velocity="1"/></joint></robot>"#;
+    files.add("big.urdf", urdf.as_bytes().to_vec()).unwrap();
+    let slice = jaclab::render::stl_slices::SLICE_TRIANGLES;
+    files.add("big.stl", binary_stl(2 * slice + slice / 2)).unwrap();
+    h.state_mut().open_files(files).unwrap();
+    let loading = |h: &Harness<'_, JaclabApp>| {
+        serde_json::from_str::<serde_json::Value>(&h.state().state_json()).unwrap()["loading"].as_u64()
+    };
+    // The first frame starts the reading (the line's layer shows from the second frame on).
+    h.step();
+    assert_eq!(loading(&h), Some(1));
+    h.step();
+    assert!(h.query_by_label("reading big.stl: 40 % of 250000 triangles").is_some());
+    // The app answers while the mesh comes in: a joint moves.
+    h.get_by_role_and_label(Role::Slider, "j1").set_value_accesskit(0.5);
+    h.step();
+    assert_eq!(h.state().state().q, [0.5]);
+    assert!(h.query_by_label("reading big.stl: 80 % of 250000 triangles").is_some());
+    h.run();
+    assert!(h.query_by_label_contains("reading big.stl").is_none());
+    assert_eq!(loading(&h), Some(0));
+    assert!(h.state().missing_meshes().is_empty());
+}
+
 #[test]
 fn the_urdf_base_and_tip_pickers_switch_the_chain_in_two_clicks() {
     let mut h = harness();

@@ -62,7 +62,7 @@ impl JaclabApp {
     /// base, sorted; `null`/empty for other robots); plus `analysis_rows` (the rows the
     /// singularity read-outs use), `missing_meshes` (mesh URIs not found), `tip_dofs` (each
     /// tip's degrees of freedom), `notes` (what was chosen or tolerated while loading),
-    /// `loading` (files still being fetched), `lit_column` (the Jacobian column lit by a tap,
+    /// `loading` (files still being fetched, big meshes still being read), `lit_column` (the Jacobian column lit by a tap,
     /// 0-based, or `null`), `error` (the app's error line, or `null`), `row_order` (`vw`: the
     /// order of `rows` and `jacobian` here, always), `display_row_order` (the order the panel
     /// and exports use), `build_step` (construction mode's step, from 1, or `null`) with
@@ -103,7 +103,7 @@ impl JaclabApp {
             "missing_meshes": self.missing_meshes(),
             "tip_dofs": tip_dofs,
             "notes": self.notes,
-            "loading": self.loading(),
+            "loading": self.loading() + self.library.reading().len(),
             "lit_column": self.lit_column,
             "error": self.error,
             "row_order": "vw",

@@ -209,7 +209,7 @@ impl JaclabApp {
             notice: None,
             export_dir: ".".to_owned(),
             urdf_path: String::new(),
-            library: MeshLibrary::default(),
+            library: MeshLibrary::sliced(crate::render::stl_slices::SLICE_TRIANGLES),
             viewport: None,
             camera: CameraControl::default(),
             hovered_column: None,

@@ -120,7 +120,15 @@ impl JaclabApp {
             cloud,
             ..Default::default()
         };
+        // A big STL is read a slice per frame (render::stl_slices), so the page stays responsive.
+        self.library.advance();
         let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);
+        let reading = self.library.reading().first().map(|(path, fraction, triangles)| {
+            format!("reading {}: {:.0} % of {triangles} triangles", path.display(), fraction * 100.0)
+        });
+        if reading.is_some() {
+            ui.ctx().request_repaint();
+        }
         #[cfg(target_arch = "wasm32")]
         if !self.drawn {
             super::web::mark("jaclab:scene-built");
@@ -141,6 +149,9 @@ impl JaclabApp {
                 };
                 let draggable = draggable.map(|p| (p, hold));
                 viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, draggable);
+                if let Some(text) = reading {
+                    show_progress(ui, text);
+                }
                 self.drawn = true;
                 self.after_frame_drawn();
                 if let (Some(moved), Some(before), Some(g)) = (point, dragged_point, base_from_tool)
@@ -338,4 +349,14 @@ impl Viewport {
             egui::Color32::WHITE,
         );
     }
+}
+
+/// A line over the top left of the view (a mesh still being read), in its own layer.
+fn show_progress(ui: &egui::Ui, text: String) {
+    let at = ui.clip_rect().left_top() + egui::vec2(10.0, 10.0);
+    egui::Area::new(egui::Id::new("mesh_reading"))
+        .order(egui::Order::Foreground)
+        .fixed_pos(at)
+        .interactable(false)
+        .show(ui.ctx(), |ui| egui::Frame::popup(ui.style()).show(ui, |ui| ui.label(text)));
 }

@@ -174,7 +174,14 @@ impl MeshData {
         if !matches!(ext.as_str(), "stl" | "dae" | "obj") {
             return Err(RenderError::MeshFormat { path: path.to_owned() });
         }
-        let mut out = if ext == "dae" { Self::from_collada(source)? } else { Self::from_mesh_loader(source)? };
+        let out = if ext == "dae" { Self::from_collada(source)? } else { Self::from_mesh_loader(source)? };
+        out.checked(path)
+    }
+
+    /// The checks every loaded mesh passes (`path` names it in the error): triangles, indices
+    /// inside the vertices, finite positions; a normal that is not finite becomes +z.
+    pub(super) fn checked(mut self, path: &Path) -> Result<Self, RenderError> {
+        let out = &mut self;
         if out.indices.is_empty() {
             return Err(RenderError::EmptyMesh { path: path.to_owned() });
         }
@@ -191,7 +198,7 @@ impl MeshData {
                 v.normal = [0.0, 0.0, 1.0];
             }
         }
-        Ok(out)
+        Ok(self)
     }
 
     /// A COLLADA file through [`super::collada`].
@@ -262,7 +269,7 @@ impl MeshData {
 }
 
 /// The bytes of the file at `path` in an upload (for mesh-loader also an OBJ's `.mtl`).
-fn in_upload(files: &crate::robots::files::FileSet, path: &Path) -> std::io::Result<Vec<u8>> {
+pub(super) fn in_upload(files: &crate::robots::files::FileSet, path: &Path) -> std::io::Result<Vec<u8>> {
     files.get(&path.to_string_lossy()).map(<[u8]>::to_vec).ok_or_else(|| std::io::ErrorKind::NotFound.into())
 }
 

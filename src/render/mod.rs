@@ -15,8 +15,10 @@ pub mod gpu;
 pub mod gpu_types;
 pub mod map_image;
 pub mod mesh;
+pub mod mesh_library;
 pub mod renderer;
 pub mod scene;
+pub mod stl_slices;
 pub mod target;
 pub mod teaching;
 

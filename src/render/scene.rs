@@ -9,18 +9,16 @@
 //!   directions lost at a singularity are drawn capped at `0.5 s`);
 //! - twist arrows: `v = J_v q̇` and `ω = J_ω q̇` at the tool, both scaled by `0.3 s / max(|v|, |ω|)`.
 
-use std::collections::HashMap;
-use std::path::PathBuf;
-
 use nalgebra::{Matrix3, Matrix4, Point3, Rotation3, Translation3, Vector3};
 
 use super::RenderError;
 use super::mesh::MeshData;
+pub use super::mesh_library::{MeshLibrary, MeshMiss};
 use super::teaching::{self, Shape};
 use crate::kinematics::jacobian::{GeometricReference, JacobianKind};
 use crate::kinematics::{Chain, JointKind, Transform};
 use crate::robots::Robot;
-use crate::robots::visual::{Attachment, Geometry, MeshSource};
+use crate::robots::visual::{Attachment, Geometry};
 
 /// Which unit mesh an item uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -183,63 +181,6 @@ impl Default for SceneOptions {
             lost_direction: None,
             cloud: None,
         }
-    }
-}
-
-/// Mesh files loaded once and shared by every frame.
-///
-/// Indices only grow (a renderer caches GPU buffers by them), so switching robots keeps earlier
-/// meshes; an upload's files are keyed by the upload's id, so two uploads with the same paths
-/// never share a mesh.
-#[derive(Debug, Default)]
-pub struct MeshLibrary {
-    meshes: Vec<MeshData>,
-    index: HashMap<(u64, PathBuf), Result<usize, String>>,
-}
-
-impl MeshLibrary {
-    /// The mesh at `source`, loading it the first time; `Err` carries the reason.
-    pub fn get(&mut self, source: &MeshSource) -> Result<usize, String> {
-        let key = match source {
-            MeshSource::File(path) => (0, path.clone()),
-            MeshSource::Memory { files, path } => (files.id(), PathBuf::from(path)),
-        };
-        if let Some(entry) = self.index.get(&key) {
-            return entry.clone();
-        }
-        let entry = MeshData::load_source(source).map(|m| {
-            self.meshes.push(m);
-            self.meshes.len() - 1
-        });
-        let entry = entry.map_err(|e| e.to_string());
-        self.index.insert(key, entry.clone());
-        entry
-    }
-
-    /// Mesh `i`.
-    pub fn mesh(&self, i: usize) -> Option<&MeshData> {
-        self.meshes.get(i)
-    }
-
-    /// Frees the meshes of every upload except `keep` (the shown robot's, if it came from
-    /// one), so reopening an edited URDF again and again does not pile up copies. Their
-    /// indices stay taken (renderers cache by index); the freed indices are returned so a
-    /// renderer can drop its GPU buffers too ([`super::renderer::SceneRenderer::forget`]).
-    pub fn release_uploads_except(&mut self, keep: Option<u64>) -> Vec<usize> {
-        let mut freed = Vec::new();
-        self.index.retain(|(upload, _), entry| {
-            let stays = *upload == 0 || Some(*upload) == keep;
-            if !stays && let Ok(i) = entry {
-                freed.push(*i);
-            }
-            stays
-        });
-        for &i in &freed {
-            if let Some(mesh) = self.meshes.get_mut(i) {
-                *mesh = MeshData::default();
-            }
-        }
-        freed
     }
 }
 
@@ -451,6 +392,7 @@ pub fn build_scene(
 
     if options.show.arm {
         let mut drew_visuals = false;
+        let mut reading = false;
         if let Some(visuals) = &robot.visuals {
             let mut missing = visuals.missing_meshes.clone();
             for link in &visuals.links {
@@ -476,7 +418,12 @@ pub fn build_scene(
                         Geometry::Sphere { radius } => (MeshKey::Sphere, Matrix4::new_scaling(*radius)),
                         Geometry::Mesh { source: Some(source), scale, uri } => match library.get(source) {
                             Ok(i) => (MeshKey::File(i), Matrix4::new_nonuniform_scaling(&Vector3::from(*scale))),
-                            Err(reason) => {
+                            // Drawn once read; until then the generated arm stands in.
+                            Err(MeshMiss::Reading) => {
+                                reading = true;
+                                continue;
+                            }
+                            Err(MeshMiss::Failed(reason)) => {
                                 missing.push(format!("{uri} ({reason})"));
                                 continue;
                             }
@@ -490,7 +437,7 @@ pub fn build_scene(
             missing.dedup();
             b.scene.missing_meshes = missing;
         }
-        let fallback = !drew_visuals || !b.scene.missing_meshes.is_empty();
+        let fallback = !drew_visuals || reading || !b.scene.missing_meshes.is_empty();
         if robot.visuals.is_none() || fallback {
             generated_arm(&mut b, chain, &frames, &base_from_tool, &glow);
         } else {

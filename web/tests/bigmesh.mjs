@@ -13,23 +13,41 @@ try {
     await page.goto(base);
     await page.waitForFunction(() => document.body.dataset.status === "ready", null, { timeout: 60000 });
     const result = await page.evaluate(async (n) => {
-      // A sphere-ish cloud of small triangles.
-      const bytes = new ArrayBuffer(84 + 50 * n);
+      // A finely cut sphere of radius 0.2 m (a surface, as CAD exports are): rings × 2·rings
+      // quads, two triangles each, about n triangles.
+      const rings = Math.max(2, Math.round(Math.sqrt(n / 4)));
+      const count = rings * 2 * rings * 2;
+      const bytes = new ArrayBuffer(84 + 50 * count);
       const view = new DataView(bytes);
-      view.setUint32(80, n, true);
-      let seed = 1;
-      const rand = () => { seed = (seed * 1103515245 + 12345) % 2147483648; return seed / 2147483648 - 0.5; };
-      for (let i = 0; i < n; i += 1) {
-        const at = 84 + 50 * i;
-        const cx = rand() * 0.2, cy = rand() * 0.2, cz = rand() * 0.2;
-        for (let v = 0; v < 3; v += 1) {
-          view.setFloat32(at + 12 + 12 * v, cx + rand() * 0.01, true);
-          view.setFloat32(at + 16 + 12 * v, cy + rand() * 0.01, true);
-          view.setFloat32(at + 20 + 12 * v, cz + rand() * 0.01, true);
+      view.setUint32(80, count, true);
+      const point = (i, j) => {
+        const t = Math.PI * i / rings, p = Math.PI * j / rings;
+        return [0.2 * Math.sin(t) * Math.cos(p), 0.2 * Math.sin(t) * Math.sin(p), 0.2 * Math.cos(t)];
+      };
+      let at = 84;
+      const put = (a, b, c) => {
+        [a, b, c].forEach((v, k) => v.forEach((x, d) => view.setFloat32(at + 12 + 12 * k + 4 * d, x, true)));
+        at += 50;
+      };
+      for (let i = 0; i < rings; i += 1) {
+        for (let j = 0; j < 2 * rings; j += 1) {
+          const [a, b, c, d] = [point(i, j), point(i + 1, j), point(i + 1, j + 1), point(i, j + 1)];
+          put(a, b, c);
+          put(a, c, d);
         }
       }
       const urdf = `<robot name="big"><link name="base"/><link name="l1"><visual><geometry><mesh filename="big.stl"/></geometry></visual></link>
         <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint></robot>`;
+      // The frame time without the mesh, for comparison: ten redraws asked for by set().
+      const frame = () => new Promise((r) => requestAnimationFrame(() => r(performance.now())));
+      const base = [];
+      for (let i = 0; i < 10; i += 1) {
+        const t0 = await frame();
+        window.jaclab.set({ q: [0.3 + 0.01 * i, -1.2, 1.4, -1.6, -1.4, 0.2].slice(0, window.jaclab.state().q.length) });
+        await frame();
+        base.push(await frame() - t0);
+      }
+      base.sort((a, b) => a - b);
       const gaps = [];
       const tasks = [];
       new PerformanceObserver((list) => { for (const e of list.getEntries()) tasks.push(Math.round(e.duration)); }).observe({ type: "longtask" });
@@ -47,7 +65,7 @@ try {
       }
       running = false;
       const s = window.jaclab.state();
-      return { opened: Math.round(opened), worstGap: Math.round(Math.max(...gaps)), gaps: gaps.filter((g) => g > 50).map(Math.round),
+      return { triangles: count, baseFrames: Math.round(base[5] / 2), opened: Math.round(opened), worstGap: Math.round(Math.max(...gaps)), gaps: gaps.filter((g) => g > 50).map(Math.round),
         tasks, robot: s.robot, error: s.error, missing: s.missing_meshes,
         memory: performance.memory ? Math.round(performance.memory.usedJSHeapSize / 1e6) : null };
     }, triangles);

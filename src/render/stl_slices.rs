@@ -1,0 +1,215 @@
+//! Big binary STL files read a slice at a time, so that no frame waits for a whole
+//! million-triangle CAD export: the app's [`super::scene::MeshLibrary`] reads one slice per
+//! frame and draws the link without its mesh (the generated arm stands in) until the last
+//! slice is in. The result is the same mesh, vertex for vertex, as reading the file at once
+//! ([`MeshData::load_source`], through mesh-loader): the facet normal on each of the three
+//! vertices of its triangle, the triangles in file order.
+//!
+//! Only binary STL is sliced: it is what CAD programs export, and its size says its triangle
+//! count. ASCII STL, OBJ and COLLADA files are read at once.
+
+use std::path::{Path, PathBuf};
+
+use super::RenderError;
+use super::gpu_types::MeshVertex;
+use super::mesh::{MAX_MESH_TRIANGLES, MeshData};
+
+/// Triangles read per slice (per frame in the app): 100 000, 5 MB of the file, a few
+/// milliseconds of work in the browser.
+pub const SLICE_TRIANGLES: usize = 100_000;
+
+const HEADER: usize = 80;
+const FIRST_TRIANGLE: usize = HEADER + 4;
+const TRIANGLE_BYTES: usize = 50;
+
+/// A binary STL file being read.
+#[derive(Debug)]
+pub struct StlReader {
+    path: PathBuf,
+    bytes: Vec<u8>,
+    count: usize,
+    next: usize,
+    out: MeshData,
+}
+
+/// The number of triangles of a binary STL file (`None` for anything else). The rules are
+/// mesh-loader's: the size decides the count (a wrong count field is tolerated, as are a
+/// trailing `\n` or `\r\n`), and a file that starts with `solid` followed by a `facet` or
+/// `endsolid` line is ASCII.
+pub fn binary_triangle_count(bytes: &[u8]) -> Option<usize> {
+    let body = bytes.len().checked_sub(FIRST_TRIANGLE)?;
+    let rest = &bytes[FIRST_TRIANGLE..];
+    let tolerated = match body % TRIANGLE_BYTES {
+        0 => true,
+        1 => rest.ends_with(b"\n"),
+        2 => rest.ends_with(b"\r\n"),
+        _ => false,
+    };
+    (tolerated && !looks_ascii(bytes)).then_some(body / TRIANGLE_BYTES)
+}
+
+/// Whether mesh-loader would read `bytes` as ASCII STL: `solid` (after blank space), the rest
+/// of that line, then a `facet` or `endsolid` token.
+fn looks_ascii(bytes: &[u8]) -> bool {
+    let start = bytes.iter().position(|b| !b.is_ascii_whitespace()).unwrap_or(bytes.len());
+    let Some(after) = bytes[start..].strip_prefix(b"solid") else { return false };
+    let Some(line_end) = after.iter().position(|&b| b == b'\n' || b == b'\r') else { return false };
+    let next = &after[line_end..];
+    let token = next.iter().position(|b| !b.is_ascii_whitespace()).map_or(&[][..], |i| &next[i..]);
+    token.starts_with(b"facet") || token.starts_with(b"endsolid")
+}
+
+impl StlReader {
+    /// A reader of the binary STL `bytes` (from `path`) when it holds more than `slice`
+    /// triangles; otherwise the bytes come back (`Ok(Err(bytes))`: read them at once). A file
+    /// over [`MAX_MESH_TRIANGLES`] is refused before anything is allocated.
+    pub fn start(path: &Path, bytes: Vec<u8>, slice: usize) -> Result<Result<Self, Vec<u8>>, RenderError> {
+        let Some(count) = binary_triangle_count(&bytes).filter(|&n| n > slice) else { return Ok(Err(bytes)) };
+        if count > MAX_MESH_TRIANGLES {
+            return Err(RenderError::TooManyTriangles { path: path.to_owned(), limit: MAX_MESH_TRIANGLES });
+        }
+        let out = MeshData { vertices: Vec::with_capacity(3 * count), indices: Vec::with_capacity(3 * count) };
+        Ok(Ok(Self { path: path.to_owned(), bytes, count, next: 0, out }))
+    }
+
+    /// Reads up to `triangles` more; `true` once every triangle is in.
+    pub fn step(&mut self, triangles: usize) -> bool {
+        let end = (self.next + triangles.max(1)).min(self.count);
+        let from = FIRST_TRIANGLE + TRIANGLE_BYTES * self.next;
+        let to = FIRST_TRIANGLE + TRIANGLE_BYTES * end;
+        for triangle in self.bytes[from..to].chunks_exact(TRIANGLE_BYTES) {
+            let float = |k: usize| {
+                let at = 4 * k;
+                f32::from_le_bytes([triangle[at], triangle[at + 1], triangle[at + 2], triangle[at + 3]])
+            };
+            let normal = [float(0), float(1), float(2)];
+            for v in 0..3 {
+                let base = 3 + 3 * v;
+                self.out.indices.push(self.out.vertices.len() as u32);
+                self.out
+                    .vertices
+                    .push(MeshVertex { position: [float(base), float(base + 1), float(base + 2)], normal });
+            }
+        }
+        self.next = end;
+        self.done()
+    }
+
+    /// Whether every triangle is in.
+    pub fn done(&self) -> bool {
+        self.next >= self.count
+    }
+
+    /// How much is read, 0 to 1.
+    pub fn fraction(&self) -> f32 {
+        self.next as f32 / self.count.max(1) as f32
+    }
+
+    /// The file's triangles.
+    pub fn triangles(&self) -> usize {
+        self.count
+    }
+
+    /// The file being read.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The mesh, checked as [`MeshData::load_source`] checks it (reads what is left first).
+    pub fn finish(mut self) -> Result<MeshData, RenderError> {
+        while !self.step(SLICE_TRIANGLES) {}
+        self.out.checked(&self.path)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::robots::files::FileSet;
+    use crate::robots::visual::MeshSource;
+
+    /// A binary STL of `n` triangles with `header` at its start (a fan around the origin, each
+    /// triangle with its own made-up facet normal).
+    fn stl(n: usize, header: &[u8]) -> Vec<u8> {
+        let mut bytes = vec![b' '; HEADER];
+        bytes[..header.len()].copy_from_slice(header);
+        bytes.extend((n as u32).to_le_bytes());
+        for i in 0..n {
+            let a = i as f32 * 0.001;
+            let floats = [a.cos(), a.sin(), 0.5, 0.0, 0.0, 0.0, a.cos(), a.sin(), 0.1, a.cos(), -a.sin(), 0.2 * a];
+            for f in floats {
+                bytes.extend(f.to_le_bytes());
+            }
+            bytes.extend([0, 0]);
+        }
+        bytes
+    }
+
+    fn at_once(bytes: &[u8]) -> Result<MeshData, RenderError> {
+        let mut files = FileSet::new("test");
+        files.add("m.stl", bytes.to_vec()).unwrap();
+        MeshData::load_source(&MeshSource::Memory { files: Arc::new(files), path: "m.stl".to_owned() })
+    }
+
+    fn sliced(bytes: &[u8], slice: usize) -> Result<MeshData, RenderError> {
+        let mut reader = StlReader::start(Path::new("m.stl"), bytes.to_vec(), slice)?.expect("sliced");
+        let mut steps = 1;
+        while !reader.step(slice) {
+            steps += 1;
+            assert!(reader.fraction() > 0.0 && reader.fraction() < 1.0);
+        }
+        assert_eq!(steps, reader.triangles().div_ceil(slice));
+        reader.finish()
+    }
+
+    #[test]
+    fn slices_give_the_mesh_read_at_once() {
+        // Plain binary, a SolidWorks-style header that starts with "solid", a wrong count
+        // field and a trailing newline: mesh-loader reads all of them as binary.
+        let plain = stl(2500, b"binary");
+        let solidworks = stl(2500, b"solid part1 exported by a CAD program");
+        let mut wrong_count = stl(2500, b"");
+        wrong_count[80..84].copy_from_slice(&7u32.to_le_bytes());
+        let mut newline = stl(2500, b"");
+        newline.push(b'\n');
+        for bytes in [plain, solidworks, wrong_count, newline] {
+            let whole = at_once(&bytes).unwrap();
+            assert_eq!(whole.indices.len(), 3 * 2500);
+            assert_eq!(sliced(&bytes, 1000).unwrap(), whole);
+            assert_eq!(sliced(&bytes, 999).unwrap(), whole);
+        }
+    }
+
+    #[test]
+    fn small_ascii_and_broken_files_are_read_at_once() {
+        let bytes = stl(100, b"");
+        assert!(StlReader::start(Path::new("m.stl"), bytes.clone(), 100).unwrap().is_err(), "not over the slice");
+        assert!(StlReader::start(Path::new("m.stl"), bytes, 99).unwrap().is_ok());
+        let ascii = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+        assert_eq!(binary_triangle_count(ascii), None);
+        assert_eq!(binary_triangle_count(b"solid t\r\n  endsolid t\n"), None);
+        let mut odd = stl(10, b"");
+        odd.push(7);
+        assert_eq!(binary_triangle_count(&odd), None, "a size no triangle count explains");
+        assert_eq!(binary_triangle_count(&[0; 83]), None);
+    }
+
+    #[test]
+    fn a_sliced_file_is_checked_like_one_read_at_once() {
+        let mut bytes = stl(300, b"");
+        // The second vertex of triangle 250 is NaN.
+        let at = FIRST_TRIANGLE + TRIANGLE_BYTES * 250 + 24;
+        bytes[at..at + 4].copy_from_slice(&f32::NAN.to_le_bytes());
+        assert!(matches!(at_once(&bytes), Err(RenderError::NonFiniteMesh { .. })));
+        assert!(matches!(sliced(&bytes, 100), Err(RenderError::NonFiniteMesh { .. })));
+        // Too many triangles: refused before anything is read or allocated.
+        let mut huge = vec![0u8; FIRST_TRIANGLE];
+        huge.resize(FIRST_TRIANGLE + TRIANGLE_BYTES * (MAX_MESH_TRIANGLES + 1), 0);
+        assert!(matches!(
+            StlReader::start(Path::new("m.stl"), huge, SLICE_TRIANGLES),
+            Err(RenderError::TooManyTriangles { .. })
+        ));
+    }
+}
