@@ -30,6 +30,8 @@ pub struct StlReader {
     count: usize,
     next: usize,
     out: MeshData,
+    /// Every position read so far is finite.
+    finite: bool,
 }
 
 /// The number of triangles of a binary STL file (`None` for anything else). The rules are
@@ -69,7 +71,7 @@ impl StlReader {
             return Err(RenderError::TooManyTriangles { path: path.to_owned(), limit: MAX_MESH_TRIANGLES });
         }
         let out = MeshData { vertices: Vec::with_capacity(3 * count), indices: Vec::with_capacity(3 * count) };
-        Ok(Ok(Self { path: path.to_owned(), bytes, count, next: 0, out }))
+        Ok(Ok(Self { path: path.to_owned(), bytes, count, next: 0, out, finite: true }))
     }
 
     /// Reads up to `triangles` more; `true` once every triangle is in.
@@ -82,13 +84,18 @@ impl StlReader {
                 let at = 4 * k;
                 f32::from_le_bytes([triangle[at], triangle[at + 1], triangle[at + 2], triangle[at + 3]])
             };
-            let normal = [float(0), float(1), float(2)];
+            // The checks of MeshData::checked, as the slice comes in (the last frame does not
+            // walk the whole mesh again).
+            let mut normal = [float(0), float(1), float(2)];
+            if !normal.iter().all(|x| x.is_finite()) {
+                normal = [0.0, 0.0, 1.0];
+            }
             for v in 0..3 {
                 let base = 3 + 3 * v;
+                let position = [float(base), float(base + 1), float(base + 2)];
+                self.finite &= position.iter().all(|x| x.is_finite());
                 self.out.indices.push(self.out.vertices.len() as u32);
-                self.out
-                    .vertices
-                    .push(MeshVertex { position: [float(base), float(base + 1), float(base + 2)], normal });
+                self.out.vertices.push(MeshVertex { position, normal });
             }
         }
         self.next = end;
@@ -115,10 +122,14 @@ impl StlReader {
         &self.path
     }
 
-    /// The mesh, checked as [`MeshData::load_source`] checks it (reads what is left first).
+    /// The mesh, checked as [`MeshData::load_source`] checks it (reads what is left first):
+    /// a position that is not finite refuses the file, a normal that is not finite became +z.
     pub fn finish(mut self) -> Result<MeshData, RenderError> {
         while !self.step(SLICE_TRIANGLES) {}
-        self.out.checked(&self.path)
+        if !self.finite {
+            return Err(RenderError::NonFiniteMesh { path: self.path });
+        }
+        Ok(self.out)
     }
 }
 

@@ -1,6 +1,7 @@
 // Measures a 1 M-triangle binary STL opened through the page (with a URDF that uses it): the
-// longest tasks and frame gaps while it loads and is first drawn, and memory. Prints numbers;
-// run by hand: node web/tests/bigmesh.mjs [triangles]
+// longest tasks ([start after the open call, duration] in ms) and frame gaps while it loads
+// and is first drawn, the median frame before (`baseFrames`), when state().loading reached 0
+// (`read`). Prints numbers; run by hand: node web/tests/bigmesh.mjs [triangles]
 import { chromium } from "playwright-core";
 import { common, backends, serveDist } from "./harness.mjs";
 
@@ -10,6 +11,7 @@ try {
   for (const [mode, args] of backends) {
     const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
     const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+    page.on("console", (m) => { if (m.text().startsWith("SLICE")) console.log(mode, m.text()); });
     await page.goto(base);
     await page.waitForFunction(() => document.body.dataset.status === "ready", null, { timeout: 60000 });
     const result = await page.evaluate(async (n) => {
@@ -50,22 +52,27 @@ try {
       base.sort((a, b) => a - b);
       const gaps = [];
       const tasks = [];
-      new PerformanceObserver((list) => { for (const e of list.getEntries()) tasks.push(Math.round(e.duration)); }).observe({ type: "longtask" });
+      let started = 0;
+      new PerformanceObserver((list) => {
+        for (const e of list.getEntries()) tasks.push([Math.round(e.startTime - started), Math.round(e.duration)]);
+      }).observe({ type: "longtask" });
       let last = performance.now();
       let running = true;
       const tick = () => { const now = performance.now(); gaps.push(now - last); last = now; if (running) requestAnimationFrame(tick); };
       requestAnimationFrame(tick);
-      const started = performance.now();
+      started = performance.now();
+      let read = null;
       await window.jaclab.open([new File([urdf], "big.urdf"), new File([bytes], "big.stl")]);
       const opened = performance.now() - started;
       while (performance.now() - started < 20000) {
         await new Promise((r) => setTimeout(r, 100));
         const s = window.jaclab.state();
+        if (read === null && s.loading === 0) read = Math.round(performance.now() - started);
         if (s.robot.startsWith("upload:") && s.loading === 0 && performance.now() - started > 3000) break;
       }
       running = false;
       const s = window.jaclab.state();
-      return { triangles: count, baseFrames: Math.round(base[5] / 2), opened: Math.round(opened), worstGap: Math.round(Math.max(...gaps)), gaps: gaps.filter((g) => g > 50).map(Math.round),
+      return { triangles: count, read, baseFrames: Math.round(base[5] / 2), opened: Math.round(opened), worstGap: Math.round(Math.max(...gaps)), gaps: gaps.filter((g) => g > 50).map(Math.round),
         tasks, robot: s.robot, error: s.error, missing: s.missing_meshes,
         memory: performance.memory ? Math.round(performance.memory.usedJSHeapSize / 1e6) : null };
     }, triangles);
