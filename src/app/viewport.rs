@@ -354,7 +354,7 @@ impl Viewport {
 /// A line over the top left of the view (a mesh still being read), in its own layer.
 fn show_progress(ui: &egui::Ui, text: String) {
     let at = ui.clip_rect().left_top() + egui::vec2(10.0, 10.0);
-    egui::Area::new(egui::Id::new("mesh_reading"))
+    egui::Area::new(egui::Id::unique("mesh_reading"))
         .order(egui::Order::Foreground)
         .fixed_pos(at)
         .interactable(false)
