@@ -96,12 +96,15 @@ fn describe(value: &JsValue) -> String {
 }
 
 /// Fetches `url` in the background; the answer is kept for [`take_fetched`] and a repaint is
-/// asked for.
+/// asked for (of the app running then: the renderer may have started again since).
 pub fn fetch(url: String, ctx: eframe::egui::Context) {
     wasm_bindgen_futures::spawn_local(async move {
         let result = fetch_bytes(&url).await;
         FETCHED.with(|f| f.borrow_mut().push((url, result)));
-        ctx.request_repaint();
+        let now = RUNNER.with(|r| {
+            r.borrow().as_ref().and_then(|runner| runner.app_mut::<JaclabApp>().and_then(|app| app.ctx.clone()))
+        });
+        now.unwrap_or(ctx).request_repaint();
     });
 }
 

@@ -3,7 +3,8 @@
 // (an uploaded robot with its meshes, the pose, the kind: the same picture as before); losing
 // it again and again ends in a readable message with a Reload button; a deliberate panic (the
 // test-only trigger of a page opened with ?jaclab-test) in a frame or in a call from the page
-// shows its message, sets data-status="error", and Reload brings the app back.
+// shows its message, sets data-status="error", and Reload brings the app back; meshes of a robot
+// by link still being fetched when the GPU goes arrive in the restarted app.
 import path from "node:path";
 import { readFileSync } from "node:fs";
 import { chromium } from "playwright-core";
@@ -104,6 +105,24 @@ async function run(browser, mode) {
     const reloaded = await page.evaluate(() => window.jaclab.state());
     check(reloaded.robot === "ur5" && JSON.stringify(reloaded.q) === "[0.3,-1.2,1.4,-1.6,-1.4,0.2]" && reloaded.gpu_restarts === 0,
       `${mode}: Reload brings back the robot and pose from the address (${reloaded.robot}, q ${reloaded.q})`);
+
+    // A robot by link whose meshes are still on their way when the GPU goes: they reach the
+    // restarted app and are drawn, with no input needed (the fetch asks the new renderer to
+    // repaint).
+    await page.route("**/meshes/**", async (route) => {
+      await new Promise((r) => setTimeout(r, 2500));
+      await route.continue();
+    });
+    await page.goto(`${base}?case=link#urdf=robots/jaclab_sample_description/urdf/two_arms.urdf`);
+    await ready(page);
+    const due = (await page.evaluate(() => window.jaclab.state())).loading;
+    await loseGpu(page);
+    await page.waitForFunction(() => window.jaclab.state()?.gpu_restarts === 1 && window.jaclab.state().loading === 0,
+      null, { timeout: 30000 }).catch(() => {});
+    const linked = await page.evaluate(() => window.jaclab.state());
+    check(due > 0 && linked.gpu_restarts === 1 && linked.loading === 0 && linked.missing_meshes.length === 0 && linked.error === null,
+      `${mode}: meshes of a robot by link still on their way (${due}) when the GPU went arrive after the restart (loading ${linked.loading}, missing ${JSON.stringify(linked.missing_meshes)})`);
+    await page.unroute("**/meshes/**");
 
     // A panic in a frame, then one in a call from the page.
     for (const [where, words] of [["frame", "in a frame"], ["call", "in a call from the page"]]) {
