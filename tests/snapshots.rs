@@ -169,3 +169,44 @@ fn the_webgl2_colour_path_matches_the_srgb_one() {
         .collect();
     assert!(diffs.is_empty(), "{} channels differ, e.g. {:?}", diffs.len(), &diffs[..diffs.len().min(12)]);
 }
+
+#[test]
+fn a_mesh_uploaded_a_slice_per_frame_is_drawn_once_it_is_all_there() {
+    // The app sends big meshes to the GPU a budget per frame; until the last byte is there the
+    // mesh is left out, then the picture is the one drawn with everything uploaded at once.
+    use jaclab::render::renderer::SceneRenderer;
+    use jaclab::render::target::OffscreenTarget;
+    let bot = robot("tests/data/meshbot/urdf/meshbot.urdf");
+    let q = [0.5, 0.6, 0.8];
+    let options = SceneOptions { show: Show::parse("arm").unwrap(), ..Default::default() };
+    let request = ImageRequest { width: WIDTH, height: HEIGHT, camera: None, sample_count: 1 };
+    let mut headless = renderer().lock().unwrap_or_else(|e| e.into_inner());
+    let scene = headless.build_scene(&bot, &q, &options).unwrap();
+    assert!(scene.missing_meshes.is_empty());
+    let at_once = headless.render_scene(&scene, &request).unwrap().rgba;
+    let (gpu, library) = (&headless.gpu, headless.library());
+    let target = OffscreenTarget::new(&gpu.device, WIDTH, HEIGHT, 1).unwrap();
+    let mut renderer = SceneRenderer::new(&gpu.device, target.format, 1);
+    renderer.set_upload_budget(Some(512));
+    let camera = HeadlessRenderer::camera_for(&scene, &request);
+    let mut frame = || {
+        let prepared =
+            renderer.prepare(&gpu.device, &gpu.queue, &scene, library, &camera, f64::from(WIDTH) / f64::from(HEIGHT));
+        let mut encoder = gpu.device.create_command_encoder(&Default::default());
+        renderer.encode_pass(&mut encoder, &target, &prepared);
+        gpu.queue.submit([encoder.finish()]);
+        (target.read_rgba(&gpu.device, &gpu.queue).unwrap(), renderer.uploading())
+    };
+    let (first, mut uploading) = frame();
+    assert!(uploading, "512 bytes per frame cannot hold the meshes (the largest has 2.7 kB)");
+    assert_ne!(first, at_once, "the first frame leaves the meshes out");
+    let mut frames = 1;
+    let mut last = first;
+    while uploading {
+        (last, uploading) = frame();
+        frames += 1;
+        assert!(frames < 10_000);
+    }
+    assert!(frames > 2, "{frames} frames");
+    assert_eq!(last, at_once, "after {frames} frames the picture is the one uploaded at once");
+}

@@ -39,6 +39,9 @@ impl Default for CameraControl {
     }
 }
 
+/// Mesh bytes sent to the GPU per frame: a 1 M-triangle mesh (84 MB) goes in six frames.
+pub const UPLOAD_BYTES_PER_FRAME: u64 = 16 << 20;
+
 /// GPU resources of the view.
 pub struct Viewport {
     renderer: SceneRenderer,
@@ -175,8 +178,10 @@ impl Viewport {
     /// Pipelines on eframe's device, drawing with `samples` (1 or 4) per pixel.
     pub fn new(render_state: &RenderState, samples: u32) -> Self {
         let format = OffscreenTarget::display_format(&render_state.adapter);
+        let mut renderer = SceneRenderer::new(&render_state.device, format, samples);
+        renderer.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
         Self {
-            renderer: SceneRenderer::new(&render_state.device, format, samples),
+            renderer,
             format,
             samples,
             target: None,
@@ -335,7 +340,12 @@ impl Viewport {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
         self.renderer.encode_pass(&mut encoder, target, &frame);
         render_state.queue.submit([encoder.finish()]);
-        if self.png_requested {
+        // A big mesh goes to the GPU a slice per frame (it is drawn once it is all there).
+        if self.renderer.uploading() {
+            ui.ctx().request_repaint();
+        }
+        // The PNG waits for every mesh to be on the GPU.
+        if self.png_requested && !self.renderer.uploading() {
             self.png_requested = false;
             self.readback = Some(target.start_readback(device, &render_state.queue));
         }

@@ -255,6 +255,12 @@ impl HeadlessRenderer {
         Ok(())
     }
 
+    /// The mesh files loaded so far (for drawing a scene this renderer built with another
+    /// [`SceneRenderer`]).
+    pub fn library(&self) -> &MeshLibrary {
+        &self.library
+    }
+
     /// Builds a scene with this renderer's mesh cache (as [`HeadlessRenderer::render`] does).
     pub fn build_scene(&mut self, robot: &Robot, q: &[f64], options: &SceneOptions) -> Result<Scene, RenderError> {
         build_scene(robot, q, options, &mut self.library)

@@ -26,9 +26,61 @@ struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+    /// Bytes still to write (vertices, then indices) when the mesh is uploaded over several
+    /// frames; 0 once it can be drawn.
+    left: u64,
+}
+
+/// The bytes of a mesh's vertex and index data.
+fn mesh_bytes(mesh: &MeshData) -> (&[u8], &[u8]) {
+    (bytemuck::cast_slice(&mesh.vertices), bytemuck::cast_slice(&mesh.indices))
 }
 
 impl GpuMesh {
+    /// Buffers for `mesh`, filled later by [`SceneRenderer::prepare`] within its budget.
+    fn empty(device: &wgpu::Device, mesh: &MeshData) -> Self {
+        let (vertices, indices) = mesh_bytes(mesh);
+        let buffer = |label, size: usize, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size as u64,
+                usage: usage | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        };
+        Self {
+            vertices: buffer("mesh vertices", vertices.len(), wgpu::BufferUsages::VERTEX),
+            indices: buffer("mesh indices", indices.len(), wgpu::BufferUsages::INDEX),
+            index_count: mesh.indices.len() as u32,
+            left: (vertices.len() + indices.len()) as u64,
+        }
+    }
+
+    /// Writes up to `budget` more bytes of `mesh`; returns the bytes written, or `None` when
+    /// `mesh` is not the one these buffers were made for (freed meanwhile).
+    fn upload(&mut self, queue: &wgpu::Queue, mesh: &MeshData, budget: u64) -> Option<u64> {
+        let (vertices, indices) = mesh_bytes(mesh);
+        let total = (vertices.len() + indices.len()) as u64;
+        if mesh.indices.len() as u32 != self.index_count || self.left > total {
+            return None;
+        }
+        let mut written = 0;
+        while self.left > 0 && written < budget {
+            let done = total - self.left;
+            let (buffer, data, at) = if done < vertices.len() as u64 {
+                (&self.vertices, vertices, done)
+            } else {
+                (&self.indices, indices, done - vertices.len() as u64)
+            };
+            // Both arrays are whole multiples of 4 bytes, and so is every chunk.
+            let n = (data.len() as u64 - at).min(budget - written);
+            queue.write_buffer(buffer, at, &data[at as usize..(at + n) as usize]);
+            self.left -= n;
+            written += n;
+        }
+        Some(written)
+    }
+
     fn new(device: &wgpu::Device, mesh: &MeshData) -> Self {
         Self {
             vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -42,6 +94,7 @@ impl GpuMesh {
                 usage: wgpu::BufferUsages::INDEX,
             }),
             index_count: mesh.indices.len() as u32,
+            left: 0,
         }
     }
 }
@@ -64,6 +117,8 @@ pub struct SceneRenderer {
     bind_group: wgpu::BindGroup,
     primitives: HashMap<MeshKey, GpuMesh>,
     files: HashMap<usize, GpuMesh>,
+    /// Bytes of mesh data uploaded per [`SceneRenderer::prepare`] (`None`: all at once).
+    upload_budget: Option<u64>,
     encode_gamma: bool,
 }
 
@@ -211,9 +266,22 @@ impl SceneRenderer {
             bind_group,
             primitives,
             files: HashMap::new(),
+            upload_budget: None,
             // A non-sRGB target gets sRGB-encoded colour from the shaders themselves.
             encode_gamma: !format.is_srgb(),
         }
+    }
+
+    /// Uploads a mesh file of more than `bytes` (rounded down to a multiple of 4, at least 4)
+    /// over several [`SceneRenderer::prepare`] calls, `bytes` per call, and draws it once it
+    /// is all there; `None` (the default, for one-frame pictures) uploads every mesh at once.
+    pub fn set_upload_budget(&mut self, bytes: Option<u64>) {
+        self.upload_budget = bytes.map(|b| (b / 4 * 4).max(4));
+    }
+
+    /// Whether a mesh is still being uploaded (a frame drawn now leaves it out).
+    pub fn uploading(&self) -> bool {
+        self.files.values().any(|m| m.left > 0)
     }
 
     /// Drops the GPU buffers of library meshes `indices` (freed by
@@ -245,7 +313,29 @@ impl SceneRenderer {
                 && !self.files.contains_key(&i)
                 && let Some(mesh) = library.mesh(i)
             {
-                self.files.insert(i, GpuMesh::new(device, mesh));
+                let (vertices, indices) = mesh_bytes(mesh);
+                let big = self.upload_budget.is_some_and(|b| (vertices.len() + indices.len()) as u64 > b);
+                self.files.insert(i, if big { GpuMesh::empty(device, mesh) } else { GpuMesh::new(device, mesh) });
+            }
+        }
+        if let Some(budget) = self.upload_budget {
+            let mut left = budget;
+            let mut pending: Vec<usize> = self.files.iter().filter(|(_, m)| m.left > 0).map(|(&i, _)| i).collect();
+            pending.sort_unstable();
+            for i in pending {
+                let written = match (self.files.get_mut(&i), library.mesh(i)) {
+                    (Some(gpu), Some(mesh)) => gpu.upload(queue, mesh, left),
+                    _ => None,
+                };
+                match written {
+                    Some(n) => left -= n,
+                    None => {
+                        self.files.remove(&i);
+                    }
+                }
+                if left == 0 {
+                    break;
+                }
             }
         }
         let mut instances = Vec::with_capacity(scene.opaque.len() + scene.translucent.len());
@@ -329,7 +419,7 @@ impl SceneRenderer {
                     MeshKey::File(i) => self.files.get(&i),
                     other => self.primitives.get(&other),
                 };
-                let Some(mesh) = mesh else { continue };
+                let Some(mesh) = mesh.filter(|m| m.left == 0) else { continue };
                 pass.set_vertex_buffer(0, mesh.vertices.slice(..));
                 pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..mesh.index_count, 0, first..first + count);
