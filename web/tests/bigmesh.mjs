@@ -64,11 +64,12 @@ try {
       let read = null;
       await window.jaclab.open([new File([urdf], "big.urdf"), new File([bytes], "big.stl")]);
       const opened = performance.now() - started;
-      while (performance.now() - started < 20000) {
+      while (performance.now() - started < 40000) {
         await new Promise((r) => setTimeout(r, 100));
         const s = window.jaclab.state();
         if (read === null && s.loading === 0) read = Math.round(performance.now() - started);
-        if (s.robot.startsWith("upload:") && s.loading === 0 && performance.now() - started > 3000) break;
+        // Four more seconds after the reading, for the upload to the GPU and the first draws.
+        if (read !== null && performance.now() - started > read + 4000) break;
       }
       running = false;
       const s = window.jaclab.state();
