@@ -89,7 +89,7 @@ pub fn mesh(data: &[u8]) {
     // A binary STL read in slices (as the app reads big ones) is the same mesh, or the same
     // refusal.
     if path == "m.stl"
-        && let Ok(Ok(mut reader)) = StlReader::start(Path::new(path), bytes.to_vec(), 1)
+        && let Ok(Some(mut reader)) = StlReader::start(Path::new(path), bytes.to_vec(), 1)
     {
         while !reader.step(7) {}
         match (reader.finish(), &whole) {

@@ -174,14 +174,7 @@ impl MeshData {
         if !matches!(ext.as_str(), "stl" | "dae" | "obj") {
             return Err(RenderError::MeshFormat { path: path.to_owned() });
         }
-        let out = if ext == "dae" { Self::from_collada(source)? } else { Self::from_mesh_loader(source)? };
-        out.checked(path)
-    }
-
-    /// The checks every loaded mesh passes (`path` names it in the error): triangles, indices
-    /// inside the vertices, finite positions; a normal that is not finite becomes +z.
-    pub(super) fn checked(mut self, path: &Path) -> Result<Self, RenderError> {
-        let out = &mut self;
+        let mut out = if ext == "dae" { Self::from_collada(source)? } else { Self::from_mesh_loader(source)? };
         if out.indices.is_empty() {
             return Err(RenderError::EmptyMesh { path: path.to_owned() });
         }
@@ -198,7 +191,7 @@ impl MeshData {
                 v.normal = [0.0, 0.0, 1.0];
             }
         }
-        Ok(self)
+        Ok(out)
     }
 
     /// A COLLADA file through [`super::collada`].

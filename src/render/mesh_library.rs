@@ -5,7 +5,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::mesh::MeshData;
-use super::stl_slices::StlReader;
+use super::stl_slices::{self, StlReader};
 use crate::robots::visual::MeshSource;
 
 /// Which mesh file: the upload's id (0 for files on disk) and the path.
@@ -129,18 +129,23 @@ impl MeshLibrary {
 }
 
 /// A reader of the STL at `source` when it is a big binary one (`Ok(None)`: read it at once).
+/// A file too short to hold more than `slice` triangles is not read here at all.
 fn start_reading(source: &MeshSource, slice: usize) -> Result<Option<StlReader>, String> {
     let path = source.path();
+    let size = match source {
+        MeshSource::File(p) => std::fs::metadata(p).map(|m| m.len()).ok(),
+        MeshSource::Memory { files, .. } => files.get(&path.to_string_lossy()).map(|b| b.len() as u64),
+    };
+    // (A file that cannot be read is left to MeshData::load_source, which says why.)
+    if size.is_none_or(|n| n < stl_slices::smallest_sliced(slice)) {
+        return Ok(None);
+    }
     let bytes = match source {
         MeshSource::File(p) => std::fs::read(p),
         MeshSource::Memory { files, .. } => super::mesh::in_upload(files, path),
     }
     .map_err(|source| super::RenderError::MeshLoad { path: path.to_owned(), source }.to_string())?;
-    match StlReader::start(path, bytes, slice) {
-        Ok(Ok(reader)) => Ok(Some(reader)),
-        Ok(Err(_small_or_ascii)) => Ok(None),
-        Err(e) => Err(e.to_string()),
-    }
+    StlReader::start(path, bytes, slice).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]

@@ -34,6 +34,12 @@ pub struct StlReader {
     finite: bool,
 }
 
+/// The fewest bytes of a binary STL that [`StlReader::start`] reads in slices of `slice`
+/// triangles (a shorter file holds `slice` triangles or fewer).
+pub fn smallest_sliced(slice: usize) -> u64 {
+    (FIRST_TRIANGLE + TRIANGLE_BYTES * (slice + 1)) as u64
+}
+
 /// The number of triangles of a binary STL file (`None` for anything else). The rules are
 /// mesh-loader's: the size decides the count (a wrong count field is tolerated, as are a
 /// trailing `\n` or `\r\n`), and a file that starts with `solid` followed by a `facet` or
@@ -63,15 +69,15 @@ fn looks_ascii(bytes: &[u8]) -> bool {
 
 impl StlReader {
     /// A reader of the binary STL `bytes` (from `path`) when it holds more than `slice`
-    /// triangles; otherwise the bytes come back (`Ok(Err(bytes))`: read them at once). A file
-    /// over [`MAX_MESH_TRIANGLES`] is refused before anything is allocated.
-    pub fn start(path: &Path, bytes: Vec<u8>, slice: usize) -> Result<Result<Self, Vec<u8>>, RenderError> {
-        let Some(count) = binary_triangle_count(&bytes).filter(|&n| n > slice) else { return Ok(Err(bytes)) };
+    /// triangles (`Ok(None)`: read the file at once). A file over [`MAX_MESH_TRIANGLES`] is
+    /// refused before anything is allocated.
+    pub fn start(path: &Path, bytes: Vec<u8>, slice: usize) -> Result<Option<Self>, RenderError> {
+        let Some(count) = binary_triangle_count(&bytes).filter(|&n| n > slice) else { return Ok(None) };
         if count > MAX_MESH_TRIANGLES {
             return Err(RenderError::TooManyTriangles { path: path.to_owned(), limit: MAX_MESH_TRIANGLES });
         }
         let out = MeshData { vertices: Vec::with_capacity(3 * count), indices: Vec::with_capacity(3 * count) };
-        Ok(Ok(Self { path: path.to_owned(), bytes, count, next: 0, out, finite: true }))
+        Ok(Some(Self { path: path.to_owned(), bytes, count, next: 0, out, finite: true }))
     }
 
     /// Reads up to `triangles` more; `true` once every triangle is in.
@@ -84,7 +90,7 @@ impl StlReader {
                 let at = 4 * k;
                 f32::from_le_bytes([triangle[at], triangle[at + 1], triangle[at + 2], triangle[at + 3]])
             };
-            // The checks of MeshData::checked, as the slice comes in (the last frame does not
+            // The checks of MeshData::load_source, as the slice comes in (the last frame does not
             // walk the whole mesh again).
             let mut normal = [float(0), float(1), float(2)];
             if !normal.iter().all(|x| x.is_finite()) {
@@ -196,8 +202,9 @@ mod tests {
     #[test]
     fn small_ascii_and_broken_files_are_read_at_once() {
         let bytes = stl(100, b"");
-        assert!(StlReader::start(Path::new("m.stl"), bytes.clone(), 100).unwrap().is_err(), "not over the slice");
-        assert!(StlReader::start(Path::new("m.stl"), bytes, 99).unwrap().is_ok());
+        assert!(StlReader::start(Path::new("m.stl"), bytes.clone(), 100).unwrap().is_none(), "not over the slice");
+        assert_eq!(bytes.len() as u64, smallest_sliced(99));
+        assert!(StlReader::start(Path::new("m.stl"), bytes, 99).unwrap().is_some());
         let ascii = b"solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
         assert_eq!(binary_triangle_count(ascii), None);
         assert_eq!(binary_triangle_count(b"solid t\r\n  endsolid t\n"), None);
