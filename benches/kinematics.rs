@@ -8,7 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use jaclab::kinematics::dexterity::Measure;
 use jaclab::kinematics::joint_map::{MapJob, MapSpec};
 use jaclab::kinematics::workspace::CloudSpec;
-use jaclab::kinematics::{AnalysisOptions, Chain, Jacobian};
+use jaclab::kinematics::{AnalysisOptions, Chain, Jacobian, SingularityAnalysis};
 use jaclab::robots::builtin;
 
 const UR5_Q: [f64; 6] = [0.3, -1.1, 1.4, -0.6, 1.2, 0.4];
@@ -39,9 +39,21 @@ fn jacobians(c: &mut Criterion) {
         b.iter(|| ur5.geometric_jacobian_into(black_box(&UR5_Q), &mut out6).map(|g| g.translation.x))
     });
     c.bench_function("forward/ur5", |b| b.iter(|| ur5.base_from_tool(black_box(&UR5_Q)).map(|g| g.translation.x)));
+    // The whole analysis into a reused result (no allocation), and the reference path.
     let options = AnalysisOptions::default();
-    c.bench_function("analyze/ur5", |b| b.iter(|| ur5.analyze(black_box(&UR5_Q), &options).map(|a| a.rank)));
-    c.bench_function("analyze/panda", |b| b.iter(|| panda.analyze(black_box(&PANDA_Q), &options).map(|a| a.rank)));
+    let mut out = SingularityAnalysis::empty();
+    c.bench_function("analyze/ur5", |b| {
+        b.iter(|| ur5.analyze_into(black_box(&UR5_Q), &options, &mut out).map(|()| out.rank))
+    });
+    c.bench_function("analyze/panda", |b| {
+        b.iter(|| panda.analyze_into(black_box(&PANDA_Q), &options, &mut out).map(|()| out.rank))
+    });
+    c.bench_function("analyze_reference/ur5", |b| {
+        b.iter(|| ur5.analyze_reference(black_box(&UR5_Q), &options).map(|a| a.rank))
+    });
+    c.bench_function("analyze_reference/panda", |b| {
+        b.iter(|| panda.analyze_reference(black_box(&PANDA_Q), &options).map(|a| a.rank))
+    });
 }
 
 /// A 256 × 256 UR5 map over q2, q3 (full turns), the curves included: on every core
@@ -82,28 +94,34 @@ fn maps(c: &mut Criterion) {
     group.finish();
 }
 
-/// A 200-joint snake (standard DH, alternating twists) and its Jacobians: the cost per joint
-/// stays that of a 6-joint arm.
-fn long_chains(c: &mut Criterion) {
+/// An n-joint snake (standard DH, alternating twists).
+fn snake(joints: u32) -> (Chain, Vec<f64>) {
     use jaclab::robots::dh::{DhConvention, DhRow, DhTable};
-    let rows: Vec<DhRow> = (0..200)
+    let rows: Vec<DhRow> = (0..joints)
         .map(|i| {
             let alpha = if i % 2 == 0 { std::f64::consts::FRAC_PI_2 } else { -std::f64::consts::FRAC_PI_2 };
             DhRow::revolute(&format!("j{i}"), 0.05, alpha, 0.0, None)
         })
         .collect();
-    let Ok(snake) = DhTable::new(DhConvention::Standard, rows).to_chain("snake200") else {
-        panic!("the 200-joint snake builds")
-    };
-    let q: Vec<f64> = (0..200).map(|i| 0.01 * f64::from(i)).collect();
-    let mut out = Jacobian::zeros(200);
-    c.bench_function("jacobian/spatial/chain200", |b| {
-        b.iter(|| snake.spatial_jacobian_into(black_box(&q), &mut out).map(|g| g.translation.x))
-    });
-    c.bench_function("jacobian/geometric/chain200", |b| {
-        b.iter(|| snake.geometric_jacobian_into(black_box(&q), &mut out).map(|g| g.translation.x))
-    });
-    let options = jaclab::kinematics::AnalysisOptions::default();
+    let Ok(snake) = DhTable::new(DhConvention::Standard, rows).to_chain("snake") else { panic!("the snake builds") };
+    (snake, (0..joints).map(|i| 0.01 * f64::from(i)).collect())
+}
+
+/// 20- and 200-joint snakes: the Jacobians' cost grows linearly (time(chain200) /
+/// time(chain20) ≤ 11).
+fn long_chains(c: &mut Criterion) {
+    for joints in [20, 200] {
+        let (snake, q) = snake(joints);
+        let mut out = Jacobian::zeros(joints as usize);
+        c.bench_function(&format!("jacobian/spatial/chain{joints}"), |b| {
+            b.iter(|| snake.spatial_jacobian_into(black_box(&q), &mut out).map(|g| g.translation.x))
+        });
+        c.bench_function(&format!("jacobian/geometric/chain{joints}"), |b| {
+            b.iter(|| snake.geometric_jacobian_into(black_box(&q), &mut out).map(|g| g.translation.x))
+        });
+    }
+    let (snake, q) = snake(200);
+    let options = AnalysisOptions::default();
     c.bench_function("analyze/chain200", |b| b.iter(|| snake.analyze(black_box(&q), &options).map(|a| a.rank)));
 }
 

@@ -85,17 +85,43 @@ impl Chain {
 
     /// Every joint's axis in base coordinates at configuration `q`.
     pub fn joint_axes(&self, q: &[f64]) -> Result<Vec<JointAxis>, KinematicsError> {
-        let frames = self.joint_frames(q)?;
-        Ok(frames
-            .iter()
-            .zip(self.joints())
-            .map(|(base_from_joint, joint): (&Transform, &Joint)| JointAxis {
-                kind: joint.kind,
-                direction: base_from_joint.rotation * joint.axis.into_inner(),
-                point: base_from_joint.translation.vector,
-            })
-            .collect())
+        self.check_q(q)?;
+        let mut axes = Vec::with_capacity(self.joints().len());
+        self.visit_joint_axes(q, |_, axis| axes.push(axis));
+        Ok(axes)
     }
+
+    /// One pass of the local transforms: calls `visit(i, axis)` for every joint in order and
+    /// returns `base_from_tool(q)`. Allocates nothing; `q` must have been checked.
+    #[inline]
+    pub(crate) fn visit_joint_axes(&self, q: &[f64], mut visit: impl FnMut(usize, JointAxis)) -> Transform {
+        let mut base_from_frame = Transform::identity();
+        for (i, joint) in self.joints().iter().enumerate() {
+            let base_from_joint: Transform = base_from_frame * joint.parent_from_joint;
+            visit(i, axis_of(joint, &base_from_joint));
+            base_from_frame = base_from_joint * joint.motion(joint.drive.value(q));
+        }
+        base_from_frame * self.last_joint_from_tool()
+    }
+}
+
+/// A joint's axis, from its frame before its own motion.
+#[inline]
+fn axis_of(joint: &Joint, base_from_joint: &Transform) -> JointAxis {
+    JointAxis {
+        kind: joint.kind,
+        direction: base_from_joint.rotation * joint.axis.into_inner(),
+        point: base_from_joint.translation.vector,
+    }
+}
+
+impl JointAxis {
+    /// A placeholder (a revolute z axis through the origin) for fixed-size arrays.
+    pub const PLACEHOLDER: JointAxis = JointAxis {
+        kind: JointKind::Revolute,
+        direction: Vector3::new(0.0, 0.0, 1.0),
+        point: Vector3::new(0.0, 0.0, 0.0),
+    };
 }
 
 /// A transform from a rotation matrix (orthonormal up to rounding) and a translation.

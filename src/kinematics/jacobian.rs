@@ -239,19 +239,13 @@ impl Chain {
         check_columns(self, out)?;
         if self.is_one_to_one() {
             // One pass: park oᵢ₋₁ in the linear rows, then replace it by zᵢ₋₁ × (oₙ − oᵢ₋₁).
-            let mut base_from_frame = Transform::identity();
-            for (i, joint) in self.joints().iter().enumerate() {
-                let base_from_joint = base_from_frame * joint.parent_from_joint;
-                let z = base_from_joint.rotation * joint.axis.into_inner();
-                let o = base_from_joint.translation.vector;
-                let column = match joint.kind {
-                    JointKind::Revolute => twist_from_parts(&o, &z),
-                    JointKind::Prismatic => twist_from_parts(&z, &Vector3::zeros()),
+            let base_from_tool = self.visit_joint_axes(q, |i, axis| {
+                let column = match axis.kind {
+                    JointKind::Revolute => twist_from_parts(&axis.point, &axis.direction),
+                    JointKind::Prismatic => twist_from_parts(&axis.direction, &Vector3::zeros()),
                 };
                 out.set_column(i, &column);
-                base_from_frame = base_from_joint * joint.motion(joint.drive.value(q));
-            }
-            let base_from_tool = base_from_frame * self.last_joint_from_tool();
+            });
             let o_n = base_from_tool.translation.vector;
             for (i, joint) in self.joints().iter().enumerate() {
                 if joint.kind == JointKind::Revolute {

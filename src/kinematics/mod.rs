@@ -10,6 +10,7 @@
 //! transforms are named by frames (`base_from_tool`).
 
 pub mod analytical;
+pub mod analyze;
 pub mod chain;
 pub mod construction;
 pub mod contour;
@@ -27,6 +28,7 @@ pub mod sampling;
 pub mod se3;
 pub mod self_motion;
 pub mod singularity;
+pub mod small_svd;
 pub mod snap;
 pub mod svd;
 pub mod velocity;

@@ -11,7 +11,7 @@ use std::collections::BTreeSet;
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use super::chain::{Chain, JointKind};
-use super::ellipsoid::{Ellipsoids, ellipsoids};
+use super::ellipsoid::{Ellipsoid, Ellipsoids, ellipsoids};
 use super::forward::JointAxis;
 use super::jacobian::TWIST_ROWS;
 pub use super::svd::{FullSvd, full_svd};
@@ -79,13 +79,19 @@ impl Default for AnalysisOptions {
 /// Makes a basis vector's sign canonical (largest-magnitude component positive) so output is
 /// reproducible.
 fn canonical_sign(v: Vec<f64>) -> Vec<f64> {
+    if canonical_sign_is_negative(&v) { v.into_iter().map(|x| -x).collect() } else { v }
+}
+
+/// Whether [`canonical_sign`] flips `v`: its first component of largest magnitude (by more
+/// than 1e-12) is negative.
+pub(crate) fn canonical_sign_is_negative(v: &[f64]) -> bool {
     let mut best = 0.0f64;
-    for &x in &v {
+    for &x in v {
         if x.abs() > best.abs() + 1e-12 {
             best = x;
         }
     }
-    if best < 0.0 { v.into_iter().map(|x| -x).collect() } else { v }
+    best < 0.0
 }
 
 /// The note's singularity patterns (plus four parallel axes).
@@ -144,7 +150,9 @@ fn line_distance(a: &JointAxis, b: &JointAxis) -> f64 {
     if sin > 0.0 { from_points.min(((b.point - a.point).dot(&normal) / sin).abs()) } else { from_points }
 }
 
-/// The least-squares common point of some lines, if every line passes within `tol` of it.
+/// The least-squares common point of some lines, if every line passes within `tol` of it:
+/// the minimum-norm solution of `Σ (I − d dᵀ) x = Σ (I − d dᵀ) p`, eigenvalues at most `tol`
+/// counted as zero (parallel lines leave their direction free).
 fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64>> {
     let mut a = Matrix3::zeros();
     let mut b = Vector3::zeros();
@@ -153,8 +161,63 @@ fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64>> {
         a += projector;
         b += projector * line.point;
     }
-    let x = a.try_svd(true, true, f64::EPSILON, 0)?.solve(&b, tol).ok()?;
+    let (values, vectors) = symmetric_eigen3(&a)?;
+    let mut x = Vector3::zeros();
+    for i in 0..3 {
+        if values[i] > tol {
+            let v = vectors.column(i);
+            x += v * (v.dot(&b) / values[i]);
+        }
+    }
     lines.iter().all(|line| distance_to_line(&x, line) <= tol).then_some(x)
+}
+
+/// Eigenvalues and eigenvectors (columns) of a symmetric 3 × 3 matrix by cyclic Jacobi
+/// rotations; `None` for a non-finite matrix. (nalgebra's 3 × 3 SVD, used here before, costs
+/// about five times as much.)
+fn symmetric_eigen3(m: &Matrix3<f64>) -> Option<(Vector3<f64>, Matrix3<f64>)> {
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let mut a = *m;
+    let mut v = Matrix3::identity();
+    for _ in 0..32 {
+        let mut rotated = false;
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            let apq = a[(p, q)];
+            if apq.abs() <= f64::EPSILON * 0.5 * (a[(p, p)].abs() + a[(q, q)].abs()) || apq == 0.0 {
+                continue;
+            }
+            rotated = true;
+            let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+            let t = if theta.abs() > 1e150 {
+                0.5 / theta
+            } else {
+                theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+            };
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            a[(p, p)] -= t * apq;
+            a[(q, q)] += t * apq;
+            a[(p, q)] = 0.0;
+            a[(q, p)] = 0.0;
+            let r = 3 - p - q;
+            let (arp, arq) = (a[(r, p)], a[(r, q)]);
+            a[(r, p)] = c * arp - s * arq;
+            a[(p, r)] = a[(r, p)];
+            a[(r, q)] = s * arp + c * arq;
+            a[(q, r)] = a[(r, q)];
+            for k in 0..3 {
+                let (vkp, vkq) = (v[(k, p)], v[(k, q)]);
+                v[(k, p)] = c * vkp - s * vkq;
+                v[(k, q)] = s * vkp + c * vkq;
+            }
+        }
+        if !rotated {
+            return Some((Vector3::new(a[(0, 0)], a[(1, 1)], a[(2, 2)]), v));
+        }
+    }
+    None
 }
 
 /// Detects the seed note's patterns among the revolute axes (prismatic axes take no part).
@@ -304,6 +367,16 @@ pub fn wrist_decoupling(
     geometric: &DMatrix<f64>,
     tol: f64,
 ) -> Option<WristDecoupling> {
+    wrist_decoupling_with(chain, axes, tol, || geometric.determinant())
+}
+
+/// [`wrist_decoupling`] with `det J` from `det_j`, called only where there is a wrist.
+pub(crate) fn wrist_decoupling_with(
+    chain: &Chain,
+    axes: &[JointAxis],
+    tol: f64,
+    det_j: impl FnOnce() -> f64,
+) -> Option<WristDecoupling> {
     if chain.dof_count() != 6 || axes.len() != 6 || !chain.is_one_to_one() {
         return None;
     }
@@ -325,7 +398,7 @@ pub fn wrist_decoupling(
         joints: [3, 4, 5],
         det_j11: j11.determinant(),
         det_j22: j22.determinant(),
-        det_j: geometric.determinant(),
+        det_j: det_j(),
     })
 }
 
@@ -415,9 +488,39 @@ pub fn rank_report(j: &DMatrix<f64>, tolerance: f64) -> Result<RankReport, Kinem
     })
 }
 
+impl SingularityAnalysis {
+    /// An empty analysis (no values, no vectors), to be filled by [`Chain::analyze_into`].
+    pub fn empty() -> Self {
+        let nothing = Ellipsoid { centre: Vector3::zeros(), axes: Matrix3::identity(), semi_axes: Vector3::zeros() };
+        Self {
+            rows: RowSet::All,
+            tolerance: DEFAULT_RANK_TOLERANCE,
+            geometry_tolerance: DEFAULT_GEOMETRY_TOLERANCE,
+            singular_values: Vec::new(),
+            rank: 0,
+            manipulability: 0.0,
+            condition_number: f64::INFINITY,
+            singular: true,
+            lost_directions: Vec::new(),
+            null_space: Vec::new(),
+            patterns: Vec::new(),
+            wrist: None,
+            ellipsoids: Ellipsoids { linear_velocity: nothing, angular_velocity: nothing, force: nothing },
+        }
+    }
+}
+
 impl Chain {
-    /// Full singularity analysis of the geometric Jacobian at `q`.
-    pub fn analyze(&self, q: &[f64], options: &AnalysisOptions) -> Result<SingularityAnalysis, KinematicsError> {
+    /// The singularity analysis the straightforward way: nalgebra's dynamic SVD (twice when the
+    /// matrix is not square, for both full factors), once more per ellipsoid block, and the axes
+    /// from a second pass. [`Chain::analyze`] computes the same to rounding without allocating;
+    /// this is the reference the tests compare it with, and what it uses past
+    /// [`super::small_svd::MAX_SMALL_COLS`] joints.
+    pub fn analyze_reference(
+        &self,
+        q: &[f64],
+        options: &AnalysisOptions,
+    ) -> Result<SingularityAnalysis, KinematicsError> {
         if !(options.geometry_tolerance.is_finite() && options.geometry_tolerance > 0.0) {
             return Err(KinematicsError::BadTolerance {
                 what: "the geometry tolerance",
@@ -449,5 +552,46 @@ impl Chain {
             wrist,
             ellipsoids,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn symmetric_eigen3_diagonalises() {
+        for m in [
+            Matrix3::new(2.0, 0.3, -0.1, 0.3, 1.0, 0.4, -0.1, 0.4, 0.5),
+            Matrix3::new(1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0), // eigenvalues 2, 0, 0
+            Matrix3::identity() * 3.0,
+        ] {
+            let (values, vectors) = symmetric_eigen3(&m).unwrap();
+            let rebuilt = vectors * Matrix3::from_diagonal(&values) * vectors.transpose();
+            assert!((rebuilt - m).abs().max() < 1e-15, "{m}");
+            assert!((vectors.transpose() * vectors - Matrix3::identity()).abs().max() < 1e-15);
+            assert!((values.sum() - m.trace()).abs() < 1e-15);
+        }
+        assert!(symmetric_eigen3(&Matrix3::from_element(f64::NAN)).is_none());
+    }
+
+    #[test]
+    fn common_point_of_lines_through_a_point_and_of_parallel_lines() {
+        let centre = Vector3::new(0.3, -0.2, 0.7);
+        let axis = |d: Vector3<f64>, offset: f64| JointAxis {
+            kind: JointKind::Revolute,
+            direction: d.normalize(),
+            point: centre + d.normalize() * offset,
+        };
+        let lines =
+            [axis(Vector3::x(), 1.0), axis(Vector3::new(0.0, 1.0, 1.0), -0.4), axis(Vector3::new(1.0, 2.0, -1.0), 2.0)];
+        let x = common_point(&[&lines[0], &lines[1], &lines[2]], 1e-9).unwrap();
+        assert!((x - centre).norm() < 1e-14, "{x}");
+        // Two parallel lines 0.1 apart share no point; the same line twice shares all of it
+        // (the minimum-norm point: the one nearest the origin).
+        let apart = JointAxis { point: lines[0].point + Vector3::y() * 0.1, ..lines[0] };
+        assert!(common_point(&[&lines[0], &apart], 1e-9).is_none());
+        let x = common_point(&[&lines[0], &lines[0]], 1e-9).unwrap();
+        assert!(x.x.abs() < 1e-15 && (x - Vector3::new(0.0, centre.y, centre.z)).norm() < 1e-15, "{x}");
     }
 }

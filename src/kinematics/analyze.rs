@@ -1,0 +1,203 @@
+//! [`Chain::analyze`]: the whole singularity analysis of [`super::singularity`] without
+//! allocating, for chains of up to [`MAX_SMALL_COLS`] joints (every arm of the built-ins and of
+//! ROS descriptions; a longer chain takes [`Chain::analyze_reference`]).
+//!
+//! One pass of the local transforms gives the joint axes and the geometric Jacobian together
+//! (the pattern tests read the axes it computed), the Jacobian stays in stack arrays, and one
+//! SVD of the analysed rows ([`super::small_svd`]) gives the singular values with both full
+//! factors. The ellipsoids take one small SVD per 3-row block (none more when the analysed rows
+//! are that block). [`Chain::analyze_into`] also reuses the vectors of a previous result, so a
+//! batch of poses allocates nothing after the first.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::KinematicsError;
+use super::chain::{Chain, JointKind};
+use super::ellipsoid::{Ellipsoid, Ellipsoids};
+use super::forward::JointAxis;
+use super::singularity::{
+    AnalysisOptions, RowSet, SingularityAnalysis, canonical_sign_is_negative, detect_patterns, wrist_decoupling_with,
+};
+use super::small_svd::{MAX_SMALL_COLS, SmallSvd, small_svd, small_svd_pair};
+
+/// The most joints (not degrees of freedom: mimic joints count) the fast path holds.
+const MAX_FAST_JOINTS: usize = 2 * MAX_SMALL_COLS;
+
+impl Chain {
+    /// Full singularity analysis of the geometric Jacobian at `q`: SVD, rank at
+    /// `options.rank_tolerance`, null spaces, patterns, wrist decoupling and ellipsoids.
+    ///
+    /// ```
+    /// use jaclab::kinematics::AnalysisOptions;
+    /// use jaclab::robots::builtin;
+    /// // Spong's two-link arm stretched out: rank 1 of the planar rows.
+    /// let arm = builtin::planar2r(1.0, 1.0).unwrap();
+    /// let a = arm.analyze(&[0.3, 0.0], &AnalysisOptions::default()).unwrap();
+    /// assert!(a.singular && a.rank == 1);
+    /// ```
+    pub fn analyze(&self, q: &[f64], options: &AnalysisOptions) -> Result<SingularityAnalysis, KinematicsError> {
+        let mut out = SingularityAnalysis::empty();
+        self.analyze_into(q, options, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Chain::analyze`] into `out`, reusing its vectors: after the first call on a chain of
+    /// up to [`MAX_SMALL_COLS`] joints, no allocation unless a pattern is found. On an error
+    /// `out` is left as it was.
+    pub fn analyze_into(
+        &self,
+        q: &[f64],
+        options: &AnalysisOptions,
+        out: &mut SingularityAnalysis,
+    ) -> Result<(), KinematicsError> {
+        let n = self.dof_count();
+        if n > MAX_SMALL_COLS || self.joints().len() > MAX_FAST_JOINTS {
+            *out = self.analyze_reference(q, options)?;
+            return Ok(());
+        }
+        if !(options.geometry_tolerance.is_finite() && options.geometry_tolerance > 0.0) {
+            return Err(KinematicsError::BadTolerance {
+                what: "the geometry tolerance",
+                value: options.geometry_tolerance,
+            });
+        }
+        self.check_q(q)?;
+        if !(options.rank_tolerance.is_finite() && options.rank_tolerance > 0.0) {
+            return Err(KinematicsError::BadTolerance { what: "the rank tolerance", value: options.rank_tolerance });
+        }
+        let mut axes = [JointAxis::PLACEHOLDER; MAX_FAST_JOINTS];
+        let base_from_tool = self.visit_joint_axes(q, |i, axis| axes[i] = axis);
+        let axes = &axes[..self.joints().len()];
+        let columns = geometric_columns(self, axes, &base_from_tool.translation.vector);
+        let columns = &columns[..n];
+
+        let (start, count) = options.rows.range();
+        let tolerance = options.rank_tolerance;
+        let main = small_svd(columns, start, count, tolerance)?;
+        let (linear, angular) = match options.rows {
+            RowSet::All => small_svd_pair(columns, (0, 3), (3, 3), tolerance)?,
+            RowSet::Linear => (main, small_svd(columns, 3, 3, tolerance)?),
+            RowSet::Angular => (small_svd(columns, 0, 3, tolerance)?, main),
+        };
+
+        let values = main.singular_values();
+        let rank = values.iter().filter(|&&s| s > tolerance).count();
+        let min_mn = values.len();
+        out.rows = options.rows;
+        out.tolerance = tolerance;
+        out.geometry_tolerance = options.geometry_tolerance;
+        out.singular_values.clear();
+        out.singular_values.extend_from_slice(values);
+        out.rank = rank;
+        out.manipulability = values.iter().product();
+        out.condition_number = if rank < min_mn { f64::INFINITY } else { values[0] / values[min_mn - 1] };
+        out.singular = rank < count.min(n);
+        set_vectors(&mut out.lost_directions, (rank..count).map(|c| main.u_column(c)));
+        set_vectors(&mut out.null_space, (rank..n).map(|c| main.v_column(c)));
+        out.patterns = detect_patterns(axes, options.geometry_tolerance);
+        out.wrist = wrist_decoupling_with(self, axes, options.geometry_tolerance, || determinant6(columns));
+        let centre = base_from_tool.translation.vector;
+        let linear_velocity = velocity_ellipsoid(&linear, &centre);
+        out.ellipsoids = Ellipsoids {
+            linear_velocity,
+            angular_velocity: velocity_ellipsoid(&angular, &centre),
+            force: Ellipsoid {
+                semi_axes: linear_velocity.semi_axes.map(|s| 1.0 / s.max(tolerance)),
+                ..linear_velocity
+            },
+        };
+        Ok(())
+    }
+}
+
+/// Spong's columns `[zᵢ₋₁ × (oₙ − oᵢ₋₁); zᵢ₋₁]` (revolute) or `[zᵢ₋₁; 0]` (prismatic) of the joint
+/// `axes`, summed by the chain rule into their degrees of freedom (as
+/// [`Chain::geometric_jacobian_into`], to the bit).
+fn geometric_columns(chain: &Chain, axes: &[JointAxis], o_n: &Vector3<f64>) -> [[f64; 6]; MAX_SMALL_COLS] {
+    let mut columns = [[0.0; 6]; MAX_SMALL_COLS];
+    for (joint, axis) in chain.joints().iter().zip(axes) {
+        let z = axis.direction;
+        let v = match axis.kind {
+            JointKind::Revolute => z.cross(&(o_n - axis.point)),
+            JointKind::Prismatic => z,
+        };
+        let w = if axis.kind == JointKind::Revolute { z } else { Vector3::zeros() };
+        let column = [v.x, v.y, v.z, w.x, w.y, w.z];
+        let Some(dof) = joint.drive.dof else { continue };
+        if chain.is_one_to_one() {
+            columns[dof] = column;
+        } else {
+            for (out, x) in columns[dof].iter_mut().zip(column) {
+                *out += joint.drive.multiplier * x;
+            }
+        }
+    }
+    columns
+}
+
+/// Overwrites `target` with `vectors` in the canonical sign of [`super::singularity`], reusing
+/// the vectors already there.
+fn set_vectors<'a>(target: &mut Vec<Vec<f64>>, vectors: impl Iterator<Item = &'a [f64]>) {
+    let mut count = 0;
+    for v in vectors {
+        if count == target.len() {
+            target.push(Vec::with_capacity(v.len()));
+        }
+        let slot = &mut target[count];
+        slot.clear();
+        let sign = if canonical_sign_is_negative(v) { -1.0 } else { 1.0 };
+        slot.extend(v.iter().map(|x| sign * x));
+        count += 1;
+    }
+    target.truncate(count);
+}
+
+/// The velocity ellipsoid of a 3-row block from its SVD: axes the columns of `U` (made
+/// right-handed), semi-axes the singular values padded with zeros.
+fn velocity_ellipsoid(svd: &SmallSvd, centre: &Vector3<f64>) -> Ellipsoid {
+    let mut axes = Matrix3::from_fn(|r, c| svd.u_column(c)[r]);
+    if axes.determinant() < 0.0 {
+        let flipped = -axes.column(2);
+        axes.set_column(2, &flipped);
+    }
+    let mut semi_axes = Vector3::zeros();
+    for (i, s) in svd.singular_values().iter().take(3).enumerate() {
+        semi_axes[i] = *s;
+    }
+    Ellipsoid { centre: *centre, axes, semi_axes }
+}
+
+/// `det J` of a square 6 × 6 Jacobian by LU with partial pivoting (nalgebra's algorithm).
+fn determinant6(columns: &[[f64; 6]]) -> f64 {
+    if columns.len() != 6 {
+        return 0.0;
+    }
+    // a[r][c], row-major copy.
+    let mut a = [[0.0; 6]; 6];
+    for (c, column) in columns.iter().enumerate() {
+        for (row, x) in a.iter_mut().zip(column) {
+            row[c] = *x;
+        }
+    }
+    let mut det = 1.0;
+    for k in 0..6 {
+        let pivot = (k..6).fold(k, |best, r| if a[r][k].abs() > a[best][k].abs() { r } else { best });
+        if a[pivot][k] == 0.0 {
+            return 0.0;
+        }
+        if pivot != k {
+            a.swap(pivot, k);
+            det = -det;
+        }
+        det *= a[k][k];
+        let (above, below) = a.split_at_mut(k + 1);
+        let pivot_row = &above[k];
+        for row in below.iter_mut() {
+            let factor = row[k] / pivot_row[k];
+            for (x, p) in row.iter_mut().zip(pivot_row).skip(k + 1) {
+                *x -= factor * p;
+            }
+        }
+    }
+    det
+}

@@ -1,0 +1,460 @@
+//! The singular value decomposition of the small matrices the analysis meets (at most 6 rows,
+//! at most [`MAX_SMALL_COLS`] columns), on the stack: no allocation, and one decomposition
+//! gives the singular values with both full factors `U` (m × m) and `V` (n × n).
+//!
+//! One-sided Jacobi (Hestenes): the k = min(m, n) columns of `T` (`A`, or `Aᵀ` when `A` is
+//! wide) are rotated pairwise until they are orthogonal, `T Y = Z Σ`, accumulating the
+//! orthogonal `Y` (k × k). `Y` gives one factor exactly orthogonal (`V` of a tall `A`, `U` of a
+//! wide one). The other factor's columns are the rotated columns normalised (`zᵢ = tᵢ / σᵢ`)
+//! where `σᵢ` is above the caller's `zero_tolerance`, and an orthonormal completion (Householder)
+//! of those where it is not and beyond k: a vector of a (numerically) zero singular value is
+//! then orthogonal to the others to rounding, instead of noise divided by noise. The singular
+//! values have high relative accuracy (Demmel–Veselić 1992); nalgebra's Golub–Kahan SVD of the
+//! same matrices (`super::svd`, the reference the tests compare against) agrees to rounding.
+
+use super::KinematicsError;
+
+/// The most rows [`small_svd`] takes (a twist's six).
+pub const MAX_SMALL_ROWS: usize = 6;
+/// The most columns [`small_svd`] takes (joints of a fast analysis).
+pub const MAX_SMALL_COLS: usize = 8;
+
+/// Sweeps before giving up (a 6 × 8 matrix converges in 5 to 8; rounding cannot keep it
+/// going, since a pair is rotated only while `|tᵢ·tⱼ| > p ε |tᵢ| |tⱼ|`).
+const MAX_SWEEPS: usize = 60;
+
+/// A full SVD `A = U Σ Vᵀ` of a matrix of at most 6 rows and 8 columns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmallSvd {
+    rows: usize,
+    cols: usize,
+    sigma: [f64; MAX_SMALL_ROWS],
+    /// `u[c]` is column c of `U` (its first `rows` entries).
+    u: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+    /// `v[c]` is column c of `V` (its first `cols` entries).
+    v: [[f64; MAX_SMALL_COLS]; MAX_SMALL_COLS],
+}
+
+impl SmallSvd {
+    /// The min(m, n) singular values, descending.
+    pub fn singular_values(&self) -> &[f64] {
+        &self.sigma[..self.rows.min(self.cols)]
+    }
+
+    /// Column `c` of `U` (m entries), `c < m`.
+    pub fn u_column(&self, c: usize) -> &[f64] {
+        &self.u[c][..self.rows]
+    }
+
+    /// Column `c` of `V` (n entries), `c < n`.
+    pub fn v_column(&self, c: usize) -> &[f64] {
+        &self.v[c][..self.cols]
+    }
+}
+
+/// The SVD of the `m` rows `start..start + m` of the matrix whose columns are `columns`
+/// (each a 6-vector, so `n = columns.len()`). Singular values at or below `zero_tolerance`
+/// (absolute) get the vectors of the normalised side from the orthogonal completion.
+pub fn small_svd(
+    columns: &[[f64; 6]],
+    start: usize,
+    m: usize,
+    zero_tolerance: f64,
+) -> Result<SmallSvd, KinematicsError> {
+    let mut work = Work::new();
+    let group = work.load(columns, start, m, zero_tolerance)?;
+    work.rotate_until_orthogonal()?;
+    Ok(work.finish(&group))
+}
+
+/// Two SVDs of row ranges of the same columns with at most 3 rows each (the linear and
+/// angular blocks of a Jacobian), rotated in the same sweeps: the two decompositions'
+/// rotations are independent, so the processor overlaps them. Each result is what
+/// [`small_svd`] gives (the same rotations in the same order, to the bit).
+pub fn small_svd_pair(
+    columns: &[[f64; 6]],
+    (start_a, m_a): (usize, usize),
+    (start_b, m_b): (usize, usize),
+    zero_tolerance: f64,
+) -> Result<(SmallSvd, SmallSvd), KinematicsError> {
+    if m_a > 3 || m_b > 3 {
+        return Err(KinematicsError::ShapeMismatch { what: "paired SVD rows", expected: 3, got: m_a.max(m_b) });
+    }
+    let mut work = Work::new();
+    let a = work.load(columns, start_a, m_a, zero_tolerance)?;
+    let b = work.load(columns, start_b, m_b, zero_tolerance)?;
+    work.rotate_until_orthogonal()?;
+    Ok((work.finish(&a), work.finish(&b)))
+}
+
+/// One matrix's place in a [`Work`]: its columns are `t[offset..offset + k]`.
+struct Group {
+    offset: usize,
+    rows: usize,
+    cols: usize,
+    tall: bool,
+    /// Length of the columns of `T`.
+    p: usize,
+    /// Number of columns of `T`, min(m, n).
+    k: usize,
+    scale: f64,
+    zero_tolerance: f64,
+}
+
+/// The columns being rotated (of one matrix `T`, or of two side by side), the accumulated
+/// rotations, and the sweep schedule.
+struct Work {
+    /// `t[c][r]`, zero beyond each column's length.
+    t: [[f64; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
+    /// `y[c][r]`: the rotations, block-diagonal over the groups.
+    y: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+    used: usize,
+    longest: usize,
+    /// Each group's round-robin rounds of disjoint pairs, merged round by round.
+    rounds: [[(usize, usize); 3]; 5],
+    pairs_in_round: [usize; 5],
+}
+
+impl Work {
+    fn new() -> Self {
+        Self {
+            t: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
+            y: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+            used: 0,
+            longest: 0,
+            rounds: [[(0, 0); 3]; 5],
+            pairs_in_round: [0; 5],
+        }
+    }
+
+    /// Copies `T` (the rows, or their transpose when the matrix is wide) into the next free
+    /// columns, scaled to largest |entry| 1 so no square overflows, and schedules its pairs.
+    fn load(
+        &mut self,
+        columns: &[[f64; 6]],
+        start: usize,
+        m: usize,
+        zero_tolerance: f64,
+    ) -> Result<Group, KinematicsError> {
+        let n = columns.len();
+        if m == 0 || start + m > MAX_SMALL_ROWS {
+            return Err(KinematicsError::ShapeMismatch {
+                what: "small SVD rows",
+                expected: MAX_SMALL_ROWS,
+                got: start + m,
+            });
+        }
+        if n == 0 || n > MAX_SMALL_COLS {
+            return Err(KinematicsError::ShapeMismatch { what: "small SVD columns", expected: MAX_SMALL_COLS, got: n });
+        }
+        if !columns.iter().all(|c| c[start..start + m].iter().all(|x| x.is_finite())) {
+            return Err(KinematicsError::NonFiniteInput { what: "the matrix to decompose" });
+        }
+        let tall = m >= n;
+        let (p, k) = if tall { (m, n) } else { (n, m) };
+        let offset = self.used;
+        if offset + k > MAX_SMALL_ROWS {
+            return Err(KinematicsError::ShapeMismatch {
+                what: "small SVD columns",
+                expected: MAX_SMALL_ROWS,
+                got: offset + k,
+            });
+        }
+        let scale = columns.iter().flat_map(|c| c[start..start + m].iter()).fold(0.0f64, |s, x| s.max(x.abs()));
+        let inverse = if scale > 0.0 { 1.0 / scale } else { 1.0 };
+        for (c, column) in columns.iter().enumerate() {
+            for (r, x) in column[start..start + m].iter().enumerate() {
+                let (tc, tr) = if tall { (c, r) } else { (r, c) };
+                self.t[offset + tc][tr] = x * inverse;
+            }
+        }
+        for c in 0..k {
+            self.y[offset + c][offset + c] = 1.0;
+        }
+        // Round robin (the circle method): k − 1 or k rounds of disjoint pairs.
+        let players = k + k % 2;
+        let mut ring: [usize; MAX_SMALL_ROWS] = [0, 1, 2, 3, 4, 5];
+        for round in 0..players.saturating_sub(1) {
+            for i in 0..players / 2 {
+                let (a, b) = (ring[i], ring[players - 1 - i]);
+                if a < k && b < k {
+                    let slot = self.pairs_in_round[round];
+                    self.rounds[round][slot] = (offset + a.min(b), offset + a.max(b));
+                    self.pairs_in_round[round] += 1;
+                }
+            }
+            ring[1..players].rotate_right(1);
+        }
+        self.used += k;
+        self.longest = self.longest.max(p);
+        Ok(Group { offset, rows: m, cols: n, tall, p, k, scale, zero_tolerance })
+    }
+
+    /// One-sided Jacobi: sweeps of the scheduled rounds until no pair is rotated. A pair is
+    /// rotated while `(tᵢ·tⱼ)² > (p ε)² |tᵢ|² |tⱼ|²`; a column whose square underflows
+    /// (|t| < 1e-154, the largest entry being 1) counts as zero.
+    fn rotate_until_orthogonal(&mut self) -> Result<(), KinematicsError> {
+        let threshold = self.longest as f64 * f64::EPSILON;
+        let threshold = threshold * threshold;
+        for _ in 0..MAX_SWEEPS {
+            let mut rotated = false;
+            for round in 0..5 {
+                let count = self.pairs_in_round[round];
+                // All rotations of a round first (the pairs are disjoint), then apply them.
+                let mut rotation = [(1.0, 0.0, false); 3];
+                for (slot, &(i, j)) in self.rounds[round][..count].iter().enumerate() {
+                    let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+                    for (a, b) in self.t[i].iter().zip(&self.t[j]) {
+                        alpha += a * a;
+                        beta += b * b;
+                        gamma += a * b;
+                    }
+                    if alpha == 0.0 || beta == 0.0 || gamma * gamma <= threshold * alpha * beta {
+                        continue;
+                    }
+                    // tan of the angle that zeroes tᵢ·tⱼ, the smaller root (Rutishauser).
+                    let zeta = (beta - alpha) / (2.0 * gamma);
+                    let tangent = if zeta.abs() > 1e150 {
+                        0.5 / zeta
+                    } else {
+                        zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
+                    };
+                    let c = 1.0 / (1.0 + tangent * tangent).sqrt();
+                    rotation[slot] = (c, c * tangent, true);
+                }
+                for (slot, &(i, j)) in self.rounds[round][..count].iter().enumerate() {
+                    let (c, s, active) = rotation[slot];
+                    if active {
+                        rotated = true;
+                        let (left, right) = self.t.split_at_mut(j);
+                        rotate_pair(&mut left[i], &mut right[0], c, s);
+                        let (left, right) = self.y.split_at_mut(j);
+                        rotate_pair(&mut left[i], &mut right[0], c, s);
+                    }
+                }
+            }
+            if !rotated {
+                return Ok(());
+            }
+        }
+        Err(KinematicsError::SvdFailed)
+    }
+
+    /// The group's values (sorted), its accumulated factor and the normalised one.
+    fn finish(&self, group: &Group) -> SmallSvd {
+        let (o, p, k) = (group.offset, group.p, group.k);
+        let mut norms = [0.0; MAX_SMALL_ROWS];
+        for (c, norm) in norms.iter_mut().enumerate().take(k) {
+            *norm = self.t[o + c].iter().map(|x| x * x).sum::<f64>().sqrt();
+        }
+        let mut order = [0, 1, 2, 3, 4, 5];
+        order[..k].sort_by(|&a, &b| norms[b].total_cmp(&norms[a]).then(a.cmp(&b)));
+        let mut sigma = [0.0; MAX_SMALL_ROWS];
+        for (s, &c) in sigma.iter_mut().zip(&order).take(k) {
+            *s = norms[c] * group.scale;
+        }
+        // The normalised side: p × p, zᵢ for σᵢ above the tolerance, then the completion.
+        let mut z = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
+        let mut kept = 0;
+        while kept < k && sigma[kept] > group.zero_tolerance && norms[order[kept]] > 0.0 {
+            let inverse = 1.0 / norms[order[kept]];
+            for (out, x) in z[kept].iter_mut().zip(&self.t[o + order[kept]]).take(p) {
+                *out = x * inverse;
+            }
+            kept += 1;
+        }
+        complete_basis(&mut z, kept, p);
+        let mut out = SmallSvd {
+            rows: group.rows,
+            cols: group.cols,
+            sigma,
+            u: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+            v: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS],
+        };
+        for (i, &c) in order.iter().enumerate().take(k) {
+            let accumulated = &self.y[o + c][o..o + k];
+            if group.tall {
+                out.v[i][..k].copy_from_slice(accumulated);
+            } else {
+                out.u[i][..k].copy_from_slice(accumulated);
+            }
+        }
+        for (i, column) in z.iter().enumerate().take(p) {
+            if group.tall {
+                out.u[i][..p].copy_from_slice(&column[..p]);
+            } else {
+                out.v[i][..p].copy_from_slice(&column[..p]);
+            }
+        }
+        out
+    }
+}
+
+#[inline]
+fn rotate_pair<const L: usize>(a: &mut [f64; L], b: &mut [f64; L], c: f64, s: f64) {
+    for (x, y) in a.iter_mut().zip(b.iter_mut()) {
+        let (u, v) = (*x, *y);
+        *x = c * u - s * v;
+        *y = s * u + c * v;
+    }
+}
+
+/// Columns `kept..d` of `basis` become an orthonormal basis of the complement of the first
+/// `kept` (orthonormal) columns in `ℝᵈ`: the last columns of the Householder `Q` of those.
+fn complete_basis(basis: &mut [[f64; MAX_SMALL_COLS]; MAX_SMALL_COLS], kept: usize, d: usize) {
+    if kept >= d {
+        return;
+    }
+    // Householder QR of the d × kept matrix: reflector j is I − 2 w wᵀ, |w| = 1, zero above j.
+    let mut a = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
+    a[..kept].copy_from_slice(&basis[..kept]);
+    let mut reflectors = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
+    let mut used = [false; MAX_SMALL_COLS];
+    for j in 0..kept {
+        let norm = a[j][j..d].iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm == 0.0 {
+            continue;
+        }
+        let mut w = [0.0; MAX_SMALL_COLS];
+        w[j..d].copy_from_slice(&a[j][j..d]);
+        w[j] += if w[j] >= 0.0 { norm } else { -norm };
+        let length = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if length == 0.0 {
+            continue;
+        }
+        for x in w.iter_mut() {
+            *x /= length;
+        }
+        for column in a.iter_mut().take(kept).skip(j) {
+            reflect(column, &w);
+        }
+        reflectors[j] = w;
+        used[j] = true;
+    }
+    for (c, column) in basis.iter_mut().enumerate().take(d).skip(kept) {
+        let mut x = [0.0; MAX_SMALL_COLS];
+        x[c] = 1.0;
+        for j in (0..kept).rev() {
+            if used[j] {
+                reflect(&mut x, &reflectors[j]);
+            }
+        }
+        *column = x;
+    }
+}
+
+#[inline]
+fn reflect(x: &mut [f64; MAX_SMALL_COLS], w: &[f64; MAX_SMALL_COLS]) {
+    let dot: f64 = x.iter().zip(w).map(|(a, b)| a * b).sum();
+    for (a, b) in x.iter_mut().zip(w) {
+        *a -= 2.0 * dot * b;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::svd::full_svd;
+    use nalgebra::DMatrix;
+
+    fn matrix(columns: &[[f64; 6]], start: usize, m: usize) -> DMatrix<f64> {
+        DMatrix::from_fn(m, columns.len(), |r, c| columns[c][start + r])
+    }
+
+    /// `U Σ Vᵀ` rebuilds the matrix, both factors are orthogonal, and the values are nalgebra's.
+    fn check(columns: &[[f64; 6]], start: usize, m: usize) {
+        let a = matrix(columns, start, m);
+        let n = columns.len();
+        let svd = small_svd(columns, start, m, 1e-9).unwrap();
+        let u = DMatrix::from_fn(m, m, |r, c| svd.u_column(c)[r]);
+        let v = DMatrix::from_fn(n, n, |r, c| svd.v_column(c)[r]);
+        let mut sigma = DMatrix::zeros(m, n);
+        for (i, s) in svd.singular_values().iter().enumerate() {
+            sigma[(i, i)] = *s;
+        }
+        let rebuilt = &u * sigma * v.transpose();
+        assert!((rebuilt - &a).abs().max() < 1e-14, "U Σ Vᵀ ≠ A for\n{a}");
+        assert!((u.transpose() * &u - DMatrix::identity(m, m)).abs().max() < 1e-14);
+        assert!((v.transpose() * &v - DMatrix::identity(n, n)).abs().max() < 1e-14);
+        let reference = full_svd(&a).unwrap();
+        for (s, r) in svd.singular_values().iter().zip(&reference.singular_values) {
+            assert!((s - r).abs() < 1e-14, "{s} vs {r}");
+        }
+    }
+
+    fn pseudo_random(n: usize, seed: u64) -> Vec<[f64; 6]> {
+        let mut state = seed;
+        (0..n)
+            .map(|_| {
+                let mut c = [0.0; 6];
+                for x in &mut c {
+                    state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    *x = ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0;
+                }
+                c
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_shape_rebuilds_and_matches_nalgebra() {
+        for n in 1..=MAX_SMALL_COLS {
+            for (start, m) in [(0, 6), (0, 3), (3, 3), (1, 2), (0, 1)] {
+                for seed in 0..5 {
+                    check(&pseudo_random(n, seed * 31 + n as u64), start, m);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rank_deficient_vectors_are_orthogonal_completions() {
+        // Column 3 = column 0 + column 1, column 4 = 0: rank 3 of 6 × 5, 2-D null space.
+        let mut columns = pseudo_random(5, 7);
+        columns[3] = std::array::from_fn(|r| columns[0][r] + columns[1][r]);
+        columns[4] = [0.0; 6];
+        check(&columns, 0, 6);
+        let svd = small_svd(&columns, 0, 6, 1e-9).unwrap();
+        let s = svd.singular_values();
+        assert!(s[2] > 1e-3 && s[3] < 1e-14 && s[4] < 1e-14, "{s:?}");
+        let a = matrix(&columns, 0, 6);
+        for c in 3..5 {
+            let null = DMatrix::from_column_slice(5, 1, svd.v_column(c));
+            assert!((&a * null).abs().max() < 1e-14);
+        }
+        // The zero matrix: all values zero, both factors the identity's completion.
+        let zero = [[0.0; 6]; 4];
+        let svd = small_svd(&zero, 0, 6, 1e-9).unwrap();
+        assert_eq!(svd.singular_values(), &[0.0; 4]);
+        check(&zero, 0, 6);
+    }
+
+    #[test]
+    fn paired_decompositions_equal_single_ones() {
+        for n in 1..=MAX_SMALL_COLS {
+            let columns = pseudo_random(n, 40 + n as u64);
+            let (a, b) = small_svd_pair(&columns, (0, 3), (3, 3), 1e-9).unwrap();
+            assert_eq!(a, small_svd(&columns, 0, 3, 1e-9).unwrap());
+            assert_eq!(b, small_svd(&columns, 3, 3, 1e-9).unwrap());
+        }
+        assert!(small_svd_pair(&pseudo_random(4, 1), (0, 6), (0, 3), 1e-9).is_err());
+    }
+
+    #[test]
+    fn bad_input_is_refused() {
+        let mut columns = pseudo_random(3, 1);
+        columns[1][2] = f64::NAN;
+        assert!(matches!(small_svd(&columns, 0, 6, 1e-9), Err(KinematicsError::NonFiniteInput { .. })));
+        assert!(small_svd(&pseudo_random(9, 1), 0, 6, 1e-9).is_err());
+        assert!(small_svd(&pseudo_random(3, 1), 4, 3, 1e-9).is_err());
+        // Huge and tiny entries are scaled, not overflowed.
+        let mut huge = pseudo_random(4, 2);
+        for c in &mut huge {
+            for x in c.iter_mut() {
+                *x *= 1e200;
+            }
+        }
+        let svd = small_svd(&huge, 0, 6, 0.0).unwrap();
+        assert!(svd.singular_values().iter().all(|s| s.is_finite() && *s > 1e190));
+    }
+}
