@@ -152,6 +152,13 @@ impl JacobianReport<'_> {
 
     /// One JSON object (keys documented in the README).
     pub fn json(&self) -> String {
+        let mut text = serde_json::to_string_pretty(&self.json_value()).unwrap_or_default();
+        text.push('\n');
+        text
+    }
+
+    /// The object of [`Self::json`].
+    pub fn json_value(&self) -> Value {
         let mut object = json!({
             "robot": self.chain.name(),
             "kind": self.kind.name(),
@@ -173,9 +180,7 @@ impl JacobianReport<'_> {
             let angles = crate::kinematics::analytical::euler_angles(&r, convention);
             object["euler_angles"] = vector_json(angles.as_slice());
         }
-        let mut text = serde_json::to_string_pretty(&object).unwrap_or_default();
-        text.push('\n');
-        text
+        object
     }
 
     /// CSV with a header row; numbers in shortest round-trip form.
@@ -268,6 +273,13 @@ impl AnalysisReport<'_> {
 
     /// One JSON object.
     pub fn json(&self) -> String {
+        let mut text = serde_json::to_string_pretty(&self.json_value()).unwrap_or_default();
+        text.push('\n');
+        text
+    }
+
+    /// The object of [`Self::json`].
+    pub fn json_value(&self) -> Value {
         let a = self.analysis;
         let wrist = a.wrist.map(|w| {
             json!({
@@ -278,7 +290,7 @@ impl AnalysisReport<'_> {
                 "det_j": clean(w.det_j),
             })
         });
-        let object = json!({
+        json!({
             "robot": self.chain.name(),
             "joints": self.chain.dof_names(),
             "q": vector_json(self.q),
@@ -301,10 +313,7 @@ impl AnalysisReport<'_> {
                 "angular_velocity": ellipsoid_json(&a.ellipsoids.angular_velocity),
                 "force": ellipsoid_json(&a.ellipsoids.force),
             },
-        });
-        let mut text = serde_json::to_string_pretty(&object).unwrap_or_default();
-        text.push('\n');
-        text
+        })
     }
 
     /// Aligned text.
