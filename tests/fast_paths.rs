@@ -315,3 +315,32 @@ fn analyze_equals_the_reference_at_the_size_limit() {
         compare(&format!("{joints}-joint arm"), &chain, &[vec![0.0; joints]], 100);
     }
 }
+
+/// The spatial Jacobian read off the walk between axes equals the seed's product of
+/// exponentials, and the walk's tool pose the local transforms composed as quaternions.
+#[test]
+fn spatial_jacobian_equals_the_product_of_exponentials() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let mut chains: Vec<Chain> = BUILTINS.iter().map(|r| r.chain(&[]).unwrap()).collect();
+    for file in ["features.urdf", "ur5_dh.urdf", "tolerated.urdf"] {
+        let document = UrdfDocument::read_file(&dir.join(file)).unwrap();
+        chains.push(document.pick(None, None, TipPolicy::Lenient).unwrap().robot.chain);
+    }
+    for chain in &chains {
+        let mut random = Poses(99);
+        for _ in 0..200 {
+            let q = random.pose(chain);
+            let mut fast = jaclab::kinematics::Jacobian::zeros(chain.dof_count());
+            let mut poe = fast.clone();
+            let g = chain.spatial_jacobian_into(&q, &mut fast).unwrap();
+            let g_poe = chain.spatial_jacobian_poe_into(&q, &mut poe).unwrap();
+            let diff = (&fast - &poe).abs().max();
+            assert!(diff < 1e-14, "{} at {q:?}: {diff}", chain.name());
+            let frames = chain.link_frames(&q).unwrap();
+            let composed = frames.last().unwrap() * chain.last_joint_from_tool();
+            for pose in [g_poe, composed] {
+                assert!((g.to_homogeneous() - pose.to_homogeneous()).abs().max() < 1e-14, "{}", chain.name());
+            }
+        }
+    }
+}

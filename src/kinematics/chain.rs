@@ -10,6 +10,7 @@
 use nalgebra::{Matrix3, Unit, Vector3};
 
 use super::KinematicsError;
+use super::axis_steps::{AxisStep, axis_steps};
 use super::se3::{Transform, Twist, prismatic_twist, revolute_twist, skew, twist_angular, twist_linear};
 
 /// The type of a movable joint.
@@ -94,7 +95,11 @@ impl Joint {
         match self.kind {
             JointKind::Revolute => Transform::from_parts(
                 nalgebra::Translation3::identity(),
-                nalgebra::UnitQuaternion::from_axis_angle(&self.axis, value),
+                // nalgebra's from_axis_angle, with the inlined sin_cos.
+                {
+                    let (s, c) = super::trig::sin_cos(value * 0.5);
+                    nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::from_parts(c, self.axis.into_inner() * s))
+                },
             ),
             JointKind::Prismatic => Transform::from_parts(
                 nalgebra::Translation3::from(self.axis.into_inner() * value),
@@ -127,6 +132,9 @@ pub struct Chain {
     home_twists: Vec<Twist>,
     poe: Vec<PoeJoint>,
     home_base_from_tool: Transform,
+    /// The walk between joint axes made `z` ([`super::axis_steps`]), and its last step.
+    steps: Vec<AxisStep>,
+    tool_step: AxisStep,
 }
 
 /// Per-joint constants of the product of exponentials, precomputed so that
@@ -153,13 +161,16 @@ impl PoeJoint {
     #[inline]
     pub fn exp(&self, theta: f64) -> (Matrix3<f64>, Vector3<f64>) {
         match self.kind {
-            JointKind::Revolute => {
-                let (s, c) = theta.sin_cos();
-                let k = 1.0 - c;
-                (Matrix3::identity() + self.hat * s + self.hat2 * k, -(self.a * s + self.b * k))
-            }
+            JointKind::Revolute => self.exp_of(super::trig::sin_cos(theta)),
             JointKind::Prismatic => (Matrix3::identity(), self.axis * theta),
         }
+    }
+
+    /// The revolute exponential from `(sin θ, cos θ)`.
+    #[inline]
+    pub fn exp_of(&self, (s, c): (f64, f64)) -> (Matrix3<f64>, Vector3<f64>) {
+        let k = 1.0 - c;
+        (Matrix3::identity() + self.hat * s + self.hat2 * k, -(self.a * s + self.b * k))
     }
 }
 
@@ -261,6 +272,7 @@ impl Chain {
             });
         }
         let home_base_from_tool = base_from_joint * last_joint_from_tool;
+        let (steps, tool_step) = axis_steps(&joints, &last_joint_from_tool);
         Ok(Self {
             name: name.into(),
             joints,
@@ -270,6 +282,8 @@ impl Chain {
             home_twists,
             poe,
             home_base_from_tool,
+            steps,
+            tool_step,
         })
     }
 
@@ -392,6 +406,17 @@ impl Chain {
 
     pub(crate) fn poe_joints(&self) -> &[PoeJoint] {
         &self.poe
+    }
+
+    /// Walks the joint axes at `q` (unchecked): `visit(i, z, o)` with joint i's world axis
+    /// and a point on it; returns the tool pose as rotation matrix and translation.
+    #[inline]
+    pub(crate) fn walk_axes(
+        &self,
+        q: &[f64],
+        visit: impl FnMut(usize, &Vector3<f64>, &Vector3<f64>),
+    ) -> (Matrix3<f64>, Vector3<f64>) {
+        super::axis_steps::walk(&self.steps, &self.tool_step, q, visit)
     }
 
     /// Checks that `q` has one finite value per degree of freedom.

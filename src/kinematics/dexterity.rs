@@ -200,7 +200,7 @@ impl TaskEvaluator {
             let value = joint.drive.value(&self.q);
             let (rotation, translation) = match joint.kind {
                 JointKind::Revolute => {
-                    let (s, c) = value.sin_cos();
+                    let (s, c) = super::trig::sin_cos(value);
                     (r * (joint.parent_rotation + joint.parent_hat * s + joint.parent_hat2 * (1.0 - c)), o)
                 }
                 JointKind::Prismatic => (r * joint.parent_rotation, o + z * value),

@@ -5,7 +5,7 @@
 use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use super::KinematicsError;
-use super::chain::{Chain, Joint, JointKind};
+use super::chain::{Chain, JointKind};
 use super::se3::Transform;
 
 /// A joint axis at the current configuration, in base coordinates.
@@ -20,7 +20,8 @@ pub struct JointAxis {
 }
 
 impl Chain {
-    /// The tool pose `base_from_tool(q)` (Spong's `T⁰ₙ`), by composing the local transforms.
+    /// The tool pose `base_from_tool(q)` (Spong's `T⁰ₙ`), by composing the local transforms
+    /// (as rotation matrices, walking the joint axes: [`super::axis_steps`]).
     ///
     /// ```
     /// use jaclab::robots::builtin;
@@ -31,11 +32,8 @@ impl Chain {
     /// ```
     pub fn base_from_tool(&self, q: &[f64]) -> Result<Transform, KinematicsError> {
         self.check_q(q)?;
-        let mut base_from_frame = Transform::identity();
-        for joint in self.joints() {
-            base_from_frame = base_from_frame * joint.parent_from_joint * joint.motion(joint.drive.value(q));
-        }
-        Ok(base_from_frame * self.last_joint_from_tool())
+        let (r, p) = self.walk_axes(q, |_, _, _| {});
+        Ok(crate::kinematics::axis_steps::transform(&r, &p))
     }
 
     /// The tool pose by the product of exponentials of the seed note,
@@ -95,23 +93,9 @@ impl Chain {
     /// returns `base_from_tool(q)`. Allocates nothing; `q` must have been checked.
     #[inline]
     pub(crate) fn visit_joint_axes(&self, q: &[f64], mut visit: impl FnMut(usize, JointAxis)) -> Transform {
-        let mut base_from_frame = Transform::identity();
-        for (i, joint) in self.joints().iter().enumerate() {
-            let base_from_joint: Transform = base_from_frame * joint.parent_from_joint;
-            visit(i, axis_of(joint, &base_from_joint));
-            base_from_frame = base_from_joint * joint.motion(joint.drive.value(q));
-        }
-        base_from_frame * self.last_joint_from_tool()
-    }
-}
-
-/// A joint's axis, from its frame before its own motion.
-#[inline]
-fn axis_of(joint: &Joint, base_from_joint: &Transform) -> JointAxis {
-    JointAxis {
-        kind: joint.kind,
-        direction: base_from_joint.rotation * joint.axis.into_inner(),
-        point: base_from_joint.translation.vector,
+        let joints = self.joints();
+        let (r, p) = self.walk_axes(q, |i, z, o| visit(i, JointAxis { kind: joints[i].kind, direction: *z, point: *o }));
+        crate::kinematics::axis_steps::transform(&r, &p)
     }
 }
 

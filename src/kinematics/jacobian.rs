@@ -122,6 +122,9 @@ impl GeometricReference {
     }
 }
 
+/// Joints whose sines and cosines are taken together, ahead of their products.
+const SIN_COS_STRETCH: usize = 8;
+
 fn check_columns(chain: &Chain, out: &Jacobian) -> Result<(), KinematicsError> {
     if out.ncols() != chain.dof_count() {
         return Err(KinematicsError::ShapeMismatch {
@@ -154,30 +157,69 @@ fn store(out: &mut Jacobian, one_to_one: bool, i: usize, drive: &JointDrive, col
 }
 
 impl Chain {
-    /// The spatial Jacobian `Jˢ(q)` by the product-of-exponentials formula, written into `out`
-    /// (6 × n); returns `base_from_tool(q)`. Allocates nothing.
+    /// The spatial Jacobian `Jˢ(q)`, written into `out` (6 × n); returns `base_from_tool(q)`.
+    /// Allocates nothing. Column i is `[oᵢ × zᵢ; zᵢ]` (revolute) or `[zᵢ; 0]` (prismatic) of
+    /// joint i's world axis `zᵢ` through `oᵢ`, read off the walk between axes
+    /// ([`super::axis_steps`]): the same twists as the seed's product-of-exponentials formula
+    /// ([`Chain::spatial_jacobian_poe_into`], which the tests hold it to).
     pub fn spatial_jacobian_into(&self, q: &[f64], out: &mut Jacobian) -> Result<Transform, KinematicsError> {
+        self.check_q(q)?;
+        check_columns(self, out)?;
+        let one_to_one = self.is_one_to_one();
+        if !one_to_one {
+            out.fill(0.0);
+        }
+        let joints = self.joints();
+        let (r, p) = self.walk_axes(q, |i, z, o| {
+            let column = match joints[i].kind {
+                JointKind::Revolute => twist_from_parts(&o.cross(z), z),
+                JointKind::Prismatic => twist_from_parts(z, &Vector3::zeros()),
+            };
+            store(out, one_to_one, i, &joints[i].drive, &column);
+        });
+        Ok(super::axis_steps::transform(&r, &p))
+    }
+
+    /// The spatial Jacobian by the seed's product-of-exponentials formula
+    /// `ξ'ᵢ = Ad(e^{ξ̂₁θ₁}⋯e^{ξ̂ᵢ₋₁θᵢ₋₁}) ξᵢ`, written into `out`; returns `base_from_tool(q)`.
+    pub fn spatial_jacobian_poe_into(&self, q: &[f64], out: &mut Jacobian) -> Result<Transform, KinematicsError> {
         self.check_q(q)?;
         check_columns(self, out)?;
         if !self.is_one_to_one() {
             out.fill(0.0);
         }
         // g = e^{ξ̂₁θ₁} ⋯ e^{ξ̂ᵢ₋₁θᵢ₋₁} as (R, p); column i = Ad_g ξᵢ = [R v + p × R ω; R ω].
+        // The sines and cosines of a stretch of joints come first: they do not depend on g,
+        // so the processor computes them while the products of the previous joint run.
         let mut r = Matrix3::identity();
         let mut p = Vector3::zeros();
-        for (i, joint) in self.poe_joints().iter().enumerate() {
-            let theta = joint.drive.value(q);
-            let column = match joint.kind {
-                JointKind::Revolute => {
-                    let w = r * joint.axis;
-                    twist_from_parts(&(r * joint.linear + p.cross(&w)), &w)
+        let joints = self.poe_joints();
+        for (stretch, chunk) in joints.chunks(SIN_COS_STRETCH).enumerate() {
+            let mut sin_cos = [(0.0, 1.0); SIN_COS_STRETCH];
+            for (sc, joint) in sin_cos.iter_mut().zip(chunk) {
+                if joint.kind == JointKind::Revolute {
+                    *sc = super::trig::sin_cos(joint.drive.value(q));
                 }
-                JointKind::Prismatic => twist_from_parts(&(r * joint.axis), &Vector3::zeros()),
-            };
-            store(out, self.is_one_to_one(), i, &joint.drive, &column);
-            let (re, pe) = joint.exp(theta);
-            p += r * pe;
-            r *= re;
+            }
+            for (k, joint) in chunk.iter().enumerate() {
+                let i = stretch * SIN_COS_STRETCH + k;
+                let column = match joint.kind {
+                    JointKind::Revolute => {
+                        let w = r * joint.axis;
+                        twist_from_parts(&(r * joint.linear + p.cross(&w)), &w)
+                    }
+                    JointKind::Prismatic => twist_from_parts(&(r * joint.axis), &Vector3::zeros()),
+                };
+                store(out, self.is_one_to_one(), i, &joint.drive, &column);
+                match joint.kind {
+                    JointKind::Revolute => {
+                        let (re, pe) = joint.exp_of(sin_cos[k]);
+                        p += r * pe;
+                        r *= re;
+                    }
+                    JointKind::Prismatic => p += r * (joint.axis * joint.drive.value(q)),
+                }
+            }
         }
         Ok(transform_from_matrix(&r, &p) * self.home_base_from_tool())
     }
@@ -239,13 +281,15 @@ impl Chain {
         check_columns(self, out)?;
         if self.is_one_to_one() {
             // One pass: park oᵢ₋₁ in the linear rows, then replace it by zᵢ₋₁ × (oₙ − oᵢ₋₁).
-            let base_from_tool = self.visit_joint_axes(q, |i, axis| {
-                let column = match axis.kind {
-                    JointKind::Revolute => twist_from_parts(&axis.point, &axis.direction),
-                    JointKind::Prismatic => twist_from_parts(&axis.direction, &Vector3::zeros()),
+            let joints = self.joints();
+            let (r, p) = self.walk_axes(q, |i, z, o| {
+                let column = match joints[i].kind {
+                    JointKind::Revolute => twist_from_parts(o, z),
+                    JointKind::Prismatic => twist_from_parts(z, &Vector3::zeros()),
                 };
                 out.set_column(i, &column);
             });
+            let base_from_tool = super::axis_steps::transform(&r, &p);
             let o_n = base_from_tool.translation.vector;
             for (i, joint) in self.joints().iter().enumerate() {
                 if joint.kind == JointKind::Revolute {

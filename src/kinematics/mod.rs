@@ -11,6 +11,7 @@
 
 pub mod analytical;
 pub mod analyze;
+pub(crate) mod axis_steps;
 pub mod chain;
 pub mod construction;
 pub mod contour;
@@ -31,6 +32,7 @@ pub mod singularity;
 pub mod small_svd;
 pub mod snap;
 pub mod svd;
+pub mod trig;
 pub mod velocity;
 pub mod workspace;
 
