@@ -104,7 +104,9 @@ fn snake(joints: u32) -> (Chain, Vec<f64>) {
         })
         .collect();
     let Ok(snake) = DhTable::new(DhConvention::Standard, rows).to_chain("snake") else { panic!("the snake builds") };
-    (snake, (0..joints).map(|i| 0.01 * f64::from(i)).collect())
+    // Angles spread over ±2 rad the same way for any length (the cost of a sine does not
+    // depend on it, but the pose should not favour a short chain).
+    (snake, (0..joints).map(|i| 2.0 * (1.3 * f64::from(i)).sin()).collect())
 }
 
 /// 20- and 200-joint snakes: the Jacobians' cost grows linearly (time(chain200) /

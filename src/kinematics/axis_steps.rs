@@ -14,11 +14,64 @@ use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use super::chain::{Joint, JointDrive, JointKind};
 use super::se3::Transform;
 
+/// How a step turns: DH steps are turns about `x` (one column pair changes), many URDF steps
+/// none at all; the rest take the whole product.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Turn {
+    /// No rotation.
+    None,
+    /// `Rx` with this cosine and sine.
+    AboutX(f64, f64),
+    /// Any rotation: this entry of [`AxisSteps::rotations`] (kept apart so the steps of a
+    /// long DH chain stay small enough for the first-level cache).
+    General(usize),
+}
+
+impl Turn {
+    fn of(r: &Matrix3<f64>, rotations: &mut Vec<Matrix3<f64>>) -> Self {
+        let x_fixed = r[(0, 0)] == 1.0 && r[(0, 1)] == 0.0 && r[(0, 2)] == 0.0 && r[(1, 0)] == 0.0 && r[(2, 0)] == 0.0;
+        if *r == Matrix3::identity() {
+            Turn::None
+        } else if x_fixed && r[(1, 1)] == r[(2, 2)] && r[(2, 1)] == -r[(1, 2)] {
+            Turn::AboutX(r[(1, 1)], r[(2, 1)])
+        } else {
+            rotations.push(*r);
+            Turn::General(rotations.len() - 1)
+        }
+    }
+
+    /// `r ← r · K` for the step's rotation `k` (the products a zero or one entry would add
+    /// change nothing, so every case gives the general product's bits).
+    #[inline]
+    fn apply(self, r: &mut Matrix3<f64>, rotations: &[Matrix3<f64>]) {
+        match self {
+            Turn::None => {}
+            Turn::AboutX(c, s) => {
+                for row in 0..3 {
+                    let (y, z) = (r[(row, 1)], r[(row, 2)]);
+                    r[(row, 1)] = y * c + z * s;
+                    r[(row, 2)] = z * c - y * s;
+                }
+            }
+            Turn::General(i) => *r *= rotations[i],
+        }
+    }
+}
+
+/// The steps of a chain: one per joint, then the one to the tool.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct AxisSteps {
+    steps: Vec<AxisStep>,
+    tool: AxisStep,
+    /// The rotations of the [`Turn::General`] steps.
+    rotations: Vec<Matrix3<f64>>,
+}
+
 /// One constant step of the walk and the joint that ends it.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct AxisStep {
-    /// `Kᵢ`'s rotation.
-    pub rotation: Matrix3<f64>,
+    /// How `Kᵢ` turns.
+    pub turn: Turn,
     /// `Kᵢ`'s translation.
     pub translation: Vector3<f64>,
     /// Revolute (rotation about `z`) or prismatic (translation along `z`).
@@ -50,14 +103,16 @@ fn parts(t: &Transform) -> (Matrix3<f64>, Vector3<f64>) {
 }
 
 /// The steps of `joints` and the last one, to the tool (`Aₙᵀ · last_joint_from_tool`).
-pub(crate) fn axis_steps(joints: &[Joint], last_joint_from_tool: &Transform) -> (Vec<AxisStep>, AxisStep) {
+pub(crate) fn axis_steps(joints: &[Joint], last_joint_from_tool: &Transform) -> AxisSteps {
     let mut steps = Vec::with_capacity(joints.len());
+    let mut rotations = Vec::new();
     let mut previous = Matrix3::identity(); // Aᵢ₋₁
     for joint in joints {
         let a = axis_frame(&joint.axis.into_inner());
         let (r, t) = parts(&joint.parent_from_joint);
+        let rotation = previous.transpose() * r * a;
         steps.push(AxisStep {
-            rotation: previous.transpose() * r * a,
+            turn: Turn::of(&rotation, &mut rotations),
             translation: previous.transpose() * t,
             kind: joint.kind,
             drive: joint.drive,
@@ -65,21 +120,21 @@ pub(crate) fn axis_steps(joints: &[Joint], last_joint_from_tool: &Transform) -> 
         previous = a;
     }
     let (r, t) = parts(last_joint_from_tool);
+    let rotation = previous.transpose() * r;
     let tool = AxisStep {
-        rotation: previous.transpose() * r,
+        turn: Turn::of(&rotation, &mut rotations),
         translation: previous.transpose() * t,
         kind: JointKind::Revolute,
         drive: JointDrive { dof: None, multiplier: 0.0, offset: 0.0 },
     };
-    (steps, tool)
+    AxisSteps { steps, tool, rotations }
 }
 
 /// Walks the steps at `q`: calls `visit(i, z, o)` with joint i's world axis and origin, and
 /// returns the tool pose as a rotation matrix and a translation.
 #[inline]
 pub(crate) fn walk(
-    steps: &[AxisStep],
-    tool: &AxisStep,
+    AxisSteps { steps, tool, rotations }: &AxisSteps,
     q: &[f64],
     mut visit: impl FnMut(usize, &Vector3<f64>, &Vector3<f64>),
 ) -> (Matrix3<f64>, Vector3<f64>) {
@@ -96,7 +151,7 @@ pub(crate) fn walk(
         }
         for (k, step) in chunk.iter().enumerate() {
             p += r * step.translation;
-            r *= step.rotation;
+            step.turn.apply(&mut r, rotations);
             let z = Vector3::new(r[(0, 2)], r[(1, 2)], r[(2, 2)]);
             visit(stretch * STRETCH + k, &z, &p);
             match step.kind {
@@ -114,7 +169,7 @@ pub(crate) fn walk(
         }
     }
     p += r * tool.translation;
-    r *= tool.rotation;
+    tool.turn.apply(&mut r, rotations);
     (r, p)
 }
 

@@ -10,7 +10,7 @@
 use nalgebra::{Matrix3, Unit, Vector3};
 
 use super::KinematicsError;
-use super::axis_steps::{AxisStep, axis_steps};
+use super::axis_steps::{AxisSteps, axis_steps};
 use super::se3::{Transform, Twist, prismatic_twist, revolute_twist, skew, twist_angular, twist_linear};
 
 /// The type of a movable joint.
@@ -98,7 +98,10 @@ impl Joint {
                 // nalgebra's from_axis_angle, with the inlined sin_cos.
                 {
                     let (s, c) = super::trig::sin_cos(value * 0.5);
-                    nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::from_parts(c, self.axis.into_inner() * s))
+                    nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::from_parts(
+                        c,
+                        self.axis.into_inner() * s,
+                    ))
                 },
             ),
             JointKind::Prismatic => Transform::from_parts(
@@ -132,9 +135,8 @@ pub struct Chain {
     home_twists: Vec<Twist>,
     poe: Vec<PoeJoint>,
     home_base_from_tool: Transform,
-    /// The walk between joint axes made `z` ([`super::axis_steps`]), and its last step.
-    steps: Vec<AxisStep>,
-    tool_step: AxisStep,
+    /// The walk between joint axes made `z` ([`super::axis_steps`]).
+    steps: AxisSteps,
 }
 
 /// Per-joint constants of the product of exponentials, precomputed so that
@@ -272,7 +274,7 @@ impl Chain {
             });
         }
         let home_base_from_tool = base_from_joint * last_joint_from_tool;
-        let (steps, tool_step) = axis_steps(&joints, &last_joint_from_tool);
+        let steps = axis_steps(&joints, &last_joint_from_tool);
         Ok(Self {
             name: name.into(),
             joints,
@@ -283,7 +285,6 @@ impl Chain {
             poe,
             home_base_from_tool,
             steps,
-            tool_step,
         })
     }
 
@@ -416,7 +417,7 @@ impl Chain {
         q: &[f64],
         visit: impl FnMut(usize, &Vector3<f64>, &Vector3<f64>),
     ) -> (Matrix3<f64>, Vector3<f64>) {
-        super::axis_steps::walk(&self.steps, &self.tool_step, q, visit)
+        super::axis_steps::walk(&self.steps, q, visit)
     }
 
     /// Checks that `q` has one finite value per degree of freedom.

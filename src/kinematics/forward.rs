@@ -94,7 +94,8 @@ impl Chain {
     #[inline]
     pub(crate) fn visit_joint_axes(&self, q: &[f64], mut visit: impl FnMut(usize, JointAxis)) -> Transform {
         let joints = self.joints();
-        let (r, p) = self.walk_axes(q, |i, z, o| visit(i, JointAxis { kind: joints[i].kind, direction: *z, point: *o }));
+        let (r, p) =
+            self.walk_axes(q, |i, z, o| visit(i, JointAxis { kind: joints[i].kind, direction: *z, point: *o }));
         crate::kinematics::axis_steps::transform(&r, &p)
     }
 }

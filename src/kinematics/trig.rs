@@ -9,10 +9,13 @@
 //! library's to 1 ulp over millions of angles). Angles beyond ±2²⁰·π/2 (no joint turns that
 //! far) and non-finite ones take `f64::sin_cos`.
 
+// The constants keep fdlibm's published digits (more than a double holds), so they can be
+// checked against its source letter by letter.
+#![allow(clippy::excessive_precision)]
+
 /// Beyond this the three-part reduction loses bits: the C library's path.
 const REDUCTION_LIMIT: f64 = 1_647_099.0; // 2²⁰ · π/2
 
-const TWO_OVER_PI: f64 = 6.366_197_723_675_813_824_33e-1;
 /// π/2 in three parts of 33 bits each, so `n · PIO2_k` is exact for `n < 2²⁰`.
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
 const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
@@ -43,13 +46,13 @@ const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 /// ```
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < REDUCTION_LIMIT) {
+    if x.is_nan() || x.abs() >= REDUCTION_LIMIT {
         return x.sin_cos();
     }
     if x.abs() <= std::f64::consts::FRAC_PI_4 {
         return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
     }
-    let n = (x * TWO_OVER_PI).round();
+    let n = (x * std::f64::consts::FRAC_2_PI).round();
     // x − n π/2 as r + tail: fdlibm's rem_pio2 for medium arguments, its third round always
     // taken (each product is exact, each first subtraction too).
     let r1 = x - n * PIO2_1;
