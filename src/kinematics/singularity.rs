@@ -128,26 +128,36 @@ pub struct SingularityPattern {
     pub joints: Vec<usize>,
 }
 
-fn parallel(a: &JointAxis, b: &JointAxis, tol: f64) -> bool {
-    a.direction.cross(&b.direction).norm() <= tol
+/// `|v| ≤ tol`, without the square root.
+#[inline]
+fn within(v: &Vector3<f64>, tol: f64) -> bool {
+    v.norm_squared() <= tol * tol
 }
 
-fn distance_to_line(point: &Vector3<f64>, line: &JointAxis) -> f64 {
-    (point - line.point).cross(&line.direction).norm()
+fn parallel(a: &JointAxis, b: &JointAxis, tol: f64) -> bool {
+    within(&a.direction.cross(&b.direction), tol)
+}
+
+/// Whether `point` lies within `tol` of the line.
+fn near_line(point: &Vector3<f64>, line: &JointAxis, tol: f64) -> bool {
+    within(&(point - line.point).cross(&line.direction), tol)
 }
 
 fn collinear(a: &JointAxis, b: &JointAxis, tol: f64) -> bool {
-    parallel(a, b, tol) && distance_to_line(&b.point, a) <= tol
+    parallel(a, b, tol) && near_line(&b.point, a, tol)
 }
 
-/// The distance between two lines, never more than the distance of either's point from the
-/// other (which is what it is for parallel lines, and what keeps nearly parallel ones, whose
-/// common normal is rounding noise, from reading farther apart than they are).
-fn line_distance(a: &JointAxis, b: &JointAxis) -> f64 {
-    let from_points = distance_to_line(&b.point, a).min(distance_to_line(&a.point, b));
+/// Whether two lines come within `limit` of each other: the distance of either's point from
+/// the other (what it is for parallel lines, and what keeps nearly parallel ones, whose common
+/// normal is rounding noise, from reading farther apart than they are), or along the common
+/// normal `n = a × b`, `|(p_b − p_a) · n| ≤ limit |n|`.
+fn lines_within(a: &JointAxis, b: &JointAxis, limit: f64) -> bool {
+    if near_line(&b.point, a, limit) || near_line(&a.point, b, limit) {
+        return true;
+    }
     let normal = a.direction.cross(&b.direction);
-    let sin = normal.norm();
-    if sin > 0.0 { from_points.min(((b.point - a.point).dot(&normal) / sin).abs()) } else { from_points }
+    let along = (b.point - a.point).dot(&normal);
+    normal != Vector3::zeros() && along * along <= limit * limit * normal.norm_squared()
 }
 
 /// The least-squares common point of some lines, if every line passes within `tol` of it:
@@ -169,7 +179,7 @@ fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64>> {
             x += v * (v.dot(&b) / values[i]);
         }
     }
-    lines.iter().all(|line| distance_to_line(&x, line) <= tol).then_some(x)
+    lines.iter().all(|line| near_line(&x, line, tol)).then_some(x)
 }
 
 /// Eigenvalues and eigenvectors (columns) of a symmetric 3 × 3 matrix by cyclic Jacobi
@@ -273,14 +283,14 @@ pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> 
         for (x, &a) in class.iter().enumerate() {
             for (y, &b) in class.iter().enumerate().skip(x + 1) {
                 let e = flat(b) - flat(a);
-                if e.norm() <= tol || coplanar_sets.iter().any(|set| set[x] && set[y]) {
+                if within(&e, tol) || coplanar_sets.iter().any(|set| set[x] && set[y]) {
                     continue; // a collinear pair, or a line already found
                 }
                 let e = e.normalize();
-                let in_plane: Vec<bool> = class.iter().map(|&k| (flat(k) - flat(a)).cross(&e).norm() <= tol).collect();
+                let in_plane: Vec<bool> = class.iter().map(|&k| within(&(flat(k) - flat(a)).cross(&e), tol)).collect();
                 // A third axis in that plane, apart from both (a collinear pair is not three).
                 let third = class.iter().zip(&in_plane).any(|(&c, &inside)| {
-                    inside && (flat(c) - flat(a)).norm() > tol && (flat(c) - flat(b)).norm() > tol
+                    inside && !within(&(flat(c) - flat(a)), tol) && !within(&(flat(c) - flat(b)), tol)
                 });
                 if third {
                     let set = class.iter().zip(&in_plane).filter(|(_, inside)| **inside).map(|(&k, _)| k).collect();
@@ -308,11 +318,14 @@ pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> 
     let distinct: Vec<usize> = (0..n).filter(|&k| same_as[k] == k).collect();
     let mut sets: Vec<Vec<bool>> = Vec::new();
     let through_point = |x: Vector3<f64>, sets: &mut Vec<Vec<bool>>, found: &mut BTreeSet<SingularityPattern>| {
-        let near = |x: &Vector3<f64>| -> Vec<bool> { (0..n).map(|k| distance_to_line(x, line(k)) <= tol).collect() };
+        let near = |x: &Vector3<f64>| -> Vec<bool> { (0..n).map(|k| near_line(x, line(k), tol)).collect() };
         let mut through = near(&x);
-        let members: Vec<&JointAxis> = (0..n).filter(|&k| through[k]).map(line).collect();
-        if let Some(refined) = common_point(&members, tol) {
-            through = near(&refined);
+        // Two lines only: their common point is `x` itself (the same computation), no refinement.
+        if through.iter().filter(|t| **t).count() > 2 {
+            let members: Vec<&JointAxis> = (0..n).filter(|&k| through[k]).map(line).collect();
+            if let Some(refined) = common_point(&members, tol) {
+                through = near(&refined);
+            }
         }
         if through.iter().filter(|t| **t).count() >= 4 {
             add(found, PatternKind::FourIntersecting, (0..n).filter(|&k| through[k]).map(|k| revolute[k]).collect());
@@ -320,17 +333,18 @@ pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> 
         }
     };
     for &r in &distinct {
+        if (0..n).filter(|&k| same_as[k] == r).count() < 4 {
+            continue;
+        }
         let copies: Vec<&JointAxis> = (0..n).filter(|&k| same_as[k] == r).map(line).collect();
-        if copies.len() >= 4
-            && let Some(x) = common_point(&copies, tol)
-        {
+        if let Some(x) = common_point(&copies, tol) {
             through_point(x, &mut sets, &mut found);
         }
     }
     for (i, &a) in distinct.iter().enumerate() {
         for &b in &distinct[i + 1..] {
             if parallel(line(a), line(b), tol)
-                || line_distance(line(a), line(b)) > 2.0 * tol
+                || !lines_within(line(a), line(b), 2.0 * tol)
                 || sets.iter().any(|set| set[a] && set[b])
             {
                 continue;

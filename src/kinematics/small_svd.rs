@@ -64,13 +64,14 @@ pub fn small_svd(
     let mut work = Work::new();
     let group = work.load(columns, start, m, zero_tolerance)?;
     work.rotate_until_orthogonal()?;
-    Ok(work.finish(&group))
+    Ok(work.finish(&group, true))
 }
 
 /// Two SVDs of row ranges of the same columns with at most 3 rows each (the linear and
-/// angular blocks of a Jacobian), rotated in the same sweeps: the two decompositions'
-/// rotations are independent, so the processor overlaps them. Each result is what
-/// [`small_svd`] gives (the same rotations in the same order, to the bit).
+/// angular blocks of a Jacobian, whose ellipsoids need `U` and the values), rotated in the same
+/// sweeps: the two decompositions' rotations are independent, so the processor overlaps them.
+/// Each result's values and `U` are [`small_svd`]'s (the same rotations in the same order, to
+/// the bit); `V` is left out (zero) where it would be the normalised side.
 pub fn small_svd_pair(
     columns: &[[f64; 6]],
     (start_a, m_a): (usize, usize),
@@ -84,7 +85,7 @@ pub fn small_svd_pair(
     let a = work.load(columns, start_a, m_a, zero_tolerance)?;
     let b = work.load(columns, start_b, m_b, zero_tolerance)?;
     work.rotate_until_orthogonal()?;
-    Ok((work.finish(&a), work.finish(&b)))
+    Ok((work.finish(&a, false), work.finish(&b, false)))
 }
 
 /// One matrix's place in a [`Work`]: its columns are `t[offset..offset + k]`.
@@ -240,8 +241,9 @@ impl Work {
         Err(KinematicsError::SvdFailed)
     }
 
-    /// The group's values (sorted), its accumulated factor and the normalised one.
-    fn finish(&self, group: &Group) -> SmallSvd {
+    /// The group's values (sorted), its accumulated factor and the normalised one (unless
+    /// that would be `V` and `want_v` is false).
+    fn finish(&self, group: &Group, want_v: bool) -> SmallSvd {
         let (o, p, k) = (group.offset, group.p, group.k);
         let mut norms = [0.0; MAX_SMALL_ROWS];
         for (c, norm) in norms.iter_mut().enumerate().take(k) {
@@ -256,14 +258,17 @@ impl Work {
         // The normalised side: p × p, zᵢ for σᵢ above the tolerance, then the completion.
         let mut z = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
         let mut kept = 0;
-        while kept < k && sigma[kept] > group.zero_tolerance && norms[order[kept]] > 0.0 {
+        let z_wanted = group.tall || want_v;
+        while z_wanted && kept < k && sigma[kept] > group.zero_tolerance && norms[order[kept]] > 0.0 {
             let inverse = 1.0 / norms[order[kept]];
             for (out, x) in z[kept].iter_mut().zip(&self.t[o + order[kept]]).take(p) {
                 *out = x * inverse;
             }
             kept += 1;
         }
-        complete_basis(&mut z, kept, p);
+        if z_wanted {
+            complete_basis(&mut z, kept, p);
+        }
         let mut out = SmallSvd {
             rows: group.rows,
             cols: group.cols,
@@ -279,7 +284,7 @@ impl Work {
                 out.u[i][..k].copy_from_slice(accumulated);
             }
         }
-        for (i, column) in z.iter().enumerate().take(p) {
+        for (i, column) in z.iter().enumerate().take(if z_wanted { p } else { 0 }) {
             if group.tall {
                 out.u[i][..p].copy_from_slice(&column[..p]);
             } else {
@@ -434,8 +439,13 @@ mod tests {
         for n in 1..=MAX_SMALL_COLS {
             let columns = pseudo_random(n, 40 + n as u64);
             let (a, b) = small_svd_pair(&columns, (0, 3), (3, 3), 1e-9).unwrap();
-            assert_eq!(a, small_svd(&columns, 0, 3, 1e-9).unwrap());
-            assert_eq!(b, small_svd(&columns, 3, 3, 1e-9).unwrap());
+            for (paired, start) in [(a, 0), (b, 3)] {
+                let single = small_svd(&columns, start, 3, 1e-9).unwrap();
+                assert_eq!(paired.singular_values(), single.singular_values());
+                for c in 0..3 {
+                    assert_eq!(paired.u_column(c), single.u_column(c));
+                }
+            }
         }
         assert!(small_svd_pair(&pseudo_random(4, 1), (0, 6), (0, 3), 1e-9).is_err());
     }
