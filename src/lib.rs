@@ -17,6 +17,7 @@
 pub mod app;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
+pub mod kernels;
 pub mod kinematics;
 pub mod lesson;
 pub mod render;

@@ -248,6 +248,18 @@ pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) {
     }
 }
 
+/// `window.jaclab.benchmark()`: times the kinematics kernels of `benches/kinematics.rs` in
+/// this browser (about 0.1 s each, on the page's thread: the page does not draw meanwhile), as
+/// JSON `[{id, ns_per_call, calls}]`.
+#[wasm_bindgen]
+pub fn jaclab_benchmark() -> String {
+    let performance = web_sys::window().and_then(|w| w.performance());
+    let Some(performance) = performance else { return "[]".to_owned() };
+    let now = move || performance.now();
+    let timings = crate::kernels::time_kernels(&now, 100.0);
+    serde_json::to_string(&timings).unwrap_or_else(|_| "[]".to_owned())
+}
+
 /// `window.jaclab.layout()`: where the 3-D view and each panel are (CSS pixels), as JSON.
 #[wasm_bindgen]
 pub fn jaclab_layout() -> String {

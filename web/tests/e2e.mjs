@@ -39,12 +39,19 @@ async function run(mode, args, backend) {
     const start = Date.now();
     await page.goto(`${base}#robot=puma560&q=${q.join(",")}&kind=geometric`);
     await page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
+    const seen = Date.now();
     const status = await page.evaluate(() => document.body.dataset.status);
+    const origin = await page.evaluate(() => performance.timeOrigin);
     // Start-up phases, from the page's performance marks (milliseconds since navigation start).
     const marks = await page.evaluate(() => Object.fromEntries(performance.getEntriesByType("mark")
       .map((m) => [m.name.replace("jaclab:", ""), Math.round(m.startTime)])));
+    // Where the time from the test's goto call goes: before the navigation starts (the browser
+    // process), the page's own start-up (its marks), and after `ready` until the test sees it.
+    const before = Math.round(origin - start);
+    const after = Math.round(seen - (origin + (marks[status] ?? 0)));
     console.log(`     ${mode}: navigation to ${status} in ${marks[status] ?? "?"} ms (wasm started ${marks["wasm-started"]}, ` +
-      `GPU ready ${marks["gpu-ready"]}; ${Date.now() - start} ms from the test's goto call)`);
+      `GPU ready ${marks["gpu-ready"]}; ${seen - start} ms from the test's goto call: ${before} ms before the ` +
+      `navigation started, ${after} ms after ready until the test saw it)`);
     const shown = status === "ready" ? "" : await page.evaluate(() => document.getElementById("jaclab_error").textContent);
     check(status === "ready", `${mode}: status ready${shown ? ` (page says: ${shown})` : ""}${errors.length ? ` console: ${errors.join(" | ").slice(0, 1500)}` : ""}`);
     if (status !== "ready") return;
@@ -57,6 +64,13 @@ async function run(mode, args, backend) {
     }
     check(worst <= 1e-12, `${mode}: state().jacobian matches the CLI (max difference ${worst})`);
     check(JSON.stringify(state.rows) === JSON.stringify(expected.rows), `${mode}: rows ${state.rows}`);
+
+    // The kinematics kernels in WebAssembly, next to the native figures of benches/README.md.
+    const timings = await page.evaluate(() => window.jaclab.benchmark());
+    const ids = timings.map((t) => t.id).join(",");
+    check(ids === "jacobian/spatial/ur5,jacobian/spatial/panda,forward/ur5,analyze/ur5,analyze/panda" &&
+      timings.every((t) => t.ns_per_call > 0 && t.calls >= 256), `${mode}: jaclab.benchmark() timed every kernel (${ids})`);
+    console.log(`     ${mode}: wasm kernels ${timings.map((t) => `${t.id} ${Math.round(t.ns_per_call)} ns`).join(", ")}`);
 
     // Drag the q1 slider (the first row under the joints panel's heading, found by layout()):
     // the pose and the picture change.
