@@ -39,7 +39,7 @@ async function run(mode, args, backend) {
     const start = Date.now();
     await page.goto(`${base}#robot=puma560&q=${q.join(",")}&kind=geometric`);
     await page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
-    const seen = Date.now();
+    const sawStatus = Date.now();
     const status = await page.evaluate(() => document.body.dataset.status);
     const origin = await page.evaluate(() => performance.timeOrigin);
     // Start-up phases, from the page's performance marks (milliseconds since navigation start).
@@ -47,11 +47,11 @@ async function run(mode, args, backend) {
       .map((m) => [m.name.replace("jaclab:", ""), Math.round(m.startTime)])));
     // Where the time from the test's goto call goes: before the navigation starts (the browser
     // process), the page's own start-up (its marks), and after `ready` until the test sees it.
-    const before = Math.round(origin - start);
-    const after = Math.round(seen - (origin + (marks[status] ?? 0)));
+    const preNavigation = Math.round(origin - start);
+    const postReady = Math.round(sawStatus - (origin + (marks[status] ?? 0)));
     console.log(`     ${mode}: navigation to ${status} in ${marks[status] ?? "?"} ms (wasm started ${marks["wasm-started"]}, ` +
-      `GPU ready ${marks["gpu-ready"]}; ${seen - start} ms from the test's goto call: ${before} ms before the ` +
-      `navigation started, ${after} ms after ready until the test saw it)`);
+      `GPU ready ${marks["gpu-ready"]}; ${sawStatus - start} ms from the test's goto call: ${preNavigation} ms before the ` +
+      `navigation started, ${postReady} ms after ready until the test saw it)`);
     const shown = status === "ready" ? "" : await page.evaluate(() => document.getElementById("jaclab_error").textContent);
     check(status === "ready", `${mode}: status ready${shown ? ` (page says: ${shown})` : ""}${errors.length ? ` console: ${errors.join(" | ").slice(0, 1500)}` : ""}`);
     if (status !== "ready") return;
