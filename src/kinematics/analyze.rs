@@ -28,12 +28,15 @@ impl Chain {
     /// `options.rank_tolerance`, null spaces, patterns, wrist decoupling and ellipsoids.
     ///
     /// ```
-    /// use jaclab::kinematics::AnalysisOptions;
+    /// use jaclab::kinematics::{AnalysisOptions, RowSet};
     /// use jaclab::robots::builtin;
-    /// // Spong's two-link arm stretched out: rank 1 of the planar rows.
+    /// // Spong's two-link arm stretched out: the linear rows have rank 1, and the null space
+    /// // turns the shoulder against the elbow (which moves the tip only at second order).
     /// let arm = builtin::planar2r(1.0, 1.0).unwrap();
-    /// let a = arm.analyze(&[0.3, 0.0], &AnalysisOptions::default()).unwrap();
+    /// let options = AnalysisOptions { rows: RowSet::Linear, ..Default::default() };
+    /// let a = arm.analyze(&[0.3, 0.0], &options).unwrap();
     /// assert!(a.singular && a.rank == 1);
+    /// assert_eq!(a.null_space.len(), 1);
     /// ```
     pub fn analyze(&self, q: &[f64], options: &AnalysisOptions) -> Result<SingularityAnalysis, KinematicsError> {
         let mut out = SingularityAnalysis::empty();
