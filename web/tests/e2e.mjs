@@ -220,6 +220,41 @@ async function run(mode, args, backend) {
   }
 }
 
+// On a slow link (the network throttled to 2 MB/s, as a student's first visit on a weak
+// connection) the page says how much of the bundle has come, then starts.
+async function throttled() {
+  const profile = mkdtempSync(path.join(tmpdir(), "jaclab-chromium-"));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: "/usr/bin/chromium", headless: true, args: common, viewport: { width: 1000, height: 700 },
+  });
+  try {
+    const page = context.pages()[0] ?? await context.newPage();
+    const cdp = await context.newCDPSession(page);
+    await cdp.send("Network.enable");
+    await cdp.send("Network.emulateNetworkConditions",
+      { offline: false, latency: 40, downloadThroughput: 2e6, uploadThroughput: 1e6 });
+    const texts = new Set();
+    const navigation = page.goto(`${base}#robot=planar2r`);
+    let status = "loading";
+    for (let i = 0; i < 600 && status === "loading"; i += 1) {
+      const seen = await page.evaluate(() => [document.body?.dataset.status ?? "loading",
+        document.getElementById("jaclab_loading")?.textContent ?? ""]).catch(() => ["loading", ""]);
+      status = seen[0];
+      if (seen[1]) texts.add(seen[1]);
+      await page.waitForTimeout(50);
+    }
+    await navigation;
+    const shown = [...texts];
+    const partial = shown.filter((t) => /of [\d.]+ MB \((\d+) %\)/.test(t) && !t.includes("(100 %)"));
+    check(status === "ready" && partial.length >= 2,
+      `throttled to 2 MB/s: the loading line showed the download's progress (${partial.length} steps: ${shown.slice(0, 3).join(" | ")} … ${shown.slice(-2).join(" | ")})`);
+  } finally {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+  }
+}
+
 await finish(async () => {
   for (const [mode, args, backend] of backends) await run(mode, args, backend);
+  await throttled();
 }, stop);
