@@ -4,12 +4,14 @@
 //! descriptions, at their preset (singular) poses too, for all three row sets.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use jaclab::kinematics::{AnalysisOptions, Chain, RowSet, SingularityAnalysis};
 use jaclab::robots::builtin::BUILTINS;
 use jaclab::robots::urdf::{TipPolicy, UrdfDocument};
 use nalgebra::{DMatrix, Matrix3};
+
+mod common;
 
 const TOLERANCE: f64 = 1e-12;
 
@@ -270,22 +272,8 @@ fn analyze_equals_the_reference_on_the_test_urdfs() {
 /// the arms take the fast path, the humanoids' long chains the reference one.
 #[test]
 fn analyze_equals_the_reference_on_real_robots() {
-    let dir = std::env::var_os("JACLAB_DESCRIPTIONS")
-        .map_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/robot-descriptions/robots"), PathBuf::from);
-    assert!(dir.join("ur_description/urdf/ur5_robot.urdf").is_file(), "run `bash tests/fetch-descriptions.sh`");
-    let mut stack = vec![dir.clone()];
-    let mut files = Vec::new();
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "urdf") {
-                files.push(path);
-            }
-        }
-    }
-    files.sort();
+    let dir = common::descriptions();
+    let files = common::urdfs(&dir);
     let mut fast = 0;
     for path in &files {
         let Ok(document) = UrdfDocument::read_file(path) else { continue };

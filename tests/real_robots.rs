@@ -4,41 +4,15 @@
 //! are the ones a user expects, and the numbers equal Pinocchio's on the same files.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use jaclab::robots::urdf::{TipPolicy, UrdfDocument};
 use jaclab::robots::{self, LoadOptions, RobotError};
 use serde_json::Value;
 
-/// The unpacked descriptions (`JACLAB_DESCRIPTIONS`, or where the fetch script puts them).
-fn descriptions() -> PathBuf {
-    let dir = std::env::var_os("JACLAB_DESCRIPTIONS")
-        .map_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/robot-descriptions/robots"), PathBuf::from);
-    assert!(
-        dir.join("ur_description/urdf/ur5_robot.urdf").is_file(),
-        "the real robot descriptions are not installed in {}: run `bash tests/fetch-descriptions.sh` \
-         (`.ci/test` does) or set JACLAB_DESCRIPTIONS",
-        dir.display()
-    );
-    dir
-}
+mod common;
 
-fn urdfs(dir: &Path) -> Vec<PathBuf> {
-    let mut found = Vec::new();
-    let mut stack = vec![dir.to_owned()];
-    while let Some(d) = stack.pop() {
-        for entry in std::fs::read_dir(&d).unwrap() {
-            let path = entry.unwrap().path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if path.extension().is_some_and(|e| e == "urdf") {
-                found.push(path);
-            }
-        }
-    }
-    found.sort();
-    found
-}
+use common::{descriptions, urdfs};
 
 #[test]
 fn every_urdf_that_ros_reads_opens_in_the_app() {

@@ -10,6 +10,7 @@ use jaclab::kinematics::analytical::euler_angles;
 use jaclab::kinematics::{Chain, EulerConvention, Jacobian, Transform};
 use jaclab::robots::builtin::{self, BUILTINS};
 use nalgebra::{Matrix3, Matrix4, Vector3};
+use std::path::{Path, PathBuf};
 
 /// A built-in robot with default parameters.
 pub fn robot(name: &str) -> Chain {
@@ -150,4 +151,34 @@ pub fn max_diff(a: &Jacobian, b: &Jacobian) -> f64 {
 /// The 4×4 of a transform.
 pub fn homogeneous(t: &Transform) -> Matrix4<f64> {
     t.to_homogeneous()
+}
+
+/// The unpacked descriptions (`JACLAB_DESCRIPTIONS`, or where the fetch script puts them).
+pub fn descriptions() -> PathBuf {
+    let dir = std::env::var_os("JACLAB_DESCRIPTIONS")
+        .map_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target/robot-descriptions/robots"), PathBuf::from);
+    assert!(
+        dir.join("ur_description/urdf/ur5_robot.urdf").is_file(),
+        "the real robot descriptions are not installed in {}: run `bash tests/fetch-descriptions.sh` \
+         (`.ci/test` does) or set JACLAB_DESCRIPTIONS",
+        dir.display()
+    );
+    dir
+}
+
+pub fn urdfs(dir: &Path) -> Vec<PathBuf> {
+    let mut found = Vec::new();
+    let mut stack = vec![dir.to_owned()];
+    while let Some(d) = stack.pop() {
+        for entry in std::fs::read_dir(&d).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if path.extension().is_some_and(|e| e == "urdf") {
+                found.push(path);
+            }
+        }
+    }
+    found.sort();
+    found
 }
