@@ -8,6 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use super::KinematicsError;
 use super::chain::Chain;
 use super::singularity::RowSet;
+use super::small_svd::{MAX_SMALL_COLS, MAX_SMALL_ROWS, small_svd};
 
 /// How to turn a task-space twist into joint rates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,20 +62,36 @@ pub fn joint_rates(
             (0.0, damping)
         }
     };
-    let svd = nalgebra::SVD::try_new(j.clone(), true, true, f64::EPSILON, 0).ok_or(KinematicsError::SvdFailed)?;
-    let u = svd.u.as_ref().ok_or(KinematicsError::SvdFailed)?;
-    let v_t = svd.v_t.as_ref().ok_or(KinematicsError::SvdFailed)?;
-    // q̇ = Σᵢ vᵢ · gain(σᵢ) · (uᵢᵀ ξ)
-    let mut qd = DVector::zeros(j.ncols());
-    for (i, &sigma) in svd.singular_values.iter().enumerate() {
-        let gain = if damping > 0.0 {
+    let gain = |sigma: f64| {
+        if damping > 0.0 {
             sigma / (sigma * sigma + damping * damping)
         } else if sigma > threshold {
             1.0 / sigma
         } else {
             0.0
-        };
-        let coefficient = gain * u.column(i).dot(twist);
+        }
+    };
+    // q̇ = Σᵢ vᵢ · gain(σᵢ) · (uᵢᵀ ξ). Jacobians of up to 6 rows and 8 joints take the stack SVD
+    // (nalgebra 0.35's returns wrong values for some rank-deficient matrices,
+    // dimforge/nalgebra#1172: exactly the singular poses this is driven through).
+    let mut qd = DVector::zeros(j.ncols());
+    if j.nrows() <= MAX_SMALL_ROWS && j.ncols() <= MAX_SMALL_COLS {
+        let columns: Vec<[f64; 6]> =
+            (0..j.ncols()).map(|c| std::array::from_fn(|r| if r < j.nrows() { j[(r, c)] } else { 0.0 })).collect();
+        let svd = small_svd(&columns, 0, j.nrows(), threshold)?;
+        for (i, &sigma) in svd.singular_values().iter().enumerate() {
+            let coefficient = gain(sigma) * svd.u_column(i).iter().zip(twist.iter()).map(|(a, b)| a * b).sum::<f64>();
+            for (out, v) in qd.iter_mut().zip(svd.v_column(i)) {
+                *out += coefficient * v;
+            }
+        }
+        return Ok(qd);
+    }
+    let svd = nalgebra::SVD::try_new(j.clone(), true, true, f64::EPSILON, 0).ok_or(KinematicsError::SvdFailed)?;
+    let u = svd.u.as_ref().ok_or(KinematicsError::SvdFailed)?;
+    let v_t = svd.v_t.as_ref().ok_or(KinematicsError::SvdFailed)?;
+    for (i, &sigma) in svd.singular_values.iter().enumerate() {
+        let coefficient = gain(sigma) * u.column(i).dot(twist);
         qd.axpy(coefficient, &v_t.row(i).transpose(), 1.0);
     }
     Ok(qd)
@@ -100,4 +117,38 @@ pub fn resolved_rate_step(
     let qd = joint_rates(&selected, desired, solver)?;
     let next = q.iter().zip(qd.iter()).map(|(q, qd)| q + qd * dt).collect();
     Ok((next, qd))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The angular block of a Unitree A1 leg (hip, then two parallel axes): rank 2. nalgebra
+    /// 0.35's SVD with vectors gives σ₁ = 1.5635 for it (the exact value is √2,
+    /// dimforge/nalgebra#1172); the rates must still reproduce a reachable twist exactly.
+    #[test]
+    fn rates_through_a_rank_deficient_block_reproduce_a_reachable_twist() {
+        let j = DMatrix::from_row_slice(
+            3,
+            3,
+            &[
+                1.0,
+                0.0,
+                1.3877787807814457e-17,
+                0.0,
+                0.816894641899631,
+                0.8168946418996309,
+                0.0,
+                0.5767869138908004,
+                0.5767869138908005,
+            ],
+        );
+        // A twist in the range: J times some rates.
+        let twist = &j * DVector::from_row_slice(&[0.3, -0.2, 0.7]);
+        let qd = joint_rates(&j, &twist, RateSolver::PseudoInverse { tolerance: 1e-9 }).unwrap();
+        let reached = (&j * &qd - &twist).abs().max();
+        assert!(reached < 1e-14, "J q̇ misses the twist by {reached} (nalgebra's SVD: by 0.074)");
+        // The minimum-norm rates: nothing along the null space (0, 1, −1)/√2.
+        assert!((qd[1] - qd[2]).abs() < 1e-14, "{qd}");
+    }
 }
