@@ -153,6 +153,8 @@ impl Columns {
 /// The result of one worker's share of a block.
 struct Share {
     text: String,
+    /// Poses written into `text`.
+    lines: usize,
     /// Bad lines, in order (with `keep_going` all of them, else at most the first).
     bad: Vec<BadLine>,
 }
@@ -190,9 +192,8 @@ where
         // Fill a block with numbered, non-blank lines.
         let mut ended = false;
         while block.len() < BLOCK_LINES {
-            let mut text = spare.pop().unwrap_or_default();
-            text.clear();
-            let mut bytes = std::mem::take(&mut text).into_bytes();
+            let mut bytes = spare.pop().unwrap_or_default().into_bytes();
+            bytes.clear();
             let read = input
                 .read_until(b'\n', &mut bytes)
                 .map_err(|source| CliError::ReadFile { path: options.path.into(), source })?;
@@ -240,7 +241,7 @@ where
         let shares = process_block(&block, cols, job, threads, options.keep_going);
         for share in shares {
             out.write_all(share.text.as_bytes())?;
-            written += share.text.bytes().filter(|&b| b == b'\n').count();
+            written += share.lines;
             for bad in share.bad {
                 if !options.keep_going {
                     out.flush()?;
@@ -277,7 +278,7 @@ where
 {
     let work = |lines: &[(usize, String)]| {
         let mut state = (job.state)();
-        let mut share = Share { text: String::with_capacity(lines.len() * 128), bad: Vec::new() };
+        let mut share = Share { text: String::with_capacity(lines.len() * 128), lines: 0, bad: Vec::new() };
         let mut q = Vec::new();
         for (number, text) in lines {
             let before = share.text.len();
@@ -285,11 +286,14 @@ where
                 (job.line)(&mut state, &q, &mut share.text)
                     .map_err(|e| BadLine { line: *number, reason: one_line(&e.to_string()) })
             });
-            if let Err(bad) = result {
-                share.text.truncate(before);
-                share.bad.push(bad);
-                if !keep_going {
-                    break;
+            match result {
+                Ok(()) => share.lines += 1,
+                Err(bad) => {
+                    share.text.truncate(before);
+                    share.bad.push(bad);
+                    if !keep_going {
+                        break;
+                    }
                 }
             }
         }
