@@ -114,8 +114,9 @@ impl Chain {
 }
 
 /// Spong's columns `[zᵢ₋₁ × (oₙ − oᵢ₋₁); zᵢ₋₁]` (revolute) or `[zᵢ₋₁; 0]` (prismatic) of the joint
-/// `axes`, summed by the chain rule into their degrees of freedom (as
-/// [`Chain::geometric_jacobian_into`], to the bit).
+/// `axes`, summed by the chain rule into their degrees of freedom: [`Chain::geometric_jacobian_into`]'s
+/// columns (to the bit for one-to-one chains; for mimic joints, whose frames that function
+/// composes as quaternions, to rounding).
 fn geometric_columns(chain: &Chain, axes: &[JointAxis], o_n: &Vector3<f64>) -> [[f64; 6]; MAX_SMALL_COLS] {
     let mut columns = [[0.0; 6]; MAX_SMALL_COLS];
     for (joint, axis) in chain.joints().iter().zip(axes) {
