@@ -163,16 +163,13 @@ impl PoeJoint {
     #[inline]
     pub fn exp(&self, theta: f64) -> (Matrix3<f64>, Vector3<f64>) {
         match self.kind {
-            JointKind::Revolute => self.exp_of(super::trig::sin_cos(theta)),
+            JointKind::Revolute => {
+                let (s, c) = super::trig::sin_cos(theta);
+                let k = 1.0 - c;
+                (Matrix3::identity() + self.hat * s + self.hat2 * k, -(self.a * s + self.b * k))
+            }
             JointKind::Prismatic => (Matrix3::identity(), self.axis * theta),
         }
-    }
-
-    /// The revolute exponential from `(sin θ, cos θ)`.
-    #[inline]
-    pub fn exp_of(&self, (s, c): (f64, f64)) -> (Matrix3<f64>, Vector3<f64>) {
-        let k = 1.0 - c;
-        (Matrix3::identity() + self.hat * s + self.hat2 * k, -(self.a * s + self.b * k))
     }
 }
 

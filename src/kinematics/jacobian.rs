@@ -122,9 +122,6 @@ impl GeometricReference {
     }
 }
 
-/// Joints whose sines and cosines are taken together, ahead of their products.
-const SIN_COS_STRETCH: usize = 8;
-
 fn check_columns(chain: &Chain, out: &Jacobian) -> Result<(), KinematicsError> {
     if out.ncols() != chain.dof_count() {
         return Err(KinematicsError::ShapeMismatch {
@@ -189,37 +186,20 @@ impl Chain {
             out.fill(0.0);
         }
         // g = e^{ξ̂₁θ₁} ⋯ e^{ξ̂ᵢ₋₁θᵢ₋₁} as (R, p); column i = Ad_g ξᵢ = [R v + p × R ω; R ω].
-        // The sines and cosines of a stretch of joints come first: they do not depend on g,
-        // so the processor computes them while the products of the previous joint run.
         let mut r = Matrix3::identity();
         let mut p = Vector3::zeros();
-        let joints = self.poe_joints();
-        for (stretch, chunk) in joints.chunks(SIN_COS_STRETCH).enumerate() {
-            let mut sin_cos = [(0.0, 1.0); SIN_COS_STRETCH];
-            for (sc, joint) in sin_cos.iter_mut().zip(chunk) {
-                if joint.kind == JointKind::Revolute {
-                    *sc = super::trig::sin_cos(joint.drive.value(q));
+        for (i, joint) in self.poe_joints().iter().enumerate() {
+            let column = match joint.kind {
+                JointKind::Revolute => {
+                    let w = r * joint.axis;
+                    twist_from_parts(&(r * joint.linear + p.cross(&w)), &w)
                 }
-            }
-            for (k, joint) in chunk.iter().enumerate() {
-                let i = stretch * SIN_COS_STRETCH + k;
-                let column = match joint.kind {
-                    JointKind::Revolute => {
-                        let w = r * joint.axis;
-                        twist_from_parts(&(r * joint.linear + p.cross(&w)), &w)
-                    }
-                    JointKind::Prismatic => twist_from_parts(&(r * joint.axis), &Vector3::zeros()),
-                };
-                store(out, self.is_one_to_one(), i, &joint.drive, &column);
-                match joint.kind {
-                    JointKind::Revolute => {
-                        let (re, pe) = joint.exp_of(sin_cos[k]);
-                        p += r * pe;
-                        r *= re;
-                    }
-                    JointKind::Prismatic => p += r * (joint.axis * joint.drive.value(q)),
-                }
-            }
+                JointKind::Prismatic => twist_from_parts(&(r * joint.axis), &Vector3::zeros()),
+            };
+            store(out, self.is_one_to_one(), i, &joint.drive, &column);
+            let (re, pe) = joint.exp(joint.drive.value(q));
+            p += r * pe;
+            r *= re;
         }
         Ok(transform_from_matrix(&r, &p) * self.home_base_from_tool())
     }
