@@ -18,7 +18,7 @@ use super::forward::JointAxis;
 use super::singularity::{
     AnalysisOptions, RowSet, SingularityAnalysis, canonical_sign_is_negative, detect_patterns, wrist_decoupling_with,
 };
-use super::small_svd::{MAX_SMALL_COLS, SmallSvd, small_svd, small_svd_pair};
+use super::small_svd::{MAX_SMALL_COLS, SmallSvd, small_svd, small_svd_beyond_rank, small_svd_pair};
 
 /// The most joints (not degrees of freedom: mimic joints count) the fast path holds.
 const MAX_FAST_JOINTS: usize = 2 * MAX_SMALL_COLS;
@@ -76,7 +76,13 @@ impl Chain {
 
         let (start, count) = options.rows.range();
         let tolerance = options.rank_tolerance;
-        let main = small_svd(columns, start, count, tolerance)?;
+        // All six rows: the main SVD's factors are read beyond the rank only (null space, lost
+        // directions); a 3-row block's `U` also gives its ellipsoid.
+        let main = if options.rows == RowSet::All {
+            small_svd_beyond_rank(columns, start, count, tolerance)?
+        } else {
+            small_svd(columns, start, count, tolerance)?
+        };
         let (linear, angular) = match options.rows {
             RowSet::All => small_svd_pair(columns, (0, 3), (3, 3), tolerance)?,
             RowSet::Linear => (main, small_svd(columns, 3, 3, tolerance)?),

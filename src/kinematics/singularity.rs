@@ -163,15 +163,24 @@ fn lines_within(a: &JointAxis, b: &JointAxis, limit: f64) -> bool {
 /// The least-squares common point of some lines, if every line passes within `tol` of it:
 /// the minimum-norm solution of `Σ (I − d dᵀ) x = Σ (I − d dᵀ) p`, eigenvalues at most `tol`
 /// counted as zero (parallel lines leave their direction free).
+///
+/// For two lines the eigenvectors are known in closed form (`pair_eigen`), which is most of the
+/// calls (every crossing pair of the four-axes test); three or more take [`symmetric_eigen3`].
 fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64>> {
-    let mut a = Matrix3::zeros();
     let mut b = Vector3::zeros();
     for line in lines {
-        let projector = Matrix3::identity() - line.direction * line.direction.transpose();
-        a += projector;
-        b += projector * line.point;
+        b += line.point - line.direction * line.direction.dot(&line.point);
     }
-    let (values, vectors) = symmetric_eigen3(&a)?;
+    let (values, vectors) = match lines {
+        [first, second] => pair_eigen(&first.direction, &second.direction)?,
+        _ => {
+            let mut a = Matrix3::zeros();
+            for line in lines {
+                a += Matrix3::identity() - line.direction * line.direction.transpose();
+            }
+            symmetric_eigen3(&a)?
+        }
+    };
     let mut x = Vector3::zeros();
     for i in 0..3 {
         if values[i] > tol {
@@ -180,6 +189,31 @@ fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64>> {
         }
     }
     lines.iter().all(|line| near_line(&x, line, tol)).then_some(x)
+}
+
+/// The eigen-decomposition of `2 I − d₁d₁ᵀ − d₂d₂ᵀ` (two lines' normal equations) for unit
+/// `d₁`, `d₂`: with `d₂` turned so that `c = d₁·d₂ ≥ 0` (a line has no orientation), the
+/// eigenvalue `1 − c = |d₁ − d₂|²/2` along `d₁ + d₂`, and `2` and `1 + c` on the plane normal
+/// to it (along `n = d₁ × d₂` and `n × (d₁ + d₂)`; any basis of that plane when `n` vanishes,
+/// where both values are 2). A non-finite direction gives `None`.
+fn pair_eigen(d1: &Vector3<f64>, d2: &Vector3<f64>) -> Option<(Vector3<f64>, Matrix3<f64>)> {
+    if !(d1.iter().chain(d2.iter()).all(|x| x.is_finite())) {
+        return None;
+    }
+    let d2 = if d1.dot(d2) < 0.0 { -d2 } else { *d2 };
+    let small = 0.5 * (d1 - d2).norm_squared();
+    let along = (d1 + d2).normalize();
+    let normal = d1.cross(&d2);
+    let length = normal.norm();
+    let normal = if length > 0.0 {
+        normal / length
+    } else {
+        // Any unit vector normal to `along`: cross it with the axis it is farthest from.
+        let k = along.iamin();
+        along.cross(&Vector3::ith(k, 1.0)).normalize()
+    };
+    let third = normal.cross(&along);
+    Some((Vector3::new(small, 2.0, 2.0 - small), Matrix3::from_columns(&[along, normal, third])))
 }
 
 /// Eigenvalues and eigenvectors (columns) of a symmetric 3 × 3 matrix by cyclic Jacobi
@@ -317,11 +351,19 @@ pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> 
     }
     let distinct: Vec<usize> = (0..n).filter(|&k| same_as[k] == k).collect();
     let mut sets: Vec<Vec<bool>> = Vec::new();
-    let through_point = |x: Vector3<f64>, sets: &mut Vec<Vec<bool>>, found: &mut BTreeSet<SingularityPattern>| {
+    // The sets of more than two lines already refined: the refinement depends on the set alone,
+    // so a set met again (three axes through a shoulder: one for each of their three pairs)
+    // would give the same point and the same result.
+    let mut refined: Vec<Vec<bool>> = Vec::new();
+    let mut through_point = |x: Vector3<f64>, sets: &mut Vec<Vec<bool>>, found: &mut BTreeSet<SingularityPattern>| {
         let near = |x: &Vector3<f64>| -> Vec<bool> { (0..n).map(|k| near_line(x, line(k), tol)).collect() };
         let mut through = near(&x);
         // Two lines only: their common point is `x` itself (the same computation), no refinement.
         if through.iter().filter(|t| **t).count() > 2 {
+            if refined.contains(&through) {
+                return;
+            }
+            refined.push(through.clone());
             let members: Vec<&JointAxis> = (0..n).filter(|&k| through[k]).map(line).collect();
             if let Some(refined) = common_point(&members, tol) {
                 through = near(&refined);
@@ -587,6 +629,35 @@ mod tests {
             assert!((values.sum() - m.trace()).abs() < 1e-15);
         }
         assert!(symmetric_eigen3(&Matrix3::from_element(f64::NAN)).is_none());
+    }
+
+    /// The closed form diagonalises two lines' normal matrix, as Jacobi does, for crossing,
+    /// nearly parallel, opposite and identical directions.
+    #[test]
+    fn pair_eigen_diagonalises_the_normal_matrix() {
+        let directions = [
+            (Vector3::new(1.0, 0.2, -0.3), Vector3::new(-0.4, 1.0, 0.5)),
+            (Vector3::new(0.0, 0.0, 1.0), Vector3::new(1e-7, 0.0, 1.0)),
+            (Vector3::new(0.3, -0.2, 0.9), Vector3::new(-0.3, 0.2, -0.9)),
+            (Vector3::new(0.3, -0.2, 0.9), Vector3::new(0.3, -0.2, 0.9)),
+            (Vector3::new(1.0, 0.0, 0.0), Vector3::new(0.0, 1.0, 0.0)),
+        ];
+        for (d1, d2) in directions {
+            let (d1, d2) = (d1.normalize(), d2.normalize());
+            let m = Matrix3::identity() * 2.0 - d1 * d1.transpose() - d2 * d2.transpose();
+            let (values, vectors) = pair_eigen(&d1, &d2).unwrap();
+            let rebuilt = vectors * Matrix3::from_diagonal(&values) * vectors.transpose();
+            assert!((rebuilt - m).abs().max() < 1e-15, "{d1} {d2}: {rebuilt} vs {m}");
+            assert!((vectors.transpose() * vectors - Matrix3::identity()).abs().max() < 1e-15);
+            let (jacobi, _) = symmetric_eigen3(&m).unwrap();
+            let (mut a, mut b) = (values.as_slice().to_vec(), jacobi.as_slice().to_vec());
+            a.sort_by(f64::total_cmp);
+            b.sort_by(f64::total_cmp);
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() < 1e-15, "{a:?} vs {b:?}");
+            }
+        }
+        assert!(pair_eigen(&Vector3::new(f64::NAN, 0.0, 1.0), &Vector3::z()).is_none());
     }
 
     #[test]

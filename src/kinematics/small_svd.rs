@@ -33,6 +33,9 @@ pub struct SmallSvd {
     u: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
     /// `v[c]` is column c of `V` (its first `cols` entries).
     v: [[f64; MAX_SMALL_COLS]; MAX_SMALL_COLS],
+    /// Whether the accumulated factor (`V` of a tall matrix, `U` of a wide one) was computed
+    /// (see [`small_svd_beyond_rank`]).
+    accumulated: bool,
 }
 
 impl SmallSvd {
@@ -41,14 +44,20 @@ impl SmallSvd {
         &self.sigma[..self.rows.min(self.cols)]
     }
 
-    /// Column `c` of `U` (m entries), `c < m`.
+    /// Column `c` of `U` (m entries), `c < m`. Zero where [`small_svd_beyond_rank`] left it out.
     pub fn u_column(&self, c: usize) -> &[f64] {
         &self.u[c][..self.rows]
     }
 
-    /// Column `c` of `V` (n entries), `c < n`.
+    /// Column `c` of `V` (n entries), `c < n`. Zero where [`small_svd_beyond_rank`] left it out.
     pub fn v_column(&self, c: usize) -> &[f64] {
         &self.v[c][..self.cols]
+    }
+
+    /// Whether both factors are complete: always for [`small_svd`]; for
+    /// [`small_svd_beyond_rank`], where the matrix has rank below min(m, n).
+    pub fn has_both_factors(&self) -> bool {
+        self.accumulated
     }
 }
 
@@ -63,8 +72,30 @@ pub fn small_svd(
 ) -> Result<SmallSvd, KinematicsError> {
     let mut work = Work::new();
     let group = work.load(columns, start, m, zero_tolerance)?;
-    work.rotate_until_orthogonal()?;
-    Ok(work.finish(&group, true))
+    work.rotate_until_orthogonal(true)?;
+    Ok(work.finish(&group, true, true))
+}
+
+/// [`small_svd`] for a caller that reads the factors' columns beyond the rank only (the null
+/// space, the lost directions), the rank counting the values above `zero_tolerance`. The
+/// rotations' factor (`V` of a tall matrix, `U` of a wide one) has such columns only when the
+/// matrix is rank-deficient, so it is accumulated only then (the rotations are done again with
+/// it: the same rotations, to the bit). At full rank it is left zero, which saves a third of
+/// the work of each rotation; the values and the other factor are [`small_svd`]'s either way.
+pub fn small_svd_beyond_rank(
+    columns: &[[f64; 6]],
+    start: usize,
+    m: usize,
+    zero_tolerance: f64,
+) -> Result<SmallSvd, KinematicsError> {
+    let mut work = Work::new();
+    let group = work.load(columns, start, m, zero_tolerance)?;
+    work.rotate_until_orthogonal(false)?;
+    let values = work.finish(&group, true, false);
+    if values.singular_values().iter().all(|&s| s > zero_tolerance) {
+        return Ok(values);
+    }
+    small_svd(columns, start, m, zero_tolerance)
 }
 
 /// Two SVDs of row ranges of the same columns with at most 3 rows each (the linear and
@@ -84,8 +115,8 @@ pub fn small_svd_pair(
     let mut work = Work::new();
     let a = work.load(columns, start_a, m_a, zero_tolerance)?;
     let b = work.load(columns, start_b, m_b, zero_tolerance)?;
-    work.rotate_until_orthogonal()?;
-    Ok((work.finish(&a, false), work.finish(&b, false)))
+    work.rotate_until_orthogonal(true)?;
+    Ok((work.finish(&a, false, true), work.finish(&b, false, true)))
 }
 
 /// One matrix's place in a [`Work`]: its columns are `t[offset..offset + k]`.
@@ -109,6 +140,8 @@ struct Work {
     t: [[f64; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
     /// `y[c][r]`: the rotations, block-diagonal over the groups.
     y: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+    /// `|t[c]|²`: exact at the start of each sweep, then updated by each rotation.
+    norms2: [f64; MAX_SMALL_ROWS],
     used: usize,
     longest: usize,
     /// Each group's round-robin rounds of disjoint pairs, merged round by round.
@@ -121,6 +154,7 @@ impl Work {
         Self {
             t: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
             y: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+            norms2: [0.0; MAX_SMALL_ROWS],
             used: 0,
             longest: 0,
             rounds: [[(0, 0); 3]; 5],
@@ -191,25 +225,31 @@ impl Work {
         Ok(Group { offset, rows: m, cols: n, tall, p, k, scale, zero_tolerance })
     }
 
-    /// One-sided Jacobi: sweeps of the scheduled rounds until no pair is rotated. A pair is
-    /// rotated while `(tᵢ·tⱼ)² > (p ε)² |tᵢ|² |tⱼ|²`; a column whose square underflows
-    /// (|t| < 1e-154, the largest entry being 1) counts as zero.
-    fn rotate_until_orthogonal(&mut self) -> Result<(), KinematicsError> {
+    /// One-sided Jacobi: sweeps of the scheduled rounds until no pair is rotated, accumulating
+    /// the rotations in `y` if `accumulate`. A pair is rotated while
+    /// `(tᵢ·tⱼ)² > (p ε)² |tᵢ|² |tⱼ|²`; a column whose square underflows (|t| < 1e-154, the
+    /// largest entry being 1) counts as zero.
+    ///
+    /// The squared norms are taken exactly at the start of each sweep and then updated by each
+    /// rotation, `|tᵢ'|² = |tᵢ|² − τ γ` and `|tⱼ'|² = |tⱼ|² + τ γ` (τ the tangent, γ = tᵢ·tⱼ;
+    /// Demmel–Veselić, as LAPACK's `dgesvj`), so a pair costs one dot product, not three. An
+    /// update that cancels (to under a hundredth of the old value, where it could have lost
+    /// more than two digits) is replaced by the exact norm.
+    fn rotate_until_orthogonal(&mut self, accumulate: bool) -> Result<(), KinematicsError> {
         let threshold = self.longest as f64 * f64::EPSILON;
         let threshold = threshold * threshold;
         for _ in 0..MAX_SWEEPS {
+            for c in 0..self.used {
+                self.norms2[c] = dot(&self.t[c], &self.t[c]);
+            }
             let mut rotated = false;
             for round in 0..5 {
                 let count = self.pairs_in_round[round];
                 // All rotations of a round first (the pairs are disjoint), then apply them.
-                let mut rotation = [(1.0, 0.0, false); 3];
+                let mut rotation = [(1.0, 0.0, 0.0, false); 3];
                 for (slot, &(i, j)) in self.rounds[round][..count].iter().enumerate() {
-                    let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
-                    for (a, b) in self.t[i].iter().zip(&self.t[j]) {
-                        alpha += a * a;
-                        beta += b * b;
-                        gamma += a * b;
-                    }
+                    let gamma = dot(&self.t[i], &self.t[j]);
+                    let (alpha, beta) = (self.norms2[i], self.norms2[j]);
                     if alpha == 0.0 || beta == 0.0 || gamma * gamma <= threshold * alpha * beta {
                         continue;
                     }
@@ -221,16 +261,25 @@ impl Work {
                         zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
                     };
                     let c = 1.0 / (1.0 + tangent * tangent).sqrt();
-                    rotation[slot] = (c, c * tangent, true);
+                    rotation[slot] = (c, c * tangent, tangent * gamma, true);
                 }
                 for (slot, &(i, j)) in self.rounds[round][..count].iter().enumerate() {
-                    let (c, s, active) = rotation[slot];
+                    let (c, s, shift, active) = rotation[slot];
                     if active {
                         rotated = true;
                         let (left, right) = self.t.split_at_mut(j);
                         rotate_pair(&mut left[i], &mut right[0], c, s);
-                        let (left, right) = self.y.split_at_mut(j);
-                        rotate_pair(&mut left[i], &mut right[0], c, s);
+                        if accumulate {
+                            let (left, right) = self.y.split_at_mut(j);
+                            rotate_pair(&mut left[i], &mut right[0], c, s);
+                        }
+                        for (column, updated) in [(i, self.norms2[i] - shift), (j, self.norms2[j] + shift)] {
+                            self.norms2[column] = if updated > 0.01 * self.norms2[column] {
+                                updated
+                            } else {
+                                dot(&self.t[column], &self.t[column])
+                            };
+                        }
                     }
                 }
             }
@@ -241,9 +290,9 @@ impl Work {
         Err(KinematicsError::SvdFailed)
     }
 
-    /// The group's values (sorted), its accumulated factor and the normalised one (unless
-    /// that would be `V` and `want_v` is false).
-    fn finish(&self, group: &Group, want_v: bool) -> SmallSvd {
+    /// The group's values (sorted), its accumulated factor (if `accumulated`: the rotations
+    /// were) and the normalised one (unless that would be `V` and `want_v` is false).
+    fn finish(&self, group: &Group, want_v: bool, accumulated: bool) -> SmallSvd {
         let (o, p, k) = (group.offset, group.p, group.k);
         let mut norms = [0.0; MAX_SMALL_ROWS];
         for (c, norm) in norms.iter_mut().enumerate().take(k) {
@@ -275,8 +324,9 @@ impl Work {
             sigma,
             u: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
             v: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS],
+            accumulated,
         };
-        for (i, &c) in order.iter().enumerate().take(k) {
+        for (i, &c) in order.iter().enumerate().take(if accumulated { k } else { 0 }) {
             let accumulated = &self.y[o + c][o..o + k];
             if group.tall {
                 out.v[i][..k].copy_from_slice(accumulated);
@@ -293,6 +343,11 @@ impl Work {
         }
         out
     }
+}
+
+#[inline]
+fn dot(a: &[f64; MAX_SMALL_COLS], b: &[f64; MAX_SMALL_COLS]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 #[inline]
@@ -448,6 +503,44 @@ mod tests {
             }
         }
         assert!(small_svd_pair(&pseudo_random(4, 1), (0, 6), (0, 3), 1e-9).is_err());
+    }
+
+    /// Values and the normalised factor are `small_svd`'s to the bit; the rotations' factor is
+    /// there exactly where the matrix is rank-deficient, and then it is `small_svd`'s too.
+    #[test]
+    fn factors_beyond_the_rank_are_small_svds() {
+        for n in 1..=MAX_SMALL_COLS {
+            for deficient in [false, true] {
+                let mut columns = pseudo_random(n, 90 + n as u64);
+                if deficient {
+                    columns[n - 1] = [0.0; 6];
+                }
+                for m in [6, 3] {
+                    let full = small_svd(&columns, 0, m, 1e-9).unwrap();
+                    let lazy = small_svd_beyond_rank(&columns, 0, m, 1e-9).unwrap();
+                    assert_eq!(lazy.singular_values(), full.singular_values());
+                    let rank = full.singular_values().iter().filter(|&&s| s > 1e-9).count();
+                    let both = rank < m.min(n);
+                    assert_eq!(lazy.has_both_factors(), both, "n {n} m {m}");
+                    assert!(full.has_both_factors());
+                    let tall = m >= n;
+                    for c in 0..m {
+                        if both || tall {
+                            assert_eq!(lazy.u_column(c), full.u_column(c));
+                        } else {
+                            assert!(lazy.u_column(c).iter().all(|x| *x == 0.0));
+                        }
+                    }
+                    for c in 0..n {
+                        if both || !tall {
+                            assert_eq!(lazy.v_column(c), full.v_column(c));
+                        } else {
+                            assert!(lazy.v_column(c).iter().all(|x| *x == 0.0));
+                        }
+                    }
+                }
+            }
+        }
     }
 
     #[test]

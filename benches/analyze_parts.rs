@@ -1,0 +1,45 @@
+//! The pieces of `Chain::analyze` timed one by one, to see where its time goes: the main SVD
+//! with both factors (`svd_full`) and with the rotations' factor only where the matrix is
+//! rank-deficient (`svd_lazy`, what `analyze` takes), the two 3-row ellipsoid blocks together
+//! (`svd_pair`), and the pattern tests on the joint axes (`patterns`).
+//!
+//! `cargo bench --bench analyze_parts -- --output-format bencher`
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use jaclab::kinematics::small_svd::{small_svd, small_svd_beyond_rank, small_svd_pair};
+use jaclab::kinematics::{Chain, Jacobian, singularity::detect_patterns};
+use jaclab::robots::builtin;
+use std::hint::black_box;
+const UR5_Q: [f64; 6] = [0.3, -1.1, 1.4, -0.6, 1.2, 0.4];
+const PANDA_Q: [f64; 7] = [0.2, -0.4, 0.1, -2.0, 0.3, 1.7, 0.6];
+fn chain(name: &str) -> Chain {
+    match builtin::find(name).map(|r| r.chain(&[])) {
+        Some(Ok(chain)) => chain,
+        _ => panic!("built-in robot {name} must load"),
+    }
+}
+
+fn analyze_parts(c: &mut Criterion) {
+    for (name, q) in [("ur5", &UR5_Q[..]), ("panda", &PANDA_Q[..])] {
+        let robot = chain(name);
+        let mut j = Jacobian::zeros(q.len());
+        let (Ok(_), Ok(axes)) = (robot.geometric_jacobian_into(q, &mut j), robot.joint_axes(q)) else {
+            panic!("{name}: the Jacobian and the axes at the bench pose");
+        };
+        let cols: Vec<[f64; 6]> = (0..q.len()).map(|c| std::array::from_fn(|r| j[(r, c)])).collect();
+        c.bench_function(&format!("analyze_parts/svd_full/{name}"), |b| {
+            b.iter(|| small_svd(black_box(&cols), 0, 6, 1e-9).map(|s| s.singular_values()[0]))
+        });
+        c.bench_function(&format!("analyze_parts/svd_lazy/{name}"), |b| {
+            b.iter(|| small_svd_beyond_rank(black_box(&cols), 0, 6, 1e-9).map(|s| s.singular_values()[0]))
+        });
+        c.bench_function(&format!("analyze_parts/svd_pair/{name}"), |b| {
+            b.iter(|| small_svd_pair(black_box(&cols), (0, 3), (3, 3), 1e-9).map(|s| s.0.singular_values()[0]))
+        });
+        c.bench_function(&format!("analyze_parts/patterns/{name}"), |b| {
+            b.iter(|| detect_patterns(black_box(&axes), 1e-9).len())
+        });
+    }
+}
+criterion_group!(benches, analyze_parts);
+criterion_main!(benches);
