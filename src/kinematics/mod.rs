@@ -24,6 +24,7 @@ pub mod jacobian;
 pub mod jacobian_derivative;
 pub mod jacobian_matrix;
 pub mod joint_map;
+pub mod patterns;
 pub mod resolved_rate;
 pub mod sampling;
 pub mod se3;
