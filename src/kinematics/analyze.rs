@@ -1,13 +1,14 @@
-//! [`Chain::analyze`]: the whole singularity analysis of [`super::singularity`] without
-//! allocating, for chains of up to [`MAX_SMALL_COLS`] joints (every arm of the built-ins and of
+//! [`Chain::analyze`]: the whole singularity analysis of [`super::singularity`] with its
+//! matrices on the stack, for chains of up to [`MAX_SMALL_COLS`] joints (every arm of the built-ins and of
 //! ROS descriptions; a longer chain takes [`Chain::analyze_reference`]).
 //!
 //! One pass of the local transforms gives the joint axes and the geometric Jacobian together
 //! (the pattern tests read the axes it computed), the Jacobian stays in stack arrays, and one
 //! SVD of the analysed rows ([`super::small_svd`]) gives the singular values with both full
 //! factors. The ellipsoids take one small SVD per 3-row block (none more when the analysed rows
-//! are that block). [`Chain::analyze_into`] also reuses the vectors of a previous result, so a
-//! batch of poses allocates nothing after the first.
+//! are that block). [`Chain::analyze_into`] also reuses the vectors of a previous result, so
+//! after the first pose of a batch the only allocations are the pattern tests' few small
+//! vectors (of joint indices, [`super::patterns`]).
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -45,7 +46,8 @@ impl Chain {
     }
 
     /// [`Chain::analyze`] into `out`, reusing its vectors: after the first call on a chain of
-    /// up to [`MAX_SMALL_COLS`] joints, no allocation unless a pattern is found. On an error
+    /// up to [`MAX_SMALL_COLS`] joints, the only allocations are the pattern tests' small
+    /// vectors of joint indices (and a found pattern's). On an error
     /// `out` is left as it was.
     pub fn analyze_into(
         &self,

@@ -264,7 +264,7 @@ impl SingularityAnalysis {
 impl Chain {
     /// The singularity analysis the straightforward way: nalgebra's dynamic SVD (twice when the
     /// matrix is not square, for both full factors), once more per ellipsoid block, and the axes
-    /// from a second pass. [`Chain::analyze`] computes the same to rounding without allocating;
+    /// from a second pass. [`Chain::analyze`] computes the same to rounding with its matrices on the stack;
     /// this is the reference the tests compare it with, and what it uses past
     /// [`super::small_svd::MAX_SMALL_COLS`] joints.
     pub fn analyze_reference(
