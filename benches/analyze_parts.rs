@@ -5,19 +5,13 @@
 //!
 //! `cargo bench --bench analyze_parts -- --output-format bencher`
 
+mod common;
+
+use common::{PANDA_Q, UR5_Q, chain};
 use criterion::{Criterion, criterion_group, criterion_main};
 use jaclab::kinematics::small_svd::{small_svd, small_svd_beyond_rank, small_svd_pair};
-use jaclab::kinematics::{Chain, Jacobian, singularity::detect_patterns};
-use jaclab::robots::builtin;
+use jaclab::kinematics::{Jacobian, singularity::detect_patterns};
 use std::hint::black_box;
-const UR5_Q: [f64; 6] = [0.3, -1.1, 1.4, -0.6, 1.2, 0.4];
-const PANDA_Q: [f64; 7] = [0.2, -0.4, 0.1, -2.0, 0.3, 1.7, 0.6];
-fn chain(name: &str) -> Chain {
-    match builtin::find(name).map(|r| r.chain(&[])) {
-        Some(Ok(chain)) => chain,
-        _ => panic!("built-in robot {name} must load"),
-    }
-}
 
 fn analyze_parts(c: &mut Criterion) {
     for (name, q) in [("ur5", &UR5_Q[..]), ("panda", &PANDA_Q[..])] {

@@ -2,24 +2,16 @@
 //!
 //! `cargo bench --bench kinematics -- --output-format bencher`
 
+mod common;
+
 use std::hint::black_box;
 
+use common::{PANDA_Q, UR5_Q, chain};
 use criterion::{Criterion, criterion_group, criterion_main};
 use jaclab::kinematics::dexterity::Measure;
 use jaclab::kinematics::joint_map::{MapJob, MapSpec};
 use jaclab::kinematics::workspace::CloudSpec;
 use jaclab::kinematics::{AnalysisOptions, Chain, Jacobian, SingularityAnalysis};
-use jaclab::robots::builtin;
-
-const UR5_Q: [f64; 6] = [0.3, -1.1, 1.4, -0.6, 1.2, 0.4];
-const PANDA_Q: [f64; 7] = [0.2, -0.4, 0.1, -2.0, 0.3, 1.7, 0.6];
-
-fn chain(name: &str) -> Chain {
-    match builtin::find(name).map(|r| r.chain(&[])) {
-        Some(Ok(chain)) => chain,
-        _ => panic!("built-in robot {name} must load"),
-    }
-}
 
 fn jacobians(c: &mut Criterion) {
     let ur5 = chain("ur5");
