@@ -70,10 +70,7 @@ pub fn small_svd(
     m: usize,
     zero_tolerance: f64,
 ) -> Result<SmallSvd, KinematicsError> {
-    let mut work = Work::new();
-    let group = work.load(columns, start, m, zero_tolerance)?;
-    work.rotate_until_orthogonal(true)?;
-    Ok(work.finish(&group, true, true))
+    decompose(columns, start, m, zero_tolerance, true)
 }
 
 /// [`small_svd`] for a caller that reads the factors' columns beyond the rank only (the null
@@ -88,14 +85,25 @@ pub fn small_svd_beyond_rank(
     m: usize,
     zero_tolerance: f64,
 ) -> Result<SmallSvd, KinematicsError> {
-    let mut work = Work::new();
-    let group = work.load(columns, start, m, zero_tolerance)?;
-    work.rotate_until_orthogonal(false)?;
-    let values = work.finish(&group, true, false);
+    let values = decompose(columns, start, m, zero_tolerance, false)?;
     if values.singular_values().iter().all(|&s| s > zero_tolerance) {
         return Ok(values);
     }
     small_svd(columns, start, m, zero_tolerance)
+}
+
+/// One matrix's SVD, the rotations' factor accumulated if `accumulate`.
+fn decompose(
+    columns: &[[f64; 6]],
+    start: usize,
+    m: usize,
+    zero_tolerance: f64,
+    accumulate: bool,
+) -> Result<SmallSvd, KinematicsError> {
+    let mut work = Work::new(accumulate);
+    let group = work.load(columns, start, m, zero_tolerance)?;
+    work.rotate_until_orthogonal()?;
+    Ok(work.finish(&group, true))
 }
 
 /// Two SVDs of row ranges of the same columns with at most 3 rows each (the linear and
@@ -112,11 +120,11 @@ pub fn small_svd_pair(
     if m_a > 3 || m_b > 3 {
         return Err(KinematicsError::ShapeMismatch { what: "paired SVD rows", expected: 3, got: m_a.max(m_b) });
     }
-    let mut work = Work::new();
+    let mut work = Work::new(true);
     let a = work.load(columns, start_a, m_a, zero_tolerance)?;
     let b = work.load(columns, start_b, m_b, zero_tolerance)?;
-    work.rotate_until_orthogonal(true)?;
-    Ok((work.finish(&a, false, true), work.finish(&b, false, true)))
+    work.rotate_until_orthogonal()?;
+    Ok((work.finish(&a, false), work.finish(&b, false)))
 }
 
 /// One matrix's place in a [`Work`]: its columns are `t[offset..offset + k]`.
@@ -138,8 +146,10 @@ struct Group {
 struct Work {
     /// `t[c][r]`, zero beyond each column's length.
     t: [[f64; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
-    /// `y[c][r]`: the rotations, block-diagonal over the groups.
+    /// `y[c][r]`: the rotations, block-diagonal over the groups (identity unless `accumulate`).
     y: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+    /// Whether the rotations are applied to `y` too.
+    accumulate: bool,
     /// `|t[c]|²`: exact at the start of each sweep, then updated by each rotation.
     norms2: [f64; MAX_SMALL_ROWS],
     used: usize,
@@ -150,8 +160,9 @@ struct Work {
 }
 
 impl Work {
-    fn new() -> Self {
+    fn new(accumulate: bool) -> Self {
         Self {
+            accumulate,
             t: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
             y: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
             norms2: [0.0; MAX_SMALL_ROWS],
@@ -226,7 +237,7 @@ impl Work {
     }
 
     /// One-sided Jacobi: sweeps of the scheduled rounds until no pair is rotated, accumulating
-    /// the rotations in `y` if `accumulate`. A pair is rotated while
+    /// the rotations in `y` if `self.accumulate`. A pair is rotated while
     /// `(tᵢ·tⱼ)² > (p ε)² |tᵢ|² |tⱼ|²`; a column whose square underflows (|t| < 1e-154, the
     /// largest entry being 1) counts as zero.
     ///
@@ -235,7 +246,7 @@ impl Work {
     /// Demmel–Veselić, as LAPACK's `dgesvj`), so a pair costs one dot product, not three. An
     /// update that cancels (to under a hundredth of the old value, where it could have lost
     /// more than two digits) is replaced by the exact norm.
-    fn rotate_until_orthogonal(&mut self, accumulate: bool) -> Result<(), KinematicsError> {
+    fn rotate_until_orthogonal(&mut self) -> Result<(), KinematicsError> {
         let threshold = self.longest as f64 * f64::EPSILON;
         let threshold = threshold * threshold;
         for _ in 0..MAX_SWEEPS {
@@ -269,7 +280,7 @@ impl Work {
                         rotated = true;
                         let (left, right) = self.t.split_at_mut(j);
                         rotate_pair(&mut left[i], &mut right[0], c, s);
-                        if accumulate {
+                        if self.accumulate {
                             let (left, right) = self.y.split_at_mut(j);
                             rotate_pair(&mut left[i], &mut right[0], c, s);
                         }
@@ -290,9 +301,10 @@ impl Work {
         Err(KinematicsError::SvdFailed)
     }
 
-    /// The group's values (sorted), its accumulated factor (if `accumulated`: the rotations
-    /// were) and the normalised one (unless that would be `V` and `want_v` is false).
-    fn finish(&self, group: &Group, want_v: bool, accumulated: bool) -> SmallSvd {
+    /// The group's values (sorted), its accumulated factor (if the rotations were) and the
+    /// normalised one (unless that would be `V` and `want_v` is false).
+    fn finish(&self, group: &Group, want_v: bool) -> SmallSvd {
+        let accumulated = self.accumulate;
         let (o, p, k) = (group.offset, group.p, group.k);
         let mut norms = [0.0; MAX_SMALL_ROWS];
         for (c, norm) in norms.iter_mut().enumerate().take(k) {
