@@ -4,10 +4,9 @@
 // descriptions of tests/fetch-descriptions.sh (target/robot-descriptions).
 import { chromium } from "playwright-core";
 import { execFileSync } from "node:child_process";
-import { existsSync, mkdtempSync, readFileSync, rmSync } from "node:fs";
-import { tmpdir } from "node:os";
+import { existsSync, readFileSync } from "node:fs";
 import path from "node:path";
-import { backends, check, common, finish, firstSlider, root, serveDist } from "./harness.mjs";
+import { backends, check, finish, firstSlider, root, serveDist, withFreshProfile } from "./harness.mjs";
 
 const cli = process.env.JACLAB_BIN ?? path.join(root, "target", "debug", "jaclab");
 const { base, stop } = await serveDist();
@@ -26,14 +25,8 @@ const expected = JSON.parse(execFileSync(cli, ["jacobian", "--robot", "puma560",
   "--kind", "geometric", "--format", "json"]).toString());
 
 async function run(mode, args, backend) {
-  const profile = mkdtempSync(path.join(tmpdir(), "jaclab-chromium-"));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args],
-    viewport: { width: 1400, height: 900 },
-  });
   const errors = [];
-  try {
-    const page = context.pages()[0] ?? await context.newPage();
+  await withFreshProfile(chromium, args, { width: 1400, height: 900 }, async (context, page) => {
     page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
     page.on("pageerror", (e) => errors.push(String(e)));
     const start = Date.now();
@@ -214,21 +207,13 @@ async function run(mode, args, backend) {
     // (Chromium logs the 404 itself as a console error; that one was asked for.)
     errors.splice(seen, errors.length - seen, ...errors.slice(seen).filter((e) => !e.includes("404")));
     check(errors.length === 0, `${mode}: no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
-  } finally {
-    await context.close();
-    rmSync(profile, { recursive: true, force: true });
-  }
+  });
 }
 
 // On a slow link (the network throttled to 2 MB/s, as a student's first visit on a weak
 // connection) the page says how much of the bundle has come, then starts.
 async function throttled() {
-  const profile = mkdtempSync(path.join(tmpdir(), "jaclab-chromium-"));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: "/usr/bin/chromium", headless: true, args: common, viewport: { width: 1000, height: 700 },
-  });
-  try {
-    const page = context.pages()[0] ?? await context.newPage();
+  await withFreshProfile(chromium, [], { width: 1000, height: 700 }, async (context, page) => {
     const cdp = await context.newCDPSession(page);
     await cdp.send("Network.enable");
     await cdp.send("Network.emulateNetworkConditions",
@@ -248,10 +233,7 @@ async function throttled() {
     const partial = shown.filter((t) => /of [\d.]+ MB \((\d+) %\)/.test(t) && !t.includes("(100 %)"));
     check(status === "ready" && partial.length >= 2,
       `throttled to 2 MB/s: the loading line showed the download's progress (${partial.length} steps: ${shown.slice(0, 3).join(" | ")} … ${shown.slice(-2).join(" | ")})`);
-  } finally {
-    await context.close();
-    rmSync(profile, { recursive: true, force: true });
-  }
+  });
 }
 
 await finish(async () => {

@@ -1,6 +1,9 @@
 // What the browser tests share: the Chromium flags of this project (WebGPU on SwiftShader, or
-// the WebGL2 fallback without them), a static server for web/dist, and the ok/FAIL tally.
+// the WebGL2 fallback without them), a static server for web/dist, a Chromium with a fresh
+// profile, and the ok/FAIL tally.
 import { spawn } from "node:child_process";
+import { mkdtempSync, rmSync } from "node:fs";
+import { tmpdir } from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -38,6 +41,22 @@ export async function serveDist() {
     await new Promise((r) => setTimeout(r, 100));
   }
   return { base, stop: () => server.kill() };
+}
+
+/** Runs `body(context, page)` in a Chromium with a fresh profile (nothing cached: a first
+ * visit), the project's flags and the backend's `args`; then closes it and removes the profile.
+ * Returns what `body` returns. */
+export async function withFreshProfile(chromium, args, viewport, body) {
+  const profile = mkdtempSync(path.join(tmpdir(), "jaclab-chromium-"));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args], viewport,
+  });
+  try {
+    return await body(context, context.pages()[0] ?? await context.newPage());
+  } finally {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+  }
 }
 
 /** Runs `body`, counts an exception as a failure, prints the tally and exits with it. */

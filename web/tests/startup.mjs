@@ -5,10 +5,7 @@
 //
 //   node web/tests/startup.mjs [N=5]        (serves web/dist; build it with bash web/build.sh)
 import { chromium } from "playwright-core";
-import { mkdtempSync, rmSync } from "node:fs";
-import { tmpdir } from "node:os";
-import path from "node:path";
-import { backends, common, serveDist } from "./harness.mjs";
+import { backends, serveDist, withFreshProfile } from "./harness.mjs";
 
 const loads = Number(process.argv[2] ?? 5);
 const { base, stop } = await serveDist();
@@ -22,13 +19,7 @@ try {
     const cold = [];
     const warm = [];
     for (let i = 0; i < loads; i += 1) {
-      const profile = mkdtempSync(path.join(tmpdir(), "jaclab-startup-"));
-      const context = await chromium.launchPersistentContext(profile, {
-        executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args],
-        viewport: { width: 1400, height: 900 },
-      });
-      try {
-        const page = context.pages()[0] ?? await context.newPage();
+      await withFreshProfile(chromium, args, { width: 1400, height: 900 }, async (context, page) => {
         await page.goto(base);
         await ready(page);
         cold.push(await marks(page));
@@ -39,10 +30,7 @@ try {
         await again.goto(base);
         await ready(again);
         warm.push(await marks(again));
-      } finally {
-        await context.close();
-        rmSync(profile, { recursive: true, force: true });
-      }
+      });
     }
     for (const [kind, runs] of [["cold", cold], ["warm", warm]]) {
       console.log(`${name} ${kind}: wasm started / GPU ready / ready (ms): ${runs.map(phases).join("  ")}; ` +
