@@ -1,7 +1,8 @@
 //! The pieces of `Chain::analyze` timed one by one, to see where its time goes: the main SVD
 //! with both factors (`svd_full`) and with the rotations' factor only where the matrix is
-//! rank-deficient (`svd_lazy`, what `analyze` takes), the two 3-row ellipsoid blocks together
-//! (`svd_pair`), and the pattern tests on the joint axes (`patterns`).
+//! rank-deficient (`svd_lazy`, what `analyze` takes), the linear and angular velocity
+//! ellipsoids (`ellipsoids`: the two 3-row blocks' Gram matrices in closed form), and the
+//! pattern tests on the joint axes (`patterns`).
 //!
 //! `cargo bench --bench analyze_parts -- --output-format bencher`
 
@@ -9,7 +10,8 @@ mod common;
 
 use common::{PANDA_Q, UR5_Q, chain};
 use criterion::{Criterion, criterion_group, criterion_main};
-use jaclab::kinematics::small_svd::{small_svd, small_svd_beyond_rank, small_svd_pair};
+use jaclab::kinematics::ellipsoid::block_ellipsoid;
+use jaclab::kinematics::small_svd::{small_svd, small_svd_beyond_rank};
 use jaclab::kinematics::{Jacobian, singularity::detect_patterns};
 use std::hint::black_box;
 
@@ -27,8 +29,13 @@ fn analyze_parts(c: &mut Criterion) {
         c.bench_function(&format!("analyze_parts/svd_lazy/{name}"), |b| {
             b.iter(|| small_svd_beyond_rank(black_box(&cols), 0, 6, 1e-9).map(|s| s.singular_values()[0]))
         });
-        c.bench_function(&format!("analyze_parts/svd_pair/{name}"), |b| {
-            b.iter(|| small_svd_pair(black_box(&cols), (0, 3), (3, 3), 1e-9).map(|s| s.0.singular_values()[0]))
+        let centre = nalgebra::Vector3::zeros();
+        c.bench_function(&format!("analyze_parts/ellipsoids/{name}"), |b| {
+            b.iter(|| {
+                let linear = block_ellipsoid(black_box(&cols), 0, &centre, 1e-9).map(|e| e.semi_axes[0]);
+                let angular = block_ellipsoid(black_box(&cols), 3, &centre, 1e-9).map(|e| e.semi_axes[0]);
+                (linear, angular)
+            })
         });
         c.bench_function(&format!("analyze_parts/patterns/{name}"), |b| {
             b.iter(|| detect_patterns(black_box(&axes), 1e-9).len())

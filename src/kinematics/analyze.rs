@@ -5,21 +5,21 @@
 //! One pass of the local transforms gives the joint axes and the geometric Jacobian together
 //! (the pattern tests read the axes it computed), the Jacobian stays in stack arrays, and one
 //! SVD of the analysed rows ([`super::small_svd`]) gives the singular values with both full
-//! factors. The ellipsoids take one small SVD per 3-row block (none more when the analysed rows
-//! are that block). [`Chain::analyze_into`] also reuses the vectors of a previous result, so
+//! factors. The velocity ellipsoids come from each 3-row block's Gram matrix in closed form
+//! ([`super::ellipsoid::block_ellipsoid`]). [`Chain::analyze_into`] also reuses the vectors of a previous result, so
 //! after the first pose of a batch the only allocations are the pattern tests' few small
 //! vectors (of joint indices, [`super::patterns`]).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 use super::KinematicsError;
 use super::chain::{Chain, JointKind};
-use super::ellipsoid::{Ellipsoid, Ellipsoids};
+use super::ellipsoid::{Ellipsoid, Ellipsoids, block_ellipsoid};
 use super::forward::JointAxis;
 use super::singularity::{
     AnalysisOptions, RowSet, SingularityAnalysis, canonical_sign_is_negative, detect_patterns, wrist_decoupling_with,
 };
-use super::small_svd::{MAX_SMALL_COLS, SmallSvd, small_svd, small_svd_beyond_rank, small_svd_pair};
+use super::small_svd::{MAX_SMALL_COLS, small_svd, small_svd_beyond_rank};
 
 /// The most joints (not degrees of freedom: mimic joints count) the fast path holds.
 const MAX_FAST_JOINTS: usize = 2 * MAX_SMALL_COLS;
@@ -85,11 +85,6 @@ impl Chain {
         } else {
             small_svd(columns, start, count, tolerance)?
         };
-        let (linear, angular) = match options.rows {
-            RowSet::All => small_svd_pair(columns, (0, 3), (3, 3), tolerance)?,
-            RowSet::Linear => (main, small_svd(columns, 3, 3, tolerance)?),
-            RowSet::Angular => (small_svd(columns, 0, 3, tolerance)?, main),
-        };
 
         let values = main.singular_values();
         let rank = values.iter().filter(|&&s| s > tolerance).count();
@@ -108,10 +103,10 @@ impl Chain {
         out.patterns = detect_patterns(axes, options.geometry_tolerance);
         out.wrist = wrist_decoupling_with(self, axes, options.geometry_tolerance, || determinant6(columns));
         let centre = base_from_tool.translation.vector;
-        let linear_velocity = velocity_ellipsoid(&linear, &centre);
+        let linear_velocity = block_ellipsoid(columns, 0, &centre, tolerance)?;
         out.ellipsoids = Ellipsoids {
             linear_velocity,
-            angular_velocity: velocity_ellipsoid(&angular, &centre),
+            angular_velocity: block_ellipsoid(columns, 3, &centre, tolerance)?,
             force: Ellipsoid {
                 semi_axes: linear_velocity.semi_axes.map(|s| 1.0 / s.max(tolerance)),
                 ..linear_velocity
@@ -162,21 +157,6 @@ fn set_vectors<'a>(target: &mut Vec<Vec<f64>>, vectors: impl Iterator<Item = &'a
         count += 1;
     }
     target.truncate(count);
-}
-
-/// The velocity ellipsoid of a 3-row block from its SVD: axes the columns of `U` (made
-/// right-handed), semi-axes the singular values padded with zeros.
-fn velocity_ellipsoid(svd: &SmallSvd, centre: &Vector3<f64>) -> Ellipsoid {
-    let mut axes = Matrix3::from_fn(|r, c| svd.u_column(c)[r]);
-    if axes.determinant() < 0.0 {
-        let flipped = -axes.column(2);
-        axes.set_column(2, &flipped);
-    }
-    let mut semi_axes = Vector3::zeros();
-    for (i, s) in svd.singular_values().iter().take(3).enumerate() {
-        semi_axes[i] = *s;
-    }
-    Ellipsoid { centre: *centre, axes, semi_axes }
 }
 
 /// `det J` of a square 6 × 6 Jacobian by LU with partial pivoting (nalgebra's algorithm).

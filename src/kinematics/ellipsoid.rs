@@ -15,7 +15,9 @@
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use super::KinematicsError;
+use super::small_svd::{SmallSvd, small_svd};
 use super::svd::full_svd;
+use super::symmetric3::closed_form_eigen3;
 
 /// An ellipsoid `{centre + axes · diag(semi_axes) · u : |u| ≤ 1}` in base coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,6 +100,69 @@ pub fn ellipsoids(j: &DMatrix<f64>, centre: &Vector3<f64>, tolerance: f64) -> Re
     })
 }
 
+/// The velocity ellipsoid of the rows `start..start + 3` (a block `B`, 3 × n) of the matrix
+/// whose columns are `columns` (a Jacobian's, `[v; ω]`), centred at `centre`: its axes are
+/// the left singular vectors of `B`, the eigenvectors of the Gram matrix `B Bᵀ` (3 × 3, in
+/// closed form: [`closed_form_eigen3`]), and its semi-axes the singular values, each taken as
+/// `|Bᵀ u|` for its axis `u`. That length is accurate to `ε |B|` even for a small semi-axis,
+/// where `√λ` of the Gram matrix's eigenvalue would carry an error of `ε |B|² / σ`: an error
+/// `δ` in the direction of `u` changes `|Bᵀ u|` only at second order. One-sided Jacobi on the
+/// block ([`small_svd`]) gives the same ellipsoid to rounding at about four times the cost; it
+/// is kept for a block whose entries' squares could overflow or underflow. [`super::Chain::analyze`] takes its
+/// ellipsoids from here; [`ellipsoids`] is the reference (nalgebra's SVD).
+pub fn block_ellipsoid(
+    columns: &[[f64; 6]],
+    start: usize,
+    centre: &Vector3<f64>,
+    tolerance: f64,
+) -> Result<Ellipsoid, KinematicsError> {
+    let row_block = |column: &[f64; 6]| Vector3::new(column[start], column[start + 1], column[start + 2]);
+    let mut gram = Matrix3::zeros();
+    let mut largest = 0.0f64;
+    for column in columns {
+        let b = row_block(column);
+        gram += b * b.transpose();
+        largest = largest.max(b.amax());
+    }
+    // Entries whose squares could underflow or overflow (or are not finite) take Jacobi, which
+    // scales them first.
+    let representable = largest == 0.0 || (1e-140..=1e140).contains(&largest);
+    let Some((_, vectors)) = closed_form_eigen3(&gram).filter(|_| representable) else {
+        return Ok(from_small_svd(&small_svd(columns, start, 3, tolerance)?, centre));
+    };
+    let mut squares = [0.0; 3];
+    for column in columns {
+        let b = row_block(column);
+        for (i, square) in squares.iter_mut().enumerate() {
+            let x = b.dot(&vectors.column(i));
+            *square += x * x;
+        }
+    }
+    let mut order = [0, 1, 2];
+    order.sort_by(|&i, &j| squares[j].total_cmp(&squares[i]).then(i.cmp(&j)));
+    let mut axes = Matrix3::from_fn(|r, c| vectors[(r, order[c])]);
+    if axes.determinant() < 0.0 {
+        let flipped = -axes.column(2);
+        axes.set_column(2, &flipped);
+    }
+    Ok(Ellipsoid { centre: *centre, axes, semi_axes: Vector3::from_fn(|i, _| squares[order[i]].sqrt()) })
+}
+
+/// The velocity ellipsoid of a 3-row block from its SVD: axes the columns of `U` (made
+/// right-handed), semi-axes the singular values padded with zeros.
+fn from_small_svd(svd: &SmallSvd, centre: &Vector3<f64>) -> Ellipsoid {
+    let mut axes = Matrix3::from_fn(|r, c| svd.u_column(c)[r]);
+    if axes.determinant() < 0.0 {
+        let flipped = -axes.column(2);
+        axes.set_column(2, &flipped);
+    }
+    let mut semi_axes = Vector3::zeros();
+    for (i, s) in svd.singular_values().iter().take(3).enumerate() {
+        semi_axes[i] = *s;
+    }
+    Ellipsoid { centre: *centre, axes, semi_axes }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -127,5 +192,68 @@ mod tests {
         assert!((f.semi_axes[0] - 1.0 / 5f64.sqrt()).abs() < 1e-14);
         assert_eq!(f.semi_axes[2], 1.0 / 1e-9);
         assert!(v.axes.iter().all(|x| x.is_finite()));
+    }
+
+    /// The fast ellipsoid of a block of Jacobian columns satisfies `A diag(s²) Aᵀ = B Bᵀ`, and
+    /// is the reference's (nalgebra's SVD) wherever that satisfies it too (nalgebra 0.35's
+    /// SVD returns wrong values for some rank-deficient blocks, dimforge/nalgebra#1172: the
+    /// rank-one case here is one), for random, rank-deficient, two-column, tiny, huge,
+    /// underflowing and overflowing blocks.
+    #[test]
+    fn block_ellipsoid_equals_the_reference() {
+        let mut state = 17u64;
+        let mut unit = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let mut cases: Vec<Vec<[f64; 6]>> = Vec::new();
+        for n in 1..=8 {
+            cases.push((0..n).map(|_| std::array::from_fn(|_| unit())).collect());
+        }
+        // Rank 1 in the linear rows (parallel columns), a zero angular block, and scales.
+        let column: [f64; 6] = std::array::from_fn(|_| unit());
+        cases.push(
+            (0..4).map(|k| std::array::from_fn(|r| if r < 3 { column[r] * (k as f64 - 1.5) } else { 0.0 })).collect(),
+        );
+        for scale in [1e-170, 1e-150, 1e150, 1e200] {
+            cases.push(cases[5].iter().map(|c| c.map(|x| x * scale)).collect());
+        }
+        let centre = Vector3::new(0.1, 0.2, 0.3);
+        let mut compared = 0;
+        for columns in &cases {
+            for start in [0, 3] {
+                let fast = block_ellipsoid(columns, start, &centre, 1e-9).unwrap();
+                let block = DMatrix::from_fn(3, columns.len(), |r, c| columns[c][start + r]);
+                let scale = block.abs().max().max(f64::MIN_POSITIVE);
+                // Both sides scaled to largest entry 1, so that B Bᵀ cannot overflow here.
+                let residual = |e: &Ellipsoid| {
+                    let s = e.semi_axes / scale;
+                    let shape = e.axes * Matrix3::from_diagonal(&s.component_mul(&s)) * e.axes.transpose();
+                    let b = &block / scale;
+                    (DMatrix::from_iterator(3, 3, shape.iter().copied()) - &b * b.transpose()).abs().max()
+                };
+                assert_eq!(fast.centre, centre);
+                assert!((fast.axes.determinant() - 1.0).abs() < 1e-14);
+                assert!(
+                    residual(&fast) < 1e-14,
+                    "{} columns: A diag(s²) Aᵀ misses B Bᵀ by {}",
+                    columns.len(),
+                    residual(&fast)
+                );
+                let reference = velocity_ellipsoid(&block, &centre).unwrap();
+                if residual(&reference) > 1e-14 {
+                    continue;
+                }
+                compared += 1;
+                for i in 0..3 {
+                    let (a, b) = (fast.semi_axes[i], reference.semi_axes[i]);
+                    assert!((a - b).abs() <= 1e-14 * scale, "semi-axis {i}: {a} vs {b} ({} columns)", columns.len());
+                }
+                let shape = |e: &Ellipsoid| e.axes * Matrix3::from_diagonal(&e.semi_axes) * e.axes.transpose();
+                let diff = (shape(&fast) - shape(&reference)).abs().max();
+                assert!(diff <= 1e-13 * scale, "shapes differ by {diff} ({} columns)", columns.len());
+            }
+        }
+        assert!(compared >= 20, "only {compared} of {} blocks compared", 2 * cases.len());
     }
 }

@@ -33,6 +33,7 @@ pub mod singularity;
 pub mod small_svd;
 pub mod snap;
 pub mod svd;
+pub mod symmetric3;
 pub mod trig;
 pub mod velocity;
 pub mod workspace;

@@ -11,6 +11,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::chain::JointKind;
 use super::forward::JointAxis;
+use super::symmetric3::jacobi_eigen3;
 
 /// The note's singularity patterns (plus four parallel axes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -83,7 +84,12 @@ fn lines_within(a: &JointAxis, b: &JointAxis, limit: f64) -> bool {
 /// counted as zero (parallel lines leave their direction free).
 ///
 /// For two lines the eigenvectors are known in closed form (`pair_eigen`), which is most of the
-/// calls (every crossing pair of the four-axes test); three or more take [`symmetric_eigen3`].
+/// calls (every crossing pair of the four-axes test). For three or more, a point within `tol`
+/// of every line needs every pair of them within `2 tol` of each other, which most sets fail
+/// at once (a wrist that is not spherical). Otherwise, where `det A` shows every eigenvalue
+/// above the tolerance, the minimum-norm solution is `A⁻¹ b` itself, taken by the adjugate.
+/// The rest (lines so close to parallel that a direction is free) take
+/// [`jacobi_eigen3`].
 pub(super) fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64>> {
     let mut b = Vector3::zeros();
     for line in lines {
@@ -92,11 +98,19 @@ pub(super) fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64
     let (values, vectors) = match lines {
         [first, second] => pair_eigen(&first.direction, &second.direction)?,
         _ => {
+            for (i, first) in lines.iter().enumerate() {
+                if lines[i + 1..].iter().any(|second| !lines_within(first, second, 2.0 * tol)) {
+                    return None;
+                }
+            }
             let mut a = Matrix3::zeros();
             for line in lines {
                 a += Matrix3::identity() - line.direction * line.direction.transpose();
             }
-            symmetric_eigen3(&a)?
+            if let Some(x) = solve_well_determined(&a, &b, lines.len(), tol) {
+                return lines.iter().all(|line| near_line(&x, line, tol)).then_some(x);
+            }
+            jacobi_eigen3(&a)?
         }
     };
     let mut x = Vector3::zeros();
@@ -107,6 +121,26 @@ pub(super) fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64
         }
     }
     lines.iter().all(|line| near_line(&x, line, tol)).then_some(x)
+}
+
+/// `A⁻¹ b` for the normal matrix `A = Σ (I − d dᵀ)` of `count` lines of unit directions, where
+/// its determinant proves every eigenvalue above `tol`: the eigenvalues lie in `[0, count]`
+/// and sum to `2 count` (the trace), so the two larger multiply to at most `count²` and the
+/// smallest is at least `det A / count²`. `None` where that bound does not clear twice `tol`.
+fn solve_well_determined(a: &Matrix3<f64>, b: &Vector3<f64>, count: usize, tol: f64) -> Option<Vector3<f64>> {
+    let cofactor = |r: usize, c: usize| {
+        let (r0, r1) = ((r + 1) % 3, (r + 2) % 3);
+        let (c0, c1) = ((c + 1) % 3, (c + 2) % 3);
+        a[(r0, c0)] * a[(r1, c1)] - a[(r0, c1)] * a[(r1, c0)]
+    };
+    let cofactors = Matrix3::from_fn(cofactor);
+    let det = a[(0, 0)] * cofactors[(0, 0)] + a[(0, 1)] * cofactors[(0, 1)] + a[(0, 2)] * cofactors[(0, 2)];
+    let count2 = (count * count) as f64;
+    if !(det.is_finite() && det > 2.0 * tol * count2) {
+        return None;
+    }
+    // A is symmetric, so its adjugate is the cofactor matrix (transposed or not).
+    Some(cofactors.transpose() * b / det)
 }
 
 /// The eigen-decomposition of `2 I − d₁d₁ᵀ − d₂d₂ᵀ` (two lines' normal equations) for unit
@@ -132,54 +166,6 @@ fn pair_eigen(d1: &Vector3<f64>, d2: &Vector3<f64>) -> Option<(Vector3<f64>, Mat
     };
     let third = normal.cross(&along);
     Some((Vector3::new(small, 2.0, 2.0 - small), Matrix3::from_columns(&[along, normal, third])))
-}
-
-/// Eigenvalues and eigenvectors (columns) of a symmetric 3 × 3 matrix by cyclic Jacobi
-/// rotations; `None` for a non-finite matrix. (nalgebra's 3 × 3 SVD, used here before, costs
-/// about five times as much.)
-fn symmetric_eigen3(m: &Matrix3<f64>) -> Option<(Vector3<f64>, Matrix3<f64>)> {
-    if !m.iter().all(|x| x.is_finite()) {
-        return None;
-    }
-    let mut a = *m;
-    let mut v = Matrix3::identity();
-    for _ in 0..32 {
-        let mut rotated = false;
-        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
-            let apq = a[(p, q)];
-            if apq.abs() <= f64::EPSILON * 0.5 * (a[(p, p)].abs() + a[(q, q)].abs()) || apq == 0.0 {
-                continue;
-            }
-            rotated = true;
-            let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
-            let t = if theta.abs() > 1e150 {
-                0.5 / theta
-            } else {
-                theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
-            };
-            let c = 1.0 / (t * t + 1.0).sqrt();
-            let s = t * c;
-            a[(p, p)] -= t * apq;
-            a[(q, q)] += t * apq;
-            a[(p, q)] = 0.0;
-            a[(q, p)] = 0.0;
-            let r = 3 - p - q;
-            let (arp, arq) = (a[(r, p)], a[(r, q)]);
-            a[(r, p)] = c * arp - s * arq;
-            a[(p, r)] = a[(r, p)];
-            a[(r, q)] = s * arp + c * arq;
-            a[(q, r)] = a[(r, q)];
-            for k in 0..3 {
-                let (vkp, vkq) = (v[(k, p)], v[(k, q)]);
-                v[(k, p)] = c * vkp - s * vkq;
-                v[(k, q)] = s * vkp + c * vkq;
-            }
-        }
-        if !rotated {
-            return Some((Vector3::new(a[(0, 0)], a[(1, 1)], a[(2, 2)]), v));
-        }
-    }
-    None
 }
 
 /// Detects the seed note's patterns among the revolute axes (prismatic axes take no part).
@@ -321,22 +307,6 @@ pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> 
 mod tests {
     use super::*;
 
-    #[test]
-    fn symmetric_eigen3_diagonalises() {
-        for m in [
-            Matrix3::new(2.0, 0.3, -0.1, 0.3, 1.0, 0.4, -0.1, 0.4, 0.5),
-            Matrix3::new(1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0), // eigenvalues 2, 0, 0
-            Matrix3::identity() * 3.0,
-        ] {
-            let (values, vectors) = symmetric_eigen3(&m).unwrap();
-            let rebuilt = vectors * Matrix3::from_diagonal(&values) * vectors.transpose();
-            assert!((rebuilt - m).abs().max() < 1e-15, "{m}");
-            assert!((vectors.transpose() * vectors - Matrix3::identity()).abs().max() < 1e-15);
-            assert!((values.sum() - m.trace()).abs() < 1e-15);
-        }
-        assert!(symmetric_eigen3(&Matrix3::from_element(f64::NAN)).is_none());
-    }
-
     /// The closed form diagonalises two lines' normal matrix, as Jacobi does, for crossing,
     /// nearly parallel, opposite and identical directions.
     #[test]
@@ -355,7 +325,7 @@ mod tests {
             let rebuilt = vectors * Matrix3::from_diagonal(&values) * vectors.transpose();
             assert!((rebuilt - m).abs().max() < 1e-15, "{d1} {d2}: {rebuilt} vs {m}");
             assert!((vectors.transpose() * vectors - Matrix3::identity()).abs().max() < 1e-15);
-            let (jacobi, _) = symmetric_eigen3(&m).unwrap();
+            let (jacobi, _) = jacobi_eigen3(&m).unwrap();
             let (mut a, mut b) = (values.as_slice().to_vec(), jacobi.as_slice().to_vec());
             a.sort_by(f64::total_cmp);
             b.sort_by(f64::total_cmp);

@@ -64,6 +64,7 @@ impl SmallSvd {
 /// The SVD of the `m` rows `start..start + m` of the matrix whose columns are `columns`
 /// (each a 6-vector, so `n = columns.len()`). Singular values at or below `zero_tolerance`
 /// (absolute) get the vectors of the normalised side from the orthogonal completion.
+#[inline(always)]
 pub fn small_svd(
     columns: &[[f64; 6]],
     start: usize,
@@ -79,6 +80,7 @@ pub fn small_svd(
 /// matrix is rank-deficient, so it is accumulated only then (the rotations are done again with
 /// it: the same rotations, to the bit). At full rank it is left zero, which saves a third of
 /// the work of each rotation; the values and the other factor are [`small_svd`]'s either way.
+#[inline(always)]
 pub fn small_svd_beyond_rank(
     columns: &[[f64; 6]],
     start: usize,
@@ -93,6 +95,7 @@ pub fn small_svd_beyond_rank(
 }
 
 /// One matrix's SVD, the rotations' factor accumulated if `accumulate`.
+#[inline(always)]
 fn decompose(
     columns: &[[f64; 6]],
     start: usize,
@@ -100,88 +103,86 @@ fn decompose(
     zero_tolerance: f64,
     accumulate: bool,
 ) -> Result<SmallSvd, KinematicsError> {
-    let mut work = Work::new(accumulate);
-    let group = work.load(columns, start, m, zero_tolerance)?;
+    let mut work = Work::load(columns, start, m, zero_tolerance, accumulate)?;
     work.rotate_until_orthogonal()?;
-    Ok(work.finish(&group, true))
+    Ok(work.finish())
 }
 
-/// Two SVDs of row ranges of the same columns with at most 3 rows each (the linear and
-/// angular blocks of a Jacobian, whose ellipsoids need `U` and the values), rotated in the same
-/// sweeps: the two decompositions' rotations are independent, so the processor overlaps them.
-/// Each result's values and `U` are [`small_svd`]'s (the same rotations in the same order, to
-/// the bit); `V` is left out (zero) where it would be the normalised side.
-pub fn small_svd_pair(
-    columns: &[[f64; 6]],
-    (start_a, m_a): (usize, usize),
-    (start_b, m_b): (usize, usize),
-    zero_tolerance: f64,
-) -> Result<(SmallSvd, SmallSvd), KinematicsError> {
-    if m_a > 3 || m_b > 3 {
-        return Err(KinematicsError::ShapeMismatch { what: "paired SVD rows", expected: 3, got: m_a.max(m_b) });
+/// The round-robin schedule (the circle method) of the pairs of `k` columns: `k − 1` rounds
+/// (`k` when `k` is odd) of disjoint pairs, so each pair once per sweep.
+#[derive(Clone, Copy)]
+struct Schedule {
+    rounds: [[(usize, usize); 3]; 5],
+    pairs_in_round: [usize; 5],
+}
+
+/// [`Schedule`]s for `k = 0..=6`, computed at compile time.
+const SCHEDULES: [Schedule; MAX_SMALL_ROWS + 1] = {
+    let mut schedules = [Schedule { rounds: [[(0, 0); 3]; 5], pairs_in_round: [0; 5] }; MAX_SMALL_ROWS + 1];
+    let mut k = 2;
+    while k <= MAX_SMALL_ROWS {
+        let players = k + k % 2;
+        let mut ring = [0, 1, 2, 3, 4, 5];
+        let mut round = 0;
+        while round + 1 < players {
+            let mut i = 0;
+            while i < players / 2 {
+                let (a, b) = (ring[i], ring[players - 1 - i]);
+                if a < k && b < k {
+                    let slot = schedules[k].pairs_in_round[round];
+                    schedules[k].rounds[round][slot] = if a < b { (a, b) } else { (b, a) };
+                    schedules[k].pairs_in_round[round] += 1;
+                }
+                i += 1;
+            }
+            // Rotate ring[1..players] right by one.
+            let last = ring[players - 1];
+            let mut j = players - 1;
+            while j > 1 {
+                ring[j] = ring[j - 1];
+                j -= 1;
+            }
+            ring[1] = last;
+            round += 1;
+        }
+        k += 1;
     }
-    let mut work = Work::new(true);
-    let a = work.load(columns, start_a, m_a, zero_tolerance)?;
-    let b = work.load(columns, start_b, m_b, zero_tolerance)?;
-    work.rotate_until_orthogonal()?;
-    Ok((work.finish(&a, false), work.finish(&b, false)))
-}
+    schedules
+};
 
-/// One matrix's place in a [`Work`]: its columns are `t[offset..offset + k]`.
-struct Group {
-    offset: usize,
-    rows: usize,
-    cols: usize,
-    tall: bool,
-    /// Length of the columns of `T`.
-    p: usize,
-    /// Number of columns of `T`, min(m, n).
-    k: usize,
-    scale: f64,
-    zero_tolerance: f64,
-}
-
-/// The columns being rotated (of one matrix `T`, or of two side by side), the accumulated
-/// rotations, and the sweep schedule.
+/// The matrix `T` being rotated, the accumulated rotations, and the shape to finish with.
 struct Work {
     /// `t[c][r]`, zero beyond each column's length.
     t: [[f64; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
-    /// `y[c][r]`: the rotations, block-diagonal over the groups (identity unless `accumulate`).
+    /// `y[c][r]`: the rotations (the identity unless `accumulate`).
     y: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
     /// Whether the rotations are applied to `y` too.
     accumulate: bool,
     /// `|t[c]|²`: exact at the start of each sweep, then updated by each rotation.
     norms2: [f64; MAX_SMALL_ROWS],
-    used: usize,
-    longest: usize,
-    /// Each group's round-robin rounds of disjoint pairs, merged round by round.
-    rounds: [[(usize, usize); 3]; 5],
-    pairs_in_round: [usize; 5],
+    rows: usize,
+    cols: usize,
+    /// Whether `T` is `A` (m ≥ n) rather than `Aᵀ`.
+    tall: bool,
+    /// Length of the columns of `T`.
+    p: usize,
+    /// Number of columns of `T`, min(m, n).
+    k: usize,
+    /// The largest |entry| of `A`, divided out of `T`.
+    scale: f64,
+    zero_tolerance: f64,
 }
 
 impl Work {
-    fn new(accumulate: bool) -> Self {
-        Self {
-            accumulate,
-            t: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
-            y: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
-            norms2: [0.0; MAX_SMALL_ROWS],
-            used: 0,
-            longest: 0,
-            rounds: [[(0, 0); 3]; 5],
-            pairs_in_round: [0; 5],
-        }
-    }
-
-    /// Copies `T` (the rows, or their transpose when the matrix is wide) into the next free
-    /// columns, scaled to largest |entry| 1 so no square overflows, and schedules its pairs.
+    /// `T` (the rows, or their transpose when the matrix is wide), scaled to largest |entry| 1
+    /// so no square overflows.
     fn load(
-        &mut self,
         columns: &[[f64; 6]],
         start: usize,
         m: usize,
         zero_tolerance: f64,
-    ) -> Result<Group, KinematicsError> {
+        accumulate: bool,
+    ) -> Result<Work, KinematicsError> {
         let n = columns.len();
         if m == 0 || start + m > MAX_SMALL_ROWS {
             return Err(KinematicsError::ShapeMismatch {
@@ -198,45 +199,34 @@ impl Work {
         }
         let tall = m >= n;
         let (p, k) = if tall { (m, n) } else { (n, m) };
-        let offset = self.used;
-        if offset + k > MAX_SMALL_ROWS {
-            return Err(KinematicsError::ShapeMismatch {
-                what: "small SVD columns",
-                expected: MAX_SMALL_ROWS,
-                got: offset + k,
-            });
-        }
         let scale = columns.iter().flat_map(|c| c[start..start + m].iter()).fold(0.0f64, |s, x| s.max(x.abs()));
         let inverse = if scale > 0.0 { 1.0 / scale } else { 1.0 };
+        let mut work = Work {
+            t: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
+            y: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+            accumulate,
+            norms2: [0.0; MAX_SMALL_ROWS],
+            rows: m,
+            cols: n,
+            tall,
+            p,
+            k,
+            scale,
+            zero_tolerance,
+        };
         for (c, column) in columns.iter().enumerate() {
             for (r, x) in column[start..start + m].iter().enumerate() {
                 let (tc, tr) = if tall { (c, r) } else { (r, c) };
-                self.t[offset + tc][tr] = x * inverse;
+                work.t[tc][tr] = x * inverse;
             }
         }
         for c in 0..k {
-            self.y[offset + c][offset + c] = 1.0;
+            work.y[c][c] = 1.0;
         }
-        // Round robin (the circle method): k − 1 or k rounds of disjoint pairs.
-        let players = k + k % 2;
-        let mut ring: [usize; MAX_SMALL_ROWS] = [0, 1, 2, 3, 4, 5];
-        for round in 0..players.saturating_sub(1) {
-            for i in 0..players / 2 {
-                let (a, b) = (ring[i], ring[players - 1 - i]);
-                if a < k && b < k {
-                    let slot = self.pairs_in_round[round];
-                    self.rounds[round][slot] = (offset + a.min(b), offset + a.max(b));
-                    self.pairs_in_round[round] += 1;
-                }
-            }
-            ring[1..players].rotate_right(1);
-        }
-        self.used += k;
-        self.longest = self.longest.max(p);
-        Ok(Group { offset, rows: m, cols: n, tall, p, k, scale, zero_tolerance })
+        Ok(work)
     }
 
-    /// One-sided Jacobi: sweeps of the scheduled rounds until no pair is rotated, accumulating
+    /// One-sided Jacobi: sweeps of the [`Schedule`]'s rounds until no pair is rotated, accumulating
     /// the rotations in `y` if `self.accumulate`. A pair is rotated while
     /// `(tᵢ·tⱼ)² > (p ε)² |tᵢ|² |tⱼ|²`; a column whose square underflows (|t| < 1e-154, the
     /// largest entry being 1) counts as zero.
@@ -247,18 +237,19 @@ impl Work {
     /// update that cancels (to under a hundredth of the old value, where it could have lost
     /// more than two digits) is replaced by the exact norm.
     fn rotate_until_orthogonal(&mut self) -> Result<(), KinematicsError> {
-        let threshold = self.longest as f64 * f64::EPSILON;
+        let threshold = self.p as f64 * f64::EPSILON;
         let threshold = threshold * threshold;
+        let schedule = &SCHEDULES[self.k];
         for _ in 0..MAX_SWEEPS {
-            for c in 0..self.used {
+            for c in 0..self.k {
                 self.norms2[c] = dot(&self.t[c], &self.t[c]);
             }
             let mut rotated = false;
             for round in 0..5 {
-                let count = self.pairs_in_round[round];
+                let count = schedule.pairs_in_round[round];
                 // All rotations of a round first (the pairs are disjoint), then apply them.
                 let mut rotation = [(1.0, 0.0, 0.0, false); 3];
-                for (slot, &(i, j)) in self.rounds[round][..count].iter().enumerate() {
+                for (slot, &(i, j)) in schedule.rounds[round][..count].iter().enumerate() {
                     let gamma = dot(&self.t[i], &self.t[j]);
                     let (alpha, beta) = (self.norms2[i], self.norms2[j]);
                     if alpha == 0.0 || beta == 0.0 || gamma * gamma <= threshold * alpha * beta {
@@ -274,7 +265,7 @@ impl Work {
                     let c = 1.0 / (1.0 + tangent * tangent).sqrt();
                     rotation[slot] = (c, c * tangent, tangent * gamma, true);
                 }
-                for (slot, &(i, j)) in self.rounds[round][..count].iter().enumerate() {
+                for (slot, &(i, j)) in schedule.rounds[round][..count].iter().enumerate() {
                     let (c, s, shift, active) = rotation[slot];
                     if active {
                         rotated = true;
@@ -301,57 +292,54 @@ impl Work {
         Err(KinematicsError::SvdFailed)
     }
 
-    /// The group's values (sorted), its accumulated factor (if the rotations were) and the
-    /// normalised one (unless that would be `V` and `want_v` is false).
-    fn finish(&self, group: &Group, want_v: bool) -> SmallSvd {
+    /// The values (sorted), the accumulated factor (if the rotations were) and the normalised
+    /// one.
+    #[inline(always)]
+    fn finish(&self) -> SmallSvd {
         let accumulated = self.accumulate;
-        let (o, p, k) = (group.offset, group.p, group.k);
+        let (p, k) = (self.p, self.k);
         let mut norms = [0.0; MAX_SMALL_ROWS];
         for (c, norm) in norms.iter_mut().enumerate().take(k) {
-            *norm = self.t[o + c].iter().map(|x| x * x).sum::<f64>().sqrt();
+            *norm = self.t[c].iter().map(|x| x * x).sum::<f64>().sqrt();
         }
         let mut order = [0, 1, 2, 3, 4, 5];
         order[..k].sort_by(|&a, &b| norms[b].total_cmp(&norms[a]).then(a.cmp(&b)));
         let mut sigma = [0.0; MAX_SMALL_ROWS];
         for (s, &c) in sigma.iter_mut().zip(&order).take(k) {
-            *s = norms[c] * group.scale;
+            *s = norms[c] * self.scale;
         }
         // The normalised side: p × p, zᵢ for σᵢ above the tolerance, then the completion.
         let mut z = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
         let mut kept = 0;
-        let z_wanted = group.tall || want_v;
-        while z_wanted && kept < k && sigma[kept] > group.zero_tolerance && norms[order[kept]] > 0.0 {
+        while kept < k && sigma[kept] > self.zero_tolerance && norms[order[kept]] > 0.0 {
             let inverse = 1.0 / norms[order[kept]];
-            for (out, x) in z[kept].iter_mut().zip(&self.t[o + order[kept]]).take(p) {
+            for (out, x) in z[kept].iter_mut().zip(&self.t[order[kept]]).take(p) {
                 *out = x * inverse;
             }
             kept += 1;
         }
-        if z_wanted {
-            complete_basis(&mut z, kept, p);
-        }
+        complete_basis(&mut z, kept, p);
         let mut out = SmallSvd {
-            rows: group.rows,
-            cols: group.cols,
+            rows: self.rows,
+            cols: self.cols,
             sigma,
             u: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
             v: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS],
             accumulated,
         };
-        for (i, &c) in order.iter().enumerate().take(if accumulated { k } else { 0 }) {
-            let accumulated = &self.y[o + c][o..o + k];
-            if group.tall {
-                out.v[i][..k].copy_from_slice(accumulated);
-            } else {
-                out.u[i][..k].copy_from_slice(accumulated);
+        // Fixed-length copies (the compiler turns a copy of a variable length into a call).
+        if accumulated {
+            for (i, &c) in order.iter().enumerate().take(k) {
+                let target: &mut [f64] = if self.tall { &mut out.v[i] } else { &mut out.u[i] };
+                target[..MAX_SMALL_ROWS].copy_from_slice(&self.y[c]);
             }
         }
-        for (i, column) in z.iter().enumerate().take(if z_wanted { p } else { 0 }) {
-            if group.tall {
-                out.u[i][..p].copy_from_slice(&column[..p]);
-            } else {
-                out.v[i][..p].copy_from_slice(&column[..p]);
+        if self.tall {
+            for (target, column) in out.u.iter_mut().zip(&z) {
+                target.copy_from_slice(&column[..MAX_SMALL_ROWS]);
             }
+        } else {
+            out.v = z;
         }
         out
     }
@@ -499,22 +487,6 @@ mod tests {
         let svd = small_svd(&zero, 0, 6, 1e-9).unwrap();
         assert_eq!(svd.singular_values(), &[0.0; 4]);
         check(&zero, 0, 6);
-    }
-
-    #[test]
-    fn paired_decompositions_equal_single_ones() {
-        for n in 1..=MAX_SMALL_COLS {
-            let columns = pseudo_random(n, 40 + n as u64);
-            let (a, b) = small_svd_pair(&columns, (0, 3), (3, 3), 1e-9).unwrap();
-            for (paired, start) in [(a, 0), (b, 3)] {
-                let single = small_svd(&columns, start, 3, 1e-9).unwrap();
-                assert_eq!(paired.singular_values(), single.singular_values());
-                for c in 0..3 {
-                    assert_eq!(paired.u_column(c), single.u_column(c));
-                }
-            }
-        }
-        assert!(small_svd_pair(&pseudo_random(4, 1), (0, 6), (0, 3), 1e-9).is_err());
     }
 
     /// Values and the normalised factor are `small_svd`'s to the bit; the rotations' factor is
