@@ -255,14 +255,19 @@ impl Work {
                     if alpha == 0.0 || beta == 0.0 || gamma * gamma <= threshold * alpha * beta {
                         continue;
                     }
-                    // tan of the angle that zeroes tᵢ·tⱼ, the smaller root (Rutishauser).
-                    let zeta = (beta - alpha) / (2.0 * gamma);
-                    let tangent = if zeta.abs() > 1e150 {
-                        0.5 / zeta
+                    let d = beta - alpha;
+                    let (c, tangent) = if d.abs() > SMALL_ANGLE * gamma.abs() && d.abs() > 1e-100 {
+                        small_rotation(d, gamma)
                     } else {
-                        zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
+                        // tan of the angle that zeroes tᵢ·tⱼ, the smaller root (Rutishauser).
+                        let zeta = d / (2.0 * gamma);
+                        let tangent = if zeta.abs() > 1e150 {
+                            0.5 / zeta
+                        } else {
+                            zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
+                        };
+                        (1.0 / (1.0 + tangent * tangent).sqrt(), tangent)
                     };
-                    let c = 1.0 / (1.0 + tangent * tangent).sqrt();
                     rotation[slot] = (c, c * tangent, tangent * gamma, true);
                 }
                 for (slot, &(i, j)) in schedule.rounds[round][..count].iter().enumerate() {
@@ -343,6 +348,22 @@ impl Work {
         }
         out
     }
+}
+
+/// Where `|β − α| > SMALL_ANGLE |γ|` (so `|ζ| > 10⁴` and the angle is below 5·10⁻⁵, most
+/// rotations of the last sweeps), [`small_rotation`] gives the rotation without square roots.
+const SMALL_ANGLE: f64 = 2e4;
+
+/// The cosine and tangent of Rutishauser's rotation for `d = β − α` and `γ` with
+/// `|ζ| = |d / 2γ| > 10⁴`, by their series, without square roots and with one division:
+/// `τ = 1 / (ζ + sign(ζ) √(1 + ζ²)) = 2ζ / (4ζ² + 1) · (1 + O(ζ⁻⁴)) = d γ / (d² + γ²)`, and
+/// `c = 1 / √(1 + τ²) = 1 − τ²/2 + O(τ⁴)`. With `|τ| < 5·10⁻⁵` the terms left out are below
+/// 10⁻¹⁷ relative: both are the exact formulas' to rounding. (Series with more terms from
+/// `|ζ| > 100` on were measured too: no faster.)
+#[inline]
+fn small_rotation(d: f64, gamma: f64) -> (f64, f64) {
+    let tangent = d * gamma / (d * d + gamma * gamma);
+    (1.0 - 0.5 * tangent * tangent, tangent)
 }
 
 #[inline]
@@ -523,6 +544,23 @@ mod tests {
                         }
                     }
                 }
+            }
+        }
+    }
+
+    /// The square-root-free rotation of small angles is the exact formulas' to rounding, across
+    /// the range where it is taken.
+    #[test]
+    fn small_rotations_are_the_exact_ones() {
+        for gamma in [1.0f64, -0.3, 1e-7, -2e-40] {
+            for ratio in [2.0001e4f64, 3e4, 1e6, 1e9, -2.5e4, -1e12] {
+                let d = ratio * gamma.abs();
+                let zeta = d / (2.0 * gamma);
+                let tangent = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let c = 1.0 / (1.0 + tangent * tangent).sqrt();
+                let (fast_c, fast_tangent) = small_rotation(d, gamma);
+                assert!((fast_tangent - tangent).abs() <= 2.0 * f64::EPSILON * tangent.abs(), "{d} {gamma}");
+                assert!((fast_c - c).abs() <= f64::EPSILON, "{d} {gamma}");
             }
         }
     }
