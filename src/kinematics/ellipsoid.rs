@@ -46,21 +46,26 @@ pub struct Ellipsoids {
 /// block, padded with zeros when n < 3.
 fn block_svd(block: &DMatrix<f64>) -> Result<(Matrix3<f64>, Vector3<f64>), KinematicsError> {
     let svd = full_svd(block)?;
-    let mut axes = Matrix3::zeros();
-    for c in 0..3 {
-        for r in 0..3 {
-            axes[(r, c)] = svd.u[(r, c)];
-        }
+    Ok(axes_and_lengths(Matrix3::from_fn(|r, c| svd.u[(r, c)]), svd.singular_values.as_slice()))
+}
+
+/// Left singular vectors `u` (columns) made right-handed, and singular values padded with
+/// zeros to three.
+fn axes_and_lengths(u: Matrix3<f64>, values: &[f64]) -> (Matrix3<f64>, Vector3<f64>) {
+    let mut sigma = Vector3::zeros();
+    for (i, s) in values.iter().take(3).enumerate() {
+        sigma[i] = *s;
     }
+    (right_handed(u), sigma)
+}
+
+/// `axes` with its third column negated where that makes it a rotation (det +1).
+fn right_handed(mut axes: Matrix3<f64>) -> Matrix3<f64> {
     if axes.determinant() < 0.0 {
         let flipped = -axes.column(2);
         axes.set_column(2, &flipped);
     }
-    let mut sigma = Vector3::zeros();
-    for (i, s) in svd.singular_values.iter().take(3).enumerate() {
-        sigma[i] = *s;
-    }
-    Ok((axes, sigma))
+    axes
 }
 
 /// The velocity ellipsoid of a 3 × n block (`J_v` or `J_ω`) centred at `centre`.
@@ -140,26 +145,14 @@ pub fn block_ellipsoid(
     }
     let mut order = [0, 1, 2];
     order.sort_by(|&i, &j| squares[j].total_cmp(&squares[i]).then(i.cmp(&j)));
-    let mut axes = Matrix3::from_fn(|r, c| vectors[(r, order[c])]);
-    if axes.determinant() < 0.0 {
-        let flipped = -axes.column(2);
-        axes.set_column(2, &flipped);
-    }
+    let axes = right_handed(Matrix3::from_fn(|r, c| vectors[(r, order[c])]));
     Ok(Ellipsoid { centre: *centre, axes, semi_axes: Vector3::from_fn(|i, _| squares[order[i]].sqrt()) })
 }
 
 /// The velocity ellipsoid of a 3-row block from its SVD: axes the columns of `U` (made
 /// right-handed), semi-axes the singular values padded with zeros.
 fn from_small_svd(svd: &SmallSvd, centre: &Vector3<f64>) -> Ellipsoid {
-    let mut axes = Matrix3::from_fn(|r, c| svd.u_column(c)[r]);
-    if axes.determinant() < 0.0 {
-        let flipped = -axes.column(2);
-        axes.set_column(2, &flipped);
-    }
-    let mut semi_axes = Vector3::zeros();
-    for (i, s) in svd.singular_values().iter().take(3).enumerate() {
-        semi_axes[i] = *s;
-    }
+    let (axes, semi_axes) = axes_and_lengths(Matrix3::from_fn(|r, c| svd.u_column(c)[r]), svd.singular_values());
     Ellipsoid { centre: *centre, axes, semi_axes }
 }
 

@@ -95,8 +95,8 @@ pub(super) fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64
     for line in lines {
         b += line.point - line.direction * line.direction.dot(&line.point);
     }
-    let (values, vectors) = match lines {
-        [first, second] => pair_eigen(&first.direction, &second.direction)?,
+    let x = match lines {
+        [first, second] => minimum_norm(pair_eigen(&first.direction, &second.direction)?, &b, tol),
         _ => {
             for (i, first) in lines.iter().enumerate() {
                 if lines[i + 1..].iter().any(|second| !lines_within(first, second, 2.0 * tol)) {
@@ -107,20 +107,26 @@ pub(super) fn common_point(lines: &[&JointAxis], tol: f64) -> Option<Vector3<f64
             for line in lines {
                 a += Matrix3::identity() - line.direction * line.direction.transpose();
             }
-            if let Some(x) = solve_well_determined(&a, &b, lines.len(), tol) {
-                return lines.iter().all(|line| near_line(&x, line, tol)).then_some(x);
+            match solve_well_determined(&a, &b, lines.len(), tol) {
+                Some(x) => x,
+                None => minimum_norm(jacobi_eigen3(&a)?, &b, tol),
             }
-            jacobi_eigen3(&a)?
         }
     };
+    lines.iter().all(|line| near_line(&x, line, tol)).then_some(x)
+}
+
+/// The minimum-norm solution of `A x = b` from `A`'s eigen-decomposition, eigenvalues at most
+/// `tol` counted as zero.
+fn minimum_norm((values, vectors): (Vector3<f64>, Matrix3<f64>), b: &Vector3<f64>, tol: f64) -> Vector3<f64> {
     let mut x = Vector3::zeros();
     for i in 0..3 {
         if values[i] > tol {
             let v = vectors.column(i);
-            x += v * (v.dot(&b) / values[i]);
+            x += v * (v.dot(b) / values[i]);
         }
     }
-    lines.iter().all(|line| near_line(&x, line, tol)).then_some(x)
+    x
 }
 
 /// `A⁻¹ b` for the normal matrix `A = Σ (I − d dᵀ)` of `count` lines of unit directions, where

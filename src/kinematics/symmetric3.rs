@@ -74,17 +74,21 @@ pub fn closed_form_eigen3(m: &Matrix3<f64>) -> Option<(Vector3<f64>, Matrix3<f64
     // Scaled to largest |entry| 1: no square overflows or underflows.
     let a = Matrix3::from_fn(|r, c| m[(r.min(c), r.max(c))] / largest);
     let off = a[(0, 1)] * a[(0, 1)] + a[(0, 2)] * a[(0, 2)] + a[(1, 2)] * a[(1, 2)];
-    if off == 0.0 {
-        // Diagonal: the diagonal sorted, with the unit vectors.
-        let mut order = [0, 1, 2];
-        order.sort_by(|&i, &j| a[(i, i)].total_cmp(&a[(j, j)]).then(i.cmp(&j)));
-        let values = Vector3::from_fn(|i, _| a[(order[i], order[i])] * largest);
-        let mut vectors = Matrix3::from_fn(|r, c| if r == order[c] { 1.0 } else { 0.0 });
-        if vectors.determinant() < 0.0 {
-            vectors.set_column(2, &-vectors.column(2));
-        }
-        return Some((values, vectors));
+    // A diagonal matrix is its own decomposition (and the trigonometric form divides by zero
+    // for a multiple of the identity).
+    let (values, vectors) = if off == 0.0 { (a.diagonal(), Matrix3::identity()) } else { trigonometric(&a, off)? };
+    let mut order = [0, 1, 2];
+    order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
+    let mut sorted = Matrix3::from_fn(|r, c| vectors[(r, order[c])]);
+    if sorted.determinant() < 0.0 {
+        sorted.set_column(2, &-sorted.column(2));
     }
+    Some((Vector3::from_fn(|i, _| values[order[i]] * largest), sorted))
+}
+
+/// [`closed_form_eigen3`] of a symmetric `a` with largest |entry| 1 and off-diagonal squares
+/// summing to `off > 0`, unsorted.
+fn trigonometric(a: &Matrix3<f64>, off: f64) -> Option<(Vector3<f64>, Matrix3<f64>)> {
     // A = q I + p C with trace C = 0 and |C|²_F = 6: C's eigenvalues are 2 cos(φ + 2πk/3),
     // where cos 3φ = det C / 2.
     let q = a.trace() / 3.0;
@@ -101,8 +105,8 @@ pub fn closed_form_eigen3(m: &Matrix3<f64>) -> Option<(Vector3<f64>, Matrix3<f64
     // The eigenvalue farther from the middle one first (λ₂ when det C ≥ 0), the middle one on
     // the plane normal to it, the last by the cross product.
     let (first, last) = if half_det >= 0.0 { (2, 0) } else { (0, 2) };
-    let v_first = isolated_vector(&a, values[first]);
-    let v_middle = vector_in_complement(&a, &v_first, values[1]);
+    let v_first = isolated_vector(a, values[first]);
+    let v_middle = vector_in_complement(a, &v_first, values[1]);
     let v_last = v_first.cross(&v_middle);
     let mut vectors = Matrix3::zeros();
     vectors.set_column(first, &v_first);
@@ -113,14 +117,7 @@ pub fn closed_form_eigen3(m: &Matrix3<f64>) -> Option<(Vector3<f64>, Matrix3<f64
     // much: `Vᵀ A V` is diagonal to about √ε there (to ε elsewhere), and Jacobi finishes it in
     // a sweep or two of small rotations (quadratic convergence).
     let (values, cleanup) = jacobi_eigen3(&(vectors.transpose() * a * vectors))?;
-    let vectors = vectors * cleanup;
-    let mut order = [0, 1, 2];
-    order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
-    let mut sorted = Matrix3::from_fn(|r, c| vectors[(r, order[c])]);
-    if sorted.determinant() < 0.0 {
-        sorted.set_column(2, &-sorted.column(2));
-    }
-    Some((Vector3::from_fn(|i, _| values[order[i]] * largest), sorted))
+    Some((values, vectors * cleanup))
 }
 
 /// The unit vector of an eigenvalue `lambda` of multiplicity one: the largest of the cross
