@@ -6,9 +6,10 @@
 //! (the pattern tests read the axes it computed), the Jacobian stays in stack arrays, and one
 //! SVD of the analysed rows ([`super::small_svd`]) gives the singular values with both full
 //! factors. The velocity ellipsoids come from each 3-row block's Gram matrix in closed form
-//! ([`super::ellipsoid::block_ellipsoid`]). [`Chain::analyze_into`] also reuses the vectors of a previous result, so
-//! after the first pose of a batch the only allocations are the pattern tests' few small
-//! vectors (of joint indices, [`super::patterns`]).
+//! ([`super::ellipsoid::block_ellipsoid`]). The pattern tests take their sets of axes as bit
+//! masks ([`super::pattern_masks`]). [`Chain::analyze_into`] also reuses the vectors of a
+//! previous result, so after the first pose of a batch nothing is allocated unless a pattern
+//! is found (its vector of joint indices).
 
 use nalgebra::Vector3;
 
@@ -46,8 +47,8 @@ impl Chain {
     }
 
     /// [`Chain::analyze`] into `out`, reusing its vectors: after the first call on a chain of
-    /// up to [`MAX_SMALL_COLS`] joints, the only allocations are the pattern tests' small
-    /// vectors of joint indices (and a found pattern's). On an error
+    /// up to [`MAX_SMALL_COLS`] joints, nothing is allocated unless a pattern is found (its
+    /// vector of joint indices). On an error
     /// `out` is left as it was.
     pub fn analyze_into(
         &self,

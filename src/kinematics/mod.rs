@@ -24,6 +24,8 @@ pub mod jacobian;
 pub mod jacobian_derivative;
 pub mod jacobian_matrix;
 pub mod joint_map;
+pub(crate) mod lines;
+pub mod pattern_masks;
 pub mod patterns;
 pub mod resolved_rate;
 pub mod sampling;

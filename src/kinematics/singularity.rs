@@ -12,8 +12,9 @@ use super::chain::{Chain, JointKind};
 use super::ellipsoid::{Ellipsoid, Ellipsoids, ellipsoids};
 use super::forward::JointAxis;
 use super::jacobian::TWIST_ROWS;
-use super::patterns::common_point;
-pub use super::patterns::{PatternKind, SingularityPattern, detect_patterns};
+use super::lines::common_point;
+pub use super::pattern_masks::detect_patterns;
+pub use super::patterns::{PatternKind, SingularityPattern, detect_patterns_reference};
 pub use super::svd::{FullSvd, full_svd};
 use super::{DEFAULT_GEOMETRY_TOLERANCE, DEFAULT_RANK_TOLERANCE, KinematicsError};
 
@@ -285,7 +286,7 @@ impl Chain {
         let selected = full.rows(start, count).into_owned();
         let report = rank_report(&selected, options.rank_tolerance)?;
         let axes = self.joint_axes(q)?;
-        let patterns = detect_patterns(&axes, options.geometry_tolerance);
+        let patterns = detect_patterns_reference(&axes, options.geometry_tolerance);
         let wrist = wrist_decoupling(self, &axes, &full, options.geometry_tolerance);
         let ellipsoids = ellipsoids(&full, &base_from_tool.translation.vector, options.rank_tolerance)?;
         Ok(SingularityAnalysis {
