@@ -103,9 +103,17 @@ fn decompose(
     zero_tolerance: f64,
     accumulate: bool,
 ) -> Result<SmallSvd, KinematicsError> {
-    let mut work = Work::load(columns, start, m, zero_tolerance, accumulate)?;
-    work.rotate_until_orthogonal()?;
-    Ok(work.finish())
+    // Columns of `T` as long as they need to be: six entries unless `A` is wide with more
+    // than six columns (a quarter less work for each rotation of a 6 × 6).
+    if m >= columns.len() || columns.len() <= MAX_SMALL_ROWS {
+        let mut work = Work::<MAX_SMALL_ROWS>::load(columns, start, m, zero_tolerance, accumulate)?;
+        work.rotate_until_orthogonal()?;
+        Ok(work.finish())
+    } else {
+        let mut work = Work::<MAX_SMALL_COLS>::load(columns, start, m, zero_tolerance, accumulate)?;
+        work.rotate_until_orthogonal()?;
+        Ok(work.finish())
+    }
 }
 
 /// The round-robin schedule (the circle method) of the pairs of `k` columns: `k − 1` rounds
@@ -150,10 +158,11 @@ const SCHEDULES: [Schedule; MAX_SMALL_ROWS + 1] = {
     schedules
 };
 
-/// The matrix `T` being rotated, the accumulated rotations, and the shape to finish with.
-struct Work {
+/// The matrix `T` being rotated (columns of `P` entries, at least its column length `p`), the
+/// accumulated rotations, and the shape to finish with.
+struct Work<const P: usize> {
     /// `t[c][r]`, zero beyond each column's length.
-    t: [[f64; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
+    t: [[f64; P]; MAX_SMALL_ROWS],
     /// `y[c][r]`: the rotations (the identity unless `accumulate`).
     y: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
     /// Whether the rotations are applied to `y` too.
@@ -173,7 +182,7 @@ struct Work {
     zero_tolerance: f64,
 }
 
-impl Work {
+impl<const P: usize> Work<P> {
     /// `T` (the rows, or their transpose when the matrix is wide), scaled to largest |entry| 1
     /// so no square overflows.
     fn load(
@@ -182,7 +191,7 @@ impl Work {
         m: usize,
         zero_tolerance: f64,
         accumulate: bool,
-    ) -> Result<Work, KinematicsError> {
+    ) -> Result<Work<P>, KinematicsError> {
         let n = columns.len();
         if m == 0 || start + m > MAX_SMALL_ROWS {
             return Err(KinematicsError::ShapeMismatch {
@@ -199,10 +208,13 @@ impl Work {
         }
         let tall = m >= n;
         let (p, k) = if tall { (m, n) } else { (n, m) };
+        if p > P {
+            return Err(KinematicsError::ShapeMismatch { what: "small SVD column length", expected: P, got: p });
+        }
         let scale = columns.iter().flat_map(|c| c[start..start + m].iter()).fold(0.0f64, |s, x| s.max(x.abs()));
         let inverse = if scale > 0.0 { 1.0 / scale } else { 1.0 };
         let mut work = Work {
-            t: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
+            t: [[0.0; P]; MAX_SMALL_ROWS],
             y: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
             accumulate,
             norms2: [0.0; MAX_SMALL_ROWS],
@@ -367,7 +379,7 @@ fn small_rotation(d: f64, gamma: f64) -> (f64, f64) {
 }
 
 #[inline]
-fn dot(a: &[f64; MAX_SMALL_COLS], b: &[f64; MAX_SMALL_COLS]) -> f64 {
+fn dot<const P: usize>(a: &[f64; P], b: &[f64; P]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
