@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 use super::KinematicsError;
 use super::small_svd::{SmallSvd, small_svd};
 use super::svd::full_svd;
-use super::symmetric3::closed_form_eigen3;
+use super::symmetric3::{ascending_order, closed_form_eigen3};
 
 /// An ellipsoid `{centre + axes · diag(semi_axes) · u : |u| ≤ 1}` in base coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -143,8 +143,8 @@ pub fn block_ellipsoid(
             *square += x * x;
         }
     }
-    let mut order = [0, 1, 2];
-    order.sort_by(|&i, &j| squares[j].total_cmp(&squares[i]).then(i.cmp(&j)));
+    // Descending, ties in index order (the squares are never −0, so negating keeps ties).
+    let order = ascending_order(&[-squares[0], -squares[1], -squares[2]]);
     let axes = right_handed(Matrix3::from_fn(|r, c| vectors[(r, order[c])]));
     Ok(Ellipsoid { centre: *centre, axes, semi_axes: Vector3::from_fn(|i, _| squares[order[i]].sqrt()) })
 }

@@ -106,14 +106,23 @@ fn decompose(
     // Columns of `T` as long as they need to be: six entries unless `A` is wide with more
     // than six columns (a quarter less work for each rotation of a 6 × 6).
     if m >= columns.len() || columns.len() <= MAX_SMALL_ROWS {
-        let mut work = Work::<MAX_SMALL_ROWS>::load(columns, start, m, zero_tolerance, accumulate)?;
-        work.rotate_until_orthogonal()?;
-        Ok(work.finish())
+        run::<MAX_SMALL_ROWS>(columns, start, m, zero_tolerance, accumulate)
     } else {
-        let mut work = Work::<MAX_SMALL_COLS>::load(columns, start, m, zero_tolerance, accumulate)?;
-        work.rotate_until_orthogonal()?;
-        Ok(work.finish())
+        run::<MAX_SMALL_COLS>(columns, start, m, zero_tolerance, accumulate)
     }
+}
+
+/// [`decompose`] with columns of `T` `P` entries long.
+fn run<const P: usize>(
+    columns: &[[f64; 6]],
+    start: usize,
+    m: usize,
+    zero_tolerance: f64,
+    accumulate: bool,
+) -> Result<SmallSvd, KinematicsError> {
+    let mut work = Work::<P>::load(columns, start, m, zero_tolerance, accumulate)?;
+    work.rotate_until_orthogonal()?;
+    Ok(work.finish())
 }
 
 /// The round-robin schedule (the circle method) of the pairs of `k` columns: `k − 1` rounds

@@ -77,13 +77,24 @@ pub fn closed_form_eigen3(m: &Matrix3<f64>) -> Option<(Vector3<f64>, Matrix3<f64
     // A diagonal matrix is its own decomposition (and the trigonometric form divides by zero
     // for a multiple of the identity).
     let (values, vectors) = if off == 0.0 { (a.diagonal(), Matrix3::identity()) } else { trigonometric(&a, off)? };
-    let mut order = [0, 1, 2];
-    order.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
+    let order = ascending_order(&[values[0], values[1], values[2]]);
     let mut sorted = Matrix3::from_fn(|r, c| vectors[(r, order[c])]);
     if sorted.determinant() < 0.0 {
         sorted.set_column(2, &-sorted.column(2));
     }
     Some((Vector3::from_fn(|i, _| values[order[i]] * largest), sorted))
+}
+
+/// The indices `0, 1, 2` in ascending order of `values` by `total_cmp`, ties in index order:
+/// `sort_by` for three (a stable bubble sort of three compares, without the call).
+pub(crate) fn ascending_order(values: &[f64; 3]) -> [usize; 3] {
+    let mut order = [0, 1, 2];
+    for (a, b) in [(0, 1), (1, 2), (0, 1)] {
+        if values[order[a]].total_cmp(&values[order[b]]).is_gt() {
+            order.swap(a, b);
+        }
+    }
+    order
 }
 
 /// [`closed_form_eigen3`] of a symmetric `a` with largest |entry| 1 and off-diagonal squares
@@ -149,7 +160,10 @@ fn vector_in_complement(a: &Matrix3<f64>, w: &Vector3<f64>, lambda: f64) -> Vect
     let m11 = v.dot(&av) - lambda;
     // A null vector (x, y) of [[m00, m01], [m01, m11]] from its row of larger entries.
     let (x, y) = if m00.abs().max(m01.abs()) >= m11.abs() { (m01, -m00) } else { (m11, -m01) };
-    let length = x.hypot(y);
+    // The matrix is scaled to largest |entry| 1, so the squares cannot overflow; `hypot`
+    // (several times the cost) only where they could underflow.
+    let squares = x * x + y * y;
+    let length = if squares > 1e-200 { squares.sqrt() } else { x.hypot(y) };
     if length > 0.0 { (u * x + v * y) / length } else { u }
 }
 
@@ -211,6 +225,24 @@ mod tests {
                 assert!((x - y).abs() <= 1e-14 * scale, "{closed} vs {jacobi:?} for {m}");
             }
         }
+    }
+
+    #[test]
+    fn ascending_order_is_the_stable_sort() {
+        let pool = [-1.0, -0.0, 0.0, 0.5, 0.5, 2.0, f64::NAN, f64::INFINITY];
+        for &x in &pool {
+            for &y in &pool {
+                for &z in &pool {
+                    let values = [x, y, z];
+                    let mut expected = [0, 1, 2];
+                    expected.sort_by(|&i, &j| values[i].total_cmp(&values[j]).then(i.cmp(&j)));
+                    assert_eq!(ascending_order(&values), expected, "{values:?}");
+                }
+            }
+        }
+        assert_eq!(ascending_order(&[0.5, 0.5, 0.5]), [0, 1, 2]);
+        assert_eq!(ascending_order(&[3.0, 2.0, 1.0]), [2, 1, 0]);
+        assert_eq!(ascending_order(&[1.0, 3.0, 1.0]), [0, 2, 1]);
     }
 
     #[test]
