@@ -32,8 +32,8 @@ fn analyze_parts(c: &mut Criterion) {
         let centre = nalgebra::Vector3::zeros();
         c.bench_function(&format!("analyze_parts/ellipsoids/{name}"), |b| {
             b.iter(|| {
-                let linear = block_ellipsoid(black_box(&cols), 0, &centre, 1e-9).map(|e| e.semi_axes[0]);
-                let angular = block_ellipsoid(black_box(&cols), 3, &centre, 1e-9).map(|e| e.semi_axes[0]);
+                let linear = block_ellipsoid(black_box(&cols), 0, &centre).map(|e| e.semi_axes[0]);
+                let angular = block_ellipsoid(black_box(&cols), 3, &centre).map(|e| e.semi_axes[0]);
                 (linear, angular)
             })
         });

@@ -104,10 +104,10 @@ impl Chain {
         out.patterns = detect_patterns(axes, options.geometry_tolerance);
         out.wrist = wrist_decoupling_with(self, axes, options.geometry_tolerance, || determinant6(columns));
         let centre = base_from_tool.translation.vector;
-        let linear_velocity = block_ellipsoid(columns, 0, &centre, tolerance)?;
+        let linear_velocity = block_ellipsoid(columns, 0, &centre)?;
         out.ellipsoids = Ellipsoids {
             linear_velocity,
-            angular_velocity: block_ellipsoid(columns, 3, &centre, tolerance)?,
+            angular_velocity: block_ellipsoid(columns, 3, &centre)?,
             force: Ellipsoid {
                 semi_axes: linear_velocity.semi_axes.map(|s| 1.0 / s.max(tolerance)),
                 ..linear_velocity

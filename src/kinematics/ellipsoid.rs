@@ -119,7 +119,6 @@ pub fn block_ellipsoid(
     columns: &[[f64; 6]],
     start: usize,
     centre: &Vector3<f64>,
-    tolerance: f64,
 ) -> Result<Ellipsoid, KinematicsError> {
     let row_block = |column: &[f64; 6]| Vector3::new(column[start], column[start + 1], column[start + 2]);
     let mut gram = Matrix3::zeros();
@@ -133,7 +132,9 @@ pub fn block_ellipsoid(
     // scales them first.
     let representable = largest == 0.0 || (1e-140..=1e140).contains(&largest);
     let Some((_, vectors)) = closed_form_eigen3(&gram).filter(|_| representable) else {
-        return Ok(from_small_svd(&small_svd(columns, start, 3, tolerance)?, centre));
+        // Zero tolerance: every axis of a nonzero semi-axis is its singular vector, however
+        // small the block (the vectors are normalised after scaling to largest entry 1).
+        return Ok(from_small_svd(&small_svd(columns, start, 3, 0.0)?, centre));
     };
     let mut squares = [0.0; 3];
     for column in columns {
@@ -215,7 +216,7 @@ mod tests {
         let mut compared = 0;
         for columns in &cases {
             for start in [0, 3] {
-                let fast = block_ellipsoid(columns, start, &centre, 1e-9).unwrap();
+                let fast = block_ellipsoid(columns, start, &centre).unwrap();
                 let block = DMatrix::from_fn(3, columns.len(), |r, c| columns[c][start + r]);
                 let scale = block.abs().max().max(f64::MIN_POSITIVE);
                 // Both sides scaled to largest entry 1, so that B Bᵀ cannot overflow here.
@@ -229,7 +230,7 @@ mod tests {
                 assert!((fast.axes.determinant() - 1.0).abs() < 1e-14);
                 assert!(
                     residual(&fast) < 1e-14,
-                    "{} columns: A diag(s²) Aᵀ misses B Bᵀ by {}",
+                    "{} columns, rows {start}.., scale {scale:e}: A diag(s²) Aᵀ misses B Bᵀ by {}",
                     columns.len(),
                     residual(&fast)
                 );

@@ -2,15 +2,24 @@
 //! at most [`MAX_SMALL_COLS`] columns), on the stack: no allocation, and one decomposition
 //! gives the singular values with both full factors `U` (m × m) and `V` (n × n).
 //!
-//! One-sided Jacobi (Hestenes): the k = min(m, n) columns of `T` (`A`, or `Aᵀ` when `A` is
-//! wide) are rotated pairwise until they are orthogonal, `T Y = Z Σ`, accumulating the
-//! orthogonal `Y` (k × k). `Y` gives one factor exactly orthogonal (`V` of a tall `A`, `U` of a
-//! wide one). The other factor's columns are the rotated columns normalised (`zᵢ = tᵢ / σᵢ`)
-//! where `σᵢ` is above the caller's `zero_tolerance`, and an orthonormal completion (Householder)
-//! of those where it is not and beyond k: a vector of a (numerically) zero singular value is
-//! then orthogonal to the others to rounding, instead of noise divided by noise. The singular
-//! values have high relative accuracy (Demmel–Veselić 1992); nalgebra's Golub–Kahan SVD of the
-//! same matrices (`super::svd`, the reference the tests compare against) agrees to rounding.
+//! One-sided Jacobi (Hestenes): the columns of `X` are rotated pairwise until they are
+//! orthogonal, `X W = Z Σ`, accumulating the orthogonal `W`. A tall (or square) `A` is `X`
+//! itself, so `A = Z Σ Wᵀ`. A wide one (m < n, a redundant arm's 6 × 7) is first factored
+//! `Aᵀ P = Q R` (Householder QR, the remaining column of largest norm first) and `X = Rᵀ`
+//! (m × m), so `A = (P Z) Σ (Q [W; 0])ᵀ` (Drmač–Veselić 2008): the rotations work on columns of
+//! m entries, not n, and `Rᵀ` is closer to orthogonal columns than `A`, so they take fewer
+//! sweeps (the Panda at the benchmark pose: 50 rotations in 5 sweeps, against 61 in 6 on `Aᵀ`).
+//! For a square matrix the QR costs more than the sweep it saves (the UR5: 50 rotations instead
+//! of 61, and slower), so it is not taken there.
+//!
+//! `V` is exactly orthogonal: `W`, or `Q [W; 0]` with `Q`'s last columns beyond m (the null
+//! space of a wide `A`, the complement of its rows' span). `U`'s columns are the rotated columns
+//! normalised (`zᵢ = xᵢ / σᵢ`) where `σᵢ` is above the caller's `zero_tolerance`, and an
+//! orthonormal completion (Householder) of those where it is not: a vector of a (numerically)
+//! zero singular value is then orthogonal to the others to rounding, instead of noise divided by
+//! noise. The singular values have high relative accuracy (Demmel–Veselić 1992, which the
+//! pivoted QR preserves); nalgebra's Golub–Kahan SVD of the same matrices (`super::svd`, the
+//! reference the tests compare against) agrees to rounding.
 
 use super::KinematicsError;
 
@@ -75,11 +84,12 @@ pub fn small_svd(
 }
 
 /// [`small_svd`] for a caller that reads the factors' columns beyond the rank only (the null
-/// space, the lost directions), the rank counting the values above `zero_tolerance`. The
-/// rotations' factor (`V` of a tall matrix, `U` of a wide one) has such columns only when the
-/// matrix is rank-deficient, so it is accumulated only then (the rotations are done again with
-/// it: the same rotations, to the bit). At full rank it is left zero, which saves a third of
-/// the work of each rotation; the values and the other factor are [`small_svd`]'s either way.
+/// space, the lost directions), the rank counting the values above `zero_tolerance`. `V`
+/// has such columns among its first min(m, n) only when the matrix is rank-deficient, so the
+/// rotations are accumulated only then (they are done again with it: the same rotations, to the
+/// bit). At full rank those columns are left zero, which saves a third of the work of each
+/// rotation; `V`'s columns beyond min(m, n) (a wide matrix's null space), the values and `U` are
+/// [`small_svd`]'s either way.
 #[inline(always)]
 pub fn small_svd_beyond_rank(
     columns: &[[f64; 6]],
@@ -104,7 +114,7 @@ fn decompose(
     accumulate: bool,
 ) -> Result<SmallSvd, KinematicsError> {
     // Columns of `T` as long as they need to be: six entries unless `A` is wide with more
-    // than six columns (a quarter less work for each rotation of a 6 × 6).
+    // than six columns.
     if m >= columns.len() || columns.len() <= MAX_SMALL_ROWS {
         run::<MAX_SMALL_ROWS>(columns, start, m, zero_tolerance, accumulate)
     } else {
@@ -112,7 +122,8 @@ fn decompose(
     }
 }
 
-/// [`decompose`] with columns of `T` `P` entries long.
+/// [`decompose`] with columns of `T` `P` entries long. A tall (or square) `A` is rotated as it
+/// is; a wide one is factored first, `Aᵀ P = Q R`, and `Rᵀ` (m × m) is rotated.
 fn run<const P: usize>(
     columns: &[[f64; 6]],
     start: usize,
@@ -120,9 +131,17 @@ fn run<const P: usize>(
     zero_tolerance: f64,
     accumulate: bool,
 ) -> Result<SmallSvd, KinematicsError> {
-    let mut work = Work::<P>::load(columns, start, m, zero_tolerance, accumulate)?;
-    work.rotate_until_orthogonal()?;
-    Ok(work.finish())
+    let mut t = Loaded::<P>::load(columns, start, m)?;
+    if t.tall {
+        let mut work = Work::columns_of(&t, accumulate);
+        work.rotate_until_orthogonal()?;
+        Ok(finish(&t, None, &work, zero_tolerance))
+    } else {
+        let qr = t.factor();
+        let mut work = Work::transposed_r(&t, accumulate);
+        work.rotate_until_orthogonal()?;
+        Ok(finish(&t, Some(&qr), &work, zero_tolerance))
+    }
 }
 
 /// The round-robin schedule (the circle method) of the pairs of `k` columns: `k − 1` rounds
@@ -167,40 +186,35 @@ const SCHEDULES: [Schedule; MAX_SMALL_ROWS + 1] = {
     schedules
 };
 
-/// The matrix `T` being rotated (columns of `P` entries, at least its column length `p`), the
-/// accumulated rotations, and the shape to finish with.
-struct Work<const P: usize> {
+/// `T` (`A`, or `Aᵀ` when `A` is wide) in columns of `P` entries, scaled to largest |entry| 1
+/// so no square overflows; after [`Loaded::factor`], `R` in its upper triangle.
+struct Loaded<const P: usize> {
     /// `t[c][r]`, zero beyond each column's length.
     t: [[f64; P]; MAX_SMALL_ROWS],
-    /// `y[c][r]`: the rotations (the identity unless `accumulate`).
-    y: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
-    /// Whether the rotations are applied to `y` too.
-    accumulate: bool,
-    /// `|t[c]|²`: exact at the start of each sweep, then updated by each rotation.
-    norms2: [f64; MAX_SMALL_ROWS],
     rows: usize,
     cols: usize,
     /// Whether `T` is `A` (m ≥ n) rather than `Aᵀ`.
     tall: bool,
-    /// Length of the columns of `T`.
+    /// Length of the columns of `T`, max(m, n).
     p: usize,
     /// Number of columns of `T`, min(m, n).
     k: usize,
     /// The largest |entry| of `A`, divided out of `T`.
     scale: f64,
-    zero_tolerance: f64,
 }
 
-impl<const P: usize> Work<P> {
-    /// `T` (the rows, or their transpose when the matrix is wide), scaled to largest |entry| 1
-    /// so no square overflows.
-    fn load(
-        columns: &[[f64; 6]],
-        start: usize,
-        m: usize,
-        zero_tolerance: f64,
-        accumulate: bool,
-    ) -> Result<Work<P>, KinematicsError> {
+/// The Householder reflectors `Hⱼ = I − 2 wⱼ wⱼᵀ` (`|wⱼ| = 1`, zero above `j`) of `T`'s pivoted
+/// QR, `T P = H₀ ⋯ Hₖ₋₁ [R; 0]`, and the permutation: column `j` of `T P` is column `perm[j]`
+/// of `T`.
+struct Qr<const P: usize> {
+    reflectors: [[f64; P]; MAX_SMALL_ROWS],
+    used: [bool; MAX_SMALL_ROWS],
+    perm: [usize; MAX_SMALL_ROWS],
+}
+
+impl<const P: usize> Loaded<P> {
+    #[inline(always)]
+    fn load(columns: &[[f64; 6]], start: usize, m: usize) -> Result<Loaded<P>, KinematicsError> {
         let n = columns.len();
         if m == 0 || start + m > MAX_SMALL_ROWS {
             return Err(KinematicsError::ShapeMismatch {
@@ -222,48 +236,158 @@ impl<const P: usize> Work<P> {
         }
         let scale = columns.iter().flat_map(|c| c[start..start + m].iter()).fold(0.0f64, |s, x| s.max(x.abs()));
         let inverse = if scale > 0.0 { 1.0 / scale } else { 1.0 };
-        let mut work = Work {
-            t: [[0.0; P]; MAX_SMALL_ROWS],
-            y: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
-            accumulate,
-            norms2: [0.0; MAX_SMALL_ROWS],
-            rows: m,
-            cols: n,
-            tall,
-            p,
-            k,
-            scale,
-            zero_tolerance,
-        };
+        let mut loaded = Loaded { t: [[0.0; P]; MAX_SMALL_ROWS], rows: m, cols: n, tall, p, k, scale };
         for (c, column) in columns.iter().enumerate() {
             for (r, x) in column[start..start + m].iter().enumerate() {
                 let (tc, tr) = if tall { (c, r) } else { (r, c) };
-                work.t[tc][tr] = x * inverse;
+                loaded.t[tc][tr] = x * inverse;
             }
         }
-        for c in 0..k {
-            work.y[c][c] = 1.0;
+        Ok(loaded)
+    }
+
+    /// Householder QR with column pivoting (the remaining column of largest norm first, by
+    /// norms downdated step by step: they choose the order only), in place: `t[c][r]` becomes
+    /// `R[r][c]` for `r ≤ c`. A remaining part whose squares underflow (|t| < 1e-154, the
+    /// largest entry being 1) counts as zero.
+    #[inline(always)]
+    fn factor(&mut self) -> Qr<P> {
+        let k = self.k;
+        let mut qr =
+            Qr { reflectors: [[0.0; P]; MAX_SMALL_ROWS], used: [false; MAX_SMALL_ROWS], perm: [0, 1, 2, 3, 4, 5] };
+        let mut norms2 = [0.0; MAX_SMALL_ROWS];
+        for (norm2, column) in norms2.iter_mut().zip(&self.t).take(k) {
+            *norm2 = dot(column, column);
         }
-        Ok(work)
+        for j in 0..k {
+            let mut best = j;
+            for c in j + 1..k {
+                if norms2[c] > norms2[best] {
+                    best = c;
+                }
+            }
+            self.t.swap(j, best);
+            qr.perm.swap(j, best);
+            norms2.swap(j, best);
+            // w = x − α e₀ for the column's part from row j, α = −sign(x₀) |x|: no cancellation.
+            let mut w = self.t[j];
+            for x in w.iter_mut().take(j) {
+                *x = 0.0;
+            }
+            let norm2 = dot(&w, &w);
+            if norm2 == 0.0 {
+                continue; // nothing below the diagonal to reflect
+            }
+            let norm = norm2.sqrt();
+            let alpha = if w[j] >= 0.0 { -norm } else { norm };
+            w[j] -= alpha;
+            let inverse = 1.0 / dot(&w, &w).sqrt();
+            for x in w.iter_mut() {
+                *x *= inverse;
+            }
+            for (column, norm2) in self.t.iter_mut().zip(norms2.iter_mut()).take(k).skip(j + 1) {
+                reflect(column, &w);
+                *norm2 -= column[j] * column[j];
+            }
+            for x in self.t[j].iter_mut().skip(j + 1) {
+                *x = 0.0;
+            }
+            self.t[j][j] = alpha;
+            qr.reflectors[j] = w;
+            qr.used[j] = true;
+        }
+        qr
+    }
+}
+
+impl<const P: usize> Qr<P> {
+    /// `x ← H₀ ⋯ Hₖ₋₁ x`: the orthogonal `Q` of the factorisation applied to `x`.
+    #[inline(always)]
+    fn apply_q(&self, x: &mut [f64; P], k: usize) {
+        for j in (0..k).rev() {
+            if self.used[j] {
+                reflect(x, &self.reflectors[j]);
+            }
+        }
+    }
+}
+
+/// The matrix `X` being rotated (`A` itself when it is tall, m × n; `Rᵀ` of a wide one's
+/// `Aᵀ P = Q R`, m × m; in columns of six entries), the accumulated rotations `W`, and the
+/// squared column norms.
+struct Work {
+    /// `x[c][r]`, zero beyond `k`.
+    x: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+    /// `w[c][r]`: the rotations (the identity unless `accumulate`).
+    w: [[f64; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+    /// Whether the rotations are applied to `w` too.
+    accumulate: bool,
+    /// `|x[c]|²`: exact at the start of each sweep, then updated by each rotation.
+    norms2: [f64; MAX_SMALL_ROWS],
+    /// Length of the columns, m.
+    len: usize,
+    /// Number of columns, min(m, n).
+    k: usize,
+}
+
+impl Work {
+    /// `X = A` for a tall `A` (`t` holding `A`).
+    #[inline(always)]
+    fn columns_of<const P: usize>(t: &Loaded<P>, accumulate: bool) -> Work {
+        let mut work = Work::identity(t.p, t.k, accumulate);
+        for (x, column) in work.x.iter_mut().zip(&t.t).take(t.k) {
+            x.copy_from_slice(&column[..MAX_SMALL_ROWS]);
+        }
+        work
+    }
+
+    /// `X = Rᵀ` (`t` holding `R` after [`Loaded::factor`]): column `i` of `X` is row `i` of `R`.
+    #[inline(always)]
+    fn transposed_r<const P: usize>(r: &Loaded<P>, accumulate: bool) -> Work {
+        let k = r.k;
+        let mut work = Work::identity(k, k, accumulate);
+        for i in 0..k {
+            for c in i..k {
+                work.x[i][c] = r.t[c][i];
+            }
+        }
+        work
+    }
+
+    /// Zero columns of length `len`, `W = I` (k × k).
+    #[inline(always)]
+    fn identity(len: usize, k: usize, accumulate: bool) -> Work {
+        let mut work = Work {
+            x: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+            w: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+            accumulate,
+            norms2: [0.0; MAX_SMALL_ROWS],
+            len,
+            k,
+        };
+        for (c, column) in work.w.iter_mut().enumerate().take(k) {
+            column[c] = 1.0;
+        }
+        work
     }
 
     /// One-sided Jacobi: sweeps of the [`Schedule`]'s rounds until no pair is rotated, accumulating
-    /// the rotations in `y` if `self.accumulate`. A pair is rotated while
-    /// `(tᵢ·tⱼ)² > (p ε)² |tᵢ|² |tⱼ|²`; a column whose square underflows (|t| < 1e-154, the
-    /// largest entry being 1) counts as zero.
+    /// the rotations in `w` if `self.accumulate`. A pair is rotated while
+    /// `(xᵢ·xⱼ)² > (m ε)² |xᵢ|² |xⱼ|²`; a column whose square underflows (|x| < 1e-154, the
+    /// largest entry of `A` being 1) counts as zero.
     ///
     /// The squared norms are taken exactly at the start of each sweep and then updated by each
-    /// rotation, `|tᵢ'|² = |tᵢ|² − τ γ` and `|tⱼ'|² = |tⱼ|² + τ γ` (τ the tangent, γ = tᵢ·tⱼ;
+    /// rotation, `|xᵢ'|² = |xᵢ|² − τ γ` and `|xⱼ'|² = |xⱼ|² + τ γ` (τ the tangent, γ = xᵢ·xⱼ;
     /// Demmel–Veselić, as LAPACK's `dgesvj`), so a pair costs one dot product, not three. An
     /// update that cancels (to under a hundredth of the old value, where it could have lost
     /// more than two digits) is replaced by the exact norm.
     fn rotate_until_orthogonal(&mut self) -> Result<(), KinematicsError> {
-        let threshold = self.p as f64 * f64::EPSILON;
+        let threshold = self.len as f64 * f64::EPSILON;
         let threshold = threshold * threshold;
         let schedule = &SCHEDULES[self.k];
         for _ in 0..MAX_SWEEPS {
             for c in 0..self.k {
-                self.norms2[c] = dot(&self.t[c], &self.t[c]);
+                self.norms2[c] = dot(&self.x[c], &self.x[c]);
             }
             let mut rotated = false;
             for round in 0..5 {
@@ -271,7 +395,7 @@ impl<const P: usize> Work<P> {
                 // All rotations of a round first (the pairs are disjoint), then apply them.
                 let mut rotation = [(1.0, 0.0, 0.0, false); 3];
                 for (slot, &(i, j)) in schedule.rounds[round][..count].iter().enumerate() {
-                    let gamma = dot(&self.t[i], &self.t[j]);
+                    let gamma = dot(&self.x[i], &self.x[j]);
                     let (alpha, beta) = (self.norms2[i], self.norms2[j]);
                     if alpha == 0.0 || beta == 0.0 || gamma * gamma <= threshold * alpha * beta {
                         continue;
@@ -280,7 +404,7 @@ impl<const P: usize> Work<P> {
                     let (c, tangent) = if d.abs() > SMALL_ANGLE * gamma.abs() && d.abs() > 1e-100 {
                         small_rotation(d, gamma)
                     } else {
-                        // tan of the angle that zeroes tᵢ·tⱼ, the smaller root (Rutishauser).
+                        // tan of the angle that zeroes xᵢ·xⱼ, the smaller root (Rutishauser).
                         let zeta = d / (2.0 * gamma);
                         let tangent = if zeta.abs() > 1e150 {
                             0.5 / zeta
@@ -295,17 +419,17 @@ impl<const P: usize> Work<P> {
                     let (c, s, shift, active) = rotation[slot];
                     if active {
                         rotated = true;
-                        let (left, right) = self.t.split_at_mut(j);
+                        let (left, right) = self.x.split_at_mut(j);
                         rotate_pair(&mut left[i], &mut right[0], c, s);
                         if self.accumulate {
-                            let (left, right) = self.y.split_at_mut(j);
+                            let (left, right) = self.w.split_at_mut(j);
                             rotate_pair(&mut left[i], &mut right[0], c, s);
                         }
                         for (column, updated) in [(i, self.norms2[i] - shift), (j, self.norms2[j] + shift)] {
                             self.norms2[column] = if updated > 0.01 * self.norms2[column] {
                                 updated
                             } else {
-                                dot(&self.t[column], &self.t[column])
+                                dot(&self.x[column], &self.x[column])
                             };
                         }
                     }
@@ -317,58 +441,78 @@ impl<const P: usize> Work<P> {
         }
         Err(KinematicsError::SvdFailed)
     }
+}
 
-    /// The values (sorted), the accumulated factor (if the rotations were) and the normalised
-    /// one.
-    #[inline(always)]
-    fn finish(&self) -> SmallSvd {
-        let accumulated = self.accumulate;
-        let (p, k) = (self.p, self.k);
-        let mut norms = [0.0; MAX_SMALL_ROWS];
-        for (c, norm) in norms.iter_mut().enumerate().take(k) {
-            *norm = self.t[c].iter().map(|x| x * x).sum::<f64>().sqrt();
+/// The factors from `X W = Z Σ`: the values sorted; `U` from the rotated columns normalised
+/// (`zᵢ = xᵢ / σᵢ` where `σᵢ` is above the tolerance, an orthonormal completion of those where it
+/// is not), `V = W` if the rotations were accumulated. For a wide `A` (`qr`: `Aᵀ P = Q R`,
+/// `X = Rᵀ`, so `R = W Σ Zᵀ` and `A = (P Z) Σ (Q W)ᵀ`): `U = P Z`, `V = Q [W; 0]`, and beyond
+/// `m` the columns `Q eᵢ` (the null space, the complement of `Aᵀ`'s column space) always.
+#[inline(always)]
+fn finish<const P: usize>(t: &Loaded<P>, qr: Option<&Qr<P>>, work: &Work, zero_tolerance: f64) -> SmallSvd {
+    let (m, n, k) = (t.rows, t.cols, t.k);
+    let mut norms = [0.0; MAX_SMALL_ROWS];
+    for (c, norm) in norms.iter_mut().enumerate().take(k) {
+        *norm = dot(&work.x[c], &work.x[c]).sqrt();
+    }
+    let mut order = [0, 1, 2, 3, 4, 5];
+    order[..k].sort_by(|&a, &b| norms[b].total_cmp(&norms[a]).then(a.cmp(&b)));
+    let mut sigma = [0.0; MAX_SMALL_ROWS];
+    for (s, &c) in sigma.iter_mut().zip(&order).take(k) {
+        *s = norms[c] * t.scale;
+    }
+    let mut out = SmallSvd {
+        rows: m,
+        cols: n,
+        sigma,
+        u: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+        v: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS],
+        accumulated: work.accumulate,
+    };
+    // U: zᵢ for σᵢ above the tolerance, then the completion (then P for a wide A).
+    let mut z = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
+    let mut kept = 0;
+    while kept < k && sigma[kept] > zero_tolerance && norms[order[kept]] > 0.0 {
+        let inverse = 1.0 / norms[order[kept]];
+        for (out, x) in z[kept].iter_mut().zip(&work.x[order[kept]]) {
+            *out = x * inverse;
         }
-        let mut order = [0, 1, 2, 3, 4, 5];
-        order[..k].sort_by(|&a, &b| norms[b].total_cmp(&norms[a]).then(a.cmp(&b)));
-        let mut sigma = [0.0; MAX_SMALL_ROWS];
-        for (s, &c) in sigma.iter_mut().zip(&order).take(k) {
-            *s = norms[c] * self.scale;
+        kept += 1;
+    }
+    complete_basis(&mut z, kept, m);
+    // V: W (then Q [W; 0] and Q eᵢ beyond m for a wide A). Fixed-length copies (the compiler
+    // turns a copy of a variable length into a call).
+    if work.accumulate {
+        for (target, &c) in out.v.iter_mut().zip(&order).take(k) {
+            target[..MAX_SMALL_ROWS].copy_from_slice(&work.w[c]);
         }
-        // The normalised side: p × p, zᵢ for σᵢ above the tolerance, then the completion.
-        let mut z = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
-        let mut kept = 0;
-        while kept < k && sigma[kept] > self.zero_tolerance && norms[order[kept]] > 0.0 {
-            let inverse = 1.0 / norms[order[kept]];
-            for (out, x) in z[kept].iter_mut().zip(&self.t[order[kept]]).take(p) {
-                *out = x * inverse;
-            }
-            kept += 1;
-        }
-        complete_basis(&mut z, kept, p);
-        let mut out = SmallSvd {
-            rows: self.rows,
-            cols: self.cols,
-            sigma,
-            u: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
-            v: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS],
-            accumulated,
-        };
-        // Fixed-length copies (the compiler turns a copy of a variable length into a call).
-        if accumulated {
-            for (i, &c) in order.iter().enumerate().take(k) {
-                let target: &mut [f64] = if self.tall { &mut out.v[i] } else { &mut out.u[i] };
-                target[..MAX_SMALL_ROWS].copy_from_slice(&self.y[c]);
-            }
-        }
-        if self.tall {
+    }
+    match qr {
+        None => {
             for (target, column) in out.u.iter_mut().zip(&z) {
                 target.copy_from_slice(&column[..MAX_SMALL_ROWS]);
             }
-        } else {
-            out.v = z;
         }
-        out
+        Some(qr) => {
+            for (target, column) in out.u.iter_mut().zip(&z).take(m) {
+                for (r, x) in column.iter().enumerate().take(m) {
+                    target[qr.perm[r]] = *x;
+                }
+            }
+            for (c, target) in out.v.iter_mut().enumerate().take(n) {
+                if c >= k {
+                    target[c] = 1.0;
+                } else if !work.accumulate {
+                    continue;
+                }
+                let mut x = [0.0; P];
+                x.copy_from_slice(&target[..P]);
+                qr.apply_q(&mut x, k);
+                target[..P].copy_from_slice(&x);
+            }
+        }
     }
+    out
 }
 
 /// Where `|β − α| > SMALL_ANGLE |γ|` (so `|ζ| > 10⁴` and the angle is below 5·10⁻⁵, most
@@ -446,7 +590,7 @@ fn complete_basis(basis: &mut [[f64; MAX_SMALL_COLS]; MAX_SMALL_COLS], kept: usi
 }
 
 #[inline]
-fn reflect(x: &mut [f64; MAX_SMALL_COLS], w: &[f64; MAX_SMALL_COLS]) {
+fn reflect<const L: usize>(x: &mut [f64; L], w: &[f64; L]) {
     let dot: f64 = x.iter().zip(w).map(|(a, b)| a * b).sum();
     for (a, b) in x.iter_mut().zip(w) {
         *a -= 2.0 * dot * b;
@@ -531,8 +675,9 @@ mod tests {
         check(&zero, 0, 6);
     }
 
-    /// Values and the normalised factor are `small_svd`'s to the bit; the rotations' factor is
-    /// there exactly where the matrix is rank-deficient, and then it is `small_svd`'s too.
+    /// Values and `U` are `small_svd`'s to the bit; `V`'s first min(m, n) columns are there
+    /// exactly where the matrix is rank-deficient, its others always, and then they are
+    /// `small_svd`'s too.
     #[test]
     fn factors_beyond_the_rank_are_small_svds() {
         for n in 1..=MAX_SMALL_COLS {
@@ -549,17 +694,15 @@ mod tests {
                     let both = rank < m.min(n);
                     assert_eq!(lazy.has_both_factors(), both, "n {n} m {m}");
                     assert!(full.has_both_factors());
-                    let tall = m >= n;
+                    // The rotations' factor is V; its columns beyond min(m, n) (a wide matrix's
+                    // null space) are always there.
+                    let k = m.min(n);
                     for c in 0..m {
-                        if both || tall {
-                            assert_eq!(lazy.u_column(c), full.u_column(c));
-                        } else {
-                            assert!(lazy.u_column(c).iter().all(|x| *x == 0.0));
-                        }
+                        assert_eq!(lazy.u_column(c), full.u_column(c), "n {n} m {m} U column {c}");
                     }
                     for c in 0..n {
-                        if both || !tall {
-                            assert_eq!(lazy.v_column(c), full.v_column(c));
+                        if both || c >= k {
+                            assert_eq!(lazy.v_column(c), full.v_column(c), "n {n} m {m} V column {c}");
                         } else {
                             assert!(lazy.v_column(c).iter().all(|x| *x == 0.0));
                         }
