@@ -209,8 +209,12 @@ mod tests {
         cases.push(
             (0..4).map(|k| std::array::from_fn(|r| if r < 3 { column[r] * (k as f64 - 1.5) } else { 0.0 })).collect(),
         );
+        // Scaled: 6 columns (a wide block) and 2 and 3 (tall and square: their axes come from the
+        // normalised side, which must not fall back to the completion for tiny values).
         for scale in [1e-170, 1e-150, 1e150, 1e200] {
-            cases.push(cases[5].iter().map(|c| c.map(|x| x * scale)).collect());
+            for n in [6, 3, 2] {
+                cases.push(cases[n - 1].iter().map(|c| c.map(|x| x * scale)).collect());
+            }
         }
         let centre = Vector3::new(0.1, 0.2, 0.3);
         let mut compared = 0;
