@@ -269,22 +269,9 @@ impl<const P: usize> Loaded<P> {
             self.t.swap(j, best);
             qr.perm.swap(j, best);
             norms2.swap(j, best);
-            // w = x − α e₀ for the column's part from row j, α = −sign(x₀) |x|: no cancellation.
-            let mut w = self.t[j];
-            for x in w.iter_mut().take(j) {
-                *x = 0.0;
-            }
-            let norm2 = dot(&w, &w);
-            if norm2 == 0.0 {
+            let Some((alpha, w)) = reflector(&self.t[j], j) else {
                 continue; // nothing below the diagonal to reflect
-            }
-            let norm = norm2.sqrt();
-            let alpha = if w[j] >= 0.0 { -norm } else { norm };
-            w[j] -= alpha;
-            let inverse = 1.0 / dot(&w, &w).sqrt();
-            for x in w.iter_mut() {
-                *x *= inverse;
-            }
+            };
             for (column, norm2) in self.t.iter_mut().zip(norms2.iter_mut()).take(k).skip(j + 1) {
                 reflect(column, &w);
                 *norm2 -= column[j] * column[j];
@@ -546,47 +533,60 @@ fn rotate_pair<const L: usize>(a: &mut [f64; L], b: &mut [f64; L], c: f64, s: f6
 }
 
 /// Columns `kept..d` of `basis` become an orthonormal basis of the complement of the first
-/// `kept` (orthonormal) columns in `ℝᵈ`: the last columns of the Householder `Q` of those.
+/// `kept` (orthonormal) columns in `ℝᵈ`: the last columns of the Householder `Q` of those
+/// (`kept` ≤ min(m, n) ≤ 6, as many as a [`Qr`] holds).
 fn complete_basis(basis: &mut [[f64; MAX_SMALL_COLS]; MAX_SMALL_COLS], kept: usize, d: usize) {
+    debug_assert!(kept <= MAX_SMALL_ROWS);
     if kept >= d {
         return;
     }
-    // Householder QR of the d × kept matrix: reflector j is I − 2 w wᵀ, |w| = 1, zero above j.
+    // Householder QR of the d × kept matrix (the entries beyond d are zero).
     let mut a = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
     a[..kept].copy_from_slice(&basis[..kept]);
-    let mut reflectors = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
-    let mut used = [false; MAX_SMALL_COLS];
+    let mut qr = Qr {
+        reflectors: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
+        used: [false; MAX_SMALL_ROWS],
+        perm: [0, 1, 2, 3, 4, 5],
+    };
     for j in 0..kept {
-        let norm = a[j][j..d].iter().map(|x| x * x).sum::<f64>().sqrt();
-        if norm == 0.0 {
+        let Some((_, w)) = reflector(&a[j], j) else {
             continue;
-        }
-        let mut w = [0.0; MAX_SMALL_COLS];
-        w[j..d].copy_from_slice(&a[j][j..d]);
-        w[j] += if w[j] >= 0.0 { norm } else { -norm };
-        let length = w.iter().map(|x| x * x).sum::<f64>().sqrt();
-        if length == 0.0 {
-            continue;
-        }
-        for x in w.iter_mut() {
-            *x /= length;
-        }
+        };
         for column in a.iter_mut().take(kept).skip(j) {
             reflect(column, &w);
         }
-        reflectors[j] = w;
-        used[j] = true;
+        qr.reflectors[j] = w;
+        qr.used[j] = true;
     }
     for (c, column) in basis.iter_mut().enumerate().take(d).skip(kept) {
         let mut x = [0.0; MAX_SMALL_COLS];
         x[c] = 1.0;
-        for j in (0..kept).rev() {
-            if used[j] {
-                reflect(&mut x, &reflectors[j]);
-            }
-        }
+        qr.apply_q(&mut x, kept);
         *column = x;
     }
+}
+
+/// The Householder reflector of `x`'s part from entry `j` on: `I − 2 w wᵀ` with `|w| = 1`, zero
+/// above `j`, taking that part to `α e_j`, `α = −sign(xⱼ) |x[j..]|` (so `w ∝ x − α e_j` has no
+/// cancellation); `None` where the part is zero.
+#[inline]
+fn reflector<const L: usize>(x: &[f64; L], j: usize) -> Option<(f64, [f64; L])> {
+    let mut w = *x;
+    for entry in w.iter_mut().take(j) {
+        *entry = 0.0;
+    }
+    let norm2 = dot(&w, &w);
+    if norm2 == 0.0 {
+        return None;
+    }
+    let norm = norm2.sqrt();
+    let alpha = if w[j] >= 0.0 { -norm } else { norm };
+    w[j] -= alpha;
+    let inverse = 1.0 / dot(&w, &w).sqrt();
+    for entry in w.iter_mut() {
+        *entry *= inverse;
+    }
+    Some((alpha, w))
 }
 
 #[inline]
