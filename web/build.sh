@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the static web app into web/dist/ (index.html, jaclab.js, jaclab_bg.wasm, and the
+# Builds the static web app into web/dist/ (index.html, jaclab.js and jaclab_bg.wasm for WebGPU,
+# jaclab_webgl.js and jaclab_webgl_bg.wasm for the WebGL2 fallback, and the
 # sample description robots/jaclab_sample_description/, the example lesson lessons/; relative paths, deployable as-is to any
 # static host). Installs the wasm target and the wasm-bindgen CLI
 # matching Cargo.lock when they are missing.
@@ -19,17 +20,30 @@ if [ ! -x web/node_modules/.bin/wasm-opt ]; then
   npm ci --prefix web --no-audit --no-fund
 fi
 
-cargo build --locked --lib --profile web --target wasm32-unknown-unknown
+# Two bundles of the same app: jaclab.js + jaclab_bg.wasm draw through the browser's WebGPU (no
+# wgpu-core, no naga: 0.68 MB less gzipped), jaclab_webgl.js + jaclab_webgl_bg.wasm carry wgpu's
+# WebGL2 backend as well (the `webgl` feature) for browsers where WebGPU has no adapter.
+# index.html asks for an adapter and loads one of them.
 rm -rf web/dist
 mkdir -p web/dist
+cargo build --locked --lib --profile web --target wasm32-unknown-unknown
 wasm-bindgen --target web --no-typescript --out-dir web/dist \
   target/wasm32-unknown-unknown/web/jaclab.wasm
+cargo build --locked --lib --profile web --target wasm32-unknown-unknown --features webgl
+wasm-bindgen --target web --no-typescript --out-dir web/dist --out-name jaclab_webgl \
+  target/wasm32-unknown-unknown/web/jaclab.wasm
 # Size: binaryen's optimiser (npm binaryen@132; Debian's older binaryen breaks the externref table).
-# It takes minutes; JACLAB_WASM_OPT=0 skips it for quick local rebuilds (a larger bundle).
+# It takes minutes (both bundles at once); JACLAB_WASM_OPT=0 skips it for quick local rebuilds (a
+# larger bundle).
 if [ "${JACLAB_WASM_OPT:-1}" != "0" ]; then
-  web/node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
-    --enable-reference-types --enable-sign-ext --enable-mutable-globals --enable-simd \
-    web/dist/jaclab_bg.wasm -o web/dist/jaclab_bg.wasm
+  pids=()
+  for wasm in web/dist/jaclab_bg.wasm web/dist/jaclab_webgl_bg.wasm; do
+    web/node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
+      --enable-reference-types --enable-sign-ext --enable-mutable-globals --enable-simd \
+      "$wasm" -o "$wasm" &
+    pids+=($!)
+  done
+  for pid in "${pids[@]}"; do wait "$pid"; done
 fi
 cp web/index.html web/dist/index.html
 # A sample description beside the app, so that robots by link (#urdf=robots/…) work out of the box.
@@ -38,4 +52,6 @@ cp -r web/robots web/dist/robots
 rm -rf web/dist/lessons
 cp -r web/lessons web/dist/lessons
 ls -l web/dist
-echo "gzipped wasm: $(gzip -9 -c web/dist/jaclab_bg.wasm | wc -c) bytes"
+gz() { gzip -9 -c "$@" | wc -c; }
+echo "gzipped wasm: $(gz web/dist/jaclab_bg.wasm) bytes (WebGPU), $(gz web/dist/jaclab_webgl_bg.wasm) bytes (WebGL2)"
+echo "gzipped bundle (index.html, the JavaScript, the wasm): $(( $(gz web/dist/index.html) + $(gz web/dist/jaclab.js) + $(gz web/dist/jaclab_bg.wasm) )) bytes (WebGPU), $(( $(gz web/dist/index.html) + $(gz web/dist/jaclab_webgl.js) + $(gz web/dist/jaclab_webgl_bg.wasm) )) bytes (WebGL2)"

@@ -174,6 +174,19 @@ pub fn start() {
     run_on(canvas, Carried::Fresh);
 }
 
+/// The renderer's options. The WebGL2 bundle (the `webgl` feature, which index.html loads where
+/// WebGPU gives no adapter, or on `?backend=webgl2`) draws through WebGL2 alone, the WebGPU one
+/// through WebGPU (its only backend).
+fn web_options() -> eframe::WebOptions {
+    let mut options = eframe::WebOptions::default();
+    if cfg!(feature = "webgl")
+        && let eframe::egui_wgpu::WgpuSetup::CreateNew(create_new) = &mut options.wgpu_options.wgpu_setup
+    {
+        create_new.instance_descriptor.backends = wgpu::Backends::GL;
+    }
+    options
+}
+
 /// Starts a renderer on `canvas` with the app `carried` (a new one, or the one that ran
 /// before its GPU was lost) and keeps it in [`RUNNER`].
 pub(super) fn run_on(canvas: web_sys::HtmlCanvasElement, carried: Carried) {
@@ -185,7 +198,7 @@ pub(super) fn run_on(canvas: web_sys::HtmlCanvasElement, carried: Carried) {
         let result = runner
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                web_options(),
                 Box::new(move |cc| {
                     mark("jaclab:gpu-ready");
                     Ok(Box::new(carried.into_app(cc, &watched)?))

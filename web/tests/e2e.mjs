@@ -4,7 +4,7 @@
 // descriptions of tests/fetch-descriptions.sh (target/robot-descriptions).
 import { chromium } from "playwright-core";
 import { execFileSync } from "node:child_process";
-import { existsSync, readFileSync } from "node:fs";
+import { existsSync, readFileSync, statSync } from "node:fs";
 import path from "node:path";
 import { backends, check, finish, firstSlider, root, serveDist, withFreshProfile } from "./harness.mjs";
 
@@ -50,6 +50,16 @@ async function run(mode, args, backend) {
     if (status !== "ready") return;
     const state = await page.evaluate(() => window.jaclab.state());
     check(state.backend === backend, `${mode}: backend ${state.backend} (expected ${backend})`);
+    // One bundle fetched: WebGPU's where the browser has an adapter, the WebGL2 one elsewhere.
+    // (Where the browser has navigator.gpu but no adapter, as Chromium here without the WebGPU
+    // flags, the WebGPU one is requested while the adapter is asked for, then dropped.)
+    const wasm = await page.evaluate(() => performance.getEntriesByType("resource")
+      .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize]).filter(([name]) => name.endsWith(".wasm")));
+    const bundle = backend === "webgpu" ? "jaclab_bg.wasm" : "jaclab_webgl_bg.wasm";
+    const size = (name) => statSync(path.join(root, "web", "dist", name)).size;
+    const whole = wasm.filter(([name, bytes]) => bytes === size(name)).map(([name]) => name);
+    check(whole.length === 1 && whole[0] === bundle,
+      `${mode}: fetched all of ${bundle} and of no other wasm (${wasm.map(([name, bytes]) => `${name} ${bytes} bytes`).join(", ")})`);
     check(state.robot === "puma560" && JSON.stringify(state.q) === JSON.stringify(q), `${mode}: URL fragment applied`);
     let worst = 0;
     for (let r = 0; r < 6; r += 1) {
@@ -236,7 +246,21 @@ async function throttled() {
   });
 }
 
+// ?backend=webgl2 takes the WebGL2 bundle where WebGPU would work (a browser whose WebGPU
+// misbehaves, or a comparison of the two).
+async function forcedWebgl2() {
+  await withFreshProfile(chromium, backends[0][1], { width: 1000, height: 700 }, async (context, page) => {
+    await page.goto(`${base}?backend=webgl2#robot=planar2r`);
+    await page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
+    const status = await page.evaluate(() => document.body.dataset.status);
+    const state = status === "ready" ? await page.evaluate(() => window.jaclab.state()) : {};
+    check(status === "ready" && state.backend === "webgl2" && state.robot === "planar2r",
+      `?backend=webgl2 in a browser with WebGPU: ${status}, backend ${state.backend}`);
+  });
+}
+
 await finish(async () => {
   for (const [mode, args, backend] of backends) await run(mode, args, backend);
+  await forcedWebgl2();
   await throttled();
 }, stop);

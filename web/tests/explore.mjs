@@ -18,8 +18,18 @@ async function run(browser, mode) {
   try {
     await page.goto(base);
     await page.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 60000 });
-    await page.evaluate((q) => window.jaclab.set({ robot: "ur5", q, map: { joints: [2, 3], size: 128 } }), UR5_Q);
-    // Progress is visible while the map fills in, frame by frame.
+    // Progress is visible while the map fills in, frame by frame: read in the page at every
+    // animation frame (a poll from the test can miss the frames in between when the page is busy).
+    await page.evaluate((q) => {
+      window.jaclabMapProgress = [];
+      const tick = () => {
+        const p = window.jaclab.state().map?.progress;
+        if (p !== undefined) window.jaclabMapProgress.push(p);
+        if (p !== 1) requestAnimationFrame(tick);
+      };
+      window.jaclab.set({ robot: "ur5", q, map: { joints: [2, 3], size: 128 } });
+      requestAnimationFrame(tick);
+    }, UR5_Q);
     const seen = new Set();
     const started = Date.now();
     let map = null;
@@ -30,6 +40,7 @@ async function run(browser, mode) {
       await page.waitForTimeout(20);
     }
     const seconds = (Date.now() - started) / 1000;
+    for (const p of await page.evaluate(() => window.jaclabMapProgress)) seen.add(p);
     check(map?.progress === 1 && map.singular_curves >= 1 && map.error === null,
       `${mode}: set({map: {joints: [2, 3]}}) computes a 128×128 map in ${seconds.toFixed(2)} s with ${map?.singular_curves} singular curves`);
     check([...seen].some((p) => p > 0 && p < 1) || seconds < 0.2,
