@@ -253,8 +253,7 @@ impl<const P: usize> Loaded<P> {
     #[inline(always)]
     fn factor(&mut self) -> Qr<P> {
         let k = self.k;
-        let mut qr =
-            Qr { reflectors: [[0.0; P]; MAX_SMALL_ROWS], used: [false; MAX_SMALL_ROWS], perm: [0, 1, 2, 3, 4, 5] };
+        let mut qr = Qr::none();
         let mut norms2 = [0.0; MAX_SMALL_ROWS];
         for (norm2, column) in norms2.iter_mut().zip(&self.t).take(k) {
             *norm2 = dot(column, column);
@@ -288,6 +287,12 @@ impl<const P: usize> Loaded<P> {
 }
 
 impl<const P: usize> Qr<P> {
+    /// No reflectors yet, the identity permutation.
+    #[inline(always)]
+    fn none() -> Qr<P> {
+        Qr { reflectors: [[0.0; P]; MAX_SMALL_ROWS], used: [false; MAX_SMALL_ROWS], perm: [0, 1, 2, 3, 4, 5] }
+    }
+
     /// `x ← H₀ ⋯ Hₖ₋₁ x`: the orthogonal `Q` of the factorisation applied to `x`.
     #[inline(always)]
     fn apply_q(&self, x: &mut [f64; P], k: usize) {
@@ -543,11 +548,7 @@ fn complete_basis(basis: &mut [[f64; MAX_SMALL_COLS]; MAX_SMALL_COLS], kept: usi
     // Householder QR of the d × kept matrix (the entries beyond d are zero).
     let mut a = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
     a[..kept].copy_from_slice(&basis[..kept]);
-    let mut qr = Qr {
-        reflectors: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_ROWS],
-        used: [false; MAX_SMALL_ROWS],
-        perm: [0, 1, 2, 3, 4, 5],
-    };
+    let mut qr = Qr::<MAX_SMALL_COLS>::none();
     for j in 0..kept {
         let Some((_, w)) = reflector(&a[j], j) else {
             continue;
