@@ -52,6 +52,15 @@ cp -r web/robots web/dist/robots
 rm -rf web/dist/lessons
 cp -r web/lessons web/dist/lessons
 ls -l web/dist
-gz() { gzip -9 -c "$@" | wc -c; }
+gz() { gzip -9 -c "$1" | wc -c; }
+page=$(gz web/dist/index.html)
+webgpu=$(( page + $(gz web/dist/jaclab.js) + $(gz web/dist/jaclab_bg.wasm) ))
+webgl=$(( page + $(gz web/dist/jaclab_webgl.js) + $(gz web/dist/jaclab_webgl_bg.wasm) ))
 echo "gzipped wasm: $(gz web/dist/jaclab_bg.wasm) bytes (WebGPU), $(gz web/dist/jaclab_webgl_bg.wasm) bytes (WebGL2)"
-echo "gzipped bundle (index.html, the JavaScript, the wasm): $(( $(gz web/dist/index.html) + $(gz web/dist/jaclab.js) + $(gz web/dist/jaclab_bg.wasm) )) bytes (WebGPU), $(( $(gz web/dist/index.html) + $(gz web/dist/jaclab_webgl.js) + $(gz web/dist/jaclab_webgl_bg.wasm) )) bytes (WebGL2)"
+echo "gzipped bundle (index.html, the JavaScript, the wasm): ${webgpu} bytes (WebGPU), ${webgl} bytes (WebGL2)"
+# JACLAB_BUNDLE_BUDGET=BYTES (CI: issue 13's 2 000 000) fails the build when the WebGPU bundle is
+# larger; not checked for a JACLAB_WASM_OPT=0 build, which skipped the size optimisation.
+if [ -n "${JACLAB_BUNDLE_BUDGET:-}" ] && [ "${JACLAB_WASM_OPT:-1}" != "0" ] && [ "$webgpu" -gt "$JACLAB_BUNDLE_BUDGET" ]; then
+  echo "FAIL the WebGPU bundle is ${webgpu} bytes gzipped, over the budget of ${JACLAB_BUNDLE_BUDGET} (issue 13, benches/README.md)"
+  exit 1
+fi
