@@ -20,6 +20,7 @@ pub mod dexterity;
 pub mod ellipsoid;
 pub mod finite_difference;
 pub mod forward;
+mod householder;
 pub mod jacobian;
 pub mod jacobian_derivative;
 pub mod jacobian_matrix;

@@ -22,9 +22,12 @@
 //! reference the tests compare against) agrees to rounding.
 
 use super::KinematicsError;
+use super::householder::{MAX_REFLECTORS, Qr, complete_basis, dot, pivoted_qr};
 
 /// The most rows [`small_svd`] takes (a twist's six).
 pub const MAX_SMALL_ROWS: usize = 6;
+// A wide matrix's QR has one reflector for each of its rows.
+const _: () = assert!(MAX_SMALL_ROWS == MAX_REFLECTORS);
 /// The most columns [`small_svd`] takes (joints of a fast analysis).
 pub const MAX_SMALL_COLS: usize = 8;
 
@@ -203,15 +206,6 @@ struct Loaded<const P: usize> {
     scale: f64,
 }
 
-/// The Householder reflectors `Hⱼ = I − 2 wⱼ wⱼᵀ` (`|wⱼ| = 1`, zero above `j`) of `T`'s pivoted
-/// QR, `T P = H₀ ⋯ Hₖ₋₁ [R; 0]`, and the permutation: column `j` of `T P` is column `perm[j]`
-/// of `T`.
-struct Qr<const P: usize> {
-    reflectors: [[f64; P]; MAX_SMALL_ROWS],
-    used: [bool; MAX_SMALL_ROWS],
-    perm: [usize; MAX_SMALL_ROWS],
-}
-
 impl<const P: usize> Loaded<P> {
     #[inline(always)]
     fn load(columns: &[[f64; 6]], start: usize, m: usize) -> Result<Loaded<P>, KinematicsError> {
@@ -246,61 +240,11 @@ impl<const P: usize> Loaded<P> {
         Ok(loaded)
     }
 
-    /// Householder QR with column pivoting (the remaining column of largest norm first, by
-    /// norms downdated step by step: they choose the order only), in place: `t[c][r]` becomes
-    /// `R[r][c]` for `r ≤ c`. A remaining part whose squares underflow (|t| < 1e-154, the
-    /// largest entry being 1) counts as zero.
+    /// Pivoted Householder QR in place ([`pivoted_qr`]): `t[c][r]` becomes `R[r][c]` for
+    /// `r ≤ c`.
     #[inline(always)]
     fn factor(&mut self) -> Qr<P> {
-        let k = self.k;
-        let mut qr = Qr::none();
-        let mut norms2 = [0.0; MAX_SMALL_ROWS];
-        for (norm2, column) in norms2.iter_mut().zip(&self.t).take(k) {
-            *norm2 = dot(column, column);
-        }
-        for j in 0..k {
-            let mut best = j;
-            for c in j + 1..k {
-                if norms2[c] > norms2[best] {
-                    best = c;
-                }
-            }
-            self.t.swap(j, best);
-            qr.perm.swap(j, best);
-            norms2.swap(j, best);
-            let Some((alpha, w)) = reflector(&self.t[j], j) else {
-                continue; // nothing below the diagonal to reflect
-            };
-            for (column, norm2) in self.t.iter_mut().zip(norms2.iter_mut()).take(k).skip(j + 1) {
-                reflect(column, &w);
-                *norm2 -= column[j] * column[j];
-            }
-            for x in self.t[j].iter_mut().skip(j + 1) {
-                *x = 0.0;
-            }
-            self.t[j][j] = alpha;
-            qr.reflectors[j] = w;
-            qr.used[j] = true;
-        }
-        qr
-    }
-}
-
-impl<const P: usize> Qr<P> {
-    /// No reflectors yet, the identity permutation.
-    #[inline(always)]
-    fn none() -> Qr<P> {
-        Qr { reflectors: [[0.0; P]; MAX_SMALL_ROWS], used: [false; MAX_SMALL_ROWS], perm: [0, 1, 2, 3, 4, 5] }
-    }
-
-    /// `x ← H₀ ⋯ Hₖ₋₁ x`: the orthogonal `Q` of the factorisation applied to `x`.
-    #[inline(always)]
-    fn apply_q(&self, x: &mut [f64; P], k: usize) {
-        for j in (0..k).rev() {
-            if self.used[j] {
-                reflect(x, &self.reflectors[j]);
-            }
-        }
+        pivoted_qr(&mut self.t, self.k)
     }
 }
 
@@ -524,77 +468,11 @@ fn small_rotation(d: f64, gamma: f64) -> (f64, f64) {
 }
 
 #[inline]
-fn dot<const P: usize>(a: &[f64; P], b: &[f64; P]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-#[inline]
 fn rotate_pair<const L: usize>(a: &mut [f64; L], b: &mut [f64; L], c: f64, s: f64) {
     for (x, y) in a.iter_mut().zip(b.iter_mut()) {
         let (u, v) = (*x, *y);
         *x = c * u - s * v;
         *y = s * u + c * v;
-    }
-}
-
-/// Columns `kept..d` of `basis` become an orthonormal basis of the complement of the first
-/// `kept` (orthonormal) columns in `ℝᵈ`: the last columns of the Householder `Q` of those
-/// (`kept` ≤ min(m, n) ≤ 6, as many as a [`Qr`] holds).
-fn complete_basis(basis: &mut [[f64; MAX_SMALL_COLS]; MAX_SMALL_COLS], kept: usize, d: usize) {
-    debug_assert!(kept <= MAX_SMALL_ROWS);
-    if kept >= d {
-        return;
-    }
-    // Householder QR of the d × kept matrix (the entries beyond d are zero).
-    let mut a = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
-    a[..kept].copy_from_slice(&basis[..kept]);
-    let mut qr = Qr::<MAX_SMALL_COLS>::none();
-    for j in 0..kept {
-        let Some((_, w)) = reflector(&a[j], j) else {
-            continue;
-        };
-        for column in a.iter_mut().take(kept).skip(j) {
-            reflect(column, &w);
-        }
-        qr.reflectors[j] = w;
-        qr.used[j] = true;
-    }
-    for (c, column) in basis.iter_mut().enumerate().take(d).skip(kept) {
-        let mut x = [0.0; MAX_SMALL_COLS];
-        x[c] = 1.0;
-        qr.apply_q(&mut x, kept);
-        *column = x;
-    }
-}
-
-/// The Householder reflector of `x`'s part from entry `j` on: `I − 2 w wᵀ` with `|w| = 1`, zero
-/// above `j`, taking that part to `α e_j`, `α = −sign(xⱼ) |x[j..]|` (so `w ∝ x − α e_j` has no
-/// cancellation); `None` where the part is zero.
-#[inline]
-fn reflector<const L: usize>(x: &[f64; L], j: usize) -> Option<(f64, [f64; L])> {
-    let mut w = *x;
-    for entry in w.iter_mut().take(j) {
-        *entry = 0.0;
-    }
-    let norm2 = dot(&w, &w);
-    if norm2 == 0.0 {
-        return None;
-    }
-    let norm = norm2.sqrt();
-    let alpha = if w[j] >= 0.0 { -norm } else { norm };
-    w[j] -= alpha;
-    let inverse = 1.0 / dot(&w, &w).sqrt();
-    for entry in w.iter_mut() {
-        *entry *= inverse;
-    }
-    Some((alpha, w))
-}
-
-#[inline]
-fn reflect<const L: usize>(x: &mut [f64; L], w: &[f64; L]) {
-    let dot: f64 = x.iter().zip(w).map(|(a, b)| a * b).sum();
-    for (a, b) in x.iter_mut().zip(w) {
-        *a -= 2.0 * dot * b;
     }
 }
 
