@@ -3,7 +3,7 @@
 //!
 //! Every subcommand builds its whole output before printing, so bad input prints one line on
 //! stderr, nothing on stdout, and exits with status 1. The batch mode of `analyze` and
-//! `jacobian` (`--q-file`) streams instead: one line per pose, as it goes ([`batch`]).
+//! `jacobian` (`--q-file`) streams instead: one line per pose, as it goes (`cli/batch.rs`).
 
 mod batch;
 mod explore;

@@ -21,7 +21,7 @@ pub struct JointAxis {
 
 impl Chain {
     /// The tool pose `base_from_tool(q)` (Spong's `T⁰ₙ`), by composing the local transforms
-    /// (as rotation matrices, walking the joint axes: [`super::axis_steps`]).
+    /// (as rotation matrices, walking the joint axes: `kinematics/axis_steps.rs`).
     ///
     /// ```
     /// use jaclab::robots::builtin;

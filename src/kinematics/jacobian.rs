@@ -157,7 +157,7 @@ impl Chain {
     /// The spatial Jacobian `Jˢ(q)`, written into `out` (6 × n); returns `base_from_tool(q)`.
     /// Allocates nothing. Column i is `[oᵢ × zᵢ; zᵢ]` (revolute) or `[zᵢ; 0]` (prismatic) of
     /// joint i's world axis `zᵢ` through `oᵢ`, read off the walk between axes
-    /// ([`super::axis_steps`]): the same twists as the seed's product-of-exponentials formula
+    /// (`kinematics/axis_steps.rs`): the same twists as the seed's product-of-exponentials formula
     /// ([`Chain::spatial_jacobian_poe_into`], which the tests hold it to).
     pub fn spatial_jacobian_into(&self, q: &[f64], out: &mut Jacobian) -> Result<Transform, KinematicsError> {
         self.check_q(q)?;

@@ -5,7 +5,7 @@
 //! chain has at most 64 revolute axes.
 //!
 //! The tolerance is always an argument: it bounds `|a × b|` for unit axis directions and
-//! distances between axes in metres ([`super::lines`]).
+//! distances between axes in metres (`kinematics/lines.rs`).
 
 use std::collections::BTreeSet;
 
@@ -45,7 +45,7 @@ impl PatternKind {
 pub struct SingularityPattern {
     /// Which pattern.
     pub kind: PatternKind,
-    /// Indices into [`Chain::joints`], ascending.
+    /// Indices into [`crate::kinematics::Chain::joints`], ascending.
     pub joints: Vec<usize>,
 }
 
