@@ -15,7 +15,7 @@ use super::JaclabApp;
 use super::robot_source::{Prepared, RobotSource, URL_PREFIX, UrdfOrigin};
 use crate::robots::files::FileSet;
 use crate::robots::remote::{RemoteUrdf, resolve_url};
-use crate::robots::urdf::xml::UrdfGeometry;
+use crate::robots::urdf::model::UrdfGeometry;
 
 /// At most this many mesh files are fetched for one robot by link (a URDF naming more is
 /// drawn with the first ones, and the rest are reported missing).

@@ -11,8 +11,8 @@ use std::collections::{BTreeSet, HashMap};
 
 use nalgebra::{Translation3, Unit, UnitQuaternion, Vector3};
 
+use super::model::{JointType, Pose, UrdfJoint};
 use super::tree::LinkTree;
-use super::xml::{JointType, Pose, UrdfJoint};
 use crate::kinematics::chain::{Chain, Dof, Joint, JointDrive, JointKind, JointLimits};
 use crate::kinematics::{KinematicsError, Transform};
 use crate::robots::RobotError;

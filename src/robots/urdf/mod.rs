@@ -7,6 +7,7 @@
 //! again, which is what the app's base and tip pickers do.
 
 pub mod chain;
+pub mod model;
 pub mod tree;
 pub mod visuals;
 pub mod xml;
@@ -20,8 +21,9 @@ use super::files::FileSet;
 use super::remote::RemoteUrdf;
 use super::visual::Robot;
 use crate::kinematics::Chain;
+pub use model::UrdfModel;
 pub use tree::{LinkTree, TOOL_FRAME_NAMES, TipChoice, TipInfo, TipPolicy};
-pub use xml::{UrdfModel, UrdfParseError};
+pub use xml::UrdfParseError;
 
 /// URDF files larger than this (64 MiB) are refused before reading.
 pub const MAX_URDF_BYTES: u64 = 64 * 1024 * 1024;

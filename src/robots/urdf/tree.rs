@@ -19,7 +19,7 @@
 
 use std::collections::HashMap;
 
-use super::xml::{JointType, UrdfModel};
+use super::model::{JointType, UrdfModel};
 use crate::robots::RobotError;
 
 /// Name endings of conventional tool frames, most preferred first (REP 199's `tool0`, then the

@@ -8,8 +8,8 @@ use std::sync::Arc;
 use nalgebra::{Translation3, UnitQuaternion};
 
 use super::chain::{Extraction, pose_transform};
+use super::model::UrdfGeometry;
 use super::tree::LinkTree;
-use super::xml::UrdfGeometry;
 use crate::kinematics::Transform;
 use crate::robots::RobotError;
 use crate::robots::files::FileSet;
