@@ -5,7 +5,8 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use jaclab::render::scene::{SceneOptions, Show};
+use jaclab::render::scene::SceneOptions;
+use jaclab::render::show::Show;
 use jaclab::render::target::OffscreenTarget;
 use jaclab::render::{HeadlessRenderer, ImageRequest};
 use jaclab::robots::{self, Robot};

@@ -9,7 +9,8 @@ use std::path::Path;
 use std::sync::{Mutex, OnceLock};
 
 use jaclab::render::gpu::GpuContext;
-use jaclab::render::scene::{SceneOptions, Show};
+use jaclab::render::scene::SceneOptions;
+use jaclab::render::show::Show;
 use jaclab::render::{HeadlessRenderer, ImageRequest, RenderedImage};
 use jaclab::robots::{self, Robot};
 

@@ -48,7 +48,8 @@ use crate::kinematics::{
     AnalysisOptions, DEFAULT_REPRESENTATION_TOLERANCE, Jacobian, JacobianKind, KinematicsError, ReferenceFrame,
     SingularityAnalysis,
 };
-use crate::render::scene::{MeshLibrary, Show};
+use crate::render::scene::MeshLibrary;
+use crate::render::show::Show;
 use crate::robots::{Robot, RobotError};
 pub use define::{DefineEditor, DefineKind, DhText, ScrewText};
 pub use export::{ExportFile, TextExport};

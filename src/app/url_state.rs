@@ -14,7 +14,7 @@ use super::open::UPLOAD_PREFIX;
 use super::robot_source::{DEFINED_PREFIX, URL_PREFIX};
 use crate::kinematics::conventions::RowOrder;
 use crate::kinematics::{JacobianKind, ReferenceFrame};
-use crate::render::scene::Show;
+use crate::render::show::Show;
 use crate::robots::definition::RobotDefinition;
 
 /// What the user is looking at: enough to restore the view.

@@ -53,7 +53,7 @@ pub(super) struct RenderArgs {
 }
 
 pub(super) fn run_render(args: &RenderArgs) -> Result<Printed, CliError> {
-    use crate::render::{HeadlessRenderer, ImageRequest, scene::SceneOptions, scene::Show};
+    use crate::render::{HeadlessRenderer, ImageRequest, scene::SceneOptions, show::Show};
     let Loaded { robot, q } = load(&args.robot, robots::load_robot)?;
     let camera = match &args.camera {
         Some(text) => {
@@ -127,7 +127,7 @@ pub(super) fn run_render(args: &RenderArgs) -> Result<Printed, CliError> {
 fn cloud(
     name: &str,
     chain: &crate::kinematics::Chain,
-    show: crate::render::scene::Show,
+    show: crate::render::show::Show,
 ) -> Result<Option<std::sync::Arc<Vec<crate::render::cloud::Dot>>>, CliError> {
     if !show.workspace {
         return Ok(None);

@@ -13,7 +13,7 @@ pub mod question;
 use serde_json::{Map, Value};
 
 use crate::kinematics::{JacobianKind, ReferenceFrame};
-use crate::render::scene::Show;
+use crate::render::show::Show;
 use crate::robots::builtin::{self, BuiltinRobot};
 pub use question::{Answer, Compute, Given, Live, Question, QuestionKind, Verdict};
 

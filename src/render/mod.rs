@@ -18,6 +18,7 @@ pub mod mesh;
 pub mod mesh_library;
 pub mod renderer;
 pub mod scene;
+pub mod show;
 pub mod stl_slices;
 pub mod target;
 pub mod teaching;
