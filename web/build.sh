@@ -22,14 +22,15 @@ fi
 
 # Two bundles of the same app: jaclab.js + jaclab_bg.wasm draw through the browser's WebGPU (no
 # wgpu-core, no naga: 0.68 MB less gzipped), jaclab_webgl.js + jaclab_webgl_bg.wasm carry wgpu's
-# WebGL2 backend as well (the `webgl` feature) for browsers where WebGPU has no adapter.
-# index.html asks for an adapter and loads one of them.
+# WebGL2 backend instead of the WebGPU one (`--no-default-features --features webgl`: wgpu-core
+# and naga) for browsers where WebGPU has no adapter. index.html asks for an adapter and loads
+# one of them.
 rm -rf web/dist
 mkdir -p web/dist
 cargo build --locked --lib --profile web --target wasm32-unknown-unknown
 wasm-bindgen --target web --no-typescript --out-dir web/dist \
   target/wasm32-unknown-unknown/web/jaclab.wasm
-cargo build --locked --lib --profile web --target wasm32-unknown-unknown --features webgl
+cargo build --locked --lib --profile web --target wasm32-unknown-unknown --no-default-features --features webgl
 wasm-bindgen --target web --no-typescript --out-dir web/dist --out-name jaclab_webgl \
   target/wasm32-unknown-unknown/web/jaclab.wasm
 # Size: binaryen's optimiser (npm binaryen@132; Debian's older binaryen breaks the externref table).
