@@ -21,7 +21,7 @@ if [ ! -x web/node_modules/.bin/wasm-opt ]; then
 fi
 
 # Two bundles of the same app: jaclab.js + jaclab_bg.wasm draw through the browser's WebGPU (no
-# wgpu-core, no naga: 0.68 MB less gzipped), jaclab_webgl.js + jaclab_webgl_bg.wasm carry wgpu's
+# wgpu-core, no naga: 0.65 MB less gzipped), jaclab_webgl.js + jaclab_webgl_bg.wasm carry wgpu's
 # WebGL2 backend instead of the WebGPU one (`--no-default-features --features webgl`: wgpu-core
 # and naga) for browsers where WebGPU has no adapter. index.html asks for an adapter and loads
 # one of them.

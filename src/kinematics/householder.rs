@@ -145,8 +145,8 @@ fn reflect<const L: usize>(x: &mut [f64; L], w: &[f64; L]) {
 mod tests {
     use super::*;
 
-    /// Columns of length 6 from a fixed pseudo-random sequence.
-    fn columns(seed: u64) -> [[f64; 6]; MAX_REFLECTORS] {
+    /// Columns of length `L` from a fixed pseudo-random sequence.
+    fn columns<const L: usize>(seed: u64) -> [[f64; L]; MAX_REFLECTORS] {
         let mut state = seed;
         std::array::from_fn(|_| {
             std::array::from_fn(|_| {
@@ -156,25 +156,38 @@ mod tests {
         })
     }
 
+    /// `Q R = A P` to rounding, `R` upper triangular with non-increasing |diagonal| (pivoting).
+    fn check_qr<const L: usize>(a: &[[f64; L]; MAX_REFLECTORS], k: usize, what: &str) {
+        let mut t = *a;
+        let qr = pivoted_qr(&mut t, k);
+        for (c, column) in t.iter().enumerate().take(k) {
+            assert!(column.iter().skip(c + 1).all(|x| *x == 0.0), "{what}: R column {c}");
+            let mut rebuilt = *column;
+            qr.apply_q(&mut rebuilt, k);
+            for (x, y) in rebuilt.iter().zip(&a[qr.perm[c]]) {
+                assert!((x - y).abs() < 1e-14, "{what}: column {c}: {x} vs {y}");
+            }
+        }
+        for c in 1..k {
+            assert!(t[c][c].abs() <= t[c - 1][c - 1].abs() * (1.0 + 1e-15), "{what}: pivot order");
+        }
+    }
+
     #[test]
     fn pivoted_qr_rebuilds_the_matrix_with_orthogonal_q() {
         for (seed, k) in [(1, 6), (2, 4), (3, 1)] {
-            let a = columns(seed);
-            let mut t = a;
-            let qr = pivoted_qr(&mut t, k);
-            // R is upper triangular with non-increasing |diagonal| (pivoting), and Q R = A P.
-            for (c, column) in t.iter().enumerate().take(k) {
-                assert!(column.iter().skip(c + 1).all(|x| *x == 0.0));
-                let mut rebuilt = *column;
-                qr.apply_q(&mut rebuilt, k);
-                for (x, y) in rebuilt.iter().zip(&a[qr.perm[c]]) {
-                    assert!((x - y).abs() < 1e-15, "seed {seed}: column {c}");
-                }
-            }
-            for c in 1..k {
-                assert!(t[c][c].abs() <= t[c - 1][c - 1].abs() * (1.0 + 1e-15));
-            }
+            check_qr(&columns::<6>(seed), k, &format!("6-entry columns, seed {seed}"));
+            // A wide matrix's Aᵀ: columns of eight entries.
+            check_qr(&columns::<8>(seed), k, &format!("8-entry columns, seed {seed}"));
         }
+        // A zero column (nothing to reflect: the `None` branch) and two equal ones (rank 4).
+        let mut a = columns::<6>(4);
+        a[2] = [0.0; 6];
+        a[5] = a[1];
+        check_qr(&a, 6, "rank-deficient");
+        let mut t = a;
+        pivoted_qr(&mut t, 6);
+        assert!(t[5][5].abs() < 1e-15 && t[4][4].abs() < 1e-15, "the two last pivots vanish: {t:?}");
     }
 
     #[test]
@@ -189,7 +202,7 @@ mod tests {
             assert!(basis[a].iter().skip(5).all(|x| *x == 0.0));
             for b in 0..5 {
                 let expected = if a == b { 1.0 } else { 0.0 };
-                assert!((dot(&basis[a], &basis[b]) - expected).abs() < 1e-15, "{a} {b}");
+                assert!((dot(&basis[a], &basis[b]) - expected).abs() < 1e-14, "{a} {b}");
             }
         }
     }

@@ -14,7 +14,8 @@ use nalgebra::{Matrix3, Matrix4, Point3, Rotation3, Translation3, Vector3};
 use super::RenderError;
 use super::mesh::MeshData;
 pub use super::mesh_library::{MeshLibrary, MeshMiss};
-use super::show::Show;
+// Re-exported: `Show` was declared here before show.rs held it.
+pub use super::show::Show;
 use super::teaching::{self, Shape};
 use crate::kinematics::jacobian::{GeometricReference, JacobianKind};
 use crate::kinematics::{Chain, JointKind, Transform};

@@ -8,7 +8,7 @@ use super::{
     DefinitionError, DhDefinition, DhJointDef, FieldProblem, PoeDefinition, RobotDefinition, ScrewFrame, TwistOrder,
     dh_convention_name, field, invalid, rigid,
 };
-use crate::kinematics::chain::{Chain, JointKind};
+use crate::kinematics::chain::JointKind;
 use crate::robots::dh::DhConvention;
 
 /// A number, or a string that [`crate::units::parse_number`] reads; finite.
@@ -207,22 +207,6 @@ impl RobotDefinition {
         let definition = PoeDefinition { name, home, frame, order, screws, limits, joint_names };
         definition.space_screws()?;
         Ok(definition)
-    }
-
-    /// The robot's name.
-    pub fn name(&self) -> &str {
-        match self {
-            RobotDefinition::Dh(d) => &d.name,
-            RobotDefinition::Poe(p) => &p.name,
-        }
-    }
-
-    /// The chain this definition describes.
-    pub fn chain(&self) -> Result<Chain, DefinitionError> {
-        match self {
-            RobotDefinition::Dh(d) => d.chain(),
-            RobotDefinition::Poe(p) => p.chain(),
-        }
     }
 
     /// The definition as the JSON file format (module docs), numbers in shortest round-trip form.

@@ -200,6 +200,24 @@ pub fn dh_convention_name(convention: DhConvention) -> &'static str {
     }
 }
 
+impl RobotDefinition {
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        match self {
+            RobotDefinition::Dh(d) => &d.name,
+            RobotDefinition::Poe(p) => &p.name,
+        }
+    }
+
+    /// The chain this definition describes.
+    pub fn chain(&self) -> Result<Chain, DefinitionError> {
+        match self {
+            RobotDefinition::Dh(d) => d.chain(),
+            RobotDefinition::Poe(p) => p.chain(),
+        }
+    }
+}
+
 impl DhDefinition {
     fn joint_name(&self, i: usize) -> String {
         self.joints[i].name.clone().unwrap_or_else(|| format!("q{}", i + 1))

@@ -17,7 +17,8 @@
 
 use std::collections::HashMap;
 
-use super::model::{
+// Re-exported: these types were declared here before model.rs held them.
+pub use super::model::{
     JointType, Limit, MaterialRef, Mimic, Pose, UrdfGeometry, UrdfJoint, UrdfLink, UrdfModel, UrdfVisual,
 };
 
