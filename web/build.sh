@@ -55,9 +55,11 @@ cp -r web/lessons web/dist/lessons
 ls -l web/dist
 gz() { gzip -9 -c "$1" | wc -c; }
 page=$(gz web/dist/index.html)
-webgpu=$(( page + $(gz web/dist/jaclab.js) + $(gz web/dist/jaclab_bg.wasm) ))
-webgl=$(( page + $(gz web/dist/jaclab_webgl.js) + $(gz web/dist/jaclab_webgl_bg.wasm) ))
-echo "gzipped wasm: $(gz web/dist/jaclab_bg.wasm) bytes (WebGPU), $(gz web/dist/jaclab_webgl_bg.wasm) bytes (WebGL2)"
+webgpu_wasm=$(gz web/dist/jaclab_bg.wasm)
+webgl_wasm=$(gz web/dist/jaclab_webgl_bg.wasm)
+webgpu=$(( page + $(gz web/dist/jaclab.js) + webgpu_wasm ))
+webgl=$(( page + $(gz web/dist/jaclab_webgl.js) + webgl_wasm ))
+echo "gzipped wasm: ${webgpu_wasm} bytes (WebGPU), ${webgl_wasm} bytes (WebGL2)"
 echo "gzipped bundle (index.html, the JavaScript, the wasm): ${webgpu} bytes (WebGPU), ${webgl} bytes (WebGL2)"
 # JACLAB_BUNDLE_BUDGET=BYTES (CI: issue 13's 2 000 000) fails the build when the WebGPU bundle is
 # larger; not checked for a JACLAB_WASM_OPT=0 build, which skipped the size optimisation.

@@ -135,9 +135,9 @@ fn reflector<const L: usize>(x: &[f64; L], j: usize) -> Option<(f64, [f64; L])> 
 /// `x ← (I − 2 w wᵀ) x`.
 #[inline]
 fn reflect<const L: usize>(x: &mut [f64; L], w: &[f64; L]) {
-    let dot: f64 = x.iter().zip(w).map(|(a, b)| a * b).sum();
+    let along = dot(x, w);
     for (a, b) in x.iter_mut().zip(w) {
-        *a -= 2.0 * dot * b;
+        *a -= 2.0 * along * b;
     }
 }
 
