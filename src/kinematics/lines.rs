@@ -42,6 +42,36 @@ pub(super) fn lines_within(a: &JointAxis, b: &JointAxis, limit: f64) -> bool {
     normal != Vector3::zeros() && along * along <= limit * limit * normal.norm_squared()
 }
 
+/// `|a × b|²` below which [`may_meet`] does not try to tell two lines apart: an angle of
+/// about 1e-3 rad.
+const NEARLY_PARALLEL: f64 = 1e-6;
+
+/// Whether two lines may both pass within `tol` of one point as [`near_line`] computes it:
+/// `false` only where no point can be (rounding included), so a test that needs such a point
+/// can skip the pair. Parallel and nearly parallel lines (`|a × b|² < 1e-6`) always may.
+///
+/// Why `false` is safe, for unit directions at an angle `θ` with `sin θ ≥ 1e-3`, offset
+/// `Δ = p_b − p_a`: where `near_line(x, ·, tol)` holds for both, each true distance is at most
+/// `tol (1 + 2ε) + 6ε |x − p|`, and `x` lies within `2r / sin θ + r` (`r` that distance) of
+/// each line's closest point, which lies within `|Δ| / sin θ` of its `p`: the lines are at most
+/// `2 tol + 3·10⁻¹² (|Δ| + tol)` apart. The computed common-normal distance
+/// `|Δ · (a × b)| / |a × b|` is the true one to `5.4·10⁻¹² |Δ|` (a unit cross product off by
+/// `10ε`, divided by at least 1e-3). The limit below is `2 tol (1 + 10⁻⁹) + 10⁻¹⁰ (|Δ|₁ + tol)`,
+/// over ten times those errors. A non-finite point gives `false`: such a line is near no
+/// point.
+pub(super) fn may_meet(a: &JointAxis, b: &JointAxis, tol: f64) -> bool {
+    let normal = a.direction.cross(&b.direction);
+    let squared = normal.norm_squared();
+    // `!(≥)`: a non-finite direction may (it is near no point either, but need not be told).
+    if !(squared >= NEARLY_PARALLEL) {
+        return true;
+    }
+    let offset = b.point - a.point;
+    let along = offset.dot(&normal);
+    let limit = 2.0 * tol * (1.0 + 1e-9) + 1e-10 * (offset.abs().sum() + tol);
+    along * along <= limit * limit * squared
+}
+
 /// The least-squares common point of some lines, if every line passes within `tol` of it:
 /// the minimum-norm solution of `Σ (I − d dᵀ) x = Σ (I − d dᵀ) p`, eigenvalues at most `tol`
 /// counted as zero (parallel lines leave their direction free).
@@ -169,6 +199,51 @@ mod tests {
             }
         }
         assert!(pair_eigen(&Vector3::new(f64::NAN, 0.0, 1.0), &Vector3::z()).is_none());
+    }
+
+    /// `may_meet` is never `false` for two lines that pass within the tolerance of one point
+    /// (their computed common point, or the point they were drawn through), whatever their
+    /// angle (either side of the nearly parallel limit), how far their points lie from it, and
+    /// the tolerance; and it is `false` for crossing lines a few tolerances apart.
+    #[test]
+    fn may_meet_holds_for_every_pair_through_one_point() {
+        let mut rng = crate::kinematics::sampling::Xorshift64::seeded(29);
+        let unit = |rng: &mut crate::kinematics::sampling::Xorshift64| {
+            Vector3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)).normalize()
+        };
+        let mut meeting = 0;
+        for case in 0..20_000 {
+            let tol = [1e-9, 1e-6, 1e-12][case % 3];
+            let scale = [1.0, 100.0, 1e4][(case / 3) % 3];
+            let centre = unit(&mut rng) * scale * rng.uniform(0.0, 1.0);
+            let angle = 10f64.powf(rng.uniform(-5.0, 0.2));
+            let d1 = unit(&mut rng);
+            let d2 = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(d1.cross(&unit(&mut rng))), angle)
+                * d1;
+            let line = |rng: &mut crate::kinematics::sampling::Xorshift64, d: Vector3<f64>| {
+                let miss = [0.0, 0.5, 0.99, 1.01][(rng.next_u64() % 4) as usize] * tol;
+                let along = [0.0, 1.0, 1e3][(rng.next_u64() % 3) as usize] * rng.uniform(-1.0, 1.0);
+                let normal = d.cross(&unit(rng)).normalize();
+                JointAxis { kind: JointKind::Revolute, direction: d, point: centre + d * along + normal * miss }
+            };
+            let (a, b) = (line(&mut rng, d1), line(&mut rng, d2));
+            let through_centre = near_line(&centre, &a, tol) && near_line(&centre, &b, tol);
+            let through_common = common_point(&[&a, &b], tol).is_some();
+            if through_centre || through_common {
+                meeting += 1;
+                assert!(may_meet(&a, &b, tol), "case {case}: {a:?} {b:?} at {angle:e} rad, tol {tol:e}");
+            }
+        }
+        assert!(meeting > 10_000, "only {meeting} meeting pairs");
+        let crossing = |gap: f64| {
+            let a = JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(0.3, 0.0, 0.0) };
+            let b = JointAxis { kind: JointKind::Revolute, direction: Vector3::y(), point: Vector3::new(0.0, 0.7, gap) };
+            may_meet(&a, &b, 1e-9)
+        };
+        assert!(crossing(2e-9) && crossing(-2e-9) && !crossing(3e-9) && !crossing(1e-3));
+        let nan = JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(f64::NAN, 0.0, 0.0) };
+        let far = JointAxis { kind: JointKind::Revolute, direction: Vector3::z(), point: Vector3::new(0.0, 1.0, 0.0) };
+        assert!(!may_meet(&nan, &far, 1e-9));
     }
 
     #[test]

@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 
 use super::chain::JointKind;
 use super::forward::JointAxis;
-use super::lines::{collinear, common_point, lines_within, near_line, parallel, within};
+use super::lines::{collinear, common_point, lines_within, may_meet, near_line, parallel, within};
 use super::patterns::{PatternKind, SingularityPattern, detect_patterns_reference};
 
 /// The most revolute axes the bit masks hold.
@@ -265,8 +265,25 @@ impl<'a> Masks<'a> {
     /// Four axes through one point, as [`detect_patterns_reference`] finds them: identical
     /// lines taken once, every point where two distinct lines cross a candidate, its set all
     /// the axes through it (refined to their least-squares common point).
+    ///
+    /// The axes through any point are pairwise [`may_meet`], so a set of four needs four axes
+    /// that each may meet three others, and a pair adds nothing unless a third axis may meet
+    /// both (two axes through their common point alone are neither a set nor refined): the
+    /// pairs and chains that fail this skip the test (most arms: no point has three axes).
     fn intersecting(&mut self) {
         let n = self.joints.len();
+        let mut meets = [0u64; MAX_AXES];
+        for a in 0..n {
+            for b in a + 1..n {
+                if may_meet(self.lines[a], self.lines[b], self.tol) {
+                    meets[a] |= 1 << b;
+                    meets[b] |= 1 << a;
+                }
+            }
+        }
+        if meets[..n].iter().filter(|m| m.count_ones() >= 3).count() < 4 {
+            return;
+        }
         let mut same_as = [0usize; MAX_AXES];
         let mut distinct = 0u64;
         for k in 0..n {
@@ -289,6 +306,7 @@ impl<'a> Masks<'a> {
         for a in members(distinct) {
             for b in members(distinct & above(a)) {
                 if has(self.parallel_to[a], b)
+                    || meets[a] & meets[b] == 0
                     || !lines_within(self.lines[a], self.lines[b], 2.0 * self.tol)
                     || sets.any_holds_both(a, b)
                 {
