@@ -20,7 +20,7 @@ use super::forward::JointAxis;
 use super::singularity::{
     AnalysisOptions, RowSet, SingularityAnalysis, canonical_sign_is_negative, detect_patterns, wrist_decoupling_with,
 };
-use super::small_svd::{MAX_SMALL_COLS, small_svd, small_svd_beyond_rank};
+use super::small_svd::{MAX_SMALL_COLS, SmallSvd, small_svd_beyond_rank_into, small_svd_into};
 
 /// The most joints (not degrees of freedom: mimic joints count) the fast path holds.
 const MAX_FAST_JOINTS: usize = 2 * MAX_SMALL_COLS;
@@ -81,11 +81,12 @@ impl Chain {
         let tolerance = options.rank_tolerance;
         // All six rows: the main SVD's factors are read beyond the rank only (null space, lost
         // directions); a 3-row block's `U` also gives its ellipsoid.
-        let main = if options.rows == RowSet::All {
-            small_svd_beyond_rank(columns, start, count, tolerance)?
+        let mut main = SmallSvd::EMPTY;
+        if options.rows == RowSet::All {
+            small_svd_beyond_rank_into(columns, start, count, tolerance, &mut main)?;
         } else {
-            small_svd(columns, start, count, tolerance)?
-        };
+            small_svd_into(columns, start, count, tolerance, &mut main)?;
+        }
 
         let values = main.singular_values();
         let rank = values.iter().filter(|&&s| s > tolerance).count();

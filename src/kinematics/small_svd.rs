@@ -51,6 +51,16 @@ pub struct SmallSvd {
 }
 
 impl SmallSvd {
+    /// An SVD of no matrix, for [`small_svd_into`] to fill.
+    pub const EMPTY: SmallSvd = SmallSvd {
+        rows: 0,
+        cols: 0,
+        sigma: [0.0; MAX_SMALL_ROWS],
+        u: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
+        v: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS],
+        accumulated: false,
+    };
+
     /// The min(m, n) singular values, descending.
     pub fn singular_values(&self) -> &[f64] {
         &self.sigma[..self.rows.min(self.cols)]
@@ -83,7 +93,22 @@ pub fn small_svd(
     m: usize,
     zero_tolerance: f64,
 ) -> Result<SmallSvd, KinematicsError> {
-    decompose(columns, start, m, zero_tolerance, true)
+    let mut out = SmallSvd::EMPTY;
+    small_svd_into(columns, start, m, zero_tolerance, &mut out)?;
+    Ok(out)
+}
+
+/// [`small_svd`] into `out`, which it overwrites (on an error, with unspecified values),
+/// instead of returning the result through each call that makes it.
+#[inline(always)]
+pub fn small_svd_into(
+    columns: &[[f64; 6]],
+    start: usize,
+    m: usize,
+    zero_tolerance: f64,
+    out: &mut SmallSvd,
+) -> Result<(), KinematicsError> {
+    decompose(columns, start, m, zero_tolerance, true, out)
 }
 
 /// [`small_svd`] for a caller that reads the factors' columns beyond the rank only (the null
@@ -100,14 +125,28 @@ pub fn small_svd_beyond_rank(
     m: usize,
     zero_tolerance: f64,
 ) -> Result<SmallSvd, KinematicsError> {
-    let values = decompose(columns, start, m, zero_tolerance, false)?;
-    if values.singular_values().iter().all(|&s| s > zero_tolerance) {
-        return Ok(values);
-    }
-    small_svd(columns, start, m, zero_tolerance)
+    let mut out = SmallSvd::EMPTY;
+    small_svd_beyond_rank_into(columns, start, m, zero_tolerance, &mut out)?;
+    Ok(out)
 }
 
-/// One matrix's SVD, the rotations' factor accumulated if `accumulate`.
+/// [`small_svd_beyond_rank`] into `out`, as [`small_svd_into`].
+#[inline(always)]
+pub fn small_svd_beyond_rank_into(
+    columns: &[[f64; 6]],
+    start: usize,
+    m: usize,
+    zero_tolerance: f64,
+    out: &mut SmallSvd,
+) -> Result<(), KinematicsError> {
+    decompose(columns, start, m, zero_tolerance, false, out)?;
+    if out.singular_values().iter().all(|&s| s > zero_tolerance) {
+        return Ok(());
+    }
+    decompose(columns, start, m, zero_tolerance, true, out)
+}
+
+/// One matrix's SVD into `out`, the rotations' factor accumulated if `accumulate`.
 #[inline(always)]
 fn decompose(
     columns: &[[f64; 6]],
@@ -115,13 +154,14 @@ fn decompose(
     m: usize,
     zero_tolerance: f64,
     accumulate: bool,
-) -> Result<SmallSvd, KinematicsError> {
+    out: &mut SmallSvd,
+) -> Result<(), KinematicsError> {
     // Columns of `T` as long as they need to be: six entries unless `A` is wide with more
     // than six columns.
     if m >= columns.len() || columns.len() <= MAX_SMALL_ROWS {
-        run::<MAX_SMALL_ROWS>(columns, start, m, zero_tolerance, accumulate)
+        run::<MAX_SMALL_ROWS>(columns, start, m, zero_tolerance, accumulate, out)
     } else {
-        run::<MAX_SMALL_COLS>(columns, start, m, zero_tolerance, accumulate)
+        run::<MAX_SMALL_COLS>(columns, start, m, zero_tolerance, accumulate, out)
     }
 }
 
@@ -133,18 +173,20 @@ fn run<const P: usize>(
     m: usize,
     zero_tolerance: f64,
     accumulate: bool,
-) -> Result<SmallSvd, KinematicsError> {
+    out: &mut SmallSvd,
+) -> Result<(), KinematicsError> {
     let mut t = Loaded::<P>::load(columns, start, m)?;
     if t.tall {
         let mut work = Work::columns_of(&t, accumulate);
         work.rotate_until_orthogonal()?;
-        Ok(finish(&t, None, &work, zero_tolerance))
+        finish(&t, None, &work, zero_tolerance, out);
     } else {
         let qr = t.factor();
         let mut work = Work::transposed_r(&t, accumulate);
         work.rotate_until_orthogonal()?;
-        Ok(finish(&t, Some(&qr), &work, zero_tolerance))
+        finish(&t, Some(&qr), &work, zero_tolerance, out);
     }
+    Ok(())
 }
 
 /// The round-robin schedule (the circle method) of the pairs of `k` columns: `k − 1` rounds
@@ -385,7 +427,7 @@ impl Work {
 /// `X = Rᵀ`, so `R = W Σ Zᵀ` and `A = (P Z) Σ (Q W)ᵀ`): `U = P Z`, `V = Q [W; 0]`, and beyond
 /// `m` the columns `Q eᵢ` (the null space, the complement of `Aᵀ`'s column space) always.
 #[inline(always)]
-fn finish<const P: usize>(t: &Loaded<P>, qr: Option<&Qr<P>>, work: &Work, zero_tolerance: f64) -> SmallSvd {
+fn finish<const P: usize>(t: &Loaded<P>, qr: Option<&Qr<P>>, work: &Work, zero_tolerance: f64, out: &mut SmallSvd) {
     let (m, n, k) = (t.rows, t.cols, t.k);
     let mut norms = [0.0; MAX_SMALL_ROWS];
     for (c, norm) in norms.iter_mut().enumerate().take(k) {
@@ -397,14 +439,12 @@ fn finish<const P: usize>(t: &Loaded<P>, qr: Option<&Qr<P>>, work: &Work, zero_t
     for (s, &c) in sigma.iter_mut().zip(&order).take(k) {
         *s = norms[c] * t.scale;
     }
-    let mut out = SmallSvd {
-        rows: m,
-        cols: n,
-        sigma,
-        u: [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS],
-        v: [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS],
-        accumulated: work.accumulate,
-    };
+    out.rows = m;
+    out.cols = n;
+    out.sigma = sigma;
+    out.u = [[0.0; MAX_SMALL_ROWS]; MAX_SMALL_ROWS];
+    out.v = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
+    out.accumulated = work.accumulate;
     // U: zᵢ for σᵢ above the tolerance, then the completion (then P for a wide A).
     let mut z = [[0.0; MAX_SMALL_COLS]; MAX_SMALL_COLS];
     let mut kept = 0;
@@ -448,7 +488,6 @@ fn finish<const P: usize>(t: &Loaded<P>, qr: Option<&Qr<P>>, work: &Work, zero_t
             }
         }
     }
-    out
 }
 
 /// Where `|β − α| > SMALL_ANGLE |γ|` (so `|ζ| > 10⁴` and the angle is below 5·10⁻⁵, most

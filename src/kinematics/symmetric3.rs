@@ -72,7 +72,9 @@ pub fn closed_form_eigen3(m: &Matrix3<f64>) -> Option<(Vector3<f64>, Matrix3<f64
         return Some((Vector3::zeros(), Matrix3::identity()));
     }
     // Scaled to largest |entry| 1: no square overflows or underflows.
-    let a = Matrix3::from_fn(|r, c| m[(r.min(c), r.max(c))] / largest);
+    // One division: the scaled entries are within an ulp of `m / largest`.
+    let inverse = 1.0 / largest;
+    let a = Matrix3::from_fn(|r, c| m[(r.min(c), r.max(c))] * inverse);
     let off = a[(0, 1)] * a[(0, 1)] + a[(0, 2)] * a[(0, 2)] + a[(1, 2)] * a[(1, 2)];
     // A diagonal matrix is its own decomposition (and the trigonometric form divides by zero
     // for a multiple of the identity).
@@ -106,7 +108,7 @@ fn trigonometric(a: &Matrix3<f64>, off: f64) -> Option<(Vector3<f64>, Matrix3<f6
     let b = a - Matrix3::identity() * q;
     let p2 = (b[(0, 0)] * b[(0, 0)] + b[(1, 1)] * b[(1, 1)] + b[(2, 2)] * b[(2, 2)] + 2.0 * off) / 6.0;
     let p = p2.sqrt();
-    let half_det = ((b / p).determinant() / 2.0).clamp(-1.0, 1.0);
+    let half_det = ((b * (1.0 / p)).determinant() / 2.0).clamp(-1.0, 1.0);
     let phi = half_det.acos() / 3.0;
     let third = 2.0 * std::f64::consts::FRAC_PI_3;
     let beta2 = 2.0 * phi.cos();
@@ -126,7 +128,14 @@ fn trigonometric(a: &Matrix3<f64>, off: f64) -> Option<(Vector3<f64>, Matrix3<f6
     // The trigonometric values lose half their digits next to a double value (acos is steep
     // at ±1), and the vectors taken with them turn within the nearly degenerate plane by as
     // much: `Vᵀ A V` is diagonal to about √ε there (to ε elsewhere), and Jacobi finishes it in
-    // a sweep or two of small rotations (quadratic convergence).
+    // a sweep or two of small rotations (quadratic convergence). With `s = sin 3φ = √(1 − h²)`
+    // (`h` = `half_det`), the values' error is a few `ε / s` and their smallest gap about
+    // `1.15 p s`, so the vectors are off by a few `ε / (p s²)`: where `p s² ≥ 0.1` that is
+    // a few times 1e-15 (at most 4e-15 from the cleaned vectors over 1.4 million random
+    // matrices) and the cleanup is left out.
+    if p * (1.0 - half_det * half_det) >= 0.1 {
+        return Some((Vector3::from(values), vectors));
+    }
     let (values, cleanup) = jacobi_eigen3(&(vectors.transpose() * a * vectors))?;
     Some((values, vectors * cleanup))
 }
@@ -140,7 +149,7 @@ fn isolated_vector(a: &Matrix3<f64>, lambda: f64) -> Vector3<f64> {
     let best =
         (0..3).fold(0, |best, i| if candidates[i].norm_squared() > candidates[best].norm_squared() { i } else { best });
     let length = candidates[best].norm();
-    if length > 0.0 { candidates[best] / length } else { Vector3::x() }
+    if length > 0.0 { candidates[best] * (1.0 / length) } else { Vector3::x() }
 }
 
 /// The eigenvector of `lambda` on the plane normal to the unit eigenvector `w`: the null vector
@@ -149,9 +158,9 @@ fn isolated_vector(a: &Matrix3<f64>, lambda: f64) -> Vector3<f64> {
 /// eigenvalue).
 fn vector_in_complement(a: &Matrix3<f64>, w: &Vector3<f64>, lambda: f64) -> Vector3<f64> {
     let u = if w.x.abs() > w.y.abs() {
-        Vector3::new(-w.z, 0.0, w.x) / (w.x * w.x + w.z * w.z).sqrt()
+        Vector3::new(-w.z, 0.0, w.x) * (1.0 / (w.x * w.x + w.z * w.z).sqrt())
     } else {
-        Vector3::new(0.0, w.z, -w.y) / (w.y * w.y + w.z * w.z).sqrt()
+        Vector3::new(0.0, w.z, -w.y) * (1.0 / (w.y * w.y + w.z * w.z).sqrt())
     };
     let v = w.cross(&u);
     let (au, av) = (a * u, a * v);
@@ -164,7 +173,7 @@ fn vector_in_complement(a: &Matrix3<f64>, w: &Vector3<f64>, lambda: f64) -> Vect
     // (several times the cost) only where they could underflow.
     let squares = x * x + y * y;
     let length = if squares > 1e-200 { squares.sqrt() } else { x.hypot(y) };
-    if length > 0.0 { (u * x + v * y) / length } else { u }
+    if length > 0.0 { (u * x + v * y) * (1.0 / length) } else { u }
 }
 
 #[cfg(test)]
