@@ -42,13 +42,14 @@ pub(super) fn lines_within(a: &JointAxis, b: &JointAxis, limit: f64) -> bool {
     normal != Vector3::zeros() && along * along <= limit * limit * normal.norm_squared()
 }
 
-/// `|a × b|²` below which [`may_meet`] does not try to tell two lines apart: an angle of
-/// about 1e-3 rad.
+/// `|a × b|²` below which [`parallel_and_may_meet`] does not try to tell two lines apart: an
+/// angle of about 1e-3 rad.
 const NEARLY_PARALLEL: f64 = 1e-6;
 
-/// Whether two lines may both pass within `tol` of one point as [`near_line`] computes it:
-/// `false` only where no point can be (rounding included), so a test that needs such a point
-/// can skip the pair. Parallel and nearly parallel lines (`|a × b|² < 1e-6`) always may.
+/// [`parallel`]`(a, b, tol)` and whether the two lines *may meet*: both pass within `tol` of
+/// one point as [`near_line`] computes it. The second is `false` only where no point can be
+/// (rounding included), so a test that needs such a point can skip the pair. Parallel and
+/// nearly parallel lines (`|a × b|² < 1e-6`) always may.
 ///
 /// Why `false` is safe, for unit directions at an angle `θ` with `sin θ ≥ 1e-3`, offset
 /// `Δ = p_b − p_a`: where `near_line(x, ·, tol)` holds for both, each true distance is at most
@@ -59,8 +60,16 @@ const NEARLY_PARALLEL: f64 = 1e-6;
 /// `10ε`, divided by at least 1e-3). The limit below is `2 tol (1 + 10⁻⁹) + 10⁻¹⁰ (|Δ|₁ + tol)`,
 /// over ten times those errors. A non-finite point gives `false`: such a line is near no
 /// point.
-pub(super) fn may_meet(a: &JointAxis, b: &JointAxis, tol: f64) -> bool {
+#[inline]
+pub(super) fn parallel_and_may_meet(a: &JointAxis, b: &JointAxis, tol: f64) -> (bool, bool) {
+    // One cross product for both (`parallel` is `within` of the same one).
     let normal = a.direction.cross(&b.direction);
+    (within(&normal, tol), normal_may_meet(a, b, &normal, tol))
+}
+
+/// Whether the lines may meet ([`parallel_and_may_meet`]), given `normal = a × b`.
+#[inline]
+fn normal_may_meet(a: &JointAxis, b: &JointAxis, normal: &Vector3<f64>, tol: f64) -> bool {
     let squared = normal.norm_squared();
     // `!(≥)`: a non-finite direction may (it is near no point either, but need not be told).
     if !(squared >= NEARLY_PARALLEL) {
@@ -201,10 +210,10 @@ mod tests {
         assert!(pair_eigen(&Vector3::new(f64::NAN, 0.0, 1.0), &Vector3::z()).is_none());
     }
 
-    /// `may_meet` is never `false` for two lines that pass within the tolerance of one point
-    /// (their computed common point, or the point they were drawn through), whatever their
-    /// angle (either side of the nearly parallel limit), how far their points lie from it, and
-    /// the tolerance; and it is `false` for crossing lines a few tolerances apart.
+    /// Two lines that pass within the tolerance of one point (their computed common point, or
+    /// the point they were drawn through) always may meet (`parallel_and_may_meet`), whatever
+    /// their angle (either side of the nearly parallel limit), how far their points lie from
+    /// it, and the tolerance; crossing lines a few tolerances apart do not.
     #[test]
     fn may_meet_holds_for_every_pair_through_one_point() {
         let mut rng = crate::kinematics::sampling::Xorshift64::seeded(29);
@@ -231,19 +240,19 @@ mod tests {
             let through_common = common_point(&[&a, &b], tol).is_some();
             if through_centre || through_common {
                 meeting += 1;
-                assert!(may_meet(&a, &b, tol), "case {case}: {a:?} {b:?} at {angle:e} rad, tol {tol:e}");
+                assert!(parallel_and_may_meet(&a, &b, tol).1, "case {case}: {a:?} {b:?} at {angle:e} rad, tol {tol:e}");
             }
         }
         assert!(meeting > 10_000, "only {meeting} meeting pairs");
         let crossing = |gap: f64| {
             let a = JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(0.3, 0.0, 0.0) };
             let b = JointAxis { kind: JointKind::Revolute, direction: Vector3::y(), point: Vector3::new(0.0, 0.7, gap) };
-            may_meet(&a, &b, 1e-9)
+            parallel_and_may_meet(&a, &b, 1e-9).1
         };
         assert!(crossing(2e-9) && crossing(-2e-9) && !crossing(3e-9) && !crossing(1e-3));
         let nan = JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(f64::NAN, 0.0, 0.0) };
         let far = JointAxis { kind: JointKind::Revolute, direction: Vector3::z(), point: Vector3::new(0.0, 1.0, 0.0) };
-        assert!(!may_meet(&nan, &far, 1e-9));
+        assert!(!parallel_and_may_meet(&nan, &far, 1e-9).1);
     }
 
     #[test]

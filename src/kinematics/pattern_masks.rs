@@ -11,7 +11,7 @@ use nalgebra::Vector3;
 
 use super::chain::JointKind;
 use super::forward::JointAxis;
-use super::lines::{collinear, common_point, lines_within, may_meet, near_line, parallel, within};
+use super::lines::{collinear, common_point, lines_within, near_line, parallel, parallel_and_may_meet, within};
 use super::patterns::{PatternKind, SingularityPattern, detect_patterns_reference};
 
 /// The most revolute axes the bit masks hold.
@@ -115,6 +115,8 @@ struct Masks<'a> {
     parallel_to: [u64; MAX_AXES],
     /// `collinear_with[a]` bit `b`: `collinear(a, b)` (not symmetric: `b`'s point from `a`'s line).
     collinear_with: [u64; MAX_AXES],
+    /// `meets[a]` bit `b` (`b ≠ a`): the lines may meet ([`parallel_and_may_meet`]), symmetric.
+    meets: [u64; MAX_AXES],
     found: BTreeSet<SingularityPattern>,
 }
 
@@ -126,11 +128,20 @@ impl<'a> Masks<'a> {
             *line = &axes[joint];
         }
         let mut parallel_to = [0u64; MAX_AXES];
+        let mut meets = [0u64; MAX_AXES];
         for a in 0..n {
-            for b in a..n {
-                if parallel(lines[a], lines[b], tol) {
+            if parallel(lines[a], lines[a], tol) {
+                parallel_to[a] |= 1 << a;
+            }
+            for b in a + 1..n {
+                let (is_parallel, may_meet) = parallel_and_may_meet(lines[a], lines[b], tol);
+                if is_parallel {
                     parallel_to[a] |= 1 << b;
                     parallel_to[b] |= 1 << a;
+                }
+                if may_meet {
+                    meets[a] |= 1 << b;
+                    meets[b] |= 1 << a;
                 }
             }
         }
@@ -144,7 +155,7 @@ impl<'a> Masks<'a> {
             }
             debug_assert!((0..n).all(|b| (has(collinear_with[a], b)) == collinear(lines[a], lines[b], tol)));
         }
-        Masks { lines, joints, tol, parallel_to, collinear_with, found: BTreeSet::new() }
+        Masks { lines, joints, tol, parallel_to, collinear_with, meets, found: BTreeSet::new() }
     }
 
     fn add(&mut self, kind: PatternKind, mask: u64) {
@@ -181,26 +192,20 @@ impl<'a> Masks<'a> {
     /// four or more are a pattern, and three or more in one plane are.
     fn parallel(&mut self) {
         let n = self.joints.len();
-        let mut firsts = [0usize; MAX_AXES];
-        let mut classes = [0u64; MAX_AXES];
-        let mut count = 0;
-        for k in 0..n {
-            match (0..count).find(|&c| has(self.parallel_to[firsts[c]], k)) {
-                Some(c) => classes[c] |= 1 << k,
-                None => {
-                    firsts[count] = k;
-                    classes[count] = 1 << k;
-                    count += 1;
-                }
-            }
-        }
-        for c in 0..count {
-            if classes[c].count_ones() >= 4 {
-                self.add(PatternKind::FourParallel, classes[c]);
+        let mut unassigned = u64::MAX.checked_shr((MAX_AXES - n) as u32).unwrap_or(0);
+        while unassigned != 0 {
+            // Every axis before `first` is in a class already, whose first axis is not parallel
+            // to `first`: so `first` starts a class, and the axes left that are parallel to it
+            // join it (a non-finite axis, parallel to none, is a class alone).
+            let first = unassigned.trailing_zeros() as usize;
+            let class = (self.parallel_to[first] & unassigned) | 1 << first;
+            unassigned &= !class;
+            if class.count_ones() >= 4 {
+                self.add(PatternKind::FourParallel, class);
             }
             // Two axes are never three in a plane.
-            if classes[c].count_ones() >= 3 {
-                self.coplanar(firsts[c], classes[c]);
+            if class.count_ones() >= 3 {
+                self.coplanar(first, class);
             }
         }
     }
@@ -266,22 +271,14 @@ impl<'a> Masks<'a> {
     /// lines taken once, every point where two distinct lines cross a candidate, its set all
     /// the axes through it (refined to their least-squares common point).
     ///
-    /// The axes through any point are pairwise [`may_meet`], so a set of four needs four axes
-    /// that each may meet three others, and a pair adds nothing unless a third axis may meet
-    /// both (two axes through their common point alone are neither a set nor refined): the
-    /// pairs and chains that fail this skip the test (most arms: no point has three axes).
+    /// The axes through any point pairwise may meet ([`parallel_and_may_meet`]), so a set of
+    /// four needs four axes that each may meet three others, and a pair adds nothing unless a
+    /// third axis may meet both (two axes through their common point alone are neither a set
+    /// nor refined): the pairs and chains that fail this skip the test (most arms: no point
+    /// has three axes).
     fn intersecting(&mut self) {
         let n = self.joints.len();
-        let mut meets = [0u64; MAX_AXES];
-        for a in 0..n {
-            for b in a + 1..n {
-                if may_meet(self.lines[a], self.lines[b], self.tol) {
-                    meets[a] |= 1 << b;
-                    meets[b] |= 1 << a;
-                }
-            }
-        }
-        if meets[..n].iter().filter(|m| m.count_ones() >= 3).count() < 4 {
+        if self.meets[..n].iter().filter(|m| m.count_ones() >= 3).count() < 4 {
             return;
         }
         let mut same_as = [0usize; MAX_AXES];
@@ -306,7 +303,7 @@ impl<'a> Masks<'a> {
         for a in members(distinct) {
             for b in members(distinct & above(a)) {
                 if has(self.parallel_to[a], b)
-                    || meets[a] & meets[b] == 0
+                    || self.meets[a] & self.meets[b] == 0
                     || !lines_within(self.lines[a], self.lines[b], 2.0 * self.tol)
                     || sets.any_holds_both(a, b)
                 {

@@ -13,6 +13,11 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::trig::sin_cos;
+
+/// √3.
+const SQRT_3: f64 = 1.732_050_807_568_877_2;
+
 /// Eigenvalues and eigenvectors (columns) of a symmetric 3 × 3 matrix by cyclic Jacobi
 /// rotations; `None` for a non-finite matrix. (nalgebra's 3 × 3 SVD costs about five times as
 /// much.)
@@ -110,9 +115,11 @@ fn trigonometric(a: &Matrix3<f64>, off: f64) -> Option<(Vector3<f64>, Matrix3<f6
     let p = p2.sqrt();
     let half_det = ((b * (1.0 / p)).determinant() / 2.0).clamp(-1.0, 1.0);
     let phi = half_det.acos() / 3.0;
-    let third = 2.0 * std::f64::consts::FRAC_PI_3;
-    let beta2 = 2.0 * phi.cos();
-    let beta0 = 2.0 * (phi + third).cos();
+    // 2 cos(φ + 2π/3) = −cos φ − √3 sin φ: one sine and cosine for both (φ ∈ [0, π/3], so the
+    // two terms have one sign and nothing cancels).
+    let (sin, cos) = sin_cos(phi);
+    let beta2 = 2.0 * cos;
+    let beta0 = -cos - SQRT_3 * sin;
     let beta1 = -(beta0 + beta2);
     let values = [q + p * beta0, q + p * beta1, q + p * beta2];
     // The eigenvalue farther from the middle one first (λ₂ when det C ≥ 0), the middle one on
