@@ -102,13 +102,15 @@ pub fn detect_patterns(axes: &[JointAxis], tol: f64) -> Vec<SingularityPattern> 
             n += 1;
         }
     }
-    Masks::new(axes, &revolute[..n], tol).detect()
+    let mut masks = Masks::new(axes, &revolute[..n], tol);
+    masks.detect()
 }
 
 /// The revolute axes and their pairwise tests.
 struct Masks<'a> {
-    lines: [&'a JointAxis; MAX_AXES],
-    /// Joint index of each revolute axis.
+    /// The chain's axes, revolute and prismatic.
+    axes: &'a [JointAxis],
+    /// Joint index of each revolute axis: revolute axis `k` is `axes[joints[k]]`.
     joints: &'a [usize],
     tol: f64,
     /// `parallel_to[a]` bit `b`: `parallel(a, b)` (symmetric: `|a × b|` is `|b × a|` exactly).
@@ -121,41 +123,54 @@ struct Masks<'a> {
 }
 
 impl<'a> Masks<'a> {
+    /// The pairwise masks, filled in place (the arrays are 1.5 kB).
     fn new(axes: &'a [JointAxis], joints: &'a [usize], tol: f64) -> Masks<'a> {
         let n = joints.len();
-        let mut lines = [&JointAxis::PLACEHOLDER; MAX_AXES];
-        for (line, &joint) in lines.iter_mut().zip(joints) {
-            *line = &axes[joint];
-        }
-        let mut parallel_to = [0u64; MAX_AXES];
-        let mut meets = [0u64; MAX_AXES];
+        let mut masks = Masks {
+            axes,
+            joints,
+            tol,
+            parallel_to: [0; MAX_AXES],
+            collinear_with: [0; MAX_AXES],
+            meets: [0; MAX_AXES],
+            found: BTreeSet::new(),
+        };
         for a in 0..n {
-            if parallel(lines[a], lines[a], tol) {
-                parallel_to[a] |= 1 << a;
+            let line_a = masks.line(a);
+            if parallel(line_a, line_a, tol) {
+                masks.parallel_to[a] |= 1 << a;
             }
             for b in a + 1..n {
-                let (is_parallel, may_meet) = parallel_and_may_meet(lines[a], lines[b], tol);
+                let (is_parallel, may_meet) = parallel_and_may_meet(line_a, masks.line(b), tol);
                 if is_parallel {
-                    parallel_to[a] |= 1 << b;
-                    parallel_to[b] |= 1 << a;
+                    masks.parallel_to[a] |= 1 << b;
+                    masks.parallel_to[b] |= 1 << a;
                 }
                 if may_meet {
-                    meets[a] |= 1 << b;
-                    meets[b] |= 1 << a;
+                    masks.meets[a] |= 1 << b;
+                    masks.meets[b] |= 1 << a;
                 }
             }
         }
-        let mut collinear_with = [0u64; MAX_AXES];
         for a in 0..n {
-            for b in members(parallel_to[a]) {
+            let line_a = masks.line(a);
+            for b in members(masks.parallel_to[a]) {
                 // `collinear` is `parallel` and then the point's distance.
-                if near_line(&lines[b].point, lines[a], tol) {
-                    collinear_with[a] |= 1 << b;
+                if near_line(&masks.line(b).point, line_a, tol) {
+                    masks.collinear_with[a] |= 1 << b;
                 }
             }
-            debug_assert!((0..n).all(|b| (has(collinear_with[a], b)) == collinear(lines[a], lines[b], tol)));
+            debug_assert!(
+                (0..n).all(|b| (has(masks.collinear_with[a], b)) == collinear(line_a, masks.line(b), tol))
+            );
         }
-        Masks { lines, joints, tol, parallel_to, collinear_with, meets, found: BTreeSet::new() }
+        masks
+    }
+
+    /// Revolute axis `k`.
+    #[inline]
+    fn line(&self, k: usize) -> &'a JointAxis {
+        &self.axes[self.joints[k]]
     }
 
     fn add(&mut self, kind: PatternKind, mask: u64) {
@@ -163,11 +178,11 @@ impl<'a> Masks<'a> {
         self.found.insert(SingularityPattern { kind, joints });
     }
 
-    fn detect(mut self) -> Vec<SingularityPattern> {
+    fn detect(&mut self) -> Vec<SingularityPattern> {
         self.collinear();
         self.parallel();
         self.intersecting();
-        self.found.into_iter().collect()
+        std::mem::take(&mut self.found).into_iter().collect()
     }
 
     /// Collinear axes: each maximal set once (a pair already inside a set found adds nothing).
@@ -214,10 +229,10 @@ impl<'a> Masks<'a> {
     /// common direction lie on one straight line; each pair of distinct projections spans one
     /// such line, and a pair inside a set found already spans that set's line again.
     fn coplanar(&mut self, first: usize, class: u64) {
-        let d = self.lines[first].direction;
+        let d = self.line(first).direction;
         let mut flat = [Vector3::zeros(); MAX_AXES];
         for k in members(class) {
-            let p = self.lines[k].point;
+            let p = self.line(k).point;
             flat[k] = p - d * d.dot(&p);
         }
         let mut sets = MaskList::new();
@@ -249,7 +264,7 @@ impl<'a> Masks<'a> {
     fn near(&self, x: &Vector3<f64>) -> u64 {
         let mut near = 0u64;
         for k in 0..self.joints.len() {
-            if near_line(x, self.lines[k], self.tol) {
+            if near_line(x, self.line(k), self.tol) {
                 near |= 1 << k;
             }
         }
@@ -261,7 +276,7 @@ impl<'a> Masks<'a> {
         let mut lines = [&JointAxis::PLACEHOLDER; MAX_AXES];
         let mut count = 0;
         for k in members(mask) {
-            lines[count] = self.lines[k];
+            lines[count] = self.line(k);
             count += 1;
         }
         common_point(&lines[..count], self.tol)
@@ -304,12 +319,12 @@ impl<'a> Masks<'a> {
             for b in members(distinct & above(a)) {
                 if has(self.parallel_to[a], b)
                     || self.meets[a] & self.meets[b] == 0
-                    || !lines_within(self.lines[a], self.lines[b], 2.0 * self.tol)
+                    || !lines_within(self.line(a), self.line(b), 2.0 * self.tol)
                     || sets.any_holds_both(a, b)
                 {
                     continue;
                 }
-                if let Some(x) = common_point(&[self.lines[a], self.lines[b]], self.tol) {
+                if let Some(x) = common_point(&[self.line(a), self.line(b)], self.tol) {
                     self.through_point(x, &mut sets, &mut refined);
                 }
             }
