@@ -74,7 +74,8 @@ impl Chain {
         let mut axes = [JointAxis::PLACEHOLDER; MAX_FAST_JOINTS];
         let base_from_tool = self.visit_joint_axes(q, |i, axis| axes[i] = axis);
         let axes = &axes[..self.joints().len()];
-        let columns = geometric_columns(self, axes, &base_from_tool.translation.vector);
+        let mut columns = [[0.0; 6]; MAX_SMALL_COLS];
+        geometric_columns(self, axes, &base_from_tool.translation.vector, &mut columns);
         let columns = &columns[..n];
 
         let (start, count) = options.rows.range();
@@ -119,11 +120,10 @@ impl Chain {
 }
 
 /// Spong's columns `[zᵢ₋₁ × (oₙ − oᵢ₋₁); zᵢ₋₁]` (revolute) or `[zᵢ₋₁; 0]` (prismatic) of the joint
-/// `axes`, summed by the chain rule into their degrees of freedom: [`Chain::geometric_jacobian_into`]'s
-/// columns (to the bit for one-to-one chains; for mimic joints, whose frames that function
-/// composes as quaternions, to rounding).
-fn geometric_columns(chain: &Chain, axes: &[JointAxis], o_n: &Vector3<f64>) -> [[f64; 6]; MAX_SMALL_COLS] {
-    let mut columns = [[0.0; 6]; MAX_SMALL_COLS];
+/// `axes`, summed by the chain rule into their degrees of freedom in `columns` (zero on entry):
+/// [`Chain::geometric_jacobian_into`]'s columns (to the bit for one-to-one chains; for mimic
+/// joints, whose frames that function composes as quaternions, to rounding).
+fn geometric_columns(chain: &Chain, axes: &[JointAxis], o_n: &Vector3<f64>, columns: &mut [[f64; 6]; MAX_SMALL_COLS]) {
     for (joint, axis) in chain.joints().iter().zip(axes) {
         let z = axis.direction;
         let v = match axis.kind {
@@ -141,7 +141,6 @@ fn geometric_columns(chain: &Chain, axes: &[JointAxis], o_n: &Vector3<f64>) -> [
             }
         }
     }
-    columns
 }
 
 /// Overwrites `target` with `vectors` in the canonical sign of [`super::singularity`], reusing

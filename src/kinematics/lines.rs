@@ -227,8 +227,9 @@ mod tests {
             let centre = unit(&mut rng) * scale * rng.uniform(0.0, 1.0);
             let angle = 10f64.powf(rng.uniform(-5.0, 0.2));
             let d1 = unit(&mut rng);
-            let d2 = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(d1.cross(&unit(&mut rng))), angle)
-                * d1;
+            let d2 =
+                nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(d1.cross(&unit(&mut rng))), angle)
+                    * d1;
             let line = |rng: &mut crate::kinematics::sampling::Xorshift64, d: Vector3<f64>| {
                 let miss = [0.0, 0.5, 0.99, 1.01][(rng.next_u64() % 4) as usize] * tol;
                 let along = [0.0, 1.0, 1e3][(rng.next_u64() % 3) as usize] * rng.uniform(-1.0, 1.0);
@@ -245,12 +246,15 @@ mod tests {
         }
         assert!(meeting > 10_000, "only {meeting} meeting pairs");
         let crossing = |gap: f64| {
-            let a = JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(0.3, 0.0, 0.0) };
-            let b = JointAxis { kind: JointKind::Revolute, direction: Vector3::y(), point: Vector3::new(0.0, 0.7, gap) };
+            let a =
+                JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(0.3, 0.0, 0.0) };
+            let b =
+                JointAxis { kind: JointKind::Revolute, direction: Vector3::y(), point: Vector3::new(0.0, 0.7, gap) };
             parallel_and_may_meet(&a, &b, 1e-9).1
         };
         assert!(crossing(2e-9) && crossing(-2e-9) && !crossing(3e-9) && !crossing(1e-3));
-        let nan = JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(f64::NAN, 0.0, 0.0) };
+        let nan =
+            JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(f64::NAN, 0.0, 0.0) };
         let far = JointAxis { kind: JointKind::Revolute, direction: Vector3::z(), point: Vector3::new(0.0, 1.0, 0.0) };
         assert!(!parallel_and_may_meet(&nan, &far, 1e-9).1);
     }

@@ -160,9 +160,7 @@ impl<'a> Masks<'a> {
                     masks.collinear_with[a] |= 1 << b;
                 }
             }
-            debug_assert!(
-                (0..n).all(|b| (has(masks.collinear_with[a], b)) == collinear(line_a, masks.line(b), tol))
-            );
+            debug_assert!((0..n).all(|b| (has(masks.collinear_with[a], b)) == collinear(line_a, masks.line(b), tol)));
         }
         masks
     }

@@ -433,8 +433,16 @@ fn finish<const P: usize>(t: &Loaded<P>, qr: Option<&Qr<P>>, work: &Work, zero_t
     for (c, norm) in norms.iter_mut().enumerate().take(k) {
         *norm = dot(&work.x[c], &work.x[c]).sqrt();
     }
+    // Descending, ties in index order: an insertion sort of at most six, inline (the library's
+    // stable sort is a call, for the same comparisons).
     let mut order = [0, 1, 2, 3, 4, 5];
-    order[..k].sort_by(|&a, &b| norms[b].total_cmp(&norms[a]).then(a.cmp(&b)));
+    for i in 1..k {
+        let mut j = i;
+        while j > 0 && norms[order[j]].total_cmp(&norms[order[j - 1]]).is_gt() {
+            order.swap(j, j - 1);
+            j -= 1;
+        }
+    }
     let mut sigma = [0.0; MAX_SMALL_ROWS];
     for (s, &c) in sigma.iter_mut().zip(&order).take(k) {
         *s = norms[c] * t.scale;
