@@ -78,6 +78,11 @@ impl Chain {
         geometric_columns(self, axes, &base_from_tool.translation.vector, &mut columns);
         let columns = &columns[..n];
 
+        // The ellipsoids first: everything that can fail comes before `out` is written.
+        let centre = base_from_tool.translation.vector;
+        let linear_velocity = block_ellipsoid(columns, 0, &centre)?;
+        let angular_velocity = block_ellipsoid(columns, 3, &centre)?;
+
         let (start, count) = options.rows.range();
         let tolerance = options.rank_tolerance;
         // All six rows: the main SVD's factors are read beyond the rank only (null space, lost
@@ -105,11 +110,9 @@ impl Chain {
         set_vectors(&mut out.null_space, (rank..n).map(|c| main.v_column(c)));
         out.patterns = detect_patterns(axes, options.geometry_tolerance);
         out.wrist = wrist_decoupling_with(self, axes, options.geometry_tolerance, || determinant6(columns));
-        let centre = base_from_tool.translation.vector;
-        let linear_velocity = block_ellipsoid(columns, 0, &centre)?;
         out.ellipsoids = Ellipsoids {
             linear_velocity,
-            angular_velocity: block_ellipsoid(columns, 3, &centre)?,
+            angular_velocity,
             force: Ellipsoid {
                 semi_axes: linear_velocity.semi_axes.map(|s| 1.0 / s.max(tolerance)),
                 ..linear_velocity
