@@ -382,14 +382,7 @@ impl Work {
                     let (c, tangent) = if d.abs() > SMALL_ANGLE * gamma.abs() && d.abs() > 1e-100 {
                         small_rotation(d, gamma)
                     } else {
-                        // tan of the angle that zeroes xᵢ·xⱼ, the smaller root (Rutishauser).
-                        let zeta = d / (2.0 * gamma);
-                        let tangent = if zeta.abs() > 1e150 {
-                            0.5 / zeta
-                        } else {
-                            zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt())
-                        };
-                        (1.0 / (1.0 + tangent * tangent).sqrt(), tangent)
+                        general_rotation(d, gamma)
                     };
                     rotation[slot] = (c, c * tangent, tangent * gamma, true);
                 }
@@ -512,6 +505,29 @@ const SMALL_ANGLE: f64 = 2e4;
 fn small_rotation(d: f64, gamma: f64) -> (f64, f64) {
     let tangent = d * gamma / (d * d + gamma * gamma);
     (1.0 - 0.5 * tangent * tangent, tangent)
+}
+
+/// The cosine and tangent of Rutishauser's rotation for `d = β − α` and `γ` (the tangent
+/// of the angle that zeroes `xᵢ·xⱼ`, the smaller root): `τ = sign(ζ) / (|ζ| + √(1 + ζ²))` with
+/// `ζ = d / 2γ`, and `c = 1 / √(1 + τ²)`. Written without `ζ`, `τ = sign(d) 2γ / D` with
+/// `D = |d| + √(d² + 4γ²)`, and `c = D / √(D² + 4γ²)`: two square roots and one division in a
+/// row where the form in `ζ` has three divisions and two square roots (a round of rotations
+/// waits on them). `d` and `γ` are at most the matrix's size (its largest entry is 1), so the
+/// squares cannot overflow; where they could underflow (`|γ| ≤ 1e-150`) the form in `ζ` is
+/// taken.
+#[inline]
+fn general_rotation(d: f64, gamma: f64) -> (f64, f64) {
+    if gamma.abs() > 1e-150 {
+        let two_gamma = 2.0 * gamma;
+        let big = d.abs() + (d * d + two_gamma * two_gamma).sqrt();
+        // `signum` of ±0 is ±1, as `ζ`'s sign is `d`'s times `γ`'s.
+        (big / (big * big + two_gamma * two_gamma).sqrt(), d.signum() * two_gamma / big)
+    } else {
+        let zeta = d / (2.0 * gamma);
+        let tangent =
+            if zeta.abs() > 1e150 { 0.5 / zeta } else { zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt()) };
+        (1.0 / (1.0 + tangent * tangent).sqrt(), tangent)
+    }
 }
 
 #[inline]
@@ -640,6 +656,25 @@ mod tests {
 
     /// The square-root-free rotation of small angles is the exact formulas' to rounding, across
     /// the range where it is taken.
+    #[test]
+    fn general_rotations_are_rutishauser_s() {
+        for gamma in [1.0f64, -0.3, 1e-7, -2e-40, 5e-150, 3e-151, -1e-200] {
+            for ratio in [0.0, -0.0, 1e-3, -0.7, 1.0, 3.0, -150.0, 2e4, -2e4] {
+                let d = ratio * gamma.abs();
+                let zeta = d / (2.0 * gamma);
+                let tangent = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let c = 1.0 / (1.0 + tangent * tangent).sqrt();
+                let (fast_c, fast_tangent) = general_rotation(d, gamma);
+                assert!((fast_tangent - tangent).abs() <= 4.0 * f64::EPSILON * tangent.abs(), "{d} {gamma}");
+                assert!((fast_c - c).abs() <= 2.0 * f64::EPSILON, "{d} {gamma}");
+                // It zeroes the pair's product: (c² − s²) γ + c s (α − β) = 0 for s = c τ.
+                let s = fast_c * fast_tangent;
+                let residual = (fast_c * fast_c - s * s) * gamma - fast_c * s * d;
+                assert!(residual.abs() <= 8.0 * f64::EPSILON * gamma.abs().max(d.abs()), "{d} {gamma}: {residual}");
+            }
+        }
+    }
+
     #[test]
     fn small_rotations_are_the_exact_ones() {
         for gamma in [1.0f64, -0.3, 1e-7, -2e-40] {
