@@ -160,27 +160,27 @@ fn isolated_vector(a: &Matrix3<f64>, lambda: f64) -> Vector3<f64> {
 }
 
 /// The eigenvector of `lambda` on the plane normal to the unit eigenvector `w`: the null vector
-/// of the 2 × 2 restriction of `A − λI` to an orthonormal basis `u`, `v` of that plane, taken
+/// of the 2 × 2 restriction of `A − λI` to an orthogonal basis `u`, `v` of that plane, taken
 /// from its larger row (any vector of the plane when the restriction vanishes, a double
 /// eigenvalue).
 fn vector_in_complement(a: &Matrix3<f64>, w: &Vector3<f64>, lambda: f64) -> Vector3<f64> {
-    let u = if w.x.abs() > w.y.abs() {
-        Vector3::new(-w.z, 0.0, w.x) * (1.0 / (w.x * w.x + w.z * w.z).sqrt())
-    } else {
-        Vector3::new(0.0, w.z, -w.y) * (1.0 / (w.y * w.y + w.z * w.z).sqrt())
-    };
+    // `u` normal to `w`, of length `r ∈ [1/√2, 1]` (the larger of `|w.x|`, `|w.y|` is in it)
+    // and not normalised: `v = w × u` has the same length, so the restriction's entries all
+    // carry `r²` and its null vector has the same direction; one normalisation at the end.
+    let u = if w.x.abs() > w.y.abs() { Vector3::new(-w.z, 0.0, w.x) } else { Vector3::new(0.0, w.z, -w.y) };
     let v = w.cross(&u);
     let (au, av) = (a * u, a * v);
-    let m00 = u.dot(&au) - lambda;
+    let r2 = u.norm_squared();
+    let m00 = u.dot(&au) - lambda * r2;
     let m01 = u.dot(&av);
-    let m11 = v.dot(&av) - lambda;
+    let m11 = v.dot(&av) - lambda * r2;
     // A null vector (x, y) of [[m00, m01], [m01, m11]] from its row of larger entries.
     let (x, y) = if m00.abs().max(m01.abs()) >= m11.abs() { (m01, -m00) } else { (m11, -m01) };
-    // The matrix is scaled to largest |entry| 1, so the squares cannot overflow; `hypot`
-    // (several times the cost) only where they could underflow.
+    // `|u x + v y| = r |(x, y)|`. The matrix is scaled to largest |entry| 1, so the squares
+    // cannot overflow; `hypot` (several times the cost) only where they could underflow.
     let squares = x * x + y * y;
-    let length = if squares > 1e-200 { squares.sqrt() } else { x.hypot(y) };
-    if length > 0.0 { (u * x + v * y) * (1.0 / length) } else { u }
+    let length = if squares > 1e-200 { (squares * r2).sqrt() } else { x.hypot(y) * r2.sqrt() };
+    if length > 0.0 { (u * x + v * y) * (1.0 / length) } else { u * (1.0 / r2.sqrt()) }
 }
 
 #[cfg(test)]
