@@ -71,12 +71,12 @@ pub(super) fn parallel_and_may_meet(a: &JointAxis, b: &JointAxis, tol: f64) -> (
 #[inline]
 fn normal_may_meet(a: &JointAxis, b: &JointAxis, normal: &Vector3<f64>, tol: f64) -> bool {
     let squared = normal.norm_squared();
-    // `!(≥)`: a non-finite direction may (it is near no point either, but need not be told).
-    if !(squared >= NEARLY_PARALLEL) {
+    // A non-finite direction (NaN here) may too: it is near no point either, but need not be told.
+    if squared < NEARLY_PARALLEL || squared.is_nan() {
         return true;
     }
     let offset = b.point - a.point;
-    let along = offset.dot(&normal);
+    let along = offset.dot(normal);
     let limit = 2.0 * tol * (1.0 + 1e-9) + 1e-10 * (offset.abs().sum() + tol);
     along * along <= limit * limit * squared
 }
