@@ -93,8 +93,14 @@ pub fn small_svd(
     m: usize,
     zero_tolerance: f64,
 ) -> Result<SmallSvd, KinematicsError> {
+    returned(|out| small_svd_into(columns, start, m, zero_tolerance, out))
+}
+
+/// The SVD that `fill` writes, returned.
+#[inline(always)]
+fn returned(fill: impl FnOnce(&mut SmallSvd) -> Result<(), KinematicsError>) -> Result<SmallSvd, KinematicsError> {
     let mut out = SmallSvd::EMPTY;
-    small_svd_into(columns, start, m, zero_tolerance, &mut out)?;
+    fill(&mut out)?;
     Ok(out)
 }
 
@@ -125,9 +131,7 @@ pub fn small_svd_beyond_rank(
     m: usize,
     zero_tolerance: f64,
 ) -> Result<SmallSvd, KinematicsError> {
-    let mut out = SmallSvd::EMPTY;
-    small_svd_beyond_rank_into(columns, start, m, zero_tolerance, &mut out)?;
-    Ok(out)
+    returned(|out| small_svd_beyond_rank_into(columns, start, m, zero_tolerance, out))
 }
 
 /// [`small_svd_beyond_rank`] into `out`, as [`small_svd_into`].
