@@ -48,18 +48,20 @@ const NEARLY_PARALLEL: f64 = 1e-6;
 
 /// [`parallel`]`(a, b, tol)` and whether the two lines *may meet*: both pass within `tol` of
 /// one point as [`near_line`] computes it. The second is `false` only where no point can be
-/// (rounding included), so a test that needs such a point can skip the pair. Parallel and
-/// nearly parallel lines (`|a × b|² < 1e-6`) always may.
+/// (rounding included), so a test that needs such a point can skip the pair. It is `true`
+/// (the lines are not told apart) for parallel and nearly parallel lines
+/// (`|a × b|² < 1e-6`), for directions not of unit length to 1e-12, for a tolerance outside
+/// `[1e-150, 1e150]` (where squares underflow or overflow) and wherever a value is not
+/// finite.
 ///
 /// Why `false` is safe, for unit directions at an angle `θ` with `sin θ ≥ 1e-3`, offset
-/// `Δ = p_b − p_a`: where `near_line(x, ·, tol)` holds for both, each true distance is at most
-/// `tol (1 + 2ε) + 6ε |x − p|`, and `x` lies within `2r / sin θ + r` (`r` that distance) of
-/// each line's closest point, which lies within `|Δ| / sin θ` of its `p`: the lines are at most
-/// `2 tol + 3·10⁻¹² (|Δ| + tol)` apart. The computed common-normal distance
-/// `|Δ · (a × b)| / |a × b|` is the true one to `5.4·10⁻¹² |Δ|` (a unit cross product off by
-/// `10ε`, divided by at least 1e-3). The limit below is `2 tol (1 + 10⁻⁹) + 10⁻¹⁰ (|Δ|₁ + tol)`,
-/// over ten times those errors. A non-finite point gives `false`: such a line is near no
-/// point.
+/// `Δ = p_b − p_a`: where `near_line(x, ·, tol)` holds for both, each true distance `r` is at
+/// most `tol (1 + 2ε) + 6ε |x − p|`, and `x` lies within `2r / sin θ + r` of each line's
+/// closest point, which lies within `|Δ| / sin θ` of its `p`: the lines are at most
+/// `2 tol + 3·10⁻¹² |Δ| + 6·10⁻¹² tol` apart. The computed common-normal distance
+/// `|Δ · (a × b)| / |a × b|` is the true one to `5.4·10⁻¹² |Δ|` (the cross and dot products
+/// off by `24ε |Δ|`, divided by at least 1e-3). The limit below is
+/// `2 tol (1 + 10⁻⁹) + 10⁻¹⁰ (|Δ|₁ + tol)`, over ten times those errors.
 #[inline]
 pub(super) fn parallel_and_may_meet(a: &JointAxis, b: &JointAxis, tol: f64) -> (bool, bool) {
     // One cross product for both (`parallel` is `within` of the same one).
@@ -67,18 +69,27 @@ pub(super) fn parallel_and_may_meet(a: &JointAxis, b: &JointAxis, tol: f64) -> (
     (within(&normal, tol), normal_may_meet(a, b, &normal, tol))
 }
 
+/// The tolerances [`parallel_and_may_meet`] tells lines apart at: their squares and those of
+/// the distances it compares are normal numbers.
+const TELLING_TOLERANCES: std::ops::RangeInclusive<f64> = 1e-150..=1e150;
+
 /// Whether the lines may meet ([`parallel_and_may_meet`]), given `normal = a × b`.
 #[inline]
 fn normal_may_meet(a: &JointAxis, b: &JointAxis, normal: &Vector3<f64>, tol: f64) -> bool {
     let squared = normal.norm_squared();
-    // A non-finite direction (NaN here) may too: it is near no point either, but need not be told.
-    if squared < NEARLY_PARALLEL || squared.is_nan() {
+    let unit = |d: &Vector3<f64>| (d.norm_squared() - 1.0).abs() <= 1e-12;
+    // A NaN fails every comparison here, so it leaves the lines not told apart.
+    let told_apart =
+        squared >= NEARLY_PARALLEL && TELLING_TOLERANCES.contains(&tol) && unit(&a.direction) && unit(&b.direction);
+    if !told_apart {
         return true;
     }
     let offset = b.point - a.point;
     let along = offset.dot(normal);
     let limit = 2.0 * tol * (1.0 + 1e-9) + 1e-10 * (offset.abs().sum() + tol);
-    along * along <= limit * limit * squared
+    // Told apart only by a comparison that holds (false for a NaN).
+    let apart = along * along > limit * limit * squared;
+    !apart
 }
 
 /// The least-squares common point of some lines, if every line passes within `tol` of it:
@@ -253,10 +264,16 @@ mod tests {
             parallel_and_may_meet(&a, &b, 1e-9).1
         };
         assert!(crossing(2e-9) && crossing(-2e-9) && !crossing(3e-9) && !crossing(1e-3));
+        // Not told apart: a NaN, a direction not of unit length, a tolerance whose square is not
+        // a normal number.
         let nan =
             JointAxis { kind: JointKind::Revolute, direction: Vector3::x(), point: Vector3::new(f64::NAN, 0.0, 0.0) };
         let far = JointAxis { kind: JointKind::Revolute, direction: Vector3::z(), point: Vector3::new(0.0, 1.0, 0.0) };
-        assert!(!parallel_and_may_meet(&nan, &far, 1e-9).1);
+        assert!(parallel_and_may_meet(&nan, &far, 1e-9).1);
+        let unit = JointAxis { point: Vector3::zeros(), ..nan };
+        let short = JointAxis { direction: Vector3::x() * 0.5, ..unit };
+        assert!(!parallel_and_may_meet(&unit, &far, 1e-9).1 && parallel_and_may_meet(&short, &far, 1e-9).1);
+        assert!(parallel_and_may_meet(&unit, &far, 1e-170).1 && parallel_and_may_meet(&far, &unit, 1e151).1);
     }
 
     #[test]

@@ -2,8 +2,9 @@
 //! revolute axes, with every set of axes a bit mask (bit `k` for the `k`-th revolute axis) and
 //! every pairwise test (parallel, collinear) taken once, so no allocation unless a pattern is
 //! found. Longer chains take [`detect_patterns_reference`]; the two give the same patterns for
-//! the same axes (the same tests in the same order: `tests` holds them to it, boundary cases
-//! included).
+//! the same axes (the same tests in the same order, except that the four-axes test skips the
+//! axes that provably cannot be in one set: `tests` holds them to it, boundary cases and
+//! extreme tolerances included).
 
 use std::collections::BTreeSet;
 
@@ -416,6 +417,32 @@ mod tests {
                 let found = detect_patterns(&axes, TOL);
                 assert!(found.iter().any(|p| p.kind == PatternKind::CollinearRevolute && p.joints.contains(&last)));
                 assert_eq!(found, detect_patterns_reference(&axes, TOL));
+            }
+        }
+    }
+
+    /// Four axes through the origin whose distances from it underflow when squared (so
+    /// `near_line` passes them at a tolerance of 1e-170), or whose offsets overflow at a
+    /// tolerance whose square does: the four-axes test must still be taken.
+    #[test]
+    fn extreme_tolerances_equal_the_reference() {
+        let axis = |direction: Vector3<f64>, point: Vector3<f64>| JointAxis {
+            kind: JointKind::Revolute,
+            direction: direction.normalize(),
+            point,
+        };
+        let d = Vector3::new(1.0, 1.0, 1.0);
+        for (tol, offset) in [(1e-170, 1e-162), (1e155, 1e308)] {
+            let axes = [
+                axis(Vector3::x(), Vector3::new(0.0, 0.0, offset)),
+                axis(Vector3::y(), Vector3::new(0.0, 0.0, -offset)),
+                axis(Vector3::z(), Vector3::zeros()),
+                axis(d, Vector3::zeros()),
+            ];
+            let reference = detect_patterns_reference(&axes, tol);
+            assert_eq!(detect_patterns(&axes, tol), reference, "tol {tol:e}");
+            if tol < 1.0 {
+                assert!(reference.iter().any(|p| p.kind == PatternKind::FourIntersecting), "{reference:?}");
             }
         }
     }

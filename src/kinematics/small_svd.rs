@@ -658,8 +658,8 @@ mod tests {
         }
     }
 
-    /// The square-root-free rotation of small angles is the exact formulas' to rounding, across
-    /// the range where it is taken.
+    /// The rotation from `d` and `γ` is Rutishauser's in `ζ` to a few ulps (and zeroes the
+    /// pair), for either sign of each, `d = ±0`, and `γ` either side of the underflow guard.
     #[test]
     fn general_rotations_are_rutishauser_s() {
         for gamma in [1.0f64, -0.3, 1e-7, -2e-40, 5e-150, 3e-151, -1e-200] {
@@ -679,6 +679,8 @@ mod tests {
         }
     }
 
+    /// The square-root-free rotation of small angles is the exact formulas' to rounding, across
+    /// the range where it is taken.
     #[test]
     fn small_rotations_are_the_exact_ones() {
         for gamma in [1.0f64, -0.3, 1e-7, -2e-40] {
