@@ -74,12 +74,12 @@ impl Chain {
         let mut axes = [JointAxis::PLACEHOLDER; MAX_FAST_JOINTS];
         let base_from_tool = self.visit_joint_axes(q, |i, axis| axes[i] = axis);
         let axes = &axes[..self.joints().len()];
+        let centre = base_from_tool.translation.vector;
         let mut columns = [[0.0; 6]; MAX_SMALL_COLS];
-        geometric_columns(self, axes, &base_from_tool.translation.vector, &mut columns);
+        geometric_columns(self, axes, &centre, &mut columns);
         let columns = &columns[..n];
 
         // The ellipsoids first: everything that can fail comes before `out` is written.
-        let centre = base_from_tool.translation.vector;
         let linear_velocity = block_ellipsoid(columns, 0, &centre)?;
         let angular_velocity = block_ellipsoid(columns, 3, &centre)?;
 
