@@ -1,5 +1,6 @@
 //! Every WGSL shader in `shaders/` is parsed and validated by naga, so a broken shader fails
-//! here rather than in a user's browser; the GPU structs match the WGSL layouts.
+//! here rather than in a user's browser; the GPU structs match the WGSL layouts; the WebGL2
+//! bundle's GLSL (`shaders/webgl/`) shades with the WGSL's constants.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 use jaclab::render::renderer::{LINE_SHADER, MESH_SHADER};
@@ -48,4 +49,54 @@ fn uniform_struct_size_matches_wgsl() {
     let (_, globals) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some("Globals")).unwrap();
     let size = globals.inner.size(module.to_ctx());
     assert_eq!(size as usize, std::mem::size_of::<jaclab::render::gpu_types::Globals>());
+}
+
+/// The decimal literals of the function of `source` that starts at `start` (up to its closing
+/// brace at the start of a line), in order; digits inside names are not numbers.
+fn literals_in(source: &str, start: &str) -> Vec<String> {
+    let at = source.find(start).unwrap_or_else(|| panic!("no `{start}`"));
+    let end = source[at..].find("\n}").map_or(source.len(), |e| at + e);
+    let mut out = Vec::new();
+    let mut number = String::new();
+    let mut previous = ' ';
+    for c in source[at..end].chars().chain(std::iter::once(' ')) {
+        let in_name = previous.is_ascii_alphanumeric() || previous == '_';
+        if (c.is_ascii_digit() && (!number.is_empty() || !in_name)) || (c == '.' && !number.is_empty()) {
+            number.push(c);
+        } else {
+            if number.contains('.') {
+                out.push(number.clone());
+            }
+            number.clear();
+        }
+        previous = c;
+    }
+    out
+}
+
+#[test]
+fn the_webgl_shaders_shade_with_the_wgsl_numbers() {
+    // The WebGL2 bundle draws with `shaders/webgl/` (GLSL ES 3.00, compiled by the browser and
+    // compared with the WebGPU picture by web/tests/e2e.mjs); their lighting and sRGB encoding
+    // must stay the WGSL's, constant for constant.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let read = |name: &str| std::fs::read_to_string(dir.join(name)).unwrap();
+    let pairs = [
+        (read("mesh.wgsl"), "fn fs_main", read("webgl/mesh.frag"), "void main"),
+        (read("mesh.wgsl"), "fn vs_main", read("webgl/mesh.vert"), "void main"),
+        (read("globals.wgsl"), "fn output_color", read("webgl/common.glsl"), "vec4 output_color"),
+    ];
+    for (wgsl, from, glsl, glsl_from) in &pairs {
+        let (a, b) = (literals_in(wgsl, from), literals_in(glsl, glsl_from));
+        assert!(!a.is_empty() && a == b, "{from}: WGSL {a:?}, GLSL {b:?}");
+    }
+    // Every GLSL file is compiled into the WebGL2 renderer.
+    let renderer = std::fs::read_to_string(dir.join("../src/render/webgl.rs")).unwrap();
+    let mut count = 0;
+    for entry in std::fs::read_dir(dir.join("webgl")).unwrap() {
+        let name = entry.unwrap().file_name().into_string().unwrap();
+        assert!(renderer.contains(&format!("shaders/webgl/{name}\"")), "{name} is not used by render/webgl.rs");
+        count += 1;
+    }
+    assert_eq!(count, 7);
 }

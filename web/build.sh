@@ -20,11 +20,11 @@ if [ ! -x web/node_modules/.bin/wasm-opt ]; then
   npm ci --prefix web --no-audit --no-fund
 fi
 
-# Two bundles of the same app: jaclab.js + jaclab_bg.wasm draw through the browser's WebGPU (no
-# wgpu-core, no naga: 0.65 MB less gzipped), jaclab_webgl.js + jaclab_webgl_bg.wasm carry wgpu's
-# WebGL2 backend instead of the WebGPU one (`--no-default-features --features webgl`: wgpu-core
-# and naga) for browsers where WebGPU has no adapter. index.html asks for an adapter and loads
-# one of them.
+# Two bundles of the same app: jaclab.js + jaclab_bg.wasm draw through wgpu on the browser's
+# WebGPU, jaclab_webgl.js + jaclab_webgl_bg.wasm (`--no-default-features --features webgl`)
+# through WebGL2 itself (egui by glow, the view by src/render/webgl.rs; wgpu's own GL path would
+# bring wgpu-core and naga, 0.65 MB gzipped) for browsers where WebGPU has no adapter.
+# index.html asks for an adapter and loads one of them.
 rm -rf web/dist
 mkdir -p web/dist
 cargo build --locked --lib --profile web --target wasm32-unknown-unknown
@@ -61,9 +61,14 @@ webgpu=$(( page + $(gz web/dist/jaclab.js) + webgpu_wasm ))
 webgl=$(( page + $(gz web/dist/jaclab_webgl.js) + webgl_wasm ))
 echo "gzipped wasm: ${webgpu_wasm} bytes (WebGPU), ${webgl_wasm} bytes (WebGL2)"
 echo "gzipped bundle (index.html, the JavaScript, the wasm): ${webgpu} bytes (WebGPU), ${webgl} bytes (WebGL2)"
-# JACLAB_BUNDLE_BUDGET=BYTES (CI: issue 13's 2 000 000) fails the build when the WebGPU bundle is
+# JACLAB_BUNDLE_BUDGET=BYTES (CI: issue 13's 2 000 000) fails the build when either bundle is
 # larger; not checked for a JACLAB_WASM_OPT=0 build, which skipped the size optimisation.
-if [ -n "${JACLAB_BUNDLE_BUDGET:-}" ] && [ "${JACLAB_WASM_OPT:-1}" != "0" ] && [ "$webgpu" -gt "$JACLAB_BUNDLE_BUDGET" ]; then
-  echo "FAIL the WebGPU bundle is ${webgpu} bytes gzipped, over the budget of ${JACLAB_BUNDLE_BUDGET} (issue 13, benches/README.md)"
-  exit 1
+if [ -n "${JACLAB_BUNDLE_BUDGET:-}" ] && [ "${JACLAB_WASM_OPT:-1}" != "0" ]; then
+  for bundle in "WebGPU ${webgpu}" "WebGL2 ${webgl}"; do
+    set -- $bundle
+    if [ "$2" -gt "$JACLAB_BUNDLE_BUDGET" ]; then
+      echo "FAIL the $1 bundle is $2 bytes gzipped, over the budget of ${JACLAB_BUNDLE_BUDGET} (issue 13, benches/README.md)"
+      exit 1
+    fi
+  done
 fi

@@ -179,8 +179,8 @@ impl JaclabApp {
 
     /// Called each frame: delivers the PNG once the GPU has copied the view back.
     pub(super) fn poll_png(&mut self, frame: &eframe::Frame) {
-        let (Some(viewport), Some(render_state)) = (self.viewport.as_mut(), frame.wgpu_render_state()) else { return };
-        match viewport.poll_png(render_state) {
+        let Some(viewport) = self.viewport.as_mut() else { return };
+        match viewport.poll_png(frame) {
             None => {}
             Some(Ok(png)) => {
                 let name = format!("jaclab-{}.png", self.export_stem());

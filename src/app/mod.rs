@@ -33,6 +33,10 @@ mod robot_panel;
 mod robot_source;
 mod singularities_panel;
 mod url_state;
+#[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+mod view_webgl;
+#[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+mod view_wgpu;
 mod viewport;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
@@ -167,13 +171,9 @@ impl JaclabApp {
         self.ctx = Some(cc.egui_ctx.clone());
         self.viewport = None;
         self.drawn = false;
-        if let Some(render_state) = cc.wgpu_render_state.as_ref() {
-            self.viewport = Some(Viewport::new(render_state, samples));
-            self.backend = match render_state.adapter.get_info().backend {
-                crate::render::wgpu::Backend::BrowserWebGpu => "webgpu".to_owned(),
-                crate::render::wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "webgl2".to_owned(),
-                other => format!("{other:?}").to_lowercase(),
-            };
+        if let Some((viewport, backend)) = Viewport::new(cc, samples) {
+            self.viewport = Some(viewport);
+            self.backend = backend;
         }
     }
 

@@ -1,21 +1,23 @@
-//! The 3-D view inside egui: the scene is drawn by `render::renderer::SceneRenderer` into the
-//! renderer's own offscreen target (depth, MSAA), which egui then shows as a native texture.
-//! Dragging (one finger) orbits, right-dragging (or two fingers) pans, scrolling or pinching
-//! zooms, a double click or double tap frames the robot again; in
-//! resolved-rate target mode, dragging the target ball moves it in the view plane, and with
-//! the point-velocity overlay (no target) dragging the point moves it on the tool.
+//! The 3-D view inside egui: camera input and target dragging here, the drawing by one of two
+//! GPU sides: `view_wgpu` (native and the WebGPU page: `render::renderer::SceneRenderer` into
+//! an offscreen target that egui shows as a native texture) or `view_webgl` (the WebGL2
+//! fallback page: `render::webgl`, composited onto the canvas). Dragging (one finger) orbits,
+//! right-dragging (or two fingers) pans, scrolling or pinching zooms, a double click or double
+//! tap frames the robot again; in resolved-rate target mode, dragging the target ball moves it
+//! in the view plane, and with the point-velocity overlay (no target) dragging the point moves
+//! it on the tool.
 
 use eframe::egui;
-use eframe::egui_wgpu::RenderState;
 
 use nalgebra::Point3;
 
 use super::JaclabApp;
+#[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+use super::view_webgl::WebGlView;
+#[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+use super::view_wgpu::WgpuView;
 use crate::render::camera::{DEFAULT_PITCH, DEFAULT_YAW, OrbitCamera};
-use crate::render::renderer::SceneRenderer;
 use crate::render::scene::{MeshLibrary, Scene, SceneOptions, build_scene};
-use crate::render::target::{OffscreenTarget, PendingReadback};
-use crate::render::wgpu;
 
 /// Multisampling on screen (screen snapshots use none: [`super::JaclabApp::with_samples`]).
 pub const ON_SCREEN_SAMPLES: u32 = 4;
@@ -42,16 +44,9 @@ impl Default for CameraControl {
 /// Mesh bytes sent to the GPU per frame: a 1 M-triangle mesh (84 MB) goes in six frames.
 pub const UPLOAD_BYTES_PER_FRAME: u64 = 16 << 20;
 
-/// GPU resources of the view.
+/// The view: its GPU side and what the pointer is doing.
 pub struct Viewport {
-    renderer: SceneRenderer,
-    format: wgpu::TextureFormat,
-    samples: u32,
-    target: Option<(OffscreenTarget, egui::TextureId)>,
-    /// A PNG of the next drawn frame was asked for.
-    png_requested: bool,
-    /// The copy of a drawn frame on its way back.
-    readback: Option<PendingReadback>,
+    gpu: ViewGpu,
     /// The current primary drag moves the resolved-rate target, not the camera.
     dragging_target: bool,
     /// Where the target ball was drawn last frame (egui points), for tests and embedders.
@@ -59,6 +54,30 @@ pub struct Viewport {
     /// In target mode the framing is held (look-at point, distance), so the ball stays under
     /// the pointer while the arm moves after it.
     held_framing: Option<(Point3<f64>, f64)>,
+}
+
+/// What draws the view: wgpu (native, the WebGPU page) or WebGL2 (the fallback page).
+enum ViewGpu {
+    #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+    Wgpu(WgpuView),
+    #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+    WebGl(WebGlView),
+}
+
+/// What one frame of the view draws, for either GPU side.
+pub(super) struct ViewFrame<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// Its file meshes.
+    pub library: &'a MeshLibrary,
+    /// The camera.
+    pub camera: &'a OrbitCamera,
+    /// Where in the UI (points).
+    pub rect: egui::Rect,
+    /// Size in pixels.
+    pub width: u32,
+    /// Size in pixels.
+    pub height: u32,
 }
 
 /// How close (points) to the target ball a drag must start to grab it.
@@ -143,15 +162,15 @@ impl JaclabApp {
             .flatten();
         let dragged_point = base_from_tool.map(|g| g * Point3::from(nalgebra::Vector3::from(self.state.point)));
         let mut point = dragged_point;
-        match (scene, self.viewport.as_mut(), frame.wgpu_render_state()) {
-            (Ok(scene), Some(viewport), Some(render_state)) => {
+        match (scene, self.viewport.as_mut()) {
+            (Ok(scene), Some(viewport)) => {
                 let hold = self.rate.target.is_some();
                 let draggable = match self.rate.target.as_mut() {
                     Some(target) => Some(target),
                     None => point.as_mut(),
                 };
                 let draggable = draggable.map(|p| (p, hold));
-                viewport.show(ui, render_state, &scene, &self.library, &mut self.camera, draggable);
+                viewport.show(ui, frame, &scene, &self.library, &mut self.camera, draggable);
                 if let Some(text) = reading {
                     show_progress(ui, text);
                 }
@@ -164,61 +183,65 @@ impl JaclabApp {
                     self.state.point = [in_tool.x, in_tool.y, in_tool.z];
                 }
             }
-            (Err(e), _, _) => {
+            (Err(e), _) => {
                 ui.colored_label(ui.visuals().error_fg_color, e.to_string());
             }
-            _ => {
-                ui.label("3-D view needs a GPU (wgpu) renderer");
+            (Ok(_), None) => {
+                ui.label("3-D view needs a GPU renderer (wgpu or WebGL2)");
             }
         }
     }
 }
 
 impl Viewport {
-    /// Pipelines on eframe's device, drawing with `samples` (1 or 4) per pixel.
-    pub fn new(render_state: &RenderState, samples: u32) -> Self {
-        let format = OffscreenTarget::display_format(&render_state.adapter);
-        let mut renderer = SceneRenderer::new(&render_state.device, format, samples);
-        renderer.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
-        Self {
-            renderer,
-            format,
-            samples,
-            target: None,
-            png_requested: false,
-            readback: None,
-            dragging_target: false,
-            target_on_screen: None,
-            held_framing: None,
-        }
+    /// The view on the renderer eframe started (`cc`), drawing with `samples` (1 or 4) per
+    /// pixel, and the backend's name for `window.jaclab.state().backend` (`webgpu`, `webgl2`,
+    /// `vulkan`, …); `None` without a GPU.
+    pub fn new(cc: &eframe::CreationContext<'_>, samples: u32) -> Option<(Self, String)> {
+        let made: Option<(ViewGpu, String)> = None;
+        #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+        let made = made.or_else(|| {
+            let (view, backend) = WgpuView::new(cc.wgpu_render_state.as_ref()?, samples);
+            Some((ViewGpu::Wgpu(view), backend))
+        });
+        #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+        let made = made.or_else(|| Some((ViewGpu::WebGl(WebGlView::new(samples)?), "webgl2".to_owned())));
+        let _ = (cc, samples);
+        let (gpu, backend) = made?;
+        Some((Self { gpu, dragging_target: false, target_on_screen: None, held_framing: None }, backend))
     }
 
     /// Drops the GPU buffers of freed library meshes.
     pub fn forget_meshes(&mut self, indices: &[usize]) {
-        self.renderer.forget(indices);
+        match &mut self.gpu {
+            #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+            ViewGpu::Wgpu(view) => view.forget_meshes(indices),
+            #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+            ViewGpu::WebGl(view) => view.forget_meshes(indices),
+        }
     }
 
     /// Asks for a PNG of the next frame drawn (collect it with [`Viewport::poll_png`]); a
     /// request while one is on its way is the same request.
     pub fn request_png(&mut self) {
-        if self.readback.is_none() {
-            self.png_requested = true;
+        match &mut self.gpu {
+            #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+            ViewGpu::Wgpu(view) => view.request_png(),
+            #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+            ViewGpu::WebGl(view) => view.request_png(),
         }
     }
 
-    /// The PNG asked for, once the GPU has copied it back (`None` while waiting or when none
-    /// was asked for; [`Viewport::show`] keeps repainting while a copy is on its way).
-    pub fn poll_png(&mut self, render_state: &RenderState) -> Option<Result<Vec<u8>, String>> {
-        let pending = self.readback.as_ref()?;
-        // Runs the map callback where wgpu must (native, WebGL2); on WebGPU the browser does.
-        let _ = render_state.device.poll(wgpu::PollType::Poll);
-        let result = pending.finish()?;
-        let (width, height) = (pending.width, pending.height);
-        self.readback = None;
-        Some(result.map_err(|e| e.to_string()).and_then(|rgba| {
-            let image = crate::render::RenderedImage { width, height, rgba, missing_meshes: Vec::new() };
-            image.png().map_err(|e| e.to_string())
-        }))
+    /// The PNG asked for, once it is back from the GPU (`None` while waiting or when none was
+    /// asked for; [`Viewport::show`] keeps repainting while a copy is on its way).
+    pub fn poll_png(&mut self, frame: &eframe::Frame) -> Option<Result<Vec<u8>, String>> {
+        let _ = frame;
+        match &mut self.gpu {
+            #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+            ViewGpu::Wgpu(view) => view.poll_png(frame.wgpu_render_state()?),
+            #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+            ViewGpu::WebGl(view) => view.poll_png(),
+        }
     }
 
     /// Draws `scene` to fill `ui`'s available space and handles camera input; `target` (the
@@ -227,7 +250,7 @@ impl Viewport {
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
-        render_state: &RenderState,
+        frame: &eframe::Frame,
         scene: &Scene,
         library: &MeshLibrary,
         control: &mut CameraControl,
@@ -304,60 +327,29 @@ impl Viewport {
         let ppp = ui.ctx().pixels_per_point();
         let width = ((rect.width() * ppp).round() as u32).max(1);
         let height = ((rect.height() * ppp).round() as u32).max(1);
-        let device = &render_state.device;
-        let resize = self.target.as_ref().is_none_or(|(t, _)| t.width != width || t.height != height);
-        if resize {
-            let Ok(target) = OffscreenTarget::with_format(device, width, height, self.samples, self.format) else {
-                ui.painter().text(
-                    rect.center(),
-                    egui::Align2::CENTER_CENTER,
-                    "3-D view unavailable",
-                    egui::FontId::default(),
-                    ui.visuals().error_fg_color,
-                );
-                return;
-            };
-            let mut egui_renderer = render_state.renderer.write();
-            let id = match self.target.take() {
-                Some((_, id)) => {
-                    egui_renderer.update_egui_texture_from_wgpu_texture(
-                        device,
-                        &target.display_view,
-                        wgpu::FilterMode::Linear,
-                        id,
-                    );
-                    id
-                }
-                None => egui_renderer.register_native_texture(device, &target.display_view, wgpu::FilterMode::Linear),
-            };
-            self.target = Some((target, id));
-        }
-        let Some((target, texture)) = &self.target else { return };
         let aspect = f64::from(width) / f64::from(height);
         let camera = camera_for(scene, control, aspect, self.held_framing);
         self.target_on_screen = drawn_target.and_then(|t| project(&camera, aspect, rect, &t));
-        let frame = self.renderer.prepare(device, &render_state.queue, scene, library, &camera, aspect);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
-        self.renderer.encode_pass(&mut encoder, target, &frame);
-        render_state.queue.submit([encoder.finish()]);
-        // A big mesh goes to the GPU a slice per frame (it is drawn once it is all there).
-        if self.renderer.uploading() {
-            ui.ctx().request_repaint();
+        let view = ViewFrame { scene, library, camera: &camera, rect, width, height };
+        let _ = (frame, &view);
+        let drawn: Result<(), String> = match &mut self.gpu {
+            #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+            ViewGpu::Wgpu(gpu) => match frame.wgpu_render_state() {
+                Some(render_state) => gpu.draw(ui, render_state, &view),
+                None => Err("no wgpu renderer".to_owned()),
+            },
+            #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+            ViewGpu::WebGl(gpu) => gpu.draw(ui, &view),
+        };
+        if let Err(e) = drawn {
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                format!("3-D view unavailable: {e}"),
+                egui::FontId::default(),
+                ui.visuals().error_fg_color,
+            );
         }
-        // The PNG waits for every mesh to be on the GPU.
-        if self.png_requested && !self.renderer.uploading() {
-            self.png_requested = false;
-            self.readback = Some(target.start_readback(device, &render_state.queue));
-        }
-        if self.readback.is_some() {
-            ui.ctx().request_repaint();
-        }
-        ui.painter().image(
-            *texture,
-            rect,
-            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-            egui::Color32::WHITE,
-        );
     }
 }
 

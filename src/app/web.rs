@@ -174,16 +174,19 @@ pub fn start() {
     run_on(canvas, Carried::Fresh);
 }
 
-/// The renderer's options. The WebGL2 bundle (the `webgl` feature, which index.html loads where
-/// WebGPU gives no adapter, or on `?backend=webgl2`) draws through WebGL2 alone, the WebGPU one
-/// through WebGPU (its only backend).
+/// The renderer's options. The WebGPU bundle (the `webgpu` feature) paints through wgpu on the
+/// browser's WebGPU; the WebGL2 one (the `webgl` feature alone, which index.html loads where
+/// WebGPU gives no adapter, or on `?backend=webgl2`) paints egui with glow and the view through
+/// WebGL2 itself (`render::webgl`).
 fn web_options() -> eframe::WebOptions {
-    let mut options = eframe::WebOptions::default();
-    if cfg!(feature = "webgl")
-        && let eframe::egui_wgpu::WgpuSetup::CreateNew(create_new) = &mut options.wgpu_options.wgpu_setup
-    {
-        create_new.instance_descriptor.backends = wgpu::Backends::GL;
-    }
+    #[cfg(not(feature = "webgpu"))]
+    let options = eframe::WebOptions {
+        renderer: eframe::Renderer::Glow,
+        webgl_context_option: eframe::WebGlContextOption::WebGl2,
+        ..Default::default()
+    };
+    #[cfg(feature = "webgpu")]
+    let options = eframe::WebOptions::default();
     options
 }
 

@@ -57,6 +57,8 @@ pub fn install_panic_hook() {
 /// Watches the renderer that `cc` describes, on `canvas`, for a loss of its GPU.
 pub fn watch_gpu(cc: &eframe::CreationContext<'_>, canvas: &web_sys::HtmlCanvasElement) {
     let generation = GENERATION.with(Cell::get);
+    let _ = cc;
+    #[cfg(feature = "webgpu")]
     if let Some(render_state) = cc.wgpu_render_state.as_ref() {
         render_state.device.set_device_lost_callback(move |reason, message| {
             let why = if message.is_empty() { format!("{reason:?}") } else { format!("{reason:?}: {message}") };

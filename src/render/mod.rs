@@ -1,16 +1,20 @@
-//! The renderer: the arm, joint axes, frames, screw axes, ellipsoids and twist arrows, in wgpu.
+//! The renderer: the arm, joint axes, frames, screw axes, ellipsoids and twist arrows, in wgpu
+//! (and, for the WebGL2 fallback bundle only, through WebGL2 itself: `webgl`).
 //!
 //! Structure (after rerun's `re_renderer`): [`scene::build_scene`] turns the kinematic state
-//! into per-frame draw data (CPU, `f64`); [`renderer::SceneRenderer`] is long-lived, owns the
-//! pipelines and meshes, uploads a scene (the one `f64 → f32` boundary is
-//! [`gpu_types`]) and records draws into any render pass; [`target::OffscreenTarget`] is the
-//! one offscreen target used both for PNGs and by the app's egui callback. Nothing here knows
-//! about egui. WGSL lives in `shaders/`.
+//! into per-frame draw data (CPU, `f64`); [`draw_list::DrawList`] makes one frame's instances,
+//! batches and lines of it (the one `f64 → f32` boundary is [`gpu_types`]);
+//! [`renderer::SceneRenderer`] is long-lived, owns the pipelines and meshes, uploads a frame and
+//! records draws into any render pass; [`target::OffscreenTarget`] is the one offscreen target
+//! used both for PNGs and by the app's view. `webgl::WebGlRenderer` draws the same draw lists
+//! with the same shading (GLSL ES in `shaders/webgl/`) where wgpu's GL path would cost the
+//! fallback bundle wgpu-core and naga. Nothing here knows about egui. WGSL lives in `shaders/`.
 
 pub mod camera;
 pub mod cloud;
 pub mod collada;
 pub mod colormap;
+pub mod draw_list;
 pub mod gpu;
 pub mod gpu_types;
 pub mod map_image;
@@ -22,6 +26,8 @@ pub mod show;
 pub mod stl_slices;
 pub mod target;
 pub mod teaching;
+#[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+pub mod webgl;
 
 /// The wgpu this renderer is built on (the same crate eframe re-exports as `eframe::wgpu`).
 pub use wgpu;

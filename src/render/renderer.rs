@@ -7,9 +7,10 @@ use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
 use super::camera::OrbitCamera;
+use super::draw_list::{BACKGROUND as BACKGROUND_RGBA, Batch, DrawList, MeshBuffer, mesh_bytes, upload_chunks};
 use super::gpu_types::{Globals, LineVertex, MeshInstance, MeshVertex};
 use super::mesh::MeshData;
-use super::scene::{DrawItem, MeshKey, MeshLibrary, Scene};
+use super::scene::{MeshKey, MeshLibrary, Scene};
 use super::target::{DEPTH_FORMAT, OffscreenTarget};
 
 /// The WGSL sources, each with the shared globals prepended (validated by a naga test).
@@ -19,8 +20,9 @@ pub const MESH_SHADER: &str =
 pub const LINE_SHADER: &str =
     concat!(include_str!("../../shaders/globals.wgsl"), include_str!("../../shaders/lines.wgsl"));
 
-/// The clear colour behind the robot (a soft slide white).
-pub const BACKGROUND: wgpu::Color = wgpu::Color { r: 0.91, g: 0.925, b: 0.945, a: 1.0 };
+/// The clear colour behind the robot ([`super::draw_list::BACKGROUND`]).
+pub const BACKGROUND: wgpu::Color =
+    wgpu::Color { r: BACKGROUND_RGBA[0], g: BACKGROUND_RGBA[1], b: BACKGROUND_RGBA[2], a: BACKGROUND_RGBA[3] };
 
 struct GpuMesh {
     vertices: wgpu::Buffer,
@@ -29,11 +31,6 @@ struct GpuMesh {
     /// Bytes still to write (vertices, then indices) when the mesh is uploaded over several
     /// frames; 0 once it can be drawn.
     left: u64,
-}
-
-/// The bytes of a mesh's vertex and index data.
-fn mesh_bytes(mesh: &MeshData) -> (&[u8], &[u8]) {
-    (bytemuck::cast_slice(&mesh.vertices), bytemuck::cast_slice(&mesh.indices))
 }
 
 impl GpuMesh {
@@ -59,26 +56,14 @@ impl GpuMesh {
     /// Writes up to `budget` more bytes of `mesh`; returns the bytes written, or `None` when
     /// `mesh` is not the one these buffers were made for (freed meanwhile).
     fn upload(&mut self, queue: &wgpu::Queue, mesh: &MeshData, budget: u64) -> Option<u64> {
-        let (vertices, indices) = mesh_bytes(mesh);
-        let total = (vertices.len() + indices.len()) as u64;
-        if mesh.indices.len() as u32 != self.index_count || self.left > total {
-            return None;
-        }
-        let mut written = 0;
-        while self.left > 0 && written < budget {
-            let done = total - self.left;
-            let (buffer, data, at) = if done < vertices.len() as u64 {
-                (&self.vertices, vertices, done)
-            } else {
-                (&self.indices, indices, done - vertices.len() as u64)
+        let (vertices, indices) = (&self.vertices, &self.indices);
+        upload_chunks(mesh, self.index_count, &mut self.left, budget, |buffer, at, bytes| {
+            let buffer = match buffer {
+                MeshBuffer::Vertices => vertices,
+                MeshBuffer::Indices => indices,
             };
-            // Both arrays are whole multiples of 4 bytes, and so is every chunk.
-            let n = (data.len() as u64 - at).min(budget - written);
-            queue.write_buffer(buffer, at, &data[at as usize..(at + n) as usize]);
-            self.left -= n;
-            written += n;
-        }
-        Some(written)
+            queue.write_buffer(buffer, at, bytes);
+        })
     }
 
     fn new(device: &wgpu::Device, mesh: &MeshData) -> Self {
@@ -102,9 +87,9 @@ impl GpuMesh {
 /// Buffers of one prepared frame.
 pub struct PreparedFrame {
     instances: Option<wgpu::Buffer>,
-    /// (mesh, first instance, count) for opaque then translucent batches.
-    opaque: Vec<(MeshKey, u32, u32)>,
-    translucent: Vec<(MeshKey, u32, u32)>,
+    /// Opaque then translucent batches.
+    opaque: Vec<Batch>,
+    translucent: Vec<Batch>,
     lines: Option<(wgpu::Buffer, u32)>,
 }
 
@@ -302,11 +287,8 @@ impl SceneRenderer {
         camera: &OrbitCamera,
         aspect: f64,
     ) -> PreparedFrame {
-        // Headlight-ish key light from above the camera's shoulder.
-        let eye_dir = (camera.eye() - camera.target).normalize();
-        let key = (eye_dir + nalgebra::Vector3::new(0.0, 0.0, 0.8)).normalize();
-        let globals = Globals::new(&camera.clip_from_world(aspect), &camera.eye(), &key, 0.22, self.encode_gamma);
-        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        let list = DrawList::new(scene, camera, aspect, self.encode_gamma);
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&list.globals));
 
         for item in scene.opaque.iter().chain(&scene.translucent) {
             if let MeshKey::File(i) = item.mesh
@@ -338,33 +320,7 @@ impl SceneRenderer {
                 }
             }
         }
-        let mut instances = Vec::with_capacity(scene.opaque.len() + scene.translucent.len());
-        let mut batch = |items: &[DrawItem], sort: bool| {
-            let mut order: Vec<&DrawItem> = items.iter().collect();
-            if sort {
-                order.sort_by_key(|item| item.mesh);
-            } else {
-                // Translucent: far to near, so blending composes correctly.
-                let eye = camera.eye();
-                order.sort_by(|a, b| {
-                    let da = (a.world_from_model.column(3).xyz() - eye.coords).norm();
-                    let db = (b.world_from_model.column(3).xyz() - eye.coords).norm();
-                    db.total_cmp(&da)
-                });
-            }
-            let mut batches: Vec<(MeshKey, u32, u32)> = Vec::new();
-            for item in order {
-                let index = instances.len() as u32;
-                instances.push(MeshInstance::new(&item.world_from_model, item.color, item.glow));
-                match batches.last_mut() {
-                    Some((key, _, count)) if *key == item.mesh => *count += 1,
-                    _ => batches.push((item.mesh, index, 1)),
-                }
-            }
-            batches
-        };
-        let opaque = batch(&scene.opaque, true);
-        let translucent = batch(&scene.translucent, false);
+        let DrawList { instances, opaque, translucent, lines: line_vertices, .. } = list;
         let instances = (!instances.is_empty()).then(|| {
             device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("instances"),
@@ -372,8 +328,6 @@ impl SceneRenderer {
                 usage: wgpu::BufferUsages::VERTEX,
             })
         });
-        let line_vertices: Vec<LineVertex> =
-            scene.lines.iter().flat_map(|(a, b, c)| [LineVertex::new(a, *c), LineVertex::new(b, *c)]).collect();
         let lines = (!line_vertices.is_empty()).then(|| {
             (
                 device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -414,7 +368,7 @@ impl SceneRenderer {
             [(&self.opaque_pipeline, &frame.opaque), (&self.translucent_pipeline, &frame.translucent)]
         {
             pass.set_pipeline(pipeline);
-            for &(key, first, count) in batches {
+            for &Batch { mesh: key, first, count } in batches {
                 let mesh = match key {
                     MeshKey::File(i) => self.files.get(&i),
                     other => self.primitives.get(&other),

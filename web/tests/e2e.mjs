@@ -259,8 +259,72 @@ async function forcedWebgl2() {
   });
 }
 
+// The two renderers (wgpu on WebGPU, and render::webgl on WebGL2) draw the same picture: the
+// view's PNG of one state from each bundle, in one browser, compared pixel by pixel in the
+// page (the rasterisers differ at edges only). A different pose is far outside the tolerance.
+async function samePictureOnBothBackends() {
+  const scene = "#robot=puma560&q=0.1,0.5,-0.3,0.2,0.4,0.1&show=arm,axes,frames,screws,ellipsoids";
+  await withFreshProfile(chromium, backends[0][1], { width: 1200, height: 800 }, async (context, page) => {
+    const picture = async (query, hash) => {
+      await page.goto(`${base}${query}${hash}`);
+      await page.waitForFunction(() => document.body.dataset.status === "ready", null, { timeout: 60000 });
+      await page.waitForTimeout(500);
+      const backend = await page.evaluate(() => window.jaclab.state().backend);
+      const [file] = await Promise.all([page.waitForEvent("download", { timeout: 30000 }),
+        page.evaluate(() => window.jaclab.download("png"))]);
+      const [x, y, width, height] = (await page.evaluate(() => window.jaclab.layout())).view;
+      const shown = (await page.screenshot({ clip: { x, y, width, height } })).toString("base64");
+      return { backend, png: readFileSync(await file.path()).toString("base64"), shown };
+    };
+    const webgpu = await picture("", scene);
+    const webgl = await picture("?backend=webgl2", scene);
+    const moved = await picture("?backend=webgl2&moved", scene.replace("q=0.1,0.5", "q=0.6,0.2"));
+    if (process.env.JACLAB_PICTURES) {
+      const { writeFileSync } = await import("node:fs");
+      for (const [name, p] of [["webgpu", webgpu], ["webgl2", webgl], ["moved", moved]]) {
+        writeFileSync(path.join(process.env.JACLAB_PICTURES, `${name}.png`), Buffer.from(p.png, "base64"));
+      }
+    }
+    const compare = (a, b) => page.evaluate(async ([a, b]) => {
+      const pixels = async (base64) => {
+        const bytes = Uint8Array.from(atob(base64), (c) => c.charCodeAt(0));
+        const image = await createImageBitmap(new Blob([bytes], { type: "image/png" }));
+        const canvas = new OffscreenCanvas(image.width, image.height);
+        const ctx = canvas.getContext("2d");
+        ctx.drawImage(image, 0, 0);
+        return { width: image.width, height: image.height, data: ctx.getImageData(0, 0, image.width, image.height).data };
+      };
+      const [p, q] = [await pixels(a), await pixels(b)];
+      if (p.width !== q.width || p.height !== q.height) return { size: `${p.width}×${p.height} vs ${q.width}×${q.height}` };
+      let sum = 0;
+      let far = 0;
+      for (let i = 0; i < p.data.length; i += 4) {
+        let worst = 0;
+        for (let c = 0; c < 3; c += 1) {
+          const d = Math.abs(p.data[i + c] - q.data[i + c]);
+          sum += d;
+          worst = Math.max(worst, d);
+        }
+        if (worst > 48) far += 1;
+      }
+      const n = p.data.length / 4;
+      return { size: `${p.width}×${p.height}`, mean: sum / (3 * n), far: far / n };
+    }, [a, b]);
+    const within = (r) => r.mean !== undefined && r.mean < 1.5 && r.far < 0.01;
+    const told = (r) => `${r.size}, mean difference ${r.mean?.toFixed(3)} of 255, ${((r.far ?? 1) * 100).toFixed(2)} % of pixels off by more than 48`;
+    const same = await compare(webgpu.png, webgl.png);
+    check(webgpu.backend === "webgpu" && webgl.backend === "webgl2" && within(same),
+      `the view's PNG is the same picture on WebGPU (wgpu) and WebGL2 (render::webgl): ${told(same)}`);
+    const shown = await compare(webgpu.shown, webgl.shown);
+    check(within(shown), `…and so is the view on the page (egui's texture; the WebGL2 compositor): ${told(shown)}`);
+    const other = await compare(webgl.png, moved.png);
+    check(!within(other), `…and a different pose is not: ${told(other)}`);
+  });
+}
+
 await finish(async () => {
   for (const [mode, args, backend] of backends) await run(mode, args, backend);
   await forcedWebgl2();
+  await samePictureOnBothBackends();
   await throttled();
 }, stop);

@@ -1,0 +1,112 @@
+//! The view's WebGL2 side (the fallback page, `wasm32` with the `webgl` feature): the scene is
+//! drawn by `render::webgl::WebGlRenderer` into its own offscreen target in update, and an egui
+//! paint callback draws that picture onto the canvas where egui paints the view, under egui's
+//! clip (`render::webgl::Compositor`). The canvas's WebGL2 context is the one eframe paints
+//! egui with.
+
+use std::cell::RefCell;
+use std::rc::Rc;
+
+use eframe::egui;
+use wasm_bindgen::JsCast;
+use web_sys::WebGl2RenderingContext as Gl;
+
+use super::viewport::{UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use crate::render::webgl::{Compositor, WebGlRenderer, WebGlTarget};
+
+/// What the paint callback draws: the context, the picture and the program that copies it.
+type Shown = (Gl, Rc<WebGlTarget>, Rc<Compositor>);
+
+thread_local! {
+    /// The picture the paint callback draws: egui's callbacks must be `Send`, and WebGL
+    /// objects are not, so the page's one thread keeps it here.
+    static SHOWN: RefCell<Option<Shown>> = const { RefCell::new(None) };
+}
+
+/// The WebGL2 context eframe paints with (the page's canvas).
+fn context() -> Option<Gl> {
+    let canvas = web_sys::window()?.document()?.get_element_by_id("jaclab_canvas")?;
+    let canvas: web_sys::HtmlCanvasElement = canvas.dyn_into().ok()?;
+    canvas.get_context("webgl2").ok()??.dyn_into().ok()
+}
+
+/// WebGL2 resources of the view.
+pub struct WebGlView {
+    gl: Gl,
+    renderer: Result<(WebGlRenderer, Rc<Compositor>), String>,
+    samples: u32,
+    target: Option<Rc<WebGlTarget>>,
+    /// A PNG of the next drawn frame was asked for.
+    png_requested: bool,
+    /// The PNG read back, until collected.
+    png: Option<Result<Vec<u8>, String>>,
+}
+
+impl WebGlView {
+    /// The view on the page's WebGL2 context, drawing with `samples` per pixel; `None` when
+    /// the page has no WebGL2 context.
+    pub fn new(samples: u32) -> Option<Self> {
+        let gl = context()?;
+        let renderer = WebGlRenderer::new(&gl).and_then(|mut r| {
+            r.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
+            Ok((r, Rc::new(Compositor::new(&gl)?)))
+        });
+        Some(Self { gl, renderer, samples, target: None, png_requested: false, png: None })
+    }
+
+    /// Drops the GPU buffers of freed library meshes.
+    pub fn forget_meshes(&mut self, indices: &[usize]) {
+        if let Ok((renderer, _)) = &mut self.renderer {
+            renderer.forget(&self.gl, indices);
+        }
+    }
+
+    /// Asks for a PNG of the next frame drawn.
+    pub fn request_png(&mut self) {
+        if self.png.is_none() {
+            self.png_requested = true;
+        }
+    }
+
+    /// The PNG asked for, once a frame with every mesh has been drawn.
+    pub fn poll_png(&mut self) -> Option<Result<Vec<u8>, String>> {
+        self.png.take()
+    }
+
+    /// Draws `view` and has egui show it in its rectangle.
+    pub fn draw(&mut self, ui: &egui::Ui, view: &ViewFrame<'_>) -> Result<(), String> {
+        let (renderer, compositor) = self.renderer.as_mut().map_err(|e| e.clone())?;
+        let (width, height) = (view.width, view.height);
+        if self.target.as_ref().is_none_or(|t| t.width != width || t.height != height) {
+            if let Some(old) = self.target.take() {
+                old.delete(&self.gl);
+            }
+            self.target = Some(Rc::new(WebGlTarget::new(&self.gl, width, height, self.samples)?));
+        }
+        let Some(target) = &self.target else { return Ok(()) };
+        renderer.draw(&self.gl, target, view.scene, view.library, view.camera)?;
+        if renderer.uploading() {
+            ui.ctx().request_repaint();
+        }
+        if self.png_requested && !renderer.uploading() {
+            self.png_requested = false;
+            let png = target.read_rgba(&self.gl).and_then(|rgba| {
+                let image = crate::render::RenderedImage { width, height, rgba, missing_meshes: Vec::new() };
+                image.png().map_err(|e| e.to_string())
+            });
+            self.png = Some(png);
+            ui.ctx().request_repaint();
+        }
+        SHOWN.with(|s| *s.borrow_mut() = Some((self.gl.clone(), Rc::clone(target), Rc::clone(compositor))));
+        // egui_glow has set the viewport to the view's rectangle and the scissor to its clip.
+        let callback = eframe::egui_glow::CallbackFn::new(|_info, _painter| {
+            SHOWN.with(|s| {
+                if let Some((gl, target, compositor)) = s.borrow().as_ref() {
+                    compositor.draw(gl, target);
+                }
+            });
+        });
+        ui.painter().add(egui::PaintCallback { rect: view.rect, callback: std::sync::Arc::new(callback) });
+        Ok(())
+    }
+}
