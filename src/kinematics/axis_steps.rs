@@ -138,17 +138,11 @@ pub(crate) fn walk(
     q: &[f64],
     mut visit: impl FnMut(usize, &Vector3<f64>, &Vector3<f64>),
 ) -> (Matrix3<f64>, Vector3<f64>) {
-    const STRETCH: usize = 8;
     let mut r = Matrix3::identity();
     let mut p = Vector3::zeros();
     for (stretch, chunk) in steps.chunks(STRETCH).enumerate() {
         // Sines and cosines first: they do not wait for the products.
-        let mut sin_cos = [(0.0, 1.0); STRETCH];
-        for (sc, step) in sin_cos.iter_mut().zip(chunk) {
-            if step.kind == JointKind::Revolute {
-                *sc = super::trig::sin_cos(step.drive.value(q));
-            }
-        }
+        let sin_cos = stretch_sin_cos(chunk, q);
         for (k, step) in chunk.iter().enumerate() {
             p += r * step.translation;
             step.turn.apply(&mut r, rotations);
@@ -171,6 +165,24 @@ pub(crate) fn walk(
     p += r * tool.translation;
     tool.turn.apply(&mut r, rotations);
     (r, p)
+}
+
+/// Joints per stretch of [`walk`]: their sines and cosines are taken together.
+const STRETCH: usize = 8;
+
+/// The sines and cosines of a stretch's revolute joints (`(0, 1)` for the others), in a
+/// function of its own that the walk calls: `trig::sin_cos` is inlined here, eight in a row,
+/// and the walk's own loop stays small (inlined into the walk, they made a 200-joint chain's
+/// Jacobian 30 % slower while a UR5's got faster).
+#[inline(never)]
+fn stretch_sin_cos(chunk: &[AxisStep], q: &[f64]) -> [(f64, f64); STRETCH] {
+    let mut sin_cos = [(0.0, 1.0); STRETCH];
+    for (sc, step) in sin_cos.iter_mut().zip(chunk) {
+        if step.kind == JointKind::Revolute {
+            *sc = super::trig::sin_cos(step.drive.value(q));
+        }
+    }
+    sin_cos
 }
 
 /// A transform from the walk's rotation matrix and translation.

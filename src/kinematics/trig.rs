@@ -16,6 +16,9 @@
 /// Beyond this the three-part reduction loses bits: the C library's path.
 const REDUCTION_LIMIT: f64 = 1_647_099.0; // 2²⁰ · π/2
 
+/// `1.5 · 2⁵²`: `(y + TO_INTEGER) − TO_INTEGER` is `y` rounded to an integer for `|y| < 2⁵¹`.
+const TO_INTEGER: f64 = 1.5 / f64::EPSILON;
+
 /// π/2 in three parts of 33 bits each, so `n · PIO2_k` is exact for `n < 2²⁰`.
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17e+00;
 const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
@@ -52,7 +55,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.abs() <= std::f64::consts::FRAC_PI_4 {
         return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
     }
-    let n = (x * std::f64::consts::FRAC_2_PI).round();
+    // The nearest integer to x · 2/π by adding and taking away 1.5 · 2⁵² (the sum's rounding
+    // drops the fraction; ties go to even, which reduces as well): `round` is a call to the C
+    // library on baseline x86-64 (no SSE4.1), and it was a fiftieth of a Jacobian's time.
+    let n = (x * std::f64::consts::FRAC_2_PI + TO_INTEGER) - TO_INTEGER;
     // x − n π/2 as r + tail: fdlibm's rem_pio2 for medium arguments, its third round always
     // taken (each product is exact, each first subtraction too).
     let r1 = x - n * PIO2_1;
