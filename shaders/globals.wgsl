@@ -2,7 +2,7 @@
 struct Globals {
     clip_from_world: mat4x4<f32>,
     // xyz: camera position in world coordinates; w: 1 when the target is not sRGB and the
-    // shader must gamma-encode its output itself (WebGL2, where sRGB views are unavailable).
+    // shader must gamma-encode its output itself (GL adapters, where sRGB views are unavailable).
     camera_position: vec4<f32>,
     // xyz: unit direction from the scene towards the key light; w: ambient level.
     light_direction: vec4<f32>,

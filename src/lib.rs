@@ -4,7 +4,7 @@
 //! - [`kinematics`]: the chain model, forward kinematics, every Jacobian, singularities (no GPU,
 //!   no UI);
 //! - [`robots`]: the built-in robots, DH tables and URDF loading;
-//! - [`render`]: the wgpu renderer (on screen and off screen);
+//! - [`render`]: the wgpu renderer (on screen and off screen), and the WebGL2 page's own;
 //! - [`app`]: the egui app (native window and web page);
 //! - [`lesson`]: lesson files (guided steps with checked questions) and their text format;
 //! - [`report`]: tables, JSON, CSV and LaTeX of Jacobians and analyses;
@@ -13,6 +13,14 @@
 //!
 //! Conventions: twists and Jacobian rows are `[v; ω]`, linear first; radians and metres;
 //! transforms are named by frames, `point_in_base = base_from_tool * point_in_tool`.
+
+// On the web the two features are two bundles (web/build.sh): with both, eframe would take wgpu,
+// whose only web backend is then WebGPU, and the WebGL2 path could never run.
+#[cfg(all(target_arch = "wasm32", feature = "webgpu", feature = "webgl"))]
+compile_error!(
+    "the `webgpu` and `webgl` features are two separate web bundles: build the WebGL2 one with \
+     `--no-default-features --features webgl` (web/build.sh builds both)"
+);
 
 pub mod app;
 #[cfg(not(target_arch = "wasm32"))]

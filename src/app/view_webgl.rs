@@ -47,6 +47,8 @@ impl WebGlView {
     /// the page has no WebGL2 context.
     pub fn new(samples: u32) -> Option<Self> {
         let gl = context()?;
+        // A view of an earlier start (a lost context) lets go of its context and picture.
+        SHOWN.with(|s| s.borrow_mut().take());
         let renderer = WebGlRenderer::new(&gl).and_then(|mut r| {
             r.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
             Ok((r, Rc::new(Compositor::new(&gl)?)))
@@ -88,6 +90,18 @@ impl WebGlView {
         if renderer.uploading() {
             ui.ctx().request_repaint();
         }
+        let failed = renderer.failed_meshes();
+        if failed > 0 {
+            let text = format!("{failed} mesh file(s) did not fit in the GPU's memory and are left out");
+            let at = view.rect.left_bottom() + egui::vec2(10.0, -10.0);
+            ui.painter().text(
+                at,
+                egui::Align2::LEFT_BOTTOM,
+                text,
+                egui::FontId::default(),
+                ui.visuals().error_fg_color,
+            );
+        }
         if self.png_requested && !renderer.uploading() {
             self.png_requested = false;
             let png = target.read_rgba(&self.gl).and_then(|rgba| {
@@ -98,11 +112,16 @@ impl WebGlView {
             ui.ctx().request_repaint();
         }
         SHOWN.with(|s| *s.borrow_mut() = Some((self.gl.clone(), Rc::clone(target), Rc::clone(compositor))));
-        // egui_glow has set the viewport to the view's rectangle and the scissor to its clip.
-        let callback = eframe::egui_glow::CallbackFn::new(|_info, _painter| {
+        // The picture goes pixel for pixel where egui put the view (egui_glow's own viewport
+        // is clamped to the canvas, which would squash it), under egui's clip (the scissor).
+        let callback = eframe::egui_glow::CallbackFn::new(|info, _painter| {
             SHOWN.with(|s| {
                 if let Some((gl, target, compositor)) = s.borrow().as_ref() {
-                    compositor.draw(gl, target);
+                    let ppp = info.pixels_per_point;
+                    let left = (info.viewport.min.x * ppp).round() as i32;
+                    let top = (info.viewport.min.y * ppp).round() as i32;
+                    let bottom = info.screen_size_px[1] as i32 - top - target.height as i32;
+                    compositor.draw(gl, target, left, bottom);
                 }
             });
         });

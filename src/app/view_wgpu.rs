@@ -30,7 +30,6 @@ impl WgpuView {
         renderer.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
         let backend = match render_state.adapter.get_info().backend {
             wgpu::Backend::BrowserWebGpu => "webgpu".to_owned(),
-            wgpu::Backend::Gl if cfg!(target_arch = "wasm32") => "webgl2".to_owned(),
             other => format!("{other:?}").to_lowercase(),
         };
         let view = Self { renderer, format, samples, target: None, png_requested: false, readback: None };
@@ -52,7 +51,7 @@ impl WgpuView {
     /// The PNG asked for, once the GPU has copied it back.
     pub fn poll_png(&mut self, render_state: &RenderState) -> Option<Result<Vec<u8>, String>> {
         let pending = self.readback.as_ref()?;
-        // Runs the map callback where wgpu must (native, WebGL2); on WebGPU the browser does.
+        // Runs the map callback where wgpu must (native); on WebGPU the browser does.
         let _ = render_state.device.poll(wgpu::PollType::Poll);
         let result = pending.finish()?;
         let (width, height) = (pending.width, pending.height);

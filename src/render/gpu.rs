@@ -1,5 +1,6 @@
 //! A headless GPU device for the CLI, tests and benchmarks. The limits requested are WebGL2's
-//! downlevel defaults, so anything that would break the browser's WebGL2 fallback fails here.
+//! downlevel defaults (what wgpu's GL backend and old GPUs give), so the renderer stays within
+//! them. (The WebGL2 web page itself draws with `render::webgl`, not wgpu.)
 
 use super::RenderError;
 

@@ -1,6 +1,7 @@
 //! The long-lived scene renderer: it owns the pipelines, the unit meshes and the uploaded file
 //! meshes; each frame it takes a [`Scene`] and a camera and records draws into a render pass.
-//! Everything stays within WebGL2's limits (uniform + vertex + index buffers, instancing).
+//! Everything stays within WebGL2-level limits (uniform + vertex + index buffers, instancing),
+//! so wgpu's GL backend runs it natively.
 
 use std::collections::HashMap;
 

@@ -39,7 +39,8 @@ impl OffscreenTarget {
 
     /// The colour format for a display target on `device`: [`COLOR_FORMAT`] (with a
     /// [`DISPLAY_FORMAT`] view for egui) where texture views may reinterpret formats, else
-    /// [`DISPLAY_FORMAT`] itself, into which the shaders write sRGB-encoded colour (WebGL2).
+    /// [`DISPLAY_FORMAT`] itself, into which the shaders write sRGB-encoded colour (a native GL
+    /// adapter).
     pub fn display_format(adapter: &wgpu::Adapter) -> wgpu::TextureFormat {
         if adapter.get_downlevel_capabilities().flags.contains(wgpu::DownlevelFlags::VIEW_FORMATS) {
             COLOR_FORMAT

@@ -103,10 +103,25 @@ struct GlMesh {
     left: u64,
 }
 
+/// Takes WebGL's pending errors (at most a few: one per kind); whether one was
+/// `OUT_OF_MEMORY`.
+fn out_of_memory(gl: &Gl) -> bool {
+    let mut out = false;
+    for _ in 0..8 {
+        match gl.get_error() {
+            Gl::NO_ERROR => break,
+            error => out |= error == Gl::OUT_OF_MEMORY,
+        }
+    }
+    out
+}
+
 impl GlMesh {
-    /// Buffers sized for `mesh`, filled at once (`whole`) or later by [`GlMesh::upload`].
-    fn new(gl: &Gl, mesh: &MeshData, whole: bool) -> Result<Self, WebGlError> {
+    /// Buffers sized for `mesh`, filled at once (`whole`) or later by [`GlMesh::upload`];
+    /// `Ok(None)` when the GPU has no memory for them (WebGL says so only through `getError`).
+    fn new(gl: &Gl, mesh: &MeshData, whole: bool) -> Result<Option<Self>, WebGlError> {
         let (vertices, indices) = mesh_bytes(mesh);
+        out_of_memory(gl);
         let (vb, ib) = (buffer(gl)?, buffer(gl)?);
         // The index buffer binding belongs to the bound vertex array: none.
         gl.bind_vertex_array(None);
@@ -120,7 +135,12 @@ impl GlMesh {
             gl.bind_buffer(target, None);
         }
         let left = if whole { 0 } else { (vertices.len() + indices.len()) as u64 };
-        Ok(Self { vertices: vb, indices: ib, index_count: mesh.indices.len() as u32, left })
+        let made = Self { vertices: vb, indices: ib, index_count: mesh.indices.len() as u32, left };
+        if out_of_memory(gl) {
+            made.delete(gl);
+            return Ok(None);
+        }
+        Ok(Some(made))
     }
 
     fn upload(&mut self, gl: &Gl, mesh: &MeshData, budget: u64) -> Option<u64> {
@@ -162,8 +182,15 @@ pub struct WebGlTarget {
 
 impl WebGlTarget {
     /// A target of `width` × `height` with `samples` per pixel (1, or up to the device's
-    /// `MAX_SAMPLES`).
+    /// `MAX_SAMPLES`; one sample where the multisampled framebuffer is refused).
     pub fn new(gl: &Gl, width: u32, height: u32, samples: u32) -> Result<Self, WebGlError> {
+        match Self::with_samples(gl, width, height, samples) {
+            Err(_) if samples > 1 => Self::with_samples(gl, width, height, 1),
+            made => made,
+        }
+    }
+
+    fn with_samples(gl: &Gl, width: u32, height: u32, samples: u32) -> Result<Self, WebGlError> {
         let limit = |name| gl.get_parameter(name).ok().and_then(|v| v.as_f64()).unwrap_or(0.0);
         let max_size = limit(Gl::MAX_RENDERBUFFER_SIZE).min(limit(Gl::MAX_TEXTURE_SIZE));
         if width == 0 || height == 0 || f64::from(width.max(height)) > max_size {
@@ -298,9 +325,11 @@ impl Compositor {
         Ok(Self { picture: gl.get_uniform_location(&program, "picture"), encode: camera_position, program, vao })
     }
 
-    /// Draws `target`'s picture, sRGB-encoded, over the viewport; leaves no program, vertex
-    /// array or texture bound.
-    pub fn draw(&self, gl: &Gl, target: &WebGlTarget) {
+    /// Draws `target`'s picture, sRGB-encoded, pixel for pixel with its bottom left corner at
+    /// (`left`, `bottom`) in the bound framebuffer; leaves no program, vertex array or texture
+    /// bound (and the viewport changed).
+    pub fn draw(&self, gl: &Gl, target: &WebGlTarget, left: i32, bottom: i32) {
+        gl.viewport(left, bottom, target.width as i32, target.height as i32);
         gl.use_program(Some(&self.program));
         gl.uniform4fv_with_f32_array(self.encode.as_ref(), &[0.0, 0.0, 0.0, 1.0]);
         gl.uniform1i(self.picture.as_ref(), 0);
@@ -327,6 +356,8 @@ pub struct WebGlRenderer {
     lines: WebGlBuffer,
     primitives: HashMap<MeshKey, GlMesh>,
     files: HashMap<usize, GlMesh>,
+    /// Library meshes the GPU had no memory for (left out, not tried again).
+    failed: std::collections::HashSet<usize>,
     upload_budget: Option<u64>,
 }
 
@@ -351,7 +382,8 @@ impl WebGlRenderer {
             (MeshKey::Sphere, MeshData::unit_sphere()),
             (MeshKey::Cube, MeshData::unit_cube()),
         ] {
-            primitives.insert(key, GlMesh::new(gl, &mesh, true)?);
+            let made = GlMesh::new(gl, &mesh, true)?.ok_or("WebGL2 has no memory for the unit meshes")?;
+            primitives.insert(key, made);
         }
         Ok(Self {
             mesh_program,
@@ -362,6 +394,7 @@ impl WebGlRenderer {
             lines: buffer(gl)?,
             primitives,
             files: HashMap::new(),
+            failed: Default::default(),
             upload_budget: None,
         })
     }
@@ -376,9 +409,15 @@ impl WebGlRenderer {
         self.files.values().any(|m| m.left > 0)
     }
 
+    /// How many of the scene's mesh files the GPU had no memory for (drawn without them).
+    pub fn failed_meshes(&self) -> usize {
+        self.failed.len()
+    }
+
     /// Drops the buffers of library meshes `indices`.
     pub fn forget(&mut self, gl: &Gl, indices: &[usize]) {
         for i in indices {
+            self.failed.remove(i);
             if let Some(mesh) = self.files.remove(i) {
                 mesh.delete(gl);
             }
@@ -493,11 +532,19 @@ impl WebGlRenderer {
         for item in scene.opaque.iter().chain(&scene.translucent) {
             if let MeshKey::File(i) = item.mesh
                 && !self.files.contains_key(&i)
+                && !self.failed.contains(&i)
                 && let Some(mesh) = library.mesh(i)
             {
                 let (vertices, indices) = mesh_bytes(mesh);
                 let big = self.upload_budget.is_some_and(|b| (vertices.len() + indices.len()) as u64 > b);
-                self.files.insert(i, GlMesh::new(gl, mesh, !big)?);
+                match GlMesh::new(gl, mesh, !big)? {
+                    Some(made) => {
+                        self.files.insert(i, made);
+                    }
+                    None => {
+                        self.failed.insert(i);
+                    }
+                }
             }
         }
         let Some(budget) = self.upload_budget else { return Ok(()) };
