@@ -127,6 +127,29 @@ pub fn upload_chunks(
     Some(written)
 }
 
+/// Shares `budget` bytes among the meshes `pending` still being uploaded, lowest index first:
+/// each takes what `upload(index, bytes left)` writes, until none is left. Returns the indices
+/// whose upload answered `None` (freed meanwhile: their buffers are to be dropped).
+pub fn share_upload_budget(
+    mut pending: Vec<usize>,
+    budget: u64,
+    mut upload: impl FnMut(usize, u64) -> Option<u64>,
+) -> Vec<usize> {
+    pending.sort_unstable();
+    let mut left = budget;
+    let mut gone = Vec::new();
+    for i in pending {
+        match upload(i, left) {
+            Some(n) => left = left.saturating_sub(n),
+            None => gone.push(i),
+        }
+        if left == 0 {
+            break;
+        }
+    }
+    gone
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,5 +219,21 @@ mod tests {
         // Another mesh (a different index count) is refused.
         let mut left = 4;
         assert_eq!(upload_chunks(&mesh, 3, &mut left, 1000, |_, _, _| {}), None);
+    }
+
+    #[test]
+    fn the_budget_goes_to_the_lowest_indices_first() {
+        // Meshes 7 (600 bytes to go), 2 (freed), 5 (300): 5 takes 300 and 7 the other 400.
+        let mut to_go = std::collections::HashMap::from([(7, 600u64), (5, 300)]);
+        let mut order = Vec::new();
+        let gone = share_upload_budget(vec![7, 2, 5], 700, |i, left| {
+            order.push(i);
+            let go = to_go.get_mut(&i)?;
+            let n = (*go).min(left);
+            *go -= n;
+            Some(n)
+        });
+        assert_eq!((gone, order), (vec![2], vec![2, 5, 7]));
+        assert_eq!((to_go[&5], to_go[&7]), (0, 200));
     }
 }

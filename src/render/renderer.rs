@@ -8,7 +8,9 @@ use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
 use super::camera::OrbitCamera;
-use super::draw_list::{BACKGROUND as BACKGROUND_RGBA, Batch, DrawList, MeshBuffer, mesh_bytes, upload_chunks};
+use super::draw_list::{
+    BACKGROUND as BACKGROUND_RGBA, Batch, DrawList, MeshBuffer, mesh_bytes, share_upload_budget, upload_chunks,
+};
 use super::gpu_types::{Globals, LineVertex, MeshInstance, MeshVertex};
 use super::mesh::MeshData;
 use super::scene::{MeshKey, MeshLibrary, Scene};
@@ -302,23 +304,14 @@ impl SceneRenderer {
             }
         }
         if let Some(budget) = self.upload_budget {
-            let mut left = budget;
-            let mut pending: Vec<usize> = self.files.iter().filter(|(_, m)| m.left > 0).map(|(&i, _)| i).collect();
-            pending.sort_unstable();
-            for i in pending {
-                let written = match (self.files.get_mut(&i), library.mesh(i)) {
-                    (Some(gpu), Some(mesh)) => gpu.upload(queue, mesh, left),
-                    _ => None,
-                };
-                match written {
-                    Some(n) => left -= n,
-                    None => {
-                        self.files.remove(&i);
-                    }
-                }
-                if left == 0 {
-                    break;
-                }
+            let pending: Vec<usize> = self.files.iter().filter(|(_, m)| m.left > 0).map(|(&i, _)| i).collect();
+            let files = &mut self.files;
+            let gone = share_upload_budget(pending, budget, |i, left| match (files.get_mut(&i), library.mesh(i)) {
+                (Some(gpu), Some(mesh)) => gpu.upload(queue, mesh, left),
+                _ => None,
+            });
+            for i in gone {
+                self.files.remove(&i);
             }
         }
         let DrawList { instances, opaque, translucent, lines: line_vertices, .. } = list;

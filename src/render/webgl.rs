@@ -20,7 +20,7 @@ use web_sys::{
 };
 
 use super::camera::OrbitCamera;
-use super::draw_list::{BACKGROUND, Batch, DrawList, MeshBuffer, mesh_bytes, upload_chunks};
+use super::draw_list::{BACKGROUND, Batch, DrawList, MeshBuffer, mesh_bytes, share_upload_budget, upload_chunks};
 use super::gpu_types::{LineVertex, MeshInstance, MeshVertex};
 use super::mesh::MeshData;
 use super::scene::{MeshKey, MeshLibrary, Scene};
@@ -548,24 +548,15 @@ impl WebGlRenderer {
             }
         }
         let Some(budget) = self.upload_budget else { return Ok(()) };
-        let mut left = budget;
-        let mut pending: Vec<usize> = self.files.iter().filter(|(_, m)| m.left > 0).map(|(&i, _)| i).collect();
-        pending.sort_unstable();
-        for i in pending {
-            let written = match (self.files.get_mut(&i), library.mesh(i)) {
-                (Some(gpu), Some(mesh)) => gpu.upload(gl, mesh, left),
-                _ => None,
-            };
-            match written {
-                Some(n) => left -= n,
-                None => {
-                    if let Some(gone) = self.files.remove(&i) {
-                        gone.delete(gl);
-                    }
-                }
-            }
-            if left == 0 {
-                break;
+        let pending: Vec<usize> = self.files.iter().filter(|(_, m)| m.left > 0).map(|(&i, _)| i).collect();
+        let files = &mut self.files;
+        let gone = share_upload_budget(pending, budget, |i, left| match (files.get_mut(&i), library.mesh(i)) {
+            (Some(gpu), Some(mesh)) => gpu.upload(gl, mesh, left),
+            _ => None,
+        });
+        for i in gone {
+            if let Some(mesh) = self.files.remove(&i) {
+                mesh.delete(gl);
             }
         }
         Ok(())
