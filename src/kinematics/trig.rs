@@ -135,6 +135,30 @@ mod tests {
     }
 
     #[test]
+    fn ties_of_the_reduction_round_either_way_within_one_ulp() {
+        // Angles whose x · 2/π is exactly k + ½: the add-and-take-away rounding goes to the even
+        // k (`f64::round` would go away from zero), so r lands at ±π/4, still within the
+        // kernels' range.
+        let mut ties = 0;
+        for k in 1..2000i32 {
+            let half = f64::from(k) + 0.5;
+            let near = (half / std::f64::consts::FRAC_2_PI).to_bits();
+            for bits in near - 3..=near + 3 {
+                let x = f64::from_bits(bits);
+                if x * std::f64::consts::FRAC_2_PI != half {
+                    continue;
+                }
+                ties += 1;
+                for x in [x, -x] {
+                    let ((s, c), (es, ec)) = (sin_cos(x), x.sin_cos());
+                    assert!(ulps(s, es) <= 1.0 && ulps(c, ec) <= 1.0, "x = {x:e}: {s:e} {es:e}, {c:e} {ec:e}");
+                }
+            }
+        }
+        assert!(ties > 100, "found {ties} ties");
+    }
+
+    #[test]
     fn exact_where_the_values_are_exact_and_the_c_library_beyond() {
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
         assert_eq!(sin_cos(-0.0).0.to_bits(), (-0.0f64).to_bits());
