@@ -23,71 +23,121 @@ pub struct KernelTiming {
     pub calls: u64,
 }
 
-/// Times `call` for at least `budget_ms` of `now()` (milliseconds), doubling the batch.
-fn time(now: &dyn Fn() -> f64, budget_ms: f64, mut call: impl FnMut()) -> (f64, u64) {
-    for _ in 0..100 {
-        call();
+/// Calls `call` untimed for `budget_ms` of `now()` (milliseconds).
+fn warm_up(now: &dyn Fn() -> f64, budget_ms: f64, call: &mut dyn FnMut()) {
+    let start = now();
+    let mut calls = 0u64;
+    while now() - start < budget_ms && calls < 1 << 30 {
+        for _ in 0..64 {
+            call();
+        }
+        calls += 64;
     }
-    let mut batch = 256u64;
-    loop {
+}
+
+/// Times `call`: batches doubled until one takes `budget_ms` of `now()` (milliseconds), then two
+/// more batches of that size; the fastest of the three, in nanoseconds per call, and the batch.
+fn time(now: &dyn Fn() -> f64, budget_ms: f64, call: &mut dyn FnMut()) -> (f64, u64) {
+    let mut timed = |batch: u64| {
         let start = now();
         for _ in 0..batch {
             call();
         }
-        let elapsed = now() - start;
-        if elapsed >= budget_ms || batch >= 1 << 30 {
-            return (elapsed * 1e6 / batch as f64, batch);
-        }
+        now() - start
+    };
+    let mut batch = 256u64;
+    let mut elapsed = timed(batch);
+    while elapsed < budget_ms && batch < 1 << 30 {
         batch *= 2;
+        elapsed = timed(batch);
     }
+    let fastest = (0..2).map(|_| timed(batch)).fold(elapsed, f64::min);
+    (fastest * 1e6 / batch as f64, batch)
 }
+
+// The kernels, each a function of its own, called many times: V8 puts a wasm function's
+// optimised code in place for its next call, so a kernel inlined into the timing loop (one long
+// call for the whole measurement) could be timed in baseline code throughout.
+
+#[inline(never)]
+fn jacobian(chain: &Chain, q: &[f64], out: &mut Jacobian) {
+    let _ = black_box(chain.spatial_jacobian_into(q, out));
+}
+
+#[inline(never)]
+fn forward(chain: &Chain, q: &[f64]) {
+    let _ = black_box(chain.base_from_tool(q));
+}
+
+#[inline(never)]
+fn analyze(chain: &Chain, q: &[f64], options: &AnalysisOptions, out: &mut SingularityAnalysis) {
+    let _ = black_box(chain.analyze_into(q, options, out));
+}
+
+/// A kernel: its criterion id and one call.
+type Kernel<'a> = (&'static str, Box<dyn FnMut() + 'a>);
 
 fn robot(name: &str) -> Option<Chain> {
     builtin::find(name).and_then(|r| r.chain(&[]).ok())
 }
 
 /// Times every kernel for about `budget_ms` each with the clock `now` (milliseconds).
+///
+/// Every kernel is first called untimed for `budget_ms`, all of them before any is timed, so that
+/// in the browser each runs in V8's optimised code (a wasm function starts in the baseline
+/// compiler and is recompiled in the background once it is hot). Each figure is the fastest of
+/// three batches: this VM has phases, seconds long, in which everything runs about 1.6× slower
+/// (native criterion runs of `jacobian/spatial/ur5` too: 148–157 ns, and 234–239 ns in 3 of 12),
+/// and one slow batch should not decide the figure.
 pub fn time_kernels(now: &dyn Fn() -> f64, budget_ms: f64) -> Vec<KernelTiming> {
     let (Some(ur5), Some(panda)) = (robot("ur5"), robot("panda")) else { return Vec::new() };
     let options = AnalysisOptions::default();
     let mut j6 = Jacobian::zeros(6);
     let mut j7 = Jacobian::zeros(7);
-    let mut analysis = SingularityAnalysis::empty();
-    let mut out = Vec::new();
-    let mut record = |id: &'static str, (ns_per_call, calls): (f64, u64)| {
-        out.push(KernelTiming { id, ns_per_call, calls });
-    };
-    record(
-        "jacobian/spatial/ur5",
-        time(now, budget_ms, || {
-            let _ = black_box(ur5.spatial_jacobian_into(black_box(&UR5_Q), &mut j6));
-        }),
-    );
-    record(
-        "jacobian/spatial/panda",
-        time(now, budget_ms, || {
-            let _ = black_box(panda.spatial_jacobian_into(black_box(&PANDA_Q), &mut j7));
-        }),
-    );
-    record(
-        "forward/ur5",
-        time(now, budget_ms, || {
-            let _ = black_box(ur5.base_from_tool(black_box(&UR5_Q)));
-        }),
-    );
-    record(
-        "analyze/ur5",
-        time(now, budget_ms, || {
-            let _ = black_box(ur5.analyze_into(black_box(&UR5_Q), &options, &mut analysis));
-        }),
-    );
-    record(
-        "analyze/panda",
-        time(now, budget_ms, || {
-            let _ = black_box(panda.analyze_into(black_box(&PANDA_Q), &options, &mut analysis));
-        }),
-    );
-    out
+    let mut analysis_ur5 = SingularityAnalysis::empty();
+    let mut analysis_panda = SingularityAnalysis::empty();
+    let mut kernels: [Kernel<'_>; 5] = [
+        (
+            "jacobian/spatial/ur5",
+            Box::new(|| {
+                jacobian(&ur5, black_box(&UR5_Q), &mut j6);
+            }),
+        ),
+        (
+            "jacobian/spatial/panda",
+            Box::new(|| {
+                jacobian(&panda, black_box(&PANDA_Q), &mut j7);
+            }),
+        ),
+        (
+            "forward/ur5",
+            Box::new(|| {
+                forward(&ur5, black_box(&UR5_Q));
+            }),
+        ),
+        (
+            "analyze/ur5",
+            Box::new(|| {
+                analyze(&ur5, black_box(&UR5_Q), &options, &mut analysis_ur5);
+            }),
+        ),
+        (
+            "analyze/panda",
+            Box::new(|| {
+                analyze(&panda, black_box(&PANDA_Q), &options, &mut analysis_panda);
+            }),
+        ),
+    ];
+    for (_, call) in &mut kernels {
+        warm_up(now, budget_ms, call.as_mut());
+    }
+    kernels
+        .iter_mut()
+        .map(|(id, call)| {
+            let (ns_per_call, calls) = time(now, budget_ms, call.as_mut());
+            KernelTiming { id, ns_per_call, calls }
+        })
+        .collect()
 }
 
 #[cfg(test)]

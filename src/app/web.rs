@@ -265,7 +265,7 @@ pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) {
 }
 
 /// `window.jaclab.benchmark()`: times the kinematics kernels of `benches/kinematics.rs` in
-/// this browser (about 0.1 s each, on the page's thread: the page does not draw meanwhile), as
+/// this browser (about 0.5 s each, 3 s in all, on the page's thread: the page does not draw meanwhile), as
 /// JSON `[{id, ns_per_call, calls}]`.
 #[wasm_bindgen]
 pub fn jaclab_benchmark() -> String {
