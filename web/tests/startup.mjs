@@ -2,7 +2,8 @@
 // backend, N loads from a fresh Chromium profile (cold: nothing cached, the way a student opens
 // a course link the first time), each followed by a load in a new tab of that profile (warm). Prints
 // the page's own marks, milliseconds since navigation start: bundle chosen (the WebGPU adapter
-// asked for) / wasm started / GPU ready / ready.
+// asked for) / wasm started / GPU ready / first UI (the first frame begins) / scene built (the
+// panels drawn, the 3-D scene built) / ready.
 //
 //   node web/tests/startup.mjs [N=5]        (serves web/dist; build it with bash web/build.sh)
 import { chromium } from "playwright-core";
@@ -13,7 +14,7 @@ const { base, stop } = await serveDist();
 const marks = (page) => page.evaluate(() => Object.fromEntries(performance.getEntriesByType("mark")
   .map((m) => [m.name.replace("jaclab:", ""), Math.round(m.startTime)])));
 const ready = (page) => page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
-const phases = (m) => `${m["bundle-chosen"]}/${m["wasm-started"]}/${m["gpu-ready"]}/${m.ready}`;
+const phases = (m) => ["bundle-chosen", "wasm-started", "gpu-ready", "first-ui", "scene-built", "ready"].map((k) => m[k]).join("/");
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 try {
   for (const [name, args] of backends) {
@@ -34,7 +35,7 @@ try {
       });
     }
     for (const [kind, runs] of [["cold", cold], ["warm", warm]]) {
-      console.log(`${name} ${kind}: bundle chosen / wasm started / GPU ready / ready (ms): ${runs.map(phases).join("  ")}; ` +
+      console.log(`${name} ${kind}: bundle chosen / wasm started / GPU ready / first UI / scene built / ready (ms): ${runs.map(phases).join("  ")}; ` +
         `median ready ${median(runs.map((m) => m.ready))} ms`);
     }
   }
