@@ -85,6 +85,19 @@ pub fn mesh_bytes(mesh: &MeshData) -> (&[u8], &[u8]) {
     (bytemuck::cast_slice(&mesh.vertices), bytemuck::cast_slice(&mesh.indices))
 }
 
+/// A per-frame upload budget of `bytes` (`None`: every mesh at once), rounded down to whole
+/// 4-byte words and at least one, so that every chunk [`upload_chunks`] writes is too.
+pub fn upload_budget(bytes: Option<u64>) -> Option<u64> {
+    bytes.map(|b| (b / 4 * 4).max(4))
+}
+
+/// Whether `mesh` is uploaded over several frames under `budget` (its bytes are more than one
+/// frame's budget), rather than at once.
+pub fn uploads_in_chunks(mesh: &MeshData, budget: Option<u64>) -> bool {
+    let (vertices, indices) = mesh_bytes(mesh);
+    budget.is_some_and(|b| (vertices.len() + indices.len()) as u64 > b)
+}
+
 /// Where a mesh's bytes go: its vertex or its index buffer.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MeshBuffer {
@@ -219,6 +232,20 @@ mod tests {
         // Another mesh (a different index count) is refused.
         let mut left = 4;
         assert_eq!(upload_chunks(&mesh, 3, &mut left, 1000, |_, _, _| {}), None);
+    }
+
+    #[test]
+    fn budgets_are_whole_words_and_only_bigger_meshes_wait() {
+        assert_eq!(
+            [None, Some(0), Some(3), Some(4), Some(1001)].map(upload_budget),
+            [None, Some(4), Some(4), Some(4), Some(1000)]
+        );
+        let mesh = MeshData::unit_sphere();
+        let (vertices, indices) = mesh_bytes(&mesh);
+        let size = (vertices.len() + indices.len()) as u64;
+        assert!(!uploads_in_chunks(&mesh, None));
+        assert!(!uploads_in_chunks(&mesh, Some(size)));
+        assert!(uploads_in_chunks(&mesh, Some(size - 4)));
     }
 
     #[test]

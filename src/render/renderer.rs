@@ -9,7 +9,8 @@ use wgpu::util::DeviceExt;
 
 use super::camera::OrbitCamera;
 use super::draw_list::{
-    BACKGROUND as BACKGROUND_RGBA, Batch, DrawList, MeshBuffer, mesh_bytes, share_upload_budget, upload_chunks,
+    BACKGROUND as BACKGROUND_RGBA, Batch, DrawList, MeshBuffer, mesh_bytes, share_upload_budget, upload_budget,
+    upload_chunks, uploads_in_chunks,
 };
 use super::gpu_types::{Globals, LineVertex, MeshInstance, MeshVertex};
 use super::mesh::MeshData;
@@ -264,7 +265,7 @@ impl SceneRenderer {
     /// over several [`SceneRenderer::prepare`] calls, `bytes` per call, and draws it once it
     /// is all there; `None` (the default, for one-frame pictures) uploads every mesh at once.
     pub fn set_upload_budget(&mut self, bytes: Option<u64>) {
-        self.upload_budget = bytes.map(|b| (b / 4 * 4).max(4));
+        self.upload_budget = upload_budget(bytes);
     }
 
     /// Whether a mesh is still being uploaded (a frame drawn now leaves it out).
@@ -298,8 +299,7 @@ impl SceneRenderer {
                 && !self.files.contains_key(&i)
                 && let Some(mesh) = library.mesh(i)
             {
-                let (vertices, indices) = mesh_bytes(mesh);
-                let big = self.upload_budget.is_some_and(|b| (vertices.len() + indices.len()) as u64 > b);
+                let big = uploads_in_chunks(mesh, self.upload_budget);
                 self.files.insert(i, if big { GpuMesh::empty(device, mesh) } else { GpuMesh::new(device, mesh) });
             }
         }

@@ -20,7 +20,10 @@ use web_sys::{
 };
 
 use super::camera::OrbitCamera;
-use super::draw_list::{BACKGROUND, Batch, DrawList, MeshBuffer, mesh_bytes, share_upload_budget, upload_chunks};
+use super::draw_list::{
+    BACKGROUND, Batch, DrawList, MeshBuffer, mesh_bytes, share_upload_budget, upload_budget, upload_chunks,
+    uploads_in_chunks,
+};
 use super::gpu_types::{LineVertex, MeshInstance, MeshVertex};
 use super::mesh::MeshData;
 use super::scene::{MeshKey, MeshLibrary, Scene};
@@ -401,7 +404,7 @@ impl WebGlRenderer {
 
     /// As [`super::renderer::SceneRenderer::set_upload_budget`].
     pub fn set_upload_budget(&mut self, bytes: Option<u64>) {
-        self.upload_budget = bytes.map(|b| (b / 4 * 4).max(4));
+        self.upload_budget = upload_budget(bytes);
     }
 
     /// Whether a mesh is still being uploaded (a frame drawn now leaves it out).
@@ -535,8 +538,7 @@ impl WebGlRenderer {
                 && !self.failed.contains(&i)
                 && let Some(mesh) = library.mesh(i)
             {
-                let (vertices, indices) = mesh_bytes(mesh);
-                let big = self.upload_budget.is_some_and(|b| (vertices.len() + indices.len()) as u64 > b);
+                let big = uploads_in_chunks(mesh, self.upload_budget);
                 match GlMesh::new(gl, mesh, !big)? {
                     Some(made) => {
                         self.files.insert(i, made);
