@@ -53,13 +53,20 @@ async function run(mode, args, backend) {
     // One bundle fetched: WebGPU's where the browser has an adapter, the WebGL2 one elsewhere.
     // (Where the browser has navigator.gpu but no adapter, as Chromium here without the WebGPU
     // flags, the WebGPU one is requested while the adapter is asked for, then dropped.)
-    const wasm = await page.evaluate(() => performance.getEntriesByType("resource")
-      .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize]).filter(([name]) => name.endsWith(".wasm")));
+    // A dropped bundle counts only if its download could still be aborted: it had not all
+    // arrived when the adapter's answer came (the bundle-chosen mark); from a local server it
+    // sometimes has.
+    const wasm = await page.evaluate(() => {
+      const chosen = performance.getEntriesByName("jaclab:bundle-chosen")[0]?.startTime ?? Infinity;
+      return performance.getEntriesByType("resource")
+        .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize, e.responseEnd > chosen])
+        .filter(([name]) => name.endsWith(".wasm"));
+    });
     const bundle = backend === "webgpu" ? "jaclab_bg.wasm" : "jaclab_webgl_bg.wasm";
     const size = (name) => statSync(path.join(root, "web", "dist", name)).size;
-    const whole = wasm.filter(([name, bytes]) => bytes === size(name)).map(([name]) => name);
+    const whole = wasm.filter(([name, bytes, late]) => bytes === size(name) && (name === bundle || late)).map(([name]) => name);
     check(whole.length === 1 && whole[0] === bundle,
-      `${mode}: fetched all of ${bundle} and of no other wasm (${wasm.map(([name, bytes]) => `${name} ${bytes} bytes`).join(", ")})`);
+      `${mode}: fetched all of ${bundle} and of no other wasm after the adapter's answer (${wasm.map(([name, bytes, late]) => `${name} ${bytes} bytes${late ? "" : ", all in before the answer"}`).join(", ")})`);
     check(state.robot === "puma560" && JSON.stringify(state.q) === JSON.stringify(q), `${mode}: URL fragment applied`);
     let worst = 0;
     for (let r = 0; r < 6; r += 1) {
