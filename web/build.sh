@@ -36,10 +36,16 @@ wasm-bindgen --target web --no-typescript --out-dir web/dist --out-name jaclab_w
 # Size: binaryen's optimiser (npm binaryen@132; Debian's older binaryen breaks the externref table).
 # It takes minutes (both bundles at once); JACLAB_WASM_OPT=0 skips it for quick local rebuilds (a
 # larger bundle).
+# `-imcbs 4096`: binaryen inlines no function into another where the result passes 4 kB (its
+# default is 400 kB, and every function with one caller goes in). Unbounded, it made 44–89 kB
+# functions of egui's text layout and shaping (2.4 kB and 0.7 kB before), which the browser's
+# optimising compiler took 150–270 ms each to tier up during the first frame, on the cores the
+# page and the GPU process need (340–370 ms of CPU in all during a cold start, 120–140 ms now);
+# the page's part of the start is 70–140 ms shorter, the bundle 6 kB smaller (benches/README.md).
 if [ "${JACLAB_WASM_OPT:-1}" != "0" ]; then
   pids=()
   for wasm in web/dist/jaclab_bg.wasm web/dist/jaclab_webgl_bg.wasm; do
-    web/node_modules/.bin/wasm-opt -Oz --enable-bulk-memory --enable-nontrapping-float-to-int \
+    web/node_modules/.bin/wasm-opt -Oz -imcbs 4096 --enable-bulk-memory --enable-nontrapping-float-to-int \
       --enable-reference-types --enable-sign-ext --enable-mutable-globals --enable-simd \
       "$wasm" -o "$wasm" &
     pids+=($!)
