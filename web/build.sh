@@ -37,7 +37,7 @@ wasm-bindgen --target web --no-typescript --out-dir web/dist --out-name jaclab_w
 # It takes minutes (both bundles at once); JACLAB_WASM_OPT=0 skips it for quick local rebuilds (a
 # larger bundle).
 # `-imcbs 4096`: binaryen inlines no function into another where the result passes 4 kB (its
-# default is 400 kB, and every function with one caller goes in). Unbounded, it made 44–89 kB
+# default is 400 kB, and every function with one caller goes in). Unbounded, it made 44–54 kB
 # functions of egui's text layout and shaping (2.4 kB and 0.7 kB before), which the browser's
 # optimising compiler took 150–270 ms each to tier up during the first frame, on the cores the
 # page and the GPU process need (340–370 ms of CPU in all during a cold start, 120–140 ms now);
