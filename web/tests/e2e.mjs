@@ -6,7 +6,7 @@ import { chromium } from "playwright-core";
 import { execFileSync } from "node:child_process";
 import { existsSync, readFileSync, statSync } from "node:fs";
 import path from "node:path";
-import { backends, check, finish, firstSlider, root, serveDist, withFreshProfile } from "./harness.mjs";
+import { backends, check, finish, firstSlider, root, serveDist, started, withFreshProfile } from "./harness.mjs";
 
 const cli = process.env.JACLAB_BIN ?? path.join(root, "target", "debug", "jaclab");
 const { base, stop } = await serveDist();
@@ -31,7 +31,7 @@ async function run(mode, args, backend) {
     page.on("pageerror", (e) => errors.push(String(e)));
     const start = Date.now();
     await page.goto(`${base}#robot=puma560&q=${q.join(",")}&kind=geometric`);
-    await page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
+    await started(page);
     const sawStatus = Date.now();
     const status = await page.evaluate(() => document.body.dataset.status);
     const origin = await page.evaluate(() => performance.timeOrigin);
@@ -258,7 +258,7 @@ async function throttled() {
 async function forcedWebgl2() {
   await withFreshProfile(chromium, backends[0][1], { width: 1000, height: 700 }, async (context, page) => {
     await page.goto(`${base}?backend=webgl2#robot=planar2r`);
-    await page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
+    await started(page);
     const status = await page.evaluate(() => document.body.dataset.status);
     const state = status === "ready" ? await page.evaluate(() => window.jaclab.state()) : {};
     check(status === "ready" && state.backend === "webgl2" && state.robot === "planar2r",

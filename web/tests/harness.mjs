@@ -43,6 +43,10 @@ export async function serveDist() {
   return { base, stop: () => server.kill() };
 }
 
+/** Waits until the page has left `data-status="loading"` (ready, or an error): up to 60 s. */
+export const started = (page) =>
+  page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
+
 /** Runs `body(context, page)` in a Chromium with a fresh profile (nothing cached: a first
  * visit), the project's flags and the backend's `args`; then closes it and removes the profile.
  * Returns what `body` returns. */

@@ -7,13 +7,12 @@
 //
 //   node web/tests/startup.mjs [N=5]        (serves web/dist; build it with bash web/build.sh)
 import { chromium } from "playwright-core";
-import { backends, serveDist, withFreshProfile } from "./harness.mjs";
+import { backends, serveDist, started as ready, withFreshProfile } from "./harness.mjs";
 
 const loads = Number(process.argv[2] ?? 5);
 const { base, stop } = await serveDist();
 const marks = (page) => page.evaluate(() => Object.fromEntries(performance.getEntriesByType("mark")
   .map((m) => [m.name.replace("jaclab:", ""), Math.round(m.startTime)])));
-const ready = (page) => page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
 const phases = (m) => ["bundle-chosen", "wasm-started", "gpu-ready", "first-ui", "scene-built", "ready"].map((k) => m[k]).join("/");
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
 try {

@@ -15,13 +15,12 @@ import { spawnSync } from "node:child_process";
 import { readFileSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { backends, dist, serveDist, withFreshProfile } from "./harness.mjs";
+import { backends, dist, serveDist, started as ready, withFreshProfile } from "./harness.mjs";
 
 const args = process.argv.slice(2);
 const out = args.includes("--out") ? args[args.indexOf("--out") + 1] : null;
 const [, webgpuFlags] = backends.find(([name]) => name === "WebGPU");
 const ms = (us) => (us / 1000).toFixed(1);
-const ready = (page) => page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });
 
 /** One cold load under a trace: the trace's events. */
 async function tracedLoad(base) {
