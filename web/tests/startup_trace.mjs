@@ -1,5 +1,6 @@
 // Where a cold WebGPU start goes (a measurement, not a test; CI does not run it): one load of
-// the built page from a fresh Chromium profile under a CDP trace with V8's wasm categories, then
+// the built page from a fresh Chromium profile, navigated as soon as Chromium has started (the
+// "cold, browser launched" load of startup.mjs), under a CDP trace with V8's wasm categories, then
 // - the page's marks, in ms after the adapter's answer (jaclab:bundle-chosen);
 // - per phase between marks: the functions compiled lazily on the page's thread (Liftoff, at
 //   their first call), and their wall and CPU time;
