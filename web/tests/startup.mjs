@@ -4,8 +4,9 @@
 // - cold: the link opened in a browser that is already running (Chromium launched, then left
 //   idle for 2 s before the navigation, as a browser is when a student clicks a link in it);
 // - warm: the same profile again (its HTTP and code caches) in a new tab, opened 2 s after the
-//   first one was closed (a reload in the same tab, or a tab opened at once, waits for the old
-//   page's GPU device and renderer to be torn down first);
+//   first one was closed, as a student comes back to the page (a reload in the same tab waits
+//   for the old page's GPU device to be torn down first; and a tab opened after the first one
+//   closed is ready 0.2 s later than one opened beside it, caches or not: benches/README.md);
 // - cold, browser launched: another fresh profile, navigated the moment Chromium has started,
 //   as when the link itself starts the browser. Chromium's own start-up then overlaps the
 //   page's: on WebGPU the first adapter request waits until its GPU process has started
