@@ -24,6 +24,7 @@ const loads = Number(process.argv[2] ?? 5);
 /** How long a "running" browser has been up before the link is opened (and idle before the
  * warm load). */
 const BROWSER_RUNNING_MS = 2000;
+const idle = () => new Promise((resolve) => setTimeout(resolve, BROWSER_RUNNING_MS));
 const { base, stop } = await serveDist();
 const marks = (page) => page.evaluate(() => Object.fromEntries(performance.getEntriesByType("mark")
   .map((m) => [m.name.replace("jaclab:", ""), Math.round(m.startTime)])));
@@ -45,12 +46,12 @@ try {
     const control = [];
     for (let i = 0; i < loads; i += 1) {
       await withFreshProfile(chromium, args, viewport, async (context, page) => {
-        await new Promise((resolve) => setTimeout(resolve, BROWSER_RUNNING_MS));
+        await idle();
         await page.goto(base);
         await ready(page);
         cold.push(await marks(page));
         await page.close();
-        await new Promise((resolve) => setTimeout(resolve, BROWSER_RUNNING_MS));
+        await idle();
         const again = await context.newPage();
         await again.goto(base);
         await ready(again);
