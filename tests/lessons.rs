@@ -37,13 +37,13 @@ fn every_step_of_every_built_in_lesson_shows_its_state() {
             assert!(h.query_by_label_contains(&format!("step {k} of {}", lesson.len())).is_some());
             assert!(h.state().error().is_none(), "{name} step {k}: {:?}", h.state().error());
             if k < lesson.len() {
-                h.get_by_label("next ▶").click();
+                h.get_by_label("next lesson step").click();
                 h.run();
             }
         }
         let json: serde_json::Value = serde_json::from_str(&h.state().lesson_json()).unwrap();
         assert_eq!(json["step"], lesson.len());
-        h.get_by_label("◀ previous").click();
+        h.get_by_label("previous lesson step").click();
         h.run();
         assert_eq!(h.state().lesson_run().unwrap().step, lesson.len() - 1);
     }
@@ -74,7 +74,7 @@ fn construction_mode_fills_the_columns_and_ends_at_the_full_jacobian() {
             assert!((first.column(column) - full.column(column)).abs().max() < 1e-14);
         }
         for _ in 1..steps {
-            h.get_by_label("▶").click();
+            h.get_by_label("next step").click();
             h.run();
         }
         assert_eq!(h.state().state().build_step, Some(steps));

@@ -52,7 +52,7 @@ if [ "${JACLAB_WASM_OPT:-1}" != "0" ]; then
   done
   for pid in "${pids[@]}"; do wait "$pid"; done
 fi
-cp web/index.html web/dist/index.html
+cp web/index.html web/main.js web/style.css web/dist/
 # A sample description beside the app, so that robots by link (#urdf=robots/…) work out of the box.
 cp -r web/robots web/dist/robots
 # An example lesson of a teacher's own, beside the app (#lesson=lessons/scara-columns.json).
@@ -60,13 +60,13 @@ rm -rf web/dist/lessons
 cp -r web/lessons web/dist/lessons
 ls -l web/dist
 gz() { gzip -9 -c "$1" | wc -c; }
-page=$(gz web/dist/index.html)
+page=$(( $(gz web/dist/index.html) + $(gz web/dist/main.js) + $(gz web/dist/style.css) ))
 webgpu_wasm=$(gz web/dist/jaclab_bg.wasm)
 webgl_wasm=$(gz web/dist/jaclab_webgl_bg.wasm)
 webgpu=$(( page + $(gz web/dist/jaclab.js) + webgpu_wasm ))
 webgl=$(( page + $(gz web/dist/jaclab_webgl.js) + webgl_wasm ))
 echo "gzipped wasm: ${webgpu_wasm} bytes (WebGPU), ${webgl_wasm} bytes (WebGL2)"
-echo "gzipped bundle (index.html, the JavaScript, the wasm): ${webgpu} bytes (WebGPU), ${webgl} bytes (WebGL2)"
+echo "gzipped bundle (index.html, main.js, style.css, the JavaScript, the wasm): ${webgpu} bytes (WebGPU), ${webgl} bytes (WebGL2)"
 # JACLAB_BUNDLE_BUDGET=BYTES (CI: issue 13's 2 000 000) fails the build when either bundle is
 # larger; not checked for a JACLAB_WASM_OPT=0 build, which skipped the size optimisation.
 if [ -n "${JACLAB_BUNDLE_BUDGET:-}" ] && [ "${JACLAB_WASM_OPT:-1}" != "0" ]; then

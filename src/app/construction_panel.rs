@@ -125,17 +125,37 @@ impl JaclabApp {
         let Some(step) = self.state.build_step else { return };
         let steps = self.construction_steps();
         ui.horizontal_wrapped(|ui| {
-            if ui.add_enabled(step > 1, egui::Button::new("⇤")).on_hover_text("first step").clicked() {
+            if super::access::name(
+                ui.add_enabled(step > 1, egui::Button::new("⇤")).on_hover_text("first step"),
+                "first step",
+            )
+            .clicked()
+            {
                 self.state.build_step = Some(1);
             }
-            if ui.add_enabled(step > 1, egui::Button::new("◀")).on_hover_text("previous step (←)").clicked() {
+            if super::access::name(
+                ui.add_enabled(step > 1, egui::Button::new("◀")).on_hover_text("previous step (←)"),
+                "previous step",
+            )
+            .clicked()
+            {
                 self.state.build_step = Some(step - 1);
             }
             ui.label(format!("step {step} of {steps}"));
-            if ui.add_enabled(step < steps, egui::Button::new("▶")).on_hover_text("next step (→)").clicked() {
+            if super::access::name(
+                ui.add_enabled(step < steps, egui::Button::new("▶")).on_hover_text("next step (→)"),
+                "next step",
+            )
+            .clicked()
+            {
                 self.state.build_step = Some(step + 1);
             }
-            if ui.add_enabled(step < steps, egui::Button::new("⇥")).on_hover_text("last step").clicked() {
+            if super::access::name(
+                ui.add_enabled(step < steps, egui::Button::new("⇥")).on_hover_text("last step"),
+                "last step",
+            )
+            .clicked()
+            {
                 self.state.build_step = Some(steps);
             }
             let label = if self.construction_playing { "pause" } else { "play" };
@@ -159,7 +179,9 @@ impl JaclabApp {
                     };
                     ui.strong(heading);
                     egui::Frame::group(ui.style()).show(ui, |ui| {
-                        ui.add(egui::Label::new(egui::RichText::new(&s.formula).monospace()).wrap());
+                        let response = ui.add(egui::Label::new(egui::RichText::new(&s.formula).monospace()).wrap());
+                        let spoken = crate::lesson::formula::spoken(&s.formula);
+                        response.ctx.accesskit_node_builder(response.id, |node| node.set_value(spoken));
                     });
                     let color = if c.refusal.is_some() && s.joint.is_none() {
                         ui.visuals().warn_fg_color

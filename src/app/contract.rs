@@ -143,6 +143,13 @@ impl JaclabApp {
                 "poses": p.poses.len(),
                 "tool_drift": {"position": p.drift.0, "orientation": p.drift.1},
             })),
+            "camera": {
+                "yaw": self.camera.yaw,
+                "pitch": self.camera.pitch,
+                "zoom": self.camera.zoom,
+                "pan": [self.camera.pan.0, self.camera.pan.1],
+            },
+            "announcement": self.narrator.announcer.shown().trim_end(),
         });
         value.to_string()
     }

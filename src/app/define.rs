@@ -293,7 +293,12 @@ fn row_buttons(ui: &mut egui::Ui, i: usize, count: usize, edit: &mut Option<RowE
     if ui.add_enabled(i + 1 < count, down).on_hover_text("move down").clicked() {
         *edit = Some(RowEdit::Down(i));
     }
-    if ui.add_enabled(count > 1, egui::Button::new("×").small()).on_hover_text("remove").clicked() {
+    if super::access::name(
+        ui.add_enabled(count > 1, egui::Button::new("×").small()).on_hover_text("remove"),
+        "remove this row",
+    )
+    .clicked()
+    {
         *edit = Some(RowEdit::Remove(i));
     }
 }

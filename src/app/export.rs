@@ -191,7 +191,7 @@ impl JaclabApp {
     }
 
     pub(super) fn export_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Keep and share");
+        super::access::heading(ui, "Keep and share", 2);
         ui.horizontal_wrapped(|ui| {
             if ui.button("copy link").on_hover_text("the robot, pose, kind and overlays as a link").clicked() {
                 let link = self.share_link();

@@ -5,13 +5,16 @@
 
 use eframe::egui;
 
+use egui::accesskit::Role;
+
+use super::access::name as name_node;
 use super::{JaclabApp, cell_text};
 use crate::kinematics::conventions::RowOrder;
 use crate::kinematics::{JacobianKind, KinematicsError, ReferenceFrame};
 
 impl JaclabApp {
     pub(super) fn jacobian_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Jacobian");
+        super::access::heading(ui, "Jacobian", 2);
         let before = self.state.kind;
         egui::ComboBox::from_label("kind").selected_text(self.state.kind.name()).show_ui(ui, |ui| {
             for kind in JacobianKind::ALL {
@@ -118,53 +121,76 @@ impl JaclabApp {
                 let labels = order.labels(self.shown_kind());
                 let mut tapped = None;
                 let (lit, mut hovered) = (self.lit_column, None);
-                let mut grid = |ui: &mut egui::Ui| {
-                    egui::Grid::new("jacobian").striped(true).show(ui, |ui| {
-                        ui.label("");
-                        for (c, name) in names.iter().enumerate() {
-                            let text = egui::RichText::new(name).strong();
-                            let text = if lit == Some(c) { text.underline() } else { text };
-                            let response = ui.add(egui::Label::new(text).sense(egui::Sense::click()));
-                            if response.hovered() {
-                                hovered = Some(c);
-                            }
-                            if response.clicked() {
-                                tapped = Some(c);
-                            }
-                            if fd.is_some() {
-                                ui.label(egui::RichText::new("FD").small());
-                            }
-                        }
-                        ui.end_row();
-                        for (r, label) in labels.iter().enumerate() {
-                            ui.strong(*label);
-                            for c in 0..j.ncols() {
-                                let text = if filled[c] { cell_text(j[(r, c)]) } else { "·".to_owned() };
-                                let cell =
-                                    egui::Label::new(egui::RichText::new(text).monospace()).sense(egui::Sense::click());
-                                let response = ui.add(cell);
-                                if response.hovered() {
+                let caption = format!("Jacobian, {}; a column per joint", self.rows_caption());
+                let grid = |ui: &mut egui::Ui| {
+                    // For a screen reader a table: a row node per matrix row, with a row header
+                    // (vx … ωz, in the order shown) and a cell per entry; the joints are the
+                    // column headers (each one lights its joint, by Enter as by a click).
+                    let table = egui::UiBuilder::new().accessibility_role(Role::Table).accessibility_label(caption);
+                    ui.scope_builder(table, |ui| {
+                        egui::Grid::new("jacobian").striped(true).show(ui, |ui| {
+                            let header = table_row(ui, "columns");
+                            in_row(ui, header, |ui| cell(&ui.label(""), Role::Cell));
+                            for (c, name) in names.iter().enumerate() {
+                                let text = egui::RichText::new(name).strong();
+                                let text = if lit == Some(c) { text.underline() } else { text };
+                                let response =
+                                    in_row(ui, header, |ui| ui.add(egui::Label::new(text).sense(egui::Sense::click())));
+                                cell(&response, Role::ColumnHeader);
+                                if response.hovered() || response.has_focus() {
                                     hovered = Some(c);
                                 }
                                 if response.clicked() {
                                     tapped = Some(c);
                                 }
-                                if let Some(fd) = &fd {
-                                    ui.label(egui::RichText::new(cell_text(fd[(r, c)])).monospace().weak());
+                                if fd.is_some() {
+                                    let fd_header =
+                                        in_row(ui, header, |ui| ui.label(egui::RichText::new("FD").small()));
+                                    cell(&fd_header, Role::ColumnHeader);
+                                    let _ = name_node(fd_header, &format!("{name}, finite differences"));
                                 }
                             }
                             ui.end_row();
-                        }
-                        if let Some(fd) = &fd {
-                            ui.label("max |J − FD|");
-                            for (c, built) in filled.iter().enumerate() {
-                                let worst = (j.column(c) - fd.column(c)).abs().max();
-                                let text = if *built { format!("{worst:.1e}") } else { "·".to_owned() };
-                                ui.label(egui::RichText::new(text).monospace().small());
-                                ui.label("");
+                            for (r, label) in labels.iter().enumerate() {
+                                let row = table_row(ui, label);
+                                cell(&in_row(ui, row, |ui| ui.strong(*label)), Role::RowHeader);
+                                for c in 0..j.ncols() {
+                                    let text = if filled[c] { cell_text(j[(r, c)]) } else { "·".to_owned() };
+                                    let entry = egui::Label::new(egui::RichText::new(text).monospace())
+                                        .sense(egui::Sense::click());
+                                    let response = in_row(ui, row, |ui| ui.add(entry));
+                                    cell(&response, Role::Cell);
+                                    if !filled[c] {
+                                        let _ = name_node(response.clone(), "not built yet");
+                                    }
+                                    if response.hovered() {
+                                        hovered = Some(c);
+                                    }
+                                    if response.clicked() {
+                                        tapped = Some(c);
+                                    }
+                                    if let Some(fd) = &fd {
+                                        let text = egui::RichText::new(cell_text(fd[(r, c)])).monospace().weak();
+                                        cell(&in_row(ui, row, |ui| ui.label(text)), Role::Cell);
+                                    }
+                                }
+                                ui.end_row();
                             }
-                            ui.end_row();
-                        }
+                            if let Some(fd) = &fd {
+                                let row = table_row(ui, "max |J − FD|");
+                                cell(&in_row(ui, row, |ui| ui.label("max |J − FD|")), Role::RowHeader);
+                                for (c, built) in filled.iter().enumerate() {
+                                    let worst = (j.column(c) - fd.column(c)).abs().max();
+                                    let text = if *built { format!("{worst:.1e}") } else { "·".to_owned() };
+                                    cell(
+                                        &in_row(ui, row, |ui| ui.label(egui::RichText::new(text).monospace().small())),
+                                        Role::Cell,
+                                    );
+                                    cell(&in_row(ui, row, |ui| ui.label("")), Role::Cell);
+                                }
+                                ui.end_row();
+                            }
+                        });
                     });
                 };
                 if self.touch_layout() || fd.is_some() {
@@ -210,4 +236,30 @@ impl JaclabApp {
             .map(|(c, _)| (j.column(c) - fd.column(c)).abs().max());
         Some(gaps.fold(0.0, f64::max))
     }
+}
+
+/// A row of an accessible table (`key` tells it from the others): a node with no pixels of its
+/// own, with role `Row`; [`in_row`] puts cells under it.
+fn table_row(ui: &mut egui::Ui, key: &str) -> egui::Id {
+    let id = ui.scope_id().with(("table row", key));
+    let response = ui.interact(egui::Rect::NOTHING, id, egui::Sense::hover());
+    response.ctx.accesskit_node_builder(id, |node| node.set_role(Role::Row));
+    id
+}
+
+/// Adds a cell (`add`) whose node belongs to the table row `row`.
+fn in_row<R>(ui: &mut egui::Ui, row: egui::Id, add: impl FnOnce(&mut egui::Ui) -> R) -> R {
+    ui.scope_builder(egui::UiBuilder::new().accessibility_parent(row), add).inner
+}
+
+/// Gives the label `response` the table role `role` (a cell, a row or column header), named by
+/// its own text (so that it reads, and is found, by its words whatever its role).
+fn cell(response: &egui::Response, role: Role) {
+    response.ctx.accesskit_node_builder(response.id, |node| {
+        let text = node.value().map(str::to_owned);
+        node.set_role(role);
+        if let Some(text) = text.filter(|t| !t.is_empty()) {
+            node.set_label(text);
+        }
+    });
 }

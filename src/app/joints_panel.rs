@@ -10,7 +10,7 @@ use crate::kinematics::JointKind;
 
 impl JaclabApp {
     pub(super) fn joints_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Joints (rad, m)");
+        super::access::heading(ui, "Joints (rad, m)", 2);
         let dofs = self.robot.chain.dofs().to_vec();
         self.fit_sliders(ui, dofs.iter().map(|d| d.name.as_str()));
         for (i, dof) in dofs.iter().enumerate() {
@@ -29,9 +29,16 @@ impl JaclabApp {
                 let before = *q;
                 let slider =
                     egui::Slider::new(q, lo..=hi).text(&dof.name).max_decimals(4).clamping(egui::SliderClamping::Edits);
-                if ui.add(slider).changed() {
+                let response = ui.add(slider);
+                if response.changed() {
                     *q = if q.is_finite() { q.max(lo).min(hi) } else { before };
                 }
+                let unit = match dof.kind {
+                    JointKind::Revolute => "rad",
+                    JointKind::Prismatic => "m",
+                };
+                let spoken = format!("{} {:.2} {unit}", dof.name, *q);
+                response.ctx.accesskit_node_builder(response.id, |node| node.set_value(spoken));
             }
         }
         ui.horizontal_wrapped(|ui| {
@@ -60,9 +67,12 @@ impl JaclabApp {
                     let slider = egui::Slider::new(v, -1.0..=1.0)
                         .text(format!("{name} rate"))
                         .clamping(egui::SliderClamping::Edits);
-                    if ui.add(slider).changed() && !v.is_finite() {
+                    let response = ui.add(slider);
+                    if response.changed() && !v.is_finite() {
                         *v = before;
                     }
+                    let spoken = format!("{name} rate {:.2}", *v);
+                    response.ctx.accesskit_node_builder(response.id, |node| node.set_value(spoken));
                 }
             }
         });

@@ -312,13 +312,18 @@ impl JaclabApp {
         egui::Panel::top("title").show(ui, |ui| {
             ui.horizontal_wrapped(|ui| {
                 if class == WidthClass::Narrow {
-                    ui.strong("Jacobian Lab");
+                    let title = ui.strong("Jacobian Lab");
+                    super::access::role(&title, egui::accesskit::Role::Heading);
+                    title.ctx.accesskit_node_builder(title.id, |n| n.set_level(1));
                 } else {
-                    ui.heading("Jacobian Lab");
+                    super::access::heading(ui, "Jacobian Lab", 1);
                 }
                 ui.label(format!("{} · {} DOF", self.robot.chain.name(), self.robot.chain.dof_count()));
                 if let Some(error) = &self.error {
                     ui.colored_label(ui.visuals().error_fg_color, error);
+                }
+                if ui.button("keys ?").on_hover_text("the keyboard shortcuts (?)").clicked() {
+                    self.shortcuts = !self.shortcuts;
                 }
                 if class == WidthClass::Medium {
                     let label = if self.layout.drawer_open { "hide panels" } else { "show panels" };
@@ -354,6 +359,13 @@ impl JaclabApp {
 
     /// One panel's contents.
     fn panel_contents(&mut self, ui: &mut egui::Ui, name: PanelName) {
+        let region = egui::UiBuilder::new()
+            .accessibility_role(egui::accesskit::Role::Region)
+            .accessibility_label(format!("{} panel", name.title()));
+        ui.scope_builder(region, |ui| self.panel_contents_in(ui, name));
+    }
+
+    fn panel_contents_in(&mut self, ui: &mut egui::Ui, name: PanelName) {
         match name {
             PanelName::Lesson => self.lesson_panel(ui),
             PanelName::Robot => self.robot_panel(ui),

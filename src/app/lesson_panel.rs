@@ -5,29 +5,45 @@
 use eframe::egui;
 
 use super::JaclabApp;
+use crate::lesson::formula;
 use crate::lesson::markdown::{Block, Span, parse};
 use crate::lesson::{Given, QuestionKind};
 
+/// One block of a lesson text as one label: its styled spans, exponents raised (`e^{ξ̂₁θ₁}`
+/// drawn without its markup), `prefix` (a bullet or a number) first; for a screen reader the
+/// whole block is one text, its formulas spoken ([`formula::spoken`]).
 fn spans(ui: &mut egui::Ui, spans: &[Span], prefix: Option<String>) {
-    ui.horizontal_wrapped(|ui| {
-        ui.spacing_mut().item_spacing.x = 0.0;
-        if let Some(prefix) = prefix {
-            ui.label(prefix);
-        }
-        for span in spans {
-            let mut text = egui::RichText::new(&span.text);
+    let style = ui.style().clone();
+    let body = egui::TextStyle::Body.resolve(&style);
+    let mut job = egui::text::LayoutJob::default();
+    let mut plain = String::new();
+    if let Some(prefix) = &prefix {
+        job.append(prefix, 0.0, egui::TextFormat::simple(body.clone(), ui.visuals().text_color()));
+        plain.push_str(prefix.trim_start());
+    }
+    for span in spans {
+        for piece in formula::pieces(&span.text) {
+            let mut rich = egui::RichText::new(&piece.text);
             if span.bold {
-                text = text.strong();
+                rich = rich.strong();
             }
             if span.italic {
-                text = text.italics();
+                rich = rich.italics();
             }
             if span.code {
-                text = text.code();
+                rich = rich.code();
             }
-            ui.label(text);
+            if piece.raised {
+                rich = rich.size(body.size * 0.72).raised();
+            }
+            rich.append_to(&mut job, &style, egui::FontSelection::Default, egui::Align::BOTTOM);
         }
-    });
+        plain.push_str(&span.text);
+    }
+    job.wrap.max_width = ui.available_width();
+    let response = ui.add(egui::Label::new(job).wrap());
+    let spoken = formula::spoken(&plain);
+    response.ctx.accesskit_node_builder(response.id, |node| node.set_value(spoken));
 }
 
 /// Draws a lesson text.
@@ -50,13 +66,17 @@ impl JaclabApp {
         };
         let (title, step, steps) = (run.lesson.title.clone(), run.step, run.lesson.len());
         let current = run.lesson.steps[step - 1].clone();
-        ui.heading(&title);
+        super::access::heading(ui, &title, 2);
         ui.horizontal_wrapped(|ui| {
-            if ui.add_enabled(step > 1, egui::Button::new("◀ previous")).clicked() {
+            if super::access::name(ui.add_enabled(step > 1, egui::Button::new("◀ previous")), "previous lesson step")
+                .clicked()
+            {
                 let _ = self.go_to_step(step - 1);
             }
             ui.label(format!("step {step} of {steps}"));
-            if ui.add_enabled(step < steps, egui::Button::new("next ▶")).clicked() {
+            if super::access::name(ui.add_enabled(step < steps, egui::Button::new("next ▶")), "next lesson step")
+                .clicked()
+            {
                 let _ = self.go_to_step(step + 1);
             }
         });
@@ -79,7 +99,7 @@ impl JaclabApp {
             ui.colored_label(ui.visuals().error_fg_color, error);
         }
         ui.separator();
-        ui.strong(&current.title);
+        super::access::heading(ui, &current.title, 3);
         lesson_text(ui, &current.text);
         if self.state.build_step.is_some() {
             ui.separator();
@@ -92,8 +112,8 @@ impl JaclabApp {
         }
         if let Some(question) = &current.question {
             ui.separator();
-            ui.strong("Question");
-            ui.add(egui::Label::new(&question.prompt).wrap());
+            super::access::heading(ui, "Question", 3);
+            lesson_text(ui, &question.prompt);
             let mut submit: Option<Given> = None;
             let Some(run) = self.lesson.as_mut() else { return };
             match question.kind {
@@ -159,9 +179,15 @@ impl JaclabApp {
                 self.error = Some(e);
             }
             if let Some(verdict) = self.lesson.as_ref().and_then(|r| r.verdict.clone()) {
-                let color =
-                    if verdict.correct { egui::Color32::from_rgb(46, 160, 67) } else { ui.visuals().warn_fg_color };
-                ui.add(egui::Label::new(egui::RichText::new(&verdict.explanation).color(color)).wrap());
+                let color = if verdict.correct {
+                    super::theme::success_color(ui.visuals())
+                } else {
+                    ui.visuals().warn_fg_color
+                };
+                let said = if verdict.correct { "Correct." } else { "Not right." };
+                let response = ui.add(egui::Label::new(egui::RichText::new(&verdict.explanation).color(color)).wrap());
+                let spoken = format!("{said} {}", formula::spoken(&verdict.explanation));
+                response.ctx.accesskit_node_builder(response.id, |node| node.set_value(spoken));
             }
         }
     }

@@ -11,6 +11,7 @@
 //! `open`, `remote`), the URL fragment (`url_state`), the page contract (`contract`), the 3-D
 //! view (`viewport`) and the web entry (`web`).
 
+pub mod access;
 mod chain_picker;
 mod compare;
 mod construction_panel;
@@ -31,7 +32,9 @@ mod rate;
 mod remote;
 mod robot_panel;
 mod robot_source;
+mod shortcuts;
 mod singularities_panel;
+pub mod theme;
 mod url_state;
 #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
 mod view_webgl;
@@ -84,7 +87,7 @@ pub struct JaclabApp {
     library: MeshLibrary,
     viewport: Option<Viewport>,
     camera: CameraControl,
-    /// The Jacobian column under the pointer this frame (its joint glows).
+    /// The Jacobian column under the pointer this frame, or of the focused header (its joint glows).
     hovered_column: Option<usize>,
     /// The Jacobian column lit by a tap or click (tap again to clear).
     lit_column: Option<usize>,
@@ -132,6 +135,10 @@ pub struct JaclabApp {
     map: Option<map_panel::MapView>,
     /// The workspace overlay's dots for the chain shown.
     cloud: Option<explore_panel::CloudCache>,
+    /// What the live region says as things change (screen readers).
+    narrator: access::narration::Narrator,
+    /// The keyboard shortcuts window (`?`) is open.
+    shortcuts: bool,
 }
 
 impl JaclabApp {
@@ -168,6 +175,8 @@ impl JaclabApp {
             map.forget_texture();
         }
         fonts::install(&cc.egui_ctx);
+        theme::install(&cc.egui_ctx);
+        access::install(&cc.egui_ctx);
         self.ctx = Some(cc.egui_ctx.clone());
         self.viewport = None;
         self.drawn = false;
@@ -237,6 +246,8 @@ impl JaclabApp {
             self_motion: None,
             map: None,
             cloud: None,
+            narrator: access::narration::Narrator::default(),
+            shortcuts: false,
         })
     }
 
@@ -380,7 +391,14 @@ impl eframe::App for JaclabApp {
         self.play_construction(ui.ctx());
         self.animate_explore(ui.ctx());
         self.construction_keys(ui.ctx());
+        self.global_keys(ui.ctx());
         self.lay_out(ui, frame);
+        self.shortcuts_window(ui.ctx());
+        let now = ui.input(|i| i.time);
+        if let Some(wait) = self.narrate(now) {
+            ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(wait));
+        }
+        access::live_region(ui, self.narrator.announcer.shown());
         // While a link's URDF is on its way the address keeps the link (a failed fetch can be
         // corrected or reloaded).
         #[cfg(target_arch = "wasm32")]

@@ -157,7 +157,7 @@ impl JaclabApp {
     }
 
     pub(super) fn rate_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Move without inverse kinematics");
+        super::access::heading(ui, "Move without inverse kinematics", 2);
         let mut target_mode = self.rate.target.is_some();
         if ui
             .checkbox(&mut target_mode, "follow a target (drag the orange ball in the view)")

@@ -10,7 +10,7 @@ use crate::robots::builtin::BUILTINS;
 
 impl JaclabApp {
     pub(super) fn robot_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Robot");
+        super::access::heading(ui, "Robot", 2);
         let mut chosen = self.state.robot.clone();
         egui::ComboBox::from_label("robot").selected_text(shorten(&chosen, 28)).show_ui(ui, |ui| {
             for r in BUILTINS {
@@ -55,7 +55,7 @@ impl JaclabApp {
         }
 
         ui.separator();
-        ui.heading("Overlays");
+        super::access::heading(ui, "Overlays", 3);
         let show = &mut self.state.show;
         ui.horizontal_wrapped(|ui| {
             ui.checkbox(&mut show.arm, "arm");

@@ -9,7 +9,7 @@ use crate::kinematics::SingularityAnalysis;
 
 impl JaclabApp {
     pub(super) fn singularities_panel(&mut self, ui: &mut egui::Ui) {
-        ui.heading("Singularities");
+        super::access::heading(ui, "Singularities", 2);
         match self.analysis() {
             Ok(a) => self.analysis_panel(ui, &a),
             Err(e) => {

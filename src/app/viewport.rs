@@ -170,7 +170,14 @@ impl JaclabApp {
                     None => point.as_mut(),
                 };
                 let draggable = draggable.map(|p| (p, hold));
-                viewport.show(ui, frame, &scene, &self.library, &mut self.camera, draggable);
+                let response = viewport.show(ui, frame, &scene, &self.library, &mut self.camera, draggable);
+                let description = self.view_description();
+                response.ctx.accesskit_node_builder(response.id, |node| {
+                    node.set_role(egui::accesskit::Role::Application);
+                    node.set_role_description("3-D view");
+                    node.set_label("3-D view: arrows orbit, Shift+arrows pan, + and − zoom, 0 resets");
+                    node.set_description(description);
+                });
                 if let Some(text) = reading {
                     show_progress(ui, text);
                 }
@@ -255,7 +262,7 @@ impl Viewport {
         library: &MeshLibrary,
         control: &mut CameraControl,
         target: Option<(&mut nalgebra::Point3<f64>, bool)>,
-    ) {
+    ) -> egui::Response {
         let (target, hold_framing) = match target {
             Some((point, hold)) => (Some(point), hold),
             None => (None, false),
@@ -324,6 +331,9 @@ impl Viewport {
             *control = CameraControl::default();
             self.held_framing = None;
         }
+        if response.has_focus() && keyboard_camera(ui, response.id, control) {
+            self.held_framing = None;
+        }
         let ppp = ui.ctx().pixels_per_point();
         let width = ((rect.width() * ppp).round() as u32).max(1);
         let height = ((rect.height() * ppp).round() as u32).max(1);
@@ -350,7 +360,52 @@ impl Viewport {
                 ui.visuals().error_fg_color,
             );
         }
+        response
     }
+}
+
+/// The camera by keys while the view has the focus: arrows orbit, Shift+arrows pan, + and −
+/// (or PageUp / PageDown) zoom, 0 or Home frames the robot again. The arrows are the view's
+/// while it is focused (they do not move the focus). Returns whether the camera was reset.
+fn keyboard_camera(ui: &egui::Ui, id: egui::Id, control: &mut CameraControl) -> bool {
+    ui.memory_mut(|m| {
+        m.set_focus_lock_filter(
+            id,
+            egui::EventFilter { horizontal_arrows: true, vertical_arrows: true, ..Default::default() },
+        )
+    });
+    const ORBIT: f64 = 0.1;
+    const PAN: f64 = 0.05;
+    const ZOOM: f64 = 1.15;
+    ui.input(|i| {
+        let shift = i.modifiers.shift;
+        let pressed = |k: egui::Key| i.key_pressed(k);
+        let (left, right, up, down) = (
+            pressed(egui::Key::ArrowLeft),
+            pressed(egui::Key::ArrowRight),
+            pressed(egui::Key::ArrowUp),
+            pressed(egui::Key::ArrowDown),
+        );
+        let step = |a: bool, b: bool| f64::from(u8::from(b)) - f64::from(u8::from(a));
+        if shift {
+            control.pan.0 += PAN * step(left, right);
+            control.pan.1 += PAN * step(down, up);
+        } else {
+            control.yaw += ORBIT * step(left, right);
+            control.pitch = (control.pitch + ORBIT * step(down, up)).clamp(-1.5, 1.5);
+        }
+        if pressed(egui::Key::Plus) || pressed(egui::Key::Equals) || pressed(egui::Key::PageUp) {
+            control.zoom = (control.zoom / ZOOM).clamp(0.05, 20.0);
+        }
+        if pressed(egui::Key::Minus) || pressed(egui::Key::PageDown) {
+            control.zoom = (control.zoom * ZOOM).clamp(0.05, 20.0);
+        }
+        let reset = pressed(egui::Key::Num0) || pressed(egui::Key::Home);
+        if reset {
+            *control = CameraControl::default();
+        }
+        reset
+    })
 }
 
 /// A line over the top left of the view (a mesh still being read), in its own layer.

@@ -7,6 +7,7 @@
 //! construction step's range, and every question. [`Lesson::resolve`] then gives the full state
 //! of step `k`, folding steps 1 … k (a step says only what changes).
 
+pub mod formula;
 pub mod markdown;
 pub mod question;
 

@@ -1,0 +1,396 @@
+//! The parallel DOM of the web page (wasm32 only): the elements of [`super::aria`] in
+//! `#jaclab_a11y` over the canvas, transparent and placed where their widgets are (so a screen
+//! reader's highlight and touch exploration land on them), updated from each pass's AccessKit
+//! tree, with only what changed touched. Focus, clicks, keys and typing in them go back to
+//! egui as AccessKit action requests and key events ([`feed`], called by the plugin before
+//! each pass).
+//!
+//! Every string goes in with `textContent`, `setAttribute` or the `value` property: text from a
+//! lesson or a URDF is never parsed as markup.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+
+use eframe::egui;
+use egui::accesskit::{Action, ActionData, ActionRequest, NodeId, TreeId, TreeUpdate};
+use wasm_bindgen::{JsCast, prelude::*};
+
+use super::aria::{Control, Element, Mirror, slider_key};
+
+/// One mirrored element: its DOM element and what it shows.
+struct Shown {
+    dom: web_sys::HtmlElement,
+    element: Element,
+    /// Where it was placed: left, top, width, height in CSS pixels from its parent's top left.
+    placed: Option<[f64; 4]>,
+}
+
+/// The mirror's state on the page.
+struct DomMirror {
+    container: web_sys::HtmlElement,
+    shown: HashMap<NodeId, Shown>,
+    /// The last tree, for the keys of a slider (its value and limits).
+    last: Mirror,
+    /// Events for egui's next pass.
+    inbox: Vec<egui::Event>,
+    /// The running app's context (replaced when the renderer starts again).
+    ctx: Option<egui::Context>,
+}
+
+thread_local! {
+    static MIRROR: RefCell<Option<DomMirror>> = const { RefCell::new(None) };
+}
+
+fn document() -> Option<web_sys::Document> {
+    web_sys::window()?.document()
+}
+
+/// The node an element stands for (`data-node`).
+fn node_of(target: Option<web_sys::EventTarget>) -> Option<(NodeId, web_sys::HtmlElement)> {
+    let element = target?.dyn_into::<web_sys::HtmlElement>().ok()?;
+    let id = element.dataset().get("node")?.parse::<u64>().ok()?;
+    Some((NodeId(id), element))
+}
+
+fn request(action: Action, node: NodeId, data: Option<ActionData>) -> egui::Event {
+    egui::Event::AccessKitActionRequest(ActionRequest { action, target_tree: TreeId::ROOT, target_node: node, data })
+}
+
+fn key(key: egui::Key, modifiers: egui::Modifiers, pressed: bool) -> egui::Event {
+    egui::Event::Key { key, physical_key: None, pressed, repeat: false, modifiers }
+}
+
+fn modifiers(event: &web_sys::KeyboardEvent) -> egui::Modifiers {
+    egui::Modifiers {
+        alt: event.alt_key(),
+        ctrl: event.ctrl_key(),
+        shift: event.shift_key(),
+        mac_cmd: event.meta_key(),
+        command: event.ctrl_key() || event.meta_key(),
+    }
+}
+
+/// Queues `events` for egui's next pass and asks for it.
+fn send(events: impl IntoIterator<Item = egui::Event>) {
+    MIRROR.with(|m| {
+        if let Some(mirror) = m.borrow_mut().as_mut() {
+            mirror.inbox.extend(events);
+            if let Some(ctx) = &mirror.ctx {
+                ctx.request_repaint();
+            }
+        }
+    });
+}
+
+/// The mirrored element of `node`, as last shown.
+fn element_of(node: NodeId) -> Option<Element> {
+    MIRROR.with(|m| m.borrow().as_ref().and_then(|mirror| mirror.last.elements.get(&node).cloned()))
+}
+
+fn on_focus(event: web_sys::Event) {
+    let Some((node, _)) = node_of(event.target()) else { return };
+    let focused = MIRROR.with(|m| m.borrow().as_ref().and_then(|mirror| mirror.last.focus));
+    if focused != Some(node) {
+        send([request(Action::Focus, node, None)]);
+    }
+}
+
+fn on_click(event: web_sys::Event) {
+    let Some((node, _)) = node_of(event.target()) else { return };
+    if element_of(node).is_some_and(|e| e.control == Control::Press) {
+        event.prevent_default();
+        send([request(Action::Focus, node, None), request(Action::Click, node, None)]);
+    }
+}
+
+fn on_input(event: web_sys::Event) {
+    let Some((node, element)) = node_of(event.target()) else { return };
+    let Ok(input) = element.dyn_into::<web_sys::HtmlInputElement>() else { return };
+    let text = input.value();
+    // Select the widget's text and replace it with the field's (typing, pasting, dictation and
+    // assistive technology's edits alike).
+    let mut events = vec![request(Action::Focus, node, None), key(egui::Key::A, egui::Modifiers::COMMAND, true)];
+    if text.is_empty() {
+        events.push(key(egui::Key::Backspace, egui::Modifiers::NONE, true));
+    } else {
+        events.push(egui::Event::Text(text));
+    }
+    send(events);
+}
+
+fn on_keydown(event: web_sys::Event) {
+    let Ok(event) = event.dyn_into::<web_sys::KeyboardEvent>() else { return };
+    let Some((node, _)) = node_of(event.target()) else { return };
+    let Some(element) = element_of(node) else { return };
+    let name = event.key();
+    if name == "Tab" {
+        // The browser moves the focus (and out of the app at its end: no keyboard trap).
+        return;
+    }
+    let mods = modifiers(&event);
+    let press_and_release = |k: egui::Key| [key(k, mods, true), key(k, mods, false)];
+    let handled: Option<Vec<egui::Event>> = match element.control {
+        Control::Press if name == "Enter" || name == " " => {
+            Some(vec![request(Action::Focus, node, None), request(Action::Click, node, None)])
+        }
+        Control::Slider { now, min, max, step } => slider_key(&name, event.shift_key(), now, min, max, step)
+            .map(|value| vec![request(Action::SetValue, node, Some(ActionData::NumericValue(value)))]),
+        Control::Text => match name.as_str() {
+            "Enter" | "Escape" => egui::Key::from_name(&name).map(|k| press_and_release(k).to_vec()),
+            // The field edits itself; its `input` event tells egui.
+            _ => return,
+        },
+        Control::Keys => egui::Key::from_name(&name).map(|k| press_and_release(k).to_vec()),
+        _ => None,
+    };
+    let handled = handled.or_else(|| match name.as_str() {
+        // Keys the app answers wherever the focus is: close a window, the shortcuts, a lesson step.
+        "Escape" | "?" => egui::Key::from_name(&name).map(|k| press_and_release(k).to_vec()),
+        "ArrowLeft" | "ArrowRight" if mods.alt => egui::Key::from_name(&name).map(|k| press_and_release(k).to_vec()),
+        _ => None,
+    });
+    if let Some(events) = handled {
+        event.prevent_default();
+        event.stop_propagation();
+        send(events);
+    }
+}
+
+fn listen(target: &web_sys::EventTarget, name: &str, f: fn(web_sys::Event)) {
+    let closure = Closure::<dyn FnMut(web_sys::Event)>::new(f);
+    if target.add_event_listener_with_callback(name, closure.as_ref().unchecked_ref()).is_ok() {
+        // The container lives as long as the page.
+        closure.forget();
+    }
+}
+
+/// The mirror's container (`#jaclab_a11y` of index.html, made if missing) with its listeners;
+/// the canvas and eframe's text agent leave the Tab order and the accessibility tree (the
+/// mirror stands for what they draw).
+fn start() -> Option<DomMirror> {
+    let document = document()?;
+    let container = match document.get_element_by_id("jaclab_a11y") {
+        Some(e) => e,
+        None => {
+            let e = document.create_element("div").ok()?;
+            e.set_id("jaclab_a11y");
+            document.body()?.append_child(&e).ok()?;
+            e
+        }
+    };
+    let container = container.dyn_into::<web_sys::HtmlElement>().ok()?;
+    listen(&container, "focusin", on_focus);
+    listen(&container, "click", on_click);
+    listen(&container, "keydown", on_keydown);
+    listen(&container, "input", on_input);
+    Some(DomMirror { container, shown: HashMap::new(), last: Mirror::default(), inbox: Vec::new(), ctx: None })
+}
+
+/// Keeps the canvas and eframe's text agent out of the Tab order and the accessibility tree.
+fn hide_canvas(document: &web_sys::Document) {
+    if let Some(canvas) = document.get_element_by_id("jaclab_canvas") {
+        let _ = canvas.set_attribute("tabindex", "-1");
+        let _ = canvas.set_attribute("aria-hidden", "true");
+        if let Some(parent) = canvas.parent_element() {
+            let inputs = parent.children();
+            for i in 0..inputs.length() {
+                if let Some(e) = inputs.item(i)
+                    && e.tag_name() == "INPUT"
+                    && e.get_attribute("type").as_deref() == Some("text")
+                {
+                    let _ = e.set_attribute("tabindex", "-1");
+                    let _ = e.set_attribute("aria-hidden", "true");
+                }
+            }
+        }
+    }
+}
+
+/// Puts this pass's tree into the page.
+pub fn apply(update: &TreeUpdate, ctx: &egui::Context) {
+    MIRROR.with(|m| {
+        let mut slot = m.borrow_mut();
+        if slot.is_none() {
+            *slot = start();
+        }
+        let Some(mirror) = slot.as_mut() else { return };
+        if mirror.ctx.as_ref() != Some(ctx) {
+            mirror.ctx = Some(ctx.clone());
+        }
+        if let Some(document) = document() {
+            mirror.update(&document, Mirror::from_update(update));
+        }
+    });
+}
+
+/// Hands the mirror's events to egui's pass, and tells egui it has the keyboard while the
+/// focus is in the mirror.
+pub fn feed(input: &mut egui::RawInput) {
+    MIRROR.with(|m| {
+        if let Some(mirror) = m.borrow_mut().as_mut() {
+            input.events.append(&mut mirror.inbox);
+            let active = document().and_then(|d| d.active_element());
+            if active.is_some_and(|a| mirror.container.contains(Some(&a))) {
+                input.focused = true;
+            }
+        }
+    });
+}
+
+/// How many elements the mirror shows (for the browser tests and the benchmark).
+pub fn element_count() -> usize {
+    MIRROR.with(|m| m.borrow().as_ref().map_or(0, |mirror| mirror.shown.len()))
+}
+
+impl DomMirror {
+    fn update(&mut self, document: &web_sys::Document, next: Mirror) {
+        hide_canvas(document);
+        let active = document.active_element();
+        let had_focus = active.as_ref().is_some_and(|a| self.container.contains(Some(a)));
+        let focused_before = active
+            .as_ref()
+            .and_then(|a| a.dyn_ref::<web_sys::HtmlElement>())
+            .and_then(|a| a.dataset().get("node").and_then(|n| n.parse::<u64>().ok()).map(NodeId));
+        // Elements that went away (their widget is not shown any more).
+        let gone: Vec<NodeId> = self.shown.keys().filter(|id| !next.elements.contains_key(id)).copied().collect();
+        let order: Vec<NodeId> = next.in_order().iter().map(|e| e.id).collect();
+        for id in &gone {
+            if let Some(shown) = self.shown.remove(id) {
+                shown.dom.remove();
+            }
+        }
+        // Absolute bounds of each element, to place children relative to their parent.
+        let mut parent_of: HashMap<NodeId, NodeId> = HashMap::new();
+        for e in next.elements.values() {
+            for c in &e.children {
+                parent_of.insert(*c, e.id);
+            }
+        }
+        for id in &order {
+            let Some(element) = next.elements.get(id) else { continue };
+            let origin =
+                parent_of.get(id).and_then(|p| next.elements.get(p)).map_or([0.0, 0.0], |p| [p.bounds[0], p.bounds[1]]);
+            self.show(document, element, origin);
+        }
+        // Children in order, under their parents; the root in the container.
+        if let Some(root) = next.root.and_then(|r| self.shown.get(&r)) {
+            if root.dom.parent_element().as_ref() != Some(self.container.as_ref()) {
+                let _ = self.container.append_child(&root.dom);
+            }
+        }
+        for id in &order {
+            let Some(element) = next.elements.get(id) else { continue };
+            let Some(parent) = self.shown.get(id).map(|s| s.dom.clone()) else { continue };
+            let kids = parent.children();
+            for (i, child) in element.children.iter().enumerate() {
+                let Some(child) = self.shown.get(child) else { continue };
+                let at = kids.item(i as u32);
+                if at.as_ref() != Some(child.dom.as_ref()) {
+                    let _ = parent.insert_before(&child.dom, at.as_ref().map(|e| e.as_ref()));
+                }
+            }
+        }
+        // The focus follows egui's where the keyboard is in the mirror (a window that opened, a
+        // list that took the focus); a focused element that went away hands it to the next one.
+        if had_focus || focused_before.is_some_and(|f| gone.contains(&f)) {
+            let wanted = next.focus.filter(|f| Some(*f) != next.root).and_then(|f| self.shown.get(&f));
+            let target = match wanted {
+                Some(w) if w.element.focusable => Some(w.dom.clone()),
+                _ if focused_before.is_some_and(|f| gone.contains(&f)) => order
+                    .iter()
+                    .filter_map(|id| self.shown.get(id))
+                    .find(|s| s.element.focusable)
+                    .map(|s| s.dom.clone()),
+                _ => None,
+            };
+            if let Some(target) = target
+                && active.as_ref() != Some(target.as_ref())
+            {
+                let options = web_sys::FocusOptions::new();
+                options.set_prevent_scroll(true);
+                let _ = target.focus_with_options(&options);
+            }
+        }
+        self.last = next;
+    }
+
+    /// Creates or updates the DOM element of `element` (its parent's top left at `origin`).
+    fn show(&mut self, document: &web_sys::Document, element: &Element, origin: [f64; 2]) {
+        let fresh = match self.shown.get(&element.id) {
+            Some(s) if s.element.tag == element.tag => None,
+            _ => {
+                let Ok(dom) = document.create_element(element.tag) else { return };
+                let Ok(dom) = dom.dyn_into::<web_sys::HtmlElement>() else { return };
+                let _ = dom.dataset().set("node", &element.id.0.to_string());
+                if element.tag == "input" {
+                    let _ = dom.set_attribute("type", "text");
+                    let _ = dom.set_attribute("autocomplete", "off");
+                }
+                if let Some(old) = self.shown.remove(&element.id) {
+                    let _ = old.dom.replace_with_with_node_1(&dom);
+                }
+                Some(dom)
+            }
+        };
+        let (dom, before, placed) = match fresh {
+            Some(dom) => (dom, None, None),
+            None => match self.shown.remove(&element.id) {
+                Some(s) => (s.dom, Some(s.element), s.placed),
+                None => return,
+            },
+        };
+        let before = before.as_ref();
+        if before.map(|b| &b.attributes) != Some(&element.attributes) {
+            if let Some(b) = before {
+                for (name, _) in &b.attributes {
+                    if element.attribute(name).is_none() {
+                        let _ = dom.remove_attribute(name);
+                    }
+                }
+            }
+            for (name, value) in &element.attributes {
+                if before.and_then(|b| b.attribute(name)) != Some(value.as_str()) {
+                    let _ = dom.set_attribute(name, value);
+                }
+            }
+        }
+        // A leaf's words; an element with children is named by them instead (its text would
+        // replace them).
+        if element.children.is_empty() && before.map(|b| &b.text) != Some(&element.text) {
+            dom.set_text_content(element.text.as_deref());
+        } else if !element.children.is_empty() && element.attribute("aria-label").is_none() {
+            match &element.text {
+                Some(t) => {
+                    let _ = dom.set_attribute("aria-label", t);
+                }
+                None => {
+                    let _ = dom.remove_attribute("aria-label");
+                }
+            }
+        }
+        if let (Some(value), Some(input)) = (&element.value, dom.dyn_ref::<web_sys::HtmlInputElement>())
+            && input.value() != *value
+        {
+            input.set_value(value);
+        }
+        if before.map(|b| b.focusable) != Some(element.focusable) {
+            if element.focusable {
+                dom.set_tab_index(0);
+            } else if element.tag == "input" {
+                dom.set_tab_index(-1);
+            } else {
+                let _ = dom.remove_attribute("tabindex");
+            }
+        }
+        let b = element.bounds;
+        let at = [b[0] - origin[0], b[1] - origin[1], b[2], b[3]];
+        if placed != Some(at) {
+            let style = dom.style();
+            let _ = style.set_property("left", &format!("{:.1}px", at[0]));
+            let _ = style.set_property("top", &format!("{:.1}px", at[1]));
+            let _ = style.set_property("width", &format!("{:.1}px", at[2].max(0.0)));
+            let _ = style.set_property("height", &format!("{:.1}px", at[3].max(0.0)));
+        }
+        self.shown.insert(element.id, Shown { dom, element: element.clone(), placed: Some(at) });
+    }
+}

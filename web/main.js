@@ -1,0 +1,189 @@
+// The page's script (a module file, not inline: index.html's Content-Security-Policy allows no
+// inline script). Chooses the bundle (WebGPU, else WebGL2), starts it, and sets up
+// window.jaclab, the page's public contract.
+document.getElementById("jaclab_reload").addEventListener("click", () => location.reload());
+// The first failure's message stays: the app's own (a panic, a lost GPU) comes before the
+// browser's echo of it ("RuntimeError: unreachable").
+const fail = (message) => {
+  if (document.body.dataset.status === "error") return;
+  document.body.dataset.status = "error";
+  document.getElementById("jaclab_error_text").textContent = message;
+  document.getElementById("jaclab_error").hidden = false;
+};
+window.addEventListener("error", (e) => fail(`Jacobian Lab: ${e.message}`));
+window.addEventListener("unhandledrejection", (e) => fail(`Jacobian Lab: ${e.reason}`));
+// The bundle with a progress line in #jaclab_loading (bytes so far of Content-Length), the
+// bytes passed on as they come so the browser still compiles while they stream in.
+const loading = document.getElementById("jaclab_loading");
+const withProgress = async (url, signal) => {
+  const response = await fetch(url, { credentials: "same-origin", signal });
+  if (!response.ok || !response.body) return response;
+  // A compressed transfer's Content-Length counts compressed bytes: then only the bytes show.
+  const encoded = (response.headers.get("Content-Encoding") ?? "identity") !== "identity";
+  const total = encoded ? 0 : Number(response.headers.get("Content-Length")) || 0;
+  const mb = (n) => (n / 1e6).toFixed(1);
+  const reader = response.body.getReader();
+  let received = 0;
+  const stream = new ReadableStream({
+    async pull(controller) {
+      const { done, value } = await reader.read();
+      if (done) {
+        loading.textContent = "Starting Jacobian Lab…";
+        controller.close();
+        return;
+      }
+      received += value.byteLength;
+      loading.textContent = total && received <= total
+        ? `Loading Jacobian Lab… ${mb(received)} of ${mb(total)} MB (${Math.floor((100 * received) / total)} %)`
+        : `Loading Jacobian Lab… ${mb(received)} MB`;
+      controller.enqueue(value);
+    },
+    cancel: (reason) => reader.cancel(reason),
+  });
+  // (Compiled as wasm whatever type the server gave it.)
+  return new Response(stream, { status: response.status, headers: { "Content-Type": "application/wasm" } });
+};
+// Two bundles of the same app (web/build.sh): jaclab.js draws through wgpu on the browser's
+// WebGPU, jaclab_webgl.js through WebGL2 itself (egui by glow, the view by render::webgl).
+// The WebGL2 one is loaded where WebGPU gives no adapter (the test eframe's start-up made
+// when one bundle held both backends), or on ?backend=webgl2. Where the browser
+// has WebGPU at all, its bundle is fetched and compiled while the adapter is asked for (the
+// first request can take half a second while the browser starts its GPU process), and dropped
+// if none comes. The wasm is compiled while it streams in.
+const fetchBundle = (name) => {
+  const abort = new AbortController();
+  const compiled = WebAssembly.compileStreaming(withProgress(new URL(`./${name}_bg.wasm`, import.meta.url), abort.signal));
+  const module = import(`./${name}.js`);
+  // A dropped bundle is no failure (the chosen one's are awaited below, and reported).
+  compiled.catch(() => {});
+  module.catch(() => {});
+  return { compiled, module, abort };
+};
+const forced = new URLSearchParams(location.search).get("backend") === "webgl2";
+const early = !forced && navigator.gpu ? fetchBundle("jaclab") : null;
+const webgpu = early !== null && await (async () => {
+  // (An adapter request that hangs counts as none after 3 s.)
+  const timeout = new Promise((resolve) => setTimeout(() => resolve(null), 3000));
+  try { return Boolean(await Promise.race([navigator.gpu.requestAdapter(), timeout])); } catch { return false; }
+})();
+if (!webgpu) early?.abort.abort();
+const chosen = webgpu ? early : fetchBundle("jaclab_webgl");
+performance.mark("jaclab:bundle-chosen");
+try {
+  const { default: init, jaclab_state, jaclab_layout, jaclab_set, jaclab_lesson, jaclab_answer, jaclab_open_files, jaclab_export, jaclab_download, jaclab_report, jaclab_test_panic, jaclab_benchmark } =
+    await chosen.module;
+  await init({ module_or_path: await chosen.compiled });
+  performance.mark("jaclab:wasm-started");
+  // Hands [{path, file}] to the app as one upload named `name`. Only files that can matter
+  // to a robot are read (the rule of robots::files::is_robot_file, hidden folders skipped), and the size limit is
+  // checked before anything is read.
+  const LIMIT = 256 * 1024 * 1024;
+  const isRobotFile = (p) => {
+    const parts = p.split("/");
+    const name = parts[parts.length - 1].toLowerCase();
+    return !parts.some((part) => part.startsWith(".")) &&
+      [".urdf", ".stl", ".dae", ".obj", ".mtl", ".zip", ".xacro", ".json", ".urdf.xml"].some((e) => name.endsWith(e));
+  };
+  const open = async (name, all) => {
+    const entries = all.filter((e) => isRobotFile(e.path));
+    if (!entries.length) throw new Error(`${name}: no .urdf, mesh, robot .json or .zip file among ${all.length} files`);
+    const total = entries.reduce((n, e) => n + e.file.size, 0);
+    if (total > LIMIT) throw new Error(`${name}: the robot files add up to ${total} bytes, more than ${LIMIT}`);
+    const data = new Uint8Array(total);
+    const lengths = [];
+    let at = 0;
+    for (const e of entries) {
+      const bytes = new Uint8Array(await e.file.arrayBuffer());
+      data.set(bytes, at);
+      at += bytes.byteLength;
+      lengths.push([e.path, bytes.byteLength]);
+    }
+    jaclab_open_files(name, JSON.stringify(lengths), data);
+  };
+  // Errors reach the app's error line, never the page-wide error box: the app keeps running.
+  // (A string is the app's own refusal, which it already shows.)
+  const report = (e) => {
+    if (typeof e === "string") return;
+    try { jaclab_report(`could not open the files: ${e?.message ?? e}`); } catch { console.warn(`${e}`); }
+  };
+  const fromList = (list) => Array.from(list, (file) => ({ path: file.webkitRelativePath || file.name, file }));
+  // A folder is named by its top folder; loose files by their URDF.
+  const uploadName = (entries) => {
+    if (entries.length === 1) return entries[0].path;
+    if (entries[0].path.includes("/")) return entries[0].path.split("/")[0];
+    return (entries.find((e) => e.path.toLowerCase().endsWith(".urdf")) ?? entries[0]).path;
+  };
+  const openList = (entries) => entries.length ? open(uploadName(entries), entries) : Promise.resolve();
+  for (const id of ["jaclab_files", "jaclab_folder"]) {
+    const input = document.getElementById(id);
+    input.addEventListener("change", () => {
+      const entries = fromList(input.files);
+      input.value = "";
+      openList(entries).catch(report);
+    });
+  }
+  // Drops, folders included (walked with the entries API), reach the app here rather than
+  // through egui, which sees single files only.
+  const walk = async (entry, out, depth) => {
+    if (entry.isFile) {
+      if (isRobotFile(entry.name)) {
+        out.push({ path: entry.fullPath.replace(/^\//, ""), file: await new Promise((ok, no) => entry.file(ok, no)) });
+      }
+    } else if (entry.isDirectory && depth < 8 && !entry.name.startsWith(".")) {
+      const reader = entry.createReader();
+      for (;;) {
+        const batch = await new Promise((ok, no) => reader.readEntries(ok, no));
+        if (!batch.length) break;
+        for (const child of batch) await walk(child, out, depth + 1);
+      }
+    }
+  };
+  const dropHint = document.getElementById("jaclab_drop");
+  const carriesFiles = (e) => Array.from(e.dataTransfer?.types ?? []).includes("Files");
+  window.addEventListener("dragover", (e) => {
+    if (!carriesFiles(e)) return;
+    e.preventDefault(); e.stopPropagation(); dropHint.hidden = false;
+  }, true);
+  window.addEventListener("dragleave", (e) => { if (!e.relatedTarget) dropHint.hidden = true; }, true);
+  window.addEventListener("drop", (e) => {
+    if (!carriesFiles(e)) return;
+    e.preventDefault(); e.stopPropagation(); dropHint.hidden = true;
+    // Everything is taken from the event now: it is emptied once the handler awaits.
+    const items = Array.from(e.dataTransfer.items, (item) => ({ entry: item.webkitGetAsEntry?.(), file: item.getAsFile() }));
+    (async () => {
+      const entries = [];
+      for (const { entry, file } of items) {
+        if (entry) await walk(entry, entries, 0);
+        else if (file) entries.push({ path: file.name, file });
+      }
+      if (!entries.length) throw new Error("nothing that looks like a robot was dropped");
+      await open(uploadName(entries), entries);
+    })().catch(report);
+  }, true);
+  // Public contract for embedding pages and tests: state() (robot, q, kind, rows, jacobian,
+  // …, urdf, urdfs, base, tip, tips), set({lesson, step, robot, urdf, base, tip, q, kind,
+  // build_step, row_order}), layout() ({width, height, class, view, panels} in CSS pixels,
+  // plus tabs and drawer), lesson() ({name, title, step, steps, step_title, question} or
+  // null) and answer(value) ({correct, explanation}).
+  window.jaclab = {
+    state: () => JSON.parse(jaclab_state()),
+    layout: () => JSON.parse(jaclab_layout()),
+    benchmark: () => JSON.parse(jaclab_benchmark()),
+    set: (update) => jaclab_set(JSON.stringify(update)),
+    lesson: () => JSON.parse(jaclab_lesson()),
+    answer: (value) => JSON.parse(jaclab_answer(JSON.stringify(value))),
+    // Extensions: open a robot from File objects (a .urdf with its meshes, or a .zip); the
+    // text of an export ("json", "csv", "latex", "analysis"); a download as the buttons
+    // give it ("png" or one of those).
+    open: (files) => openList(fromList(files ?? [])),
+    export: (what) => jaclab_export(what),
+    download: (what) => jaclab_download(what),
+  };
+  // Test only, on a page opened with ?jaclab-test: a deliberate panic in a call ("call")
+  // or in the next frame ("frame"), for web/tests/abuse.mjs.
+  if (new URLSearchParams(location.search).has("jaclab-test")) {
+    window.jaclabTest = { panic: (where) => jaclab_test_panic(where) };
+  }
+} catch (e) {
+  fail(`Jacobian Lab could not start: ${e}`);
+}

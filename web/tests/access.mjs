@@ -1,0 +1,222 @@
+// Browser tests of accessibility, on both backends, reading what Chromium gives a screen reader
+// (CDP Accessibility.getFullAXTree, with --force-renderer-accessibility) and driving the page by
+// the keyboard alone (no mouse event at all):
+// - the default screen: every focusable node of the tree has a role and a name; the joint
+//   sliders' values equal state().q; the matrix is a table whose cells equal state().jacobian
+//   to the digits shown, with the rows [v; ω] as row headers and the joints as column headers;
+//   the view has a description that follows the state;
+// - a singular pose is announced by the polite live region ("rank 5 of 6 …");
+// - a keyboard-only walk through the note lesson: Tab to the answer field, type, Enter, the
+//   verdict; Alt+→ to the next step; Tab to a joint slider, ArrowRight moves it; Tab to the 3-D
+//   view, ArrowLeft orbits it; Escape and ? (the shortcuts window);
+// - a lesson whose text holds markup (<img src=x onerror=…>) shows it as text: no element, no
+//   script ran;
+// - the page declares a Content-Security-Policy, and no violation is reported;
+// - inside a course page's <iframe>, Tab leaves the app at its end (no keyboard trap).
+import { chromium } from "playwright-core";
+import { check, onEachBackend, serveDist } from "./harness.mjs";
+
+const { base, stop } = await serveDist();
+const ready = (target) => target.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 60000 });
+const settle = (page, ms = 400) => page.waitForTimeout(ms);
+const cellText = (x) => { const v = Math.abs(x) < 5e-5 ? 0 : x; return `${v >= 0 ? "+" : "-"}${Math.abs(v).toFixed(4)}`; };
+
+/** The accessibility tree's nodes as a screen reader gets them: role, name, value, and whether
+ * the node is focusable. */
+async function axTree(page) {
+  const client = await page.context().newCDPSession(page);
+  await client.send("Accessibility.enable");
+  const { nodes } = await client.send("Accessibility.getFullAXTree");
+  await client.detach();
+  const prop = (n, name) => n.properties?.find((p) => p.name === name)?.value?.value;
+  return nodes.filter((n) => !n.ignored).map((n) => ({
+    role: n.role?.value, name: n.name?.value ?? "", value: n.value?.value, description: n.description?.value,
+    focusable: prop(n, "focusable") === true, valuetext: prop(n, "valuetext"),
+  }));
+}
+
+/** Presses `key` until the focused mirror element matches `want` (up to `limit` presses). */
+async function tabTo(page, want, limit = 80, key = "Tab") {
+  for (let i = 0; i < limit; i += 1) {
+    await page.keyboard.press(key);
+    await settle(page, 60);
+    const here = await page.evaluate(() => {
+      const e = document.activeElement;
+      return { role: e?.getAttribute("role"), label: e?.getAttribute("aria-label") ?? e?.textContent, tag: e?.tagName };
+    });
+    if (want(here)) return here;
+  }
+  return null;
+}
+
+async function at(browser, url, body, viewport = { width: 1400, height: 900 }) {
+  const context = await browser.newContext({ viewport });
+  const page = await context.newPage();
+  const errors = [];
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  page.on("pageerror", (e) => errors.push(`${e}`));
+  // No mouse: any pointer event on the page fails the keyboard walk.
+  await page.addInitScript(() => {
+    window.__pointer = 0;
+    window.__csp = [];
+    for (const t of ["mousedown", "mouseup", "click", "pointerdown"]) {
+      window.addEventListener(t, (e) => { if (e.isTrusted && e.detail > 0) window.__pointer += 1; }, true);
+    }
+    document.addEventListener("securitypolicyviolation", (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
+  });
+  try {
+    await page.goto(url);
+    await ready(page);
+    await settle(page, 600);
+    await body(page, errors);
+  } finally {
+    await context.close();
+  }
+}
+
+async function run(browser, mode) {
+  // The default screen (UR5), read as a screen reader gets it.
+  await at(browser, `${base}#robot=ur5`, async (page, errors) => {
+    const tree = await axTree(page);
+    const focusable = tree.filter((n) => n.focusable && n.role !== "RootWebArea" && n.role !== "main");
+    const unnamed = focusable.filter((n) => !n.role || !n.name.trim());
+    check(focusable.length > 30 && unnamed.length === 0,
+      `${mode}: ${focusable.length} focusable nodes in the accessibility tree, each with a role and a name${unnamed.length ? `; unnamed: ${JSON.stringify(unnamed.slice(0, 5))}` : ""}`);
+    const state = await page.evaluate(() => window.jaclab.state());
+    const sliders = tree.filter((n) => n.role === "slider");
+    const dom = await page.evaluate(() => Array.from(document.querySelectorAll("#jaclab_a11y [role=slider]"),
+      (e) => [e.getAttribute("aria-label"), Number(e.getAttribute("aria-valuenow")), e.getAttribute("aria-valuetext")]));
+    // The first six sliders are the joints, in order (their rates come later, under a section).
+    const names = state.q.map((_, i) => dom[i]?.[0]);
+    const joint = (name) => dom.find(([label]) => label === name);
+    check(sliders.length >= 6 && names.every((n, i) => n && joint(n)[1] === state.q[i]),
+      `${mode}: the joint sliders are sliders named by their joints, valuenow = state().q (${dom.slice(0, 6).map((d) => d[1]).join(", ")})`);
+    check(names[0] === "shoulder_pan" && joint(names[0])?.[2] === `shoulder_pan ${state.q[0].toFixed(2)} rad`,
+      `${mode}: a slider's value text says name, value and unit ("${joint(names[0])?.[2]}")`);
+    const table = await page.evaluate(() => {
+      const t = document.querySelector("#jaclab_a11y [role=table]");
+      if (!t) return null;
+      const rows = Array.from(t.querySelectorAll("[role=row]"), (r) => Array.from(r.querySelectorAll("[role=cell],[role=rowheader],[role=columnheader]"), (c) => [c.getAttribute("role"), c.textContent]));
+      return { label: t.getAttribute("aria-label"), rows };
+    });
+    const headerRow = table?.rows[0] ?? [];
+    const body = table?.rows.slice(1, 7) ?? [];
+    const entriesMatch = body.length === 6 && body.every((row, r) => row[0][0] === "rowheader" && row[0][1] === state.rows[r] &&
+      row.slice(1).every(([role, text], c) => role === "cell" && text === cellText(state.jacobian[r][c])));
+    check(table && headerRow.filter(([role]) => role === "columnheader").length === 6 && entriesMatch,
+      `${mode}: the matrix is a table (${table?.label}): rows ${body.map((r) => r[0]?.[1]).join(" ")} as row headers, the joints as column headers, every entry = state().jacobian to the digits shown`);
+    const axTable = tree.filter((n) => n.role === "table").length;
+    const axCells = tree.filter((n) => n.role === "cell" || n.role === "gridcell").length;
+    check(axTable >= 1 && axCells >= 36, `${mode}: the accessibility tree has the table (${axTable}) and its ${axCells} cells`);
+    const view = tree.find((n) => n.role === "application");
+    check(view && /3-D view of UR5/.test(view.description ?? "") && /Tool at x/.test(view.description ?? ""),
+      `${mode}: the 3-D view is described: "${(view?.description ?? "").slice(0, 120)}…"`);
+    const texts = tree.map((n) => n.name).join(" | ");
+    check(/rank 6 of 6/.test(texts) && /manipulability/.test(texts) && /condition number/.test(texts),
+      `${mode}: the rank, manipulability and condition number are text in the tree`);
+    check(!/\^\{/.test(texts), `${mode}: no raw formula markup (^{…}) in the tree`);
+    // A singular pose (wrist: q5 = 0) is announced politely.
+    await page.evaluate(() => window.jaclab.set({ q: [0, -1.2, 1.4, -0.4, 0, 0.3] }));
+    await page.waitForFunction(() => /rank 5 of 6/.test(document.querySelector("#jaclab_a11y [role=status]")?.textContent ?? ""), null, { timeout: 10000 }).catch(() => {});
+    const live = await page.evaluate(() => {
+      const s = document.querySelector("#jaclab_a11y [role=status]");
+      return s && { text: s.textContent, live: s.getAttribute("aria-live") };
+    });
+    check(live?.live === "polite" && /rank 5 of 6: joints 4 and 6 collinear, a wrist singularity/.test(live.text),
+      `${mode}: the live region says "${live?.text}"`);
+    const csp = await page.evaluate(() => ({
+      meta: document.querySelector('meta[http-equiv="Content-Security-Policy"]')?.content ?? "",
+      violations: window.__csp,
+      inline: document.querySelectorAll("script:not([src])").length,
+    }));
+    check(/script-src 'self' 'wasm-unsafe-eval'/.test(csp.meta) && csp.violations.length === 0 && csp.inline === 0,
+      `${mode}: the page runs under its Content-Security-Policy with no inline script and no violation${csp.violations.length ? `: ${csp.violations.join(", ")}` : ""}`);
+    check(errors.length === 0, `${mode}: no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
+  });
+
+  // The keyboard alone: the note lesson's first question, the next step, a joint, the view.
+  await at(browser, `${base}#lesson=note&step=1`, async (page) => {
+    const field = await tabTo(page, (h) => h.tag === "INPUT" && /your answer/.test(h.label ?? ""));
+    check(field !== null, `${mode}: Tab reaches the answer field ("${field?.label}")`);
+    await page.keyboard.type("4");
+    await settle(page, 200);
+    await page.keyboard.press("Enter");
+    await settle(page, 500);
+    const verdict = await page.evaluate(() => document.querySelector("#jaclab_a11y [role=status]")?.textContent ?? "");
+    check(/^Correct\./.test(verdict), `${mode}: typing 4 and Enter answers the question, and the live region says "${verdict.slice(0, 80)}"`);
+    await page.keyboard.press("Alt+ArrowRight");
+    await settle(page, 500);
+    const lesson = await page.evaluate(() => window.jaclab.lesson());
+    check(lesson.step === 2, `${mode}: Alt+→ goes to the next step (step ${lesson.step})`);
+    const before = (await page.evaluate(() => window.jaclab.state())).q;
+    const slider = await tabTo(page, (h) => h.role === "slider");
+    await page.keyboard.press("ArrowRight");
+    await settle(page, 400);
+    const after = (await page.evaluate(() => window.jaclab.state())).q;
+    const moved = after.findIndex((q, i) => q !== before[i]);
+    check(slider !== null && moved >= 0 && after[moved] > before[moved],
+      `${mode}: Tab to the slider "${slider?.label}", ArrowRight moves joint ${moved + 1}: ${before[moved]} → ${after[moved]}`);
+    await page.keyboard.press("End");
+    await settle(page, 400);
+    const end = (await page.evaluate(() => window.jaclab.state())).q[moved];
+    check(end > after[moved], `${mode}: End sends the slider to its upper limit (${end})`);
+    const camera = (await page.evaluate(() => window.jaclab.state())).camera;
+    const view = await tabTo(page, (h) => h.role === "application", 120);
+    await page.keyboard.press("ArrowLeft");
+    await page.keyboard.press("ArrowLeft");
+    await settle(page, 400);
+    const orbited = (await page.evaluate(() => window.jaclab.state())).camera;
+    check(view !== null && orbited.yaw < camera.yaw, `${mode}: Tab to the 3-D view, ← orbits it (yaw ${camera.yaw.toFixed(2)} → ${orbited.yaw.toFixed(2)})`);
+    await page.keyboard.press("0");
+    await settle(page, 300);
+    check((await page.evaluate(() => window.jaclab.state())).camera.yaw === camera.yaw, `${mode}: 0 resets the camera`);
+    await page.keyboard.press("?");
+    await settle(page, 400);
+    const shortcuts = await page.evaluate(() => document.querySelector("#jaclab_a11y")?.textContent.includes("Keyboard shortcuts"));
+    await page.keyboard.press("Escape");
+    await settle(page, 400);
+    const closed = await page.evaluate(() => !document.querySelector("#jaclab_a11y")?.textContent.includes("Keyboard shortcuts"));
+    check(shortcuts && closed, `${mode}: ? opens the shortcuts window, Escape closes it`);
+    const pointer = await page.evaluate(() => window.__pointer);
+    check(pointer === 0, `${mode}: the walk used no mouse event (${pointer})`);
+  });
+
+  // A lesson by link with markup in its text: shown as text, never as an element.
+  await at(browser, `${base}#robot=ur5`, async (page) => {
+    await page.route("**/evil.json", (route) => route.fulfill({ contentType: "application/json", body: JSON.stringify({
+      version: 1, title: "<b>Bold</b> title", steps: [
+        { title: "<img src=x onerror=window.__pwned=1>", text: "Text <img src=x onerror=window.__pwned=2> <script>window.__pwned=3</script>", robot: "ur5" },
+      ] }) }));
+    await page.evaluate(() => window.jaclab.set({ lesson: "lessons/evil.json" }));
+    await page.waitForFunction(() => window.jaclab.lesson()?.title?.includes("Bold"), null, { timeout: 15000 }).catch(() => {});
+    await settle(page, 800);
+    const seen = await page.evaluate(() => ({
+      imgs: document.querySelectorAll("#jaclab_a11y img, #jaclab_a11y script, #jaclab_a11y b").length,
+      text: document.querySelector("#jaclab_a11y")?.textContent ?? "",
+      pwned: window.__pwned ?? null,
+    }));
+    check(seen.imgs === 0 && seen.pwned === null && seen.text.includes("<img src=x onerror=window.__pwned=2>"),
+      `${mode}: a lesson's markup stays text in the mirror (no element made, no script ran)`);
+  });
+
+  // Embedded in a course page: Tab leaves the app at its end.
+  const context = await browser.newContext({ viewport: { width: 1100, height: 800 } });
+  const page = await context.newPage();
+  await page.setContent(`<!doctype html><button id="before">before</button>
+    <iframe id="app" src="${base}#lesson=note&step=3&embed=1" width="1000" height="640" title="Jacobian Lab lesson"></iframe>
+    <button id="after">after the app</button>`);
+  const frame = await (await page.waitForSelector("#app")).contentFrame();
+  await ready(frame);
+  await page.focus("#before");
+  let left = false;
+  for (let i = 0; i < 120 && !left; i += 1) {
+    await page.keyboard.press("Tab");
+    left = await page.evaluate(() => document.activeElement?.id === "after");
+  }
+  check(left, `${mode}: inside an <iframe>, Tab goes through the app and leaves it at its end`);
+  await context.close();
+}
+
+await onEachBackend({
+  launch: (options) => chromium.launch({ ...options, args: [...options.args, "--force-renderer-accessibility"] }),
+}, run, stop);
