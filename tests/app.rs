@@ -430,7 +430,7 @@ fn a_tap_on_a_matrix_column_lights_its_joint_until_the_next_tap() {
         serde_json::from_str::<serde_json::Value>(&h.state().state_json()).unwrap()["lit_column"].clone()
     };
     let tap_header = |h: &mut Harness<'_, JaclabApp>| {
-        h.query_all_by_label("q3").find(|n| n.accesskit_node().role() == Role::Label).unwrap().click();
+        h.query_all_by_label("q3").find(|n| n.accesskit_node().role() == Role::ColumnHeader).unwrap().click();
         h.event(egui::Event::PointerGone);
         h.run();
     };

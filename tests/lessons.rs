@@ -67,7 +67,7 @@ fn construction_mode_fills_the_columns_and_ends_at_the_full_jacobian() {
         assert_eq!(steps, 6 + usize::from(kind.euler_convention().is_some()));
         let (first, filled) = h.state().shown_matrix().unwrap();
         assert_eq!(filled.iter().filter(|f| **f).count(), 1, "{kind:?}: one column after step 1");
-        assert!(h.query_all_by_label("·").count() >= 6 * 5, "blank cells for the columns to come");
+        assert!(h.query_all_by_label("not built yet").count() >= 6 * 5, "blank cells for the columns to come");
         let column = if kind == JacobianKind::Body { 5 } else { 0 };
         let full = h.state().jacobian().unwrap();
         if kind.euler_convention().is_none() {
@@ -88,8 +88,10 @@ fn construction_mode_fills_the_columns_and_ends_at_the_full_jacobian() {
         .set_json(r#"{"robot": "scara", "q": [0.4, 0.6, 0.2, -0.1], "kind": "spatial", "build_step": 2}"#)
         .unwrap();
     h.run();
-    assert!(h.query_by_label_contains("ξ'₂ = Ad(e^{ξ̂₁θ₁}) ξ₂").is_some());
-    assert!(h.query_by_label_contains("θ₁ = 0.4000").is_some());
+    // The formula as a screen reader gets it (spoken; the picture draws the exponent raised).
+    let spoken = jaclab::lesson::formula::spoken;
+    assert!(h.query_by_label_contains(&spoken("ξ'₂ = Ad(e^{ξ̂₁θ₁}) ξ₂")).is_some());
+    assert!(h.query_by_label_contains(&spoken("θ₁ = 0.4000")).is_some());
     h.get_by_label("build it step by step").click();
     h.run();
     assert_eq!(h.state().state().build_step, None);
@@ -159,7 +161,8 @@ fn questions_check_right_and_wrong_answers_from_the_live_state() {
         let after = text.split("the answer is ").nth(1).unwrap();
         after.split([' ', '(']).next().unwrap().trim_end_matches('.').to_owned()
     };
-    h.get_by_label(&question.prompt);
+    // The prompt is there, its formulas spoken (as a screen reader gets it).
+    h.get_by_label(&jaclab::lesson::formula::spoken(&question.prompt));
     h.get_by_role_and_label(egui::accesskit::Role::TextInput, "your answer").click();
     h.run();
     h.get_by_role_and_label(egui::accesskit::Role::TextInput, "your answer").type_text(&expected);
@@ -241,7 +244,7 @@ fn construction_steps_match_their_snapshots() {
         )
         .unwrap();
     h.run();
-    assert!(h.query_by_label_contains("det B(α) = −sin θ").is_some());
+    assert!(h.query_by_label_contains(&jaclab::lesson::formula::spoken("det B(α) = −sin θ")).is_some());
     screen_snapshot(&mut h, "app_build_analytical");
 }
 

@@ -121,7 +121,11 @@ impl JaclabApp {
                 let labels = order.labels(self.shown_kind());
                 let mut tapped = None;
                 let (lit, mut hovered) = (self.lit_column, None);
-                let caption = format!("Jacobian, {}; a column per joint", self.rows_caption());
+                let first = match order {
+                    RowOrder::LinearFirst => "linear",
+                    RowOrder::AngularFirst => "angular",
+                };
+                let caption = format!("Jacobian matrix, {first} rows first, a column per joint");
                 let grid = |ui: &mut egui::Ui| {
                     // For a screen reader a table: a row node per matrix row, with a row header
                     // (vx … ωz, in the order shown) and a cell per entry; the joints are the

@@ -120,6 +120,14 @@ impl PanelName {
         }
     }
 
+    /// Its name for a screen reader (the tab's label, unabbreviated).
+    pub fn region(self) -> &'static str {
+        match self {
+            PanelName::Singularities => "Singularities",
+            other => other.title(),
+        }
+    }
+
     /// Its place in [`PanelName::ALL`] (the declaration order).
     fn index(self) -> usize {
         self as usize
@@ -361,7 +369,7 @@ impl JaclabApp {
     fn panel_contents(&mut self, ui: &mut egui::Ui, name: PanelName) {
         let region = egui::UiBuilder::new()
             .accessibility_role(egui::accesskit::Role::Region)
-            .accessibility_label(format!("{} panel", name.title()));
+            .accessibility_label(format!("{} panel", name.region()));
         ui.scope_builder(region, |ui| self.panel_contents_in(ui, name));
     }
 

@@ -237,11 +237,6 @@ pub fn feed(input: &mut egui::RawInput) {
     });
 }
 
-/// How many elements the mirror shows (for the browser tests and the benchmark).
-pub fn element_count() -> usize {
-    MIRROR.with(|m| m.borrow().as_ref().map_or(0, |mirror| mirror.shown.len()))
-}
-
 impl DomMirror {
     fn update(&mut self, document: &web_sys::Document, next: Mirror) {
         hide_canvas(document);
