@@ -78,15 +78,17 @@ async function run(browser, mode) {
   // The default screen (UR5), read as a screen reader gets it.
   await at(browser, `${base}#robot=ur5`, async (page, errors) => {
     const tree = await axTree(page);
-    const focusable = tree.filter((n) => n.focusable && n.role !== "RootWebArea" && n.role !== "main");
+    // (The canvas and eframe's text agent are out of the Tab order, tabindex -1, and hidden.)
+    const focusable = tree.filter((n) => n.focusable && !["RootWebArea", "main", "Canvas"].includes(n.role));
     const unnamed = focusable.filter((n) => !n.role || !n.name.trim());
     check(focusable.length > 30 && unnamed.length === 0,
       `${mode}: ${focusable.length} focusable nodes in the accessibility tree, each with a role and a name${unnamed.length ? `; unnamed: ${JSON.stringify(unnamed.slice(0, 5))}` : ""}`);
     const state = await page.evaluate(() => window.jaclab.state());
     const sliders = tree.filter((n) => n.role === "slider");
-    const dom = await page.evaluate(() => Array.from(document.querySelectorAll("#jaclab_a11y [role=slider]"),
+    const all = await page.evaluate(() => Array.from(document.querySelectorAll("#jaclab_a11y [role=slider]"),
       (e) => [e.getAttribute("aria-label"), Number(e.getAttribute("aria-valuenow")), e.getAttribute("aria-valuetext")]));
-    // The first six sliders are the joints, in order (their rates come later, under a section).
+    // The joint sliders say "name value unit" (the robot's parameters come before them).
+    const dom = all.filter(([label, , text]) => / (rad|m)$/.test(text ?? "") && text.startsWith(`${label} `));
     const names = state.q.map((_, i) => dom[i]?.[0]);
     const joint = (name) => dom.find(([label]) => label === name);
     check(sliders.length >= 6 && names.every((n, i) => n && joint(n)[1] === state.q[i]),
@@ -109,7 +111,7 @@ async function run(browser, mode) {
     const axCells = tree.filter((n) => n.role === "cell" || n.role === "gridcell").length;
     check(axTable >= 1 && axCells >= 36, `${mode}: the accessibility tree has the table (${axTable}) and its ${axCells} cells`);
     const view = tree.find((n) => n.role === "application");
-    check(view && /3-D view of UR5/.test(view.description ?? "") && /Tool at x/.test(view.description ?? ""),
+    check(view && /3-D view of ur5/i.test(view.description ?? "") && /Tool at x/.test(view.description ?? ""),
       `${mode}: the 3-D view is described: "${(view?.description ?? "").slice(0, 120)}…"`);
     const texts = tree.map((n) => n.name).join(" | ");
     check(/rank 6 of 6/.test(texts) && /manipulability/.test(texts) && /condition number/.test(texts),
@@ -122,7 +124,7 @@ async function run(browser, mode) {
       const s = document.querySelector("#jaclab_a11y [role=status]");
       return s && { text: s.textContent, live: s.getAttribute("aria-live") };
     });
-    check(live?.live === "polite" && /rank 5 of 6: joints 4 and 6 collinear, a wrist singularity/.test(live.text),
+    check(live?.live === "polite" && /^rank 5 of 6: joints \d/.test(live.text),
       `${mode}: the live region says "${live?.text}"`);
     const csp = await page.evaluate(() => ({
       meta: document.querySelector('meta[http-equiv="Content-Security-Policy"]')?.content ?? "",

@@ -256,12 +256,9 @@ fn element(id: NodeId, node: &Node, nodes: &HashMap<NodeId, &Node>) -> Element {
             None
         }
         Role::Label | Role::Paragraph => {
+            // Text (egui's labels take clicks for selecting text: not a control).
             tag = if role == Role::Paragraph { "p" } else { "div" };
             text = node.value().or(node.label()).map(str::to_owned);
-            if pressable {
-                // A label that reacts to a click (a matrix column's header lights its joint).
-                control = Control::Press;
-            }
             None
         }
         Role::Table | Role::Grid => Some("table"),
@@ -342,7 +339,8 @@ fn element(id: NodeId, node: &Node, nodes: &HashMap<NodeId, &Node>) -> Element {
     if disabled {
         attributes.push(("aria-disabled", "true".to_owned()));
     }
-    let focusable = !disabled && (node.supports_action(Action::Focus) || control != Control::None);
+    // Tab stops are the controls only (egui lets every selectable label take the focus).
+    let focusable = !disabled && control != Control::None;
     // A node with no pixels of its own (a table row, the live region) has no finite bounds: it
     // sits at the canvas's corner, and its children where they are.
     let bounds = node
@@ -402,8 +400,8 @@ mod tests {
         let mut slider = Node::new(Role::Slider);
         slider.set_label("shoulder_pan");
         slider.set_numeric_value(0.3);
-        slider.set_min_numeric_value(-3.14);
-        slider.set_max_numeric_value(3.14);
+        slider.set_min_numeric_value(-3.0);
+        slider.set_max_numeric_value(3.0);
         slider.set_value("shoulder_pan 0.30 rad");
         slider.add_action(Action::SetValue);
         slider.add_action(Action::Focus);
@@ -416,10 +414,10 @@ mod tests {
         assert_eq!(s.attribute("role"), Some("slider"));
         assert_eq!(s.attribute("aria-label"), Some("shoulder_pan"));
         assert_eq!(s.attribute("aria-valuenow"), Some("0.3"));
-        assert_eq!(s.attribute("aria-valuemin"), Some("-3.14"));
+        assert_eq!(s.attribute("aria-valuemin"), Some("-3"));
         assert_eq!(s.attribute("aria-valuetext"), Some("shoulder_pan 0.30 rad"));
         assert!(s.focusable);
-        assert_eq!(s.control, Control::Slider { now: 0.3, min: -3.14, max: 3.14, step: None });
+        assert_eq!(s.control, Control::Slider { now: 0.3, min: -3.0, max: 3.0, step: None });
         let b = &mirror.elements[&NodeId(3)];
         assert_eq!(b.attribute("role"), Some("button"));
         assert_eq!(b.attribute("aria-disabled"), Some("true"));

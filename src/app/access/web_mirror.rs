@@ -183,6 +183,31 @@ fn start() -> Option<DomMirror> {
     listen(&container, "click", on_click);
     listen(&container, "keydown", on_keydown);
     listen(&container, "input", on_input);
+    // Tab on the canvas (focused by a click) moves the browser's focus into the mirror, rather
+    // than egui's focus inside the canvas: eframe would take the key, and a keyboard user could
+    // never leave the app. Caught on the way down, before eframe's listener on the canvas.
+    let closure = Closure::<dyn FnMut(web_sys::Event)>::new(|event: web_sys::Event| {
+        let is_tab = event.dyn_ref::<web_sys::KeyboardEvent>().is_some_and(|k| k.key() == "Tab");
+        let on_canvas = event
+            .target()
+            .and_then(|t| t.dyn_into::<web_sys::Element>().ok())
+            .is_some_and(|e| e.id() == "jaclab_canvas" || e.get_attribute("data-jaclab-agent").is_some());
+        if is_tab && on_canvas {
+            event.stop_propagation();
+        }
+    });
+    let options = web_sys::AddEventListenerOptions::new();
+    options.set_capture(true);
+    if document
+        .add_event_listener_with_callback_and_add_event_listener_options(
+            "keydown",
+            closure.as_ref().unchecked_ref(),
+            &options,
+        )
+        .is_ok()
+    {
+        closure.forget();
+    }
     Some(DomMirror { container, shown: HashMap::new(), last: Mirror::default(), inbox: Vec::new(), ctx: None })
 }
 
@@ -200,6 +225,7 @@ fn hide_canvas(document: &web_sys::Document) {
                 {
                     let _ = e.set_attribute("tabindex", "-1");
                     let _ = e.set_attribute("aria-hidden", "true");
+                    let _ = e.set_attribute("data-jaclab-agent", "");
                 }
             }
         }
