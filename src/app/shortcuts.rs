@@ -13,16 +13,16 @@ impl JaclabApp {
         // A `?` typed into a text field is text.
         let typing =
             ctx.memory(|m| m.focused()).is_some_and(|id| egui::text_edit::TextEditState::load(ctx, id).is_some());
-        let (escape, question, alt_left, alt_right) = ctx.input(|i| {
-            let alt = egui::Modifiers::ALT;
+        let (escape, question) = ctx.input(|i| {
             (
                 i.key_pressed(egui::Key::Escape),
                 i.key_pressed(egui::Key::Questionmark)
                     || i.events.iter().any(|e| matches!(e, egui::Event::Text(t) if t == "?")),
-                i.modifiers.matches_exact(alt) && i.key_pressed(egui::Key::ArrowLeft),
-                i.modifiers.matches_exact(alt) && i.key_pressed(egui::Key::ArrowRight),
             )
         });
+        // (By each key event's own modifiers.)
+        let alt_left = ctx.input_mut(|i| i.consume_key(egui::Modifiers::ALT, egui::Key::ArrowLeft));
+        let alt_right = ctx.input_mut(|i| i.consume_key(egui::Modifiers::ALT, egui::Key::ArrowRight));
         if escape {
             if self.shortcuts {
                 self.shortcuts = false;

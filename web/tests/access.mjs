@@ -19,6 +19,12 @@ import { check, onEachBackend, serveDist } from "./harness.mjs";
 const { base, stop } = await serveDist();
 const ready = (target) => target.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 60000 });
 const settle = (page, ms = 400) => page.waitForTimeout(ms);
+/** Waits (up to 15 s: a software-rendered WebGPU frame can take half a second) for `test` of
+ * `state()` to hold; returns the state then. */
+const until = async (page, test, arg) => {
+  await page.waitForFunction(test, arg, { timeout: 15000 }).catch(() => {});
+  return page.evaluate(() => window.jaclab.state());
+};
 const cellText = (x) => { const v = Math.abs(x) < 5e-5 ? 0 : x; return `${v >= 0 ? "+" : "-"}${Math.abs(v).toFixed(4)}`; };
 
 /** The accessibility tree's nodes as a screen reader gets them: role, name, value, and whether
@@ -42,7 +48,8 @@ async function tabTo(page, want, limit = 80, key = "Tab") {
     await settle(page, 60);
     const here = await page.evaluate(() => {
       const e = document.activeElement;
-      return { role: e?.getAttribute("role"), label: e?.getAttribute("aria-label") ?? e?.textContent, tag: e?.tagName };
+      return { role: e?.getAttribute("role"), label: e?.getAttribute("aria-label") ?? e?.textContent, tag: e?.tagName,
+        valuetext: e?.getAttribute("aria-valuetext") ?? "" };
     });
     if (want(here)) return here;
   }
@@ -141,43 +148,44 @@ async function run(browser, mode) {
     const field = await tabTo(page, (h) => h.tag === "INPUT" && /your answer/.test(h.label ?? ""));
     check(field !== null, `${mode}: Tab reaches the answer field ("${field?.label}")`);
     await page.keyboard.type("4");
-    await settle(page, 200);
+    await page.waitForFunction(() => document.activeElement?.value === "4", null, { timeout: 15000 }).catch(() => {});
+    await settle(page, 300);
     await page.keyboard.press("Enter");
-    await settle(page, 500);
+    await page.waitForFunction(() => /Correct|Not right/.test(document.querySelector("#jaclab_a11y [role=status]")?.textContent ?? ""), null, { timeout: 15000 }).catch(() => {});
     const verdict = await page.evaluate(() => document.querySelector("#jaclab_a11y [role=status]")?.textContent ?? "");
     check(/^Correct\./.test(verdict), `${mode}: typing 4 and Enter answers the question, and the live region says "${verdict.slice(0, 80)}"`);
     await page.keyboard.press("Alt+ArrowRight");
-    await settle(page, 500);
+    await until(page, () => window.jaclab.lesson()?.step === 2);
     const lesson = await page.evaluate(() => window.jaclab.lesson());
     check(lesson.step === 2, `${mode}: Alt+→ goes to the next step (step ${lesson.step})`);
     const before = (await page.evaluate(() => window.jaclab.state())).q;
-    const slider = await tabTo(page, (h) => h.role === "slider");
+    // A joint's slider (its value text is "name value unit"; the robot's parameters come first).
+    const slider = await tabTo(page, (h) => h.role === "slider" && / (rad|m)$/.test(h.valuetext) && h.valuetext.startsWith(`${h.label} `));
     await page.keyboard.press("ArrowRight");
-    await settle(page, 400);
-    const after = (await page.evaluate(() => window.jaclab.state())).q;
+    const after = (await until(page, (q) => window.jaclab.state().q.some((x, i) => x !== q[i]), before)).q;
     const moved = after.findIndex((q, i) => q !== before[i]);
     check(slider !== null && moved >= 0 && after[moved] > before[moved],
       `${mode}: Tab to the slider "${slider?.label}", ArrowRight moves joint ${moved + 1}: ${before[moved]} → ${after[moved]}`);
     await page.keyboard.press("End");
-    await settle(page, 400);
-    const end = (await page.evaluate(() => window.jaclab.state())).q[moved];
+    const end = (await until(page, ([i, x]) => window.jaclab.state().q[i] > x, [moved, after[moved]])).q[moved];
     check(end > after[moved], `${mode}: End sends the slider to its upper limit (${end})`);
     const camera = (await page.evaluate(() => window.jaclab.state())).camera;
-    const view = await tabTo(page, (h) => h.role === "application", 120);
+    const view = await tabTo(page, (h) => h.role === "application", 250);
     await page.keyboard.press("ArrowLeft");
     await page.keyboard.press("ArrowLeft");
-    await settle(page, 400);
-    const orbited = (await page.evaluate(() => window.jaclab.state())).camera;
+    const orbited = (await until(page, (yaw) => window.jaclab.state().camera.yaw < yaw, camera.yaw)).camera;
     check(view !== null && orbited.yaw < camera.yaw, `${mode}: Tab to the 3-D view, ← orbits it (yaw ${camera.yaw.toFixed(2)} → ${orbited.yaw.toFixed(2)})`);
     await page.keyboard.press("0");
-    await settle(page, 300);
-    check((await page.evaluate(() => window.jaclab.state())).camera.yaw === camera.yaw, `${mode}: 0 resets the camera`);
+    const reset = await until(page, (yaw) => window.jaclab.state().camera.yaw === yaw, camera.yaw);
+    check(reset.camera.yaw === camera.yaw, `${mode}: 0 resets the camera`);
+    // The window lists the shortcuts ("Tab / Shift+Tab": "next / previous control").
+    const shown = () => document.querySelector("#jaclab_a11y")?.textContent.includes("next / previous control");
     await page.keyboard.press("?");
-    await settle(page, 400);
-    const shortcuts = await page.evaluate(() => document.querySelector("#jaclab_a11y")?.textContent.includes("Keyboard shortcuts"));
+    await page.waitForFunction(shown, null, { timeout: 15000 }).catch(() => {});
+    const shortcuts = await page.evaluate(shown);
     await page.keyboard.press("Escape");
-    await settle(page, 400);
-    const closed = await page.evaluate(() => !document.querySelector("#jaclab_a11y")?.textContent.includes("Keyboard shortcuts"));
+    await page.waitForFunction(() => !document.querySelector("#jaclab_a11y")?.textContent.includes("next / previous control"), null, { timeout: 15000 }).catch(() => {});
+    const closed = !(await page.evaluate(shown));
     check(shortcuts && closed, `${mode}: ? opens the shortcuts window, Escape closes it`);
     const pointer = await page.evaluate(() => window.__pointer);
     check(pointer === 0, `${mode}: the walk used no mouse event (${pointer})`);

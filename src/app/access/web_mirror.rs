@@ -31,8 +31,14 @@ struct DomMirror {
     shown: HashMap<NodeId, Shown>,
     /// The last tree, for the keys of a slider (its value and limits).
     last: Mirror,
-    /// Events for egui's next pass.
-    inbox: Vec<egui::Event>,
+    /// Events for egui's coming passes, a batch per DOM event and a batch per pass (so that a
+    /// typed answer is in the field before the Enter that checks it, on a slow frame too).
+    inbox: std::collections::VecDeque<Vec<egui::Event>>,
+    /// The nodes the browser focused and egui was asked to focus, oldest first, until egui's
+    /// focus reaches the newest: a slow frame must not pull the focus back to an older one.
+    asked: Vec<NodeId>,
+    /// The modifiers egui was told are held.
+    held: egui::Modifiers,
     /// The running app's context (replaced when the renderer starts again).
     ctx: Option<egui::Context>,
 }
@@ -74,7 +80,7 @@ fn modifiers(event: &web_sys::KeyboardEvent) -> egui::Modifiers {
 fn send(events: impl IntoIterator<Item = egui::Event>) {
     MIRROR.with(|m| {
         if let Some(mirror) = m.borrow_mut().as_mut() {
-            mirror.inbox.extend(events);
+            mirror.inbox.push_back(events.into_iter().collect());
             if let Some(ctx) = &mirror.ctx {
                 ctx.request_repaint();
             }
@@ -89,7 +95,12 @@ fn element_of(node: NodeId) -> Option<Element> {
 
 fn on_focus(event: web_sys::Event) {
     let Some((node, _)) = node_of(event.target()) else { return };
-    let focused = MIRROR.with(|m| m.borrow().as_ref().and_then(|mirror| mirror.last.focus));
+    let focused = MIRROR.with(|m| {
+        let mut slot = m.borrow_mut();
+        let mirror = slot.as_mut()?;
+        mirror.asked.push(node);
+        mirror.last.focus
+    });
     if focused != Some(node) {
         send([request(Action::Focus, node, None)]);
     }
@@ -137,6 +148,7 @@ fn on_keydown(event: web_sys::Event) {
             .map(|value| vec![request(Action::SetValue, node, Some(ActionData::NumericValue(value)))]),
         Control::Text => match name.as_str() {
             "Enter" | "Escape" => egui::Key::from_name(&name).map(|k| press_and_release(k).to_vec()),
+            "ArrowLeft" | "ArrowRight" if mods.alt => None,
             // The field edits itself; its `input` event tells egui.
             _ => return,
         },
@@ -208,7 +220,15 @@ fn start() -> Option<DomMirror> {
     {
         closure.forget();
     }
-    Some(DomMirror { container, shown: HashMap::new(), last: Mirror::default(), inbox: Vec::new(), ctx: None })
+    Some(DomMirror {
+        container,
+        shown: HashMap::new(),
+        last: Mirror::default(),
+        inbox: std::collections::VecDeque::new(),
+        asked: Vec::new(),
+        held: egui::Modifiers::NONE,
+        ctx: None,
+    })
 }
 
 /// Keeps the canvas and eframe's text agent out of the Tab order and the accessibility tree.
@@ -254,7 +274,31 @@ pub fn apply(update: &TreeUpdate, ctx: &egui::Context) {
 pub fn feed(input: &mut egui::RawInput) {
     MIRROR.with(|m| {
         if let Some(mirror) = m.borrow_mut().as_mut() {
-            input.events.append(&mut mirror.inbox);
+            // egui reads the modifiers held (Shift+arrows in the view) from `ModifiersChanged`,
+            // not from each key event: held for the batch's pass, released in the next.
+            let mut held = egui::Modifiers::NONE;
+            if let Some(batch) = mirror.inbox.pop_front() {
+                held = batch
+                    .iter()
+                    .rev()
+                    .find_map(|e| match e {
+                        egui::Event::Key { modifiers, .. } => Some(*modifiers),
+                        _ => None,
+                    })
+                    .unwrap_or_default();
+                if held != mirror.held {
+                    input.events.push(egui::Event::ModifiersChanged(held));
+                }
+                input.events.extend(batch);
+            } else if mirror.held != egui::Modifiers::NONE {
+                input.events.push(egui::Event::ModifiersChanged(egui::Modifiers::NONE));
+            }
+            mirror.held = held;
+            if !mirror.inbox.is_empty()
+                && let Some(ctx) = &mirror.ctx
+            {
+                ctx.request_repaint();
+            }
             let active = document().and_then(|d| d.active_element());
             if active.is_some_and(|a| mirror.container.contains(Some(&a))) {
                 input.focused = true;
@@ -311,9 +355,16 @@ impl DomMirror {
                 }
             }
         }
-        // The focus follows egui's where the keyboard is in the mirror (a window that opened, a
-        // list that took the focus); a focused element that went away hands it to the next one.
-        if had_focus || focused_before.is_some_and(|f| gone.contains(&f)) {
+        // The focus follows egui's where the keyboard is in the mirror and egui moved it itself
+        // (a window that opened, a list that took the focus), not where egui is still catching
+        // up with the browser's; a focused element that went away hands it to the next one.
+        let caught_up = next.focus.is_some_and(|f| self.asked.last() == Some(&f));
+        let ours = next.focus.is_some_and(|f| self.asked.contains(&f));
+        if caught_up || self.asked.len() > 32 {
+            self.asked.clear();
+        }
+        let moved_by_egui = next.focus != self.last.focus && !ours && self.asked.is_empty();
+        if (had_focus && moved_by_egui) || focused_before.is_some_and(|f| gone.contains(&f)) {
             let wanted = next.focus.filter(|f| Some(*f) != next.root).and_then(|f| self.shown.get(&f));
             let target = match wanted {
                 Some(w) if w.element.focusable => Some(w.dom.clone()),
