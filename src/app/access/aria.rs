@@ -64,13 +64,20 @@ impl Element {
     }
 }
 
-/// The mirror of one tree update: its elements by id, the root, and the focused node.
+/// Node ids to places in a list (the one map type of the mirror: one copy of its code in the
+/// web bundle).
+pub type Index = HashMap<NodeId, usize>;
+
+/// The mirror of one tree update: its elements in document order (depth first from the root),
+/// where each one is, its parent, and the focused node.
 #[derive(Debug, Clone, Default)]
 pub struct Mirror {
-    /// Every element, by id.
-    pub elements: HashMap<NodeId, Element>,
-    /// The root element (egui's window).
-    pub root: Option<NodeId>,
+    /// Every element, in document order (the root first).
+    pub elements: Vec<Element>,
+    /// Where each node's element is in `elements`.
+    pub index: Index,
+    /// Each element's parent (its place in `elements`), `None` for the root.
+    pub parents: Vec<Option<usize>>,
     /// The node egui has focused (the root when none).
     pub focus: Option<NodeId>,
 }
@@ -78,41 +85,41 @@ pub struct Mirror {
 impl Mirror {
     /// The mirror of a whole tree (egui sends every node each pass).
     pub fn from_update(update: &TreeUpdate) -> Self {
-        let nodes: HashMap<NodeId, &Node> = update.nodes.iter().map(|(id, node)| (*id, node)).collect();
+        let by_id: Index = update.nodes.iter().enumerate().map(|(i, (id, _))| (*id, i)).collect();
+        let node = |id: &NodeId| by_id.get(id).map(|&i| &update.nodes[i].1);
         let root = update.tree.as_ref().map(|t| t.root).or_else(|| update.nodes.first().map(|(id, _)| *id));
-        let mut elements = HashMap::with_capacity(nodes.len());
-        for (id, node) in &update.nodes {
-            if node.role() == Role::TextRun {
+        let mut out = Self { focus: Some(update.focus), ..Self::default() };
+        let mut stack: Vec<(NodeId, Option<usize>)> = root.into_iter().map(|r| (r, None)).collect();
+        while let Some((id, parent)) = stack.pop() {
+            let Some(n) = node(&id) else { continue };
+            if n.role() == Role::TextRun || out.index.contains_key(&id) {
                 continue;
             }
-            elements.insert(*id, element(*id, node, &nodes));
-        }
-        Self { elements, root, focus: Some(update.focus) }
-    }
-
-    /// The elements in document order (depth first from the root).
-    pub fn in_order(&self) -> Vec<&Element> {
-        let mut out = Vec::with_capacity(self.elements.len());
-        let mut stack: Vec<NodeId> = self.root.into_iter().collect();
-        while let Some(id) = stack.pop() {
-            if let Some(element) = self.elements.get(&id) {
-                out.push(element);
-                stack.extend(element.children.iter().rev());
-            }
+            let e = element(id, n, &node);
+            let at = out.elements.len();
+            stack.extend(e.children.iter().rev().map(|c| (*c, Some(at))));
+            out.index.insert(id, at);
+            out.parents.push(parent);
+            out.elements.push(e);
         }
         out
     }
 
+    /// The element of node `id`.
+    pub fn get(&self, id: NodeId) -> Option<&Element> {
+        self.index.get(&id).map(|&i| &self.elements[i])
+    }
+
     /// The first element whose accessible name (`aria-label` or text) is `name`.
     pub fn by_name(&self, name: &str) -> Option<&Element> {
-        self.in_order().into_iter().find(|e| e.attribute("aria-label") == Some(name) || e.text.as_deref() == Some(name))
+        self.elements.iter().find(|e| e.attribute("aria-label") == Some(name) || e.text.as_deref() == Some(name))
     }
 
     /// The text a screen reader reads in browse mode, element by element in document order
-    /// (names, values and leaves' text), one line each.
+    /// (roles, names, values and leaves' text), one line each.
     pub fn reading(&self) -> Vec<String> {
-        self.in_order()
-            .into_iter()
+        self.elements
+            .iter()
             .filter_map(|e| {
                 let mut parts = Vec::new();
                 if let Some(role) = e.attribute("role") {
@@ -133,14 +140,14 @@ impl Mirror {
 }
 
 /// The accessible name of `node`: its label, else the text of the nodes that label it.
-pub fn name_of(node: &Node, nodes: &HashMap<NodeId, &Node>) -> Option<String> {
+pub fn name_of<'a>(node: &Node, nodes: &impl Fn(&NodeId) -> Option<&'a Node>) -> Option<String> {
     if let Some(label) = node.label().filter(|l| !l.trim().is_empty()) {
         return Some(label.to_owned());
     }
     let from: Vec<String> = node
         .labelled_by()
         .iter()
-        .filter_map(|id| nodes.get(id))
+        .filter_map(nodes)
         .filter_map(|n| n.label().or(n.value()).map(str::to_owned))
         .collect();
     (!from.is_empty()).then(|| from.join(" "))
@@ -151,7 +158,7 @@ fn number(x: f64) -> String {
     format!("{x}")
 }
 
-fn element(id: NodeId, node: &Node, nodes: &HashMap<NodeId, &Node>) -> Element {
+fn element<'a>(id: NodeId, node: &Node, nodes: &impl Fn(&NodeId) -> Option<&'a Node>) -> Element {
     let role = node.role();
     let name = name_of(node, nodes);
     let mut attributes: Vec<(&'static str, String)> = Vec::new();
@@ -348,7 +355,7 @@ fn element(id: NodeId, node: &Node, nodes: &HashMap<NodeId, &Node>) -> Element {
         .filter(|b: &accesskit::Rect| [b.x0, b.y0, b.x1, b.y1].iter().all(|v| v.is_finite()))
         .map_or([0.0; 4], |b| [b.x0, b.y0, (b.x1 - b.x0).max(0.0), (b.y1 - b.y0).max(0.0)]);
     let children =
-        node.children().iter().copied().filter(|c| nodes.get(c).is_none_or(|n| n.role() != Role::TextRun)).collect();
+        node.children().iter().copied().filter(|c| nodes(c).is_none_or(|n| n.role() != Role::TextRun)).collect();
     Element { id, tag, attributes, text, value, focusable, bounds, control, children }
 }
 
@@ -410,7 +417,7 @@ mod tests {
         button.add_action(Action::Click);
         button.set_disabled();
         let mirror = Mirror::from_update(&update(vec![(1, root), (2, slider), (3, button)], 2));
-        let s = &mirror.elements[&NodeId(2)];
+        let s = mirror.get(NodeId(2)).unwrap();
         assert_eq!(s.attribute("role"), Some("slider"));
         assert_eq!(s.attribute("aria-label"), Some("shoulder_pan"));
         assert_eq!(s.attribute("aria-valuenow"), Some("0.3"));
@@ -418,11 +425,12 @@ mod tests {
         assert_eq!(s.attribute("aria-valuetext"), Some("shoulder_pan 0.30 rad"));
         assert!(s.focusable);
         assert_eq!(s.control, Control::Slider { now: 0.3, min: -3.0, max: 3.0, step: None });
-        let b = &mirror.elements[&NodeId(3)];
+        let b = mirror.get(NodeId(3)).unwrap();
         assert_eq!(b.attribute("role"), Some("button"));
         assert_eq!(b.attribute("aria-disabled"), Some("true"));
         assert!(!b.focusable, "a disabled button is not a Tab stop");
-        assert_eq!(mirror.in_order().iter().map(|e| e.id.0).collect::<Vec<_>>(), vec![1, 2, 3]);
+        assert_eq!(mirror.elements.iter().map(|e| e.id.0).collect::<Vec<_>>(), vec![1, 2, 3]);
+        assert_eq!(mirror.parents, vec![None, Some(0), Some(0)]);
         assert_eq!(mirror.focus, Some(NodeId(2)));
     }
 
@@ -438,14 +446,14 @@ mod tests {
         field.set_children(vec![NodeId(4)]);
         let run = Node::new(Role::TextRun);
         let mirror = Mirror::from_update(&update(vec![(1, root), (2, label), (3, field), (4, run)], 1));
-        let l = &mirror.elements[&NodeId(2)];
+        let l = mirror.get(NodeId(2)).unwrap();
         assert_eq!(l.text.as_deref(), Some("<img src=x onerror=alert(1)>"));
         assert_eq!(l.tag, "div");
-        let f = &mirror.elements[&NodeId(3)];
+        let f = mirror.get(NodeId(3)).unwrap();
         assert_eq!((f.tag, f.value.as_deref()), ("input", Some("pi/2")));
         assert_eq!(f.attribute("aria-label"), Some("<img src=x onerror=alert(1)>"));
         assert!(f.children.is_empty(), "text runs are not mirrored");
-        assert!(!mirror.elements.contains_key(&NodeId(4)));
+        assert!(mirror.get(NodeId(4)).is_none());
     }
 
     #[test]

@@ -9,7 +9,6 @@
 //! lesson or a URDF is never parsed as markup.
 
 use std::cell::RefCell;
-use std::collections::HashMap;
 
 use eframe::egui;
 use egui::accesskit::{Action, ActionData, ActionRequest, NodeId, TreeId, TreeUpdate};
@@ -28,7 +27,8 @@ struct Shown {
 /// The mirror's state on the page.
 struct DomMirror {
     container: web_sys::HtmlElement,
-    shown: HashMap<NodeId, Shown>,
+    /// The elements shown, in the order of `last`'s (`None` where the page refused one).
+    shown: Vec<Option<Shown>>,
     /// The last tree, for the keys of a slider (its value and limits).
     last: Mirror,
     /// Events for egui's coming passes, a batch per DOM event and a batch per pass (so that a
@@ -90,7 +90,7 @@ fn send(events: impl IntoIterator<Item = egui::Event>) {
 
 /// The mirrored element of `node`, as last shown.
 fn element_of(node: NodeId) -> Option<Element> {
-    MIRROR.with(|m| m.borrow().as_ref().and_then(|mirror| mirror.last.elements.get(&node).cloned()))
+    MIRROR.with(|m| m.borrow().as_ref().and_then(|mirror| mirror.last.get(node).cloned()))
 }
 
 fn on_focus(event: web_sys::Event) {
@@ -222,7 +222,7 @@ fn start() -> Option<DomMirror> {
     }
     Some(DomMirror {
         container,
-        shown: HashMap::new(),
+        shown: Vec::new(),
         last: Mirror::default(),
         inbox: std::collections::VecDeque::new(),
         asked: Vec::new(),
@@ -316,43 +316,42 @@ impl DomMirror {
             .as_ref()
             .and_then(|a| a.dyn_ref::<web_sys::HtmlElement>())
             .and_then(|a| a.dataset().get("node").and_then(|n| n.parse::<u64>().ok()).map(NodeId));
-        // Elements that went away (their widget is not shown any more).
-        let gone: Vec<NodeId> = self.shown.keys().filter(|id| !next.elements.contains_key(id)).copied().collect();
-        let order: Vec<NodeId> = next.in_order().iter().map(|e| e.id).collect();
-        for id in &gone {
-            if let Some(shown) = self.shown.remove(id) {
-                shown.dom.remove();
-            }
-        }
-        // Absolute bounds of each element, to place children relative to their parent.
-        let mut parent_of: HashMap<NodeId, NodeId> = HashMap::new();
-        for e in next.elements.values() {
-            for c in &e.children {
-                parent_of.insert(*c, e.id);
-            }
-        }
-        for id in &order {
-            let Some(element) = next.elements.get(id) else { continue };
+        // Each element with what it showed last time (found by its node), placed relative to its
+        // parent (an element without bounds sits at the canvas's corner).
+        let mut old: Vec<Option<Shown>> = std::mem::take(&mut self.shown);
+        let mut shown: Vec<Option<Shown>> = Vec::with_capacity(next.elements.len());
+        for (i, element) in next.elements.iter().enumerate() {
+            let before = self.last.index.get(&element.id).and_then(|&k| old.get_mut(k)).and_then(Option::take);
             let origin =
-                parent_of.get(id).and_then(|p| next.elements.get(p)).map_or([0.0, 0.0], |p| [p.bounds[0], p.bounds[1]]);
-            self.show(document, element, origin);
+                next.parents[i].map_or([0.0, 0.0], |p| [next.elements[p].bounds[0], next.elements[p].bounds[1]]);
+            shown.push(show(document, element, origin, before));
         }
+        // Elements that went away (their widget is not shown any more).
+        let gone: Vec<NodeId> = old
+            .into_iter()
+            .flatten()
+            .map(|s| {
+                s.dom.remove();
+                s.element.id
+            })
+            .collect();
         // Children in order, under their parents; the root in the container.
-        if let Some(root) = next.root.and_then(|r| self.shown.get(&r)) {
-            if root.dom.parent_element().as_ref() != Some(self.container.as_ref()) {
-                let _ = self.container.append_child(&root.dom);
-            }
+        if let Some(Some(root)) = shown.first()
+            && root.dom.parent_element().as_ref() != Some(self.container.as_ref())
+        {
+            let _ = self.container.append_child(&root.dom);
         }
-        for id in &order {
-            let Some(element) = next.elements.get(id) else { continue };
-            let Some(parent) = self.shown.get(id).map(|s| s.dom.clone()) else { continue };
-            let kids = parent.children();
-            for (i, child) in element.children.iter().enumerate() {
-                let Some(child) = self.shown.get(child) else { continue };
-                let at = kids.item(i as u32);
-                if at.as_ref() != Some(child.dom.as_ref()) {
-                    let _ = parent.insert_before(&child.dom, at.as_ref().map(|e| e.as_ref()));
+        for (element, parent) in next.elements.iter().zip(&shown) {
+            let Some(parent) = parent else { continue };
+            let kids = parent.dom.children();
+            let mut at = 0;
+            for child in &element.children {
+                let Some(Some(child)) = next.index.get(child).map(|&k| &shown[k]) else { continue };
+                let here = kids.item(at);
+                if here.as_ref() != Some(child.dom.as_ref()) {
+                    let _ = parent.dom.insert_before(&child.dom, here.as_ref().map(|e| e.as_ref()));
                 }
+                at += 1;
             }
         }
         // The focus follows egui's where the keyboard is in the mirror and egui moved it itself
@@ -364,15 +363,16 @@ impl DomMirror {
             self.asked.clear();
         }
         let moved_by_egui = next.focus != self.last.focus && !ours && self.asked.is_empty();
-        if (had_focus && moved_by_egui) || focused_before.is_some_and(|f| gone.contains(&f)) {
-            let wanted = next.focus.filter(|f| Some(*f) != next.root).and_then(|f| self.shown.get(&f));
+        let lost = focused_before.is_some_and(|f| gone.contains(&f));
+        if (had_focus && moved_by_egui) || lost {
+            let wanted = next
+                .focus
+                .filter(|f| next.elements.first().map(|r| r.id) != Some(*f))
+                .and_then(|f| next.index.get(&f))
+                .and_then(|&k| shown[k].as_ref());
             let target = match wanted {
                 Some(w) if w.element.focusable => Some(w.dom.clone()),
-                _ if focused_before.is_some_and(|f| gone.contains(&f)) => order
-                    .iter()
-                    .filter_map(|id| self.shown.get(id))
-                    .find(|s| s.element.focusable)
-                    .map(|s| s.dom.clone()),
+                _ if lost => shown.iter().flatten().find(|s| s.element.focusable).map(|s| s.dom.clone()),
                 _ => None,
             };
             if let Some(target) = target
@@ -383,86 +383,81 @@ impl DomMirror {
                 let _ = target.focus_with_options(&options);
             }
         }
+        self.shown = shown;
         self.last = next;
     }
+}
 
-    /// Creates or updates the DOM element of `element` (its parent's top left at `origin`).
-    fn show(&mut self, document: &web_sys::Document, element: &Element, origin: [f64; 2]) {
-        let fresh = match self.shown.get(&element.id) {
-            Some(s) if s.element.tag == element.tag => None,
-            _ => {
-                let Ok(dom) = document.create_element(element.tag) else { return };
-                let Ok(dom) = dom.dyn_into::<web_sys::HtmlElement>() else { return };
-                let _ = dom.dataset().set("node", &element.id.0.to_string());
-                if element.tag == "input" {
-                    let _ = dom.set_attribute("type", "text");
-                    let _ = dom.set_attribute("autocomplete", "off");
-                }
-                if let Some(old) = self.shown.remove(&element.id) {
-                    let _ = old.dom.replace_with_with_node_1(&dom);
-                }
-                Some(dom)
+/// Creates or updates the DOM element of `element` (`before`: what it showed last time; its
+/// parent's top left at `origin`).
+fn show(document: &web_sys::Document, element: &Element, origin: [f64; 2], before: Option<Shown>) -> Option<Shown> {
+    let (dom, before, placed) = match before {
+        Some(s) if s.element.tag == element.tag => (s.dom, Some(s.element), s.placed),
+        old => {
+            let dom = document.create_element(element.tag).ok()?.dyn_into::<web_sys::HtmlElement>().ok()?;
+            let _ = dom.dataset().set("node", &element.id.0.to_string());
+            if element.tag == "input" {
+                let _ = dom.set_attribute("type", "text");
+                let _ = dom.set_attribute("autocomplete", "off");
             }
-        };
-        let (dom, before, placed) = match fresh {
-            Some(dom) => (dom, None, None),
-            None => match self.shown.remove(&element.id) {
-                Some(s) => (s.dom, Some(s.element), s.placed),
-                None => return,
-            },
-        };
-        let before = before.as_ref();
-        if before.map(|b| &b.attributes) != Some(&element.attributes) {
-            if let Some(b) = before {
-                for (name, _) in &b.attributes {
-                    if element.attribute(name).is_none() {
-                        let _ = dom.remove_attribute(name);
-                    }
-                }
+            if let Some(old) = old {
+                let _ = old.dom.replace_with_with_node_1(&dom);
             }
-            for (name, value) in &element.attributes {
-                if before.and_then(|b| b.attribute(name)) != Some(value.as_str()) {
-                    let _ = dom.set_attribute(name, value);
+            (dom, None, None)
+        }
+    };
+    let before = before.as_ref();
+    if before.map(|b| &b.attributes) != Some(&element.attributes) {
+        if let Some(b) = before {
+            for (name, _) in &b.attributes {
+                if element.attribute(name).is_none() {
+                    let _ = dom.remove_attribute(name);
                 }
             }
         }
-        // A leaf's words; an element with children is named by them instead (its text would
-        // replace them).
-        if element.children.is_empty() && before.map(|b| &b.text) != Some(&element.text) {
-            dom.set_text_content(element.text.as_deref());
-        } else if !element.children.is_empty() && element.attribute("aria-label").is_none() {
-            match &element.text {
-                Some(t) => {
-                    let _ = dom.set_attribute("aria-label", t);
-                }
-                None => {
-                    let _ = dom.remove_attribute("aria-label");
-                }
+        for (name, value) in &element.attributes {
+            if before.and_then(|b| b.attribute(name)) != Some(value.as_str()) {
+                let _ = dom.set_attribute(name, value);
             }
         }
-        if let (Some(value), Some(input)) = (&element.value, dom.dyn_ref::<web_sys::HtmlInputElement>())
-            && input.value() != *value
-        {
-            input.set_value(value);
-        }
-        if before.map(|b| b.focusable) != Some(element.focusable) {
-            if element.focusable {
-                dom.set_tab_index(0);
-            } else if element.tag == "input" {
-                dom.set_tab_index(-1);
-            } else {
-                let _ = dom.remove_attribute("tabindex");
-            }
-        }
-        let b = element.bounds;
-        let at = [b[0] - origin[0], b[1] - origin[1], b[2], b[3]];
-        if placed != Some(at) {
-            let style = dom.style();
-            let _ = style.set_property("left", &format!("{:.1}px", at[0]));
-            let _ = style.set_property("top", &format!("{:.1}px", at[1]));
-            let _ = style.set_property("width", &format!("{:.1}px", at[2].max(0.0)));
-            let _ = style.set_property("height", &format!("{:.1}px", at[3].max(0.0)));
-        }
-        self.shown.insert(element.id, Shown { dom, element: element.clone(), placed: Some(at) });
     }
+    // A leaf's words; an element with children is named by them instead (its text would
+    // replace them).
+    if element.children.is_empty() {
+        if before.map(|b| &b.text) != Some(&element.text) {
+            dom.set_text_content(element.text.as_deref());
+        }
+    } else if element.attribute("aria-label").is_none() {
+        match &element.text {
+            Some(t) => {
+                let _ = dom.set_attribute("aria-label", t);
+            }
+            None => {
+                let _ = dom.remove_attribute("aria-label");
+            }
+        }
+    }
+    if let (Some(value), Some(input)) = (&element.value, dom.dyn_ref::<web_sys::HtmlInputElement>())
+        && input.value() != *value
+    {
+        input.set_value(value);
+    }
+    if before.map(|b| b.focusable) != Some(element.focusable) {
+        if element.focusable {
+            dom.set_tab_index(0);
+        } else if element.tag == "input" {
+            dom.set_tab_index(-1);
+        } else {
+            let _ = dom.remove_attribute("tabindex");
+        }
+    }
+    let b = element.bounds;
+    let at = [b[0] - origin[0], b[1] - origin[1], b[2], b[3]];
+    if placed != Some(at) {
+        let style = dom.style();
+        for (property, v) in [("left", at[0]), ("top", at[1]), ("width", at[2].max(0.0)), ("height", at[3].max(0.0))] {
+            let _ = style.set_property(property, &format!("{v:.1}px"));
+        }
+    }
+    Some(Shown { dom, element: element.clone(), placed: Some(at) })
 }
