@@ -80,7 +80,8 @@ impl JaclabApp {
                 let _ = self.go_to_step(step + 1);
             }
         });
-        ui.add(egui::ProgressBar::new(step as f32 / steps as f32).desired_height(6.0));
+        let progress = ui.add(egui::ProgressBar::new(step as f32 / steps as f32).desired_height(6.0));
+        let _ = super::access::name(progress, "lesson progress");
         ui.horizontal_wrapped(|ui| {
             if ui
                 .button("back to the step")

@@ -34,7 +34,8 @@ impl JaclabApp {
         for (i, s) in a.singular_values.iter().enumerate() {
             ui.horizontal(|ui| {
                 ui.monospace(format!("σ{} {s:.4}", i + 1));
-                ui.add(egui::ProgressBar::new((s / largest) as f32).desired_width(120.0));
+                let bar = ui.add(egui::ProgressBar::new((s / largest) as f32).desired_width(120.0));
+                let _ = super::access::name(bar, &format!("σ{} as a fraction of σ1", i + 1));
             });
         }
         ui.label(format!("manipulability {:.4e}", a.manipulability));

@@ -12,9 +12,25 @@
 // - a lesson whose text holds markup (<img src=x onerror=…>) shows it as text: no element, no
 //   script ran;
 // - the page declares a Content-Security-Policy, and no violation is reported;
-// - inside a course page's <iframe>, Tab leaves the app at its end (no keyboard trap).
+// - inside a course page's <iframe>, Tab leaves the app at its end (no keyboard trap);
+// - axe-core (npm) finds no violation of the WCAG 2.2 A/AA rules on the default screen, a
+//   lesson step, an embedded lesson and the phone layout.
+import fs from "node:fs";
+import path from "node:path";
 import { chromium } from "playwright-core";
-import { check, onEachBackend, serveDist } from "./harness.mjs";
+import { check, onEachBackend, root, serveDist } from "./harness.mjs";
+
+const axeSource = fs.readFileSync(path.join(root, "web", "node_modules", "axe-core", "axe.min.js"), "utf8");
+/** axe-core's WCAG 2.2 A and AA violations in `target` (a page or a frame): "rule (count): where". */
+async function axe(target) {
+  // (Evaluated by the test's protocol, which the page's Content-Security-Policy does not bind.)
+  await target.evaluate(axeSource);
+  return target.evaluate(async () => {
+    const tags = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22a", "wcag22aa"];
+    const result = await window.axe.run(document, { runOnly: { type: "tag", values: tags } });
+    return result.violations.map((v) => `${v.id} (${v.nodes.length}): ${v.nodes.slice(0, 3).map((n) => n.target.join(" ")).join(", ")}`);
+  });
+}
 
 const { base, stop } = await serveDist();
 const ready = (target) => target.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 60000 });
@@ -141,7 +157,18 @@ async function run(browser, mode) {
     check(/script-src 'self' 'wasm-unsafe-eval'/.test(csp.meta) && csp.violations.length === 0 && csp.inline === 0,
       `${mode}: the page runs under its Content-Security-Policy with no inline script and no violation${csp.violations.length ? `: ${csp.violations.join(", ")}` : ""}`);
     check(errors.length === 0, `${mode}: no console errors${errors.length ? `: ${errors.join(" | ")}` : ""}`);
+    const violations = await axe(page);
+    check(violations.length === 0, `${mode}: axe-core, the default screen: no WCAG 2.2 A/AA violation${violations.length ? `: ${violations.join("; ")}` : ""}`);
   });
+  for (const [what, url, viewport] of [
+    ["a lesson step", "#lesson=note&step=3", { width: 1400, height: 900 }],
+    ["the phone layout", "#lesson=note&step=4", { width: 390, height: 844 }],
+  ]) {
+    await at(browser, `${base}${url}`, async (page) => {
+      const violations = await axe(page);
+      check(violations.length === 0, `${mode}: axe-core, ${what}: no WCAG 2.2 A/AA violation${violations.length ? `: ${violations.join("; ")}` : ""}`);
+    }, viewport);
+  }
 
   // The keyboard alone: the note lesson's first question, the next step, a joint, the view.
   await at(browser, `${base}#lesson=note&step=1`, async (page) => {
@@ -217,6 +244,8 @@ async function run(browser, mode) {
     <button id="after">after the app</button>`);
   const frame = await (await page.waitForSelector("#app")).contentFrame();
   await ready(frame);
+  const embedded = await axe(frame);
+  check(embedded.length === 0, `${mode}: axe-core, an embedded lesson: no WCAG 2.2 A/AA violation${embedded.length ? `: ${embedded.join("; ")}` : ""}`);
   await page.focus("#before");
   let left = false;
   for (let i = 0; i < 120 && !left; i += 1) {

@@ -300,7 +300,12 @@ fn element<'a>(id: NodeId, node: &Node, nodes: &impl Fn(&NodeId) -> Option<&'a N
             text = node.value().map(str::to_owned);
             Some(if role == Role::Status { "status" } else { "alert" })
         }
-        Role::Dialog | Role::AlertDialog => Some("dialog"),
+        Role::Dialog | Role::AlertDialog => {
+            if name.is_none() {
+                attributes.push(("aria-label", "pop-up".to_owned()));
+            }
+            Some("dialog")
+        }
         Role::Tooltip => Some("tooltip"),
         Role::Image => Some("img"),
         Role::Application => {
@@ -314,6 +319,9 @@ fn element<'a>(id: NodeId, node: &Node, nodes: &impl Fn(&NodeId) -> Option<&'a N
             if pressable {
                 control = Control::Press;
                 Some("button")
+            } else if name.is_some() {
+                // A named container (aria-label is not allowed on a plain div).
+                Some("group")
             } else {
                 None
             }

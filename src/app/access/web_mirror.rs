@@ -79,7 +79,10 @@ fn modifiers(event: &web_sys::KeyboardEvent) -> egui::Modifiers {
 /// Queues `events` for egui's next pass and asks for it.
 fn send(events: impl IntoIterator<Item = egui::Event>) {
     MIRROR.with(|m| {
-        if let Some(mirror) = m.borrow_mut().as_mut() {
+        // (Never while the mirror is being updated: an event it caused itself is not the user's.)
+        if let Ok(mut slot) = m.try_borrow_mut()
+            && let Some(mirror) = slot.as_mut()
+        {
             mirror.inbox.push_back(events.into_iter().collect());
             if let Some(ctx) = &mirror.ctx {
                 ctx.request_repaint();
@@ -90,17 +93,20 @@ fn send(events: impl IntoIterator<Item = egui::Event>) {
 
 /// The mirrored element of `node`, as last shown.
 fn element_of(node: NodeId) -> Option<Element> {
-    MIRROR.with(|m| m.borrow().as_ref().and_then(|mirror| mirror.last.get(node).cloned()))
+    MIRROR.with(|m| m.try_borrow().ok()?.as_ref().and_then(|mirror| mirror.last.get(node).cloned()))
 }
 
 fn on_focus(event: web_sys::Event) {
     let Some((node, _)) = node_of(event.target()) else { return };
-    let focused = MIRROR.with(|m| {
-        let mut slot = m.borrow_mut();
+    // (A focus the mirror gave itself, to follow egui's, is not asked for again.)
+    let Some(focused) = MIRROR.with(|m| {
+        let mut slot = m.try_borrow_mut().ok()?;
         let mirror = slot.as_mut()?;
         mirror.asked.push(node);
-        mirror.last.focus
-    });
+        Some(mirror.last.focus)
+    }) else {
+        return;
+    };
     if focused != Some(node) {
         send([request(Action::Focus, node, None)]);
     }
@@ -254,26 +260,32 @@ fn hide_canvas(document: &web_sys::Document) {
 
 /// Puts this pass's tree into the page.
 pub fn apply(update: &TreeUpdate, ctx: &egui::Context) {
-    MIRROR.with(|m| {
-        let mut slot = m.borrow_mut();
+    let focus = MIRROR.with(|m| {
+        let mut slot = m.try_borrow_mut().ok()?;
         if slot.is_none() {
             *slot = start();
         }
-        let Some(mirror) = slot.as_mut() else { return };
+        let mirror = slot.as_mut()?;
         if mirror.ctx.as_ref() != Some(ctx) {
             mirror.ctx = Some(ctx.clone());
         }
-        if let Some(document) = document() {
-            mirror.update(&document, Mirror::from_update(update));
-        }
+        document().and_then(|document| mirror.update(&document, Mirror::from_update(update)))
     });
+    // Focused once the mirror is no longer borrowed: focusing fires `focusin` at once.
+    if let Some(target) = focus {
+        let options = web_sys::FocusOptions::new();
+        options.set_prevent_scroll(true);
+        let _ = target.focus_with_options(&options);
+    }
 }
 
 /// Hands the mirror's events to egui's pass, and tells egui it has the keyboard while the
 /// focus is in the mirror.
 pub fn feed(input: &mut egui::RawInput) {
     MIRROR.with(|m| {
-        if let Some(mirror) = m.borrow_mut().as_mut() {
+        if let Ok(mut slot) = m.try_borrow_mut()
+            && let Some(mirror) = slot.as_mut()
+        {
             // egui reads the modifiers held (Shift+arrows in the view) from `ModifiersChanged`,
             // not from each key event: held for the batch's pass, released in the next.
             let mut held = egui::Modifiers::NONE;
@@ -308,7 +320,8 @@ pub fn feed(input: &mut egui::RawInput) {
 }
 
 impl DomMirror {
-    fn update(&mut self, document: &web_sys::Document, next: Mirror) {
+    /// Shows `next`; returns the element the focus should move to, if any.
+    fn update(&mut self, document: &web_sys::Document, next: Mirror) -> Option<web_sys::HtmlElement> {
         hide_canvas(document);
         let active = document.active_element();
         let had_focus = active.as_ref().is_some_and(|a| self.container.contains(Some(a)));
@@ -372,19 +385,23 @@ impl DomMirror {
                 .and_then(|&k| shown[k].as_ref());
             let target = match wanted {
                 Some(w) if w.element.focusable => Some(w.dom.clone()),
-                _ if lost => shown.iter().flatten().find(|s| s.element.focusable).map(|s| s.dom.clone()),
+                // The control where the lost one was (about: the list changed around it).
+                _ if lost => {
+                    let was = focused_before.and_then(|f| self.last.index.get(&f)).copied().unwrap_or(0);
+                    let from = was.min(shown.len().saturating_sub(1));
+                    let after = shown[from..].iter().flatten().find(|s| s.element.focusable);
+                    after.or_else(|| shown.iter().flatten().find(|s| s.element.focusable)).map(|s| s.dom.clone())
+                }
                 _ => None,
             };
-            if let Some(target) = target
-                && active.as_ref() != Some(target.as_ref())
-            {
-                let options = web_sys::FocusOptions::new();
-                options.set_prevent_scroll(true);
-                let _ = target.focus_with_options(&options);
-            }
+            let target = target.filter(|t| active.as_ref() != Some(t.as_ref()));
+            self.shown = shown;
+            self.last = next;
+            return target;
         }
         self.shown = shown;
         self.last = next;
+        None
     }
 }
 
