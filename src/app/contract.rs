@@ -150,6 +150,7 @@ impl JaclabApp {
                 "pan": [self.camera.pan.0, self.camera.pan.1],
             },
             "announcement": self.narrator.announcer.shown().trim_end(),
+            "accessibility_mirror": super::access::mirror_json(),
         });
         value.to_string()
     }

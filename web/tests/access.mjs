@@ -193,6 +193,18 @@ async function run(browser, mode) {
     const moved = after.findIndex((q, i) => q !== before[i]);
     check(slider !== null && moved >= 0 && after[moved] > before[moved],
       `${mode}: Tab to the slider "${slider?.label}", ArrowRight moves joint ${moved + 1}: ${before[moved]} → ${after[moved]}`);
+    // The mirror's cost as the joint moves (reported, not a timed check: benches/README.md).
+    const costs = [];
+    for (let i = 0; i < 10; i += 1) {
+      await page.keyboard.press("ArrowRight");
+      await settle(page, 150);
+      const m = (await page.evaluate(() => window.jaclab.state())).accessibility_mirror;
+      if (m) costs.push(m.update_ms);
+    }
+    costs.sort((a, b) => a - b);
+    const mirror = (await page.evaluate(() => window.jaclab.state())).accessibility_mirror;
+    check(mirror?.elements > 100 && costs.length === 10,
+      `${mode}: the mirror shows ${mirror?.elements} elements; its update while a joint moves by keys: median ${costs[5]?.toFixed(2)} ms, max ${costs[9]?.toFixed(2)} ms`);
     await page.keyboard.press("End");
     const end = (await until(page, ([i, x]) => window.jaclab.state().q[i] > x, [moved, after[moved]])).q[moved];
     check(end > after[moved], `${mode}: End sends the slider to its upper limit (${end})`);

@@ -81,6 +81,17 @@ pub fn live_region(ui: &mut egui::Ui, message: &str) {
     });
 }
 
+/// The web mirror's size and cost: `{elements, update_ms}` (the elements in the page and the
+/// milliseconds its last update took, mapping and DOM changes), `null` natively, where eframe
+/// hands the tree to the operating system.
+pub fn mirror_json() -> serde_json::Value {
+    #[cfg(target_arch = "wasm32")]
+    if let Some((elements, ms)) = web_mirror::stats() {
+        return serde_json::json!({ "elements": elements, "update_ms": ms });
+    }
+    serde_json::Value::Null
+}
+
 /// Where the keyboard is: set from the input of each pass (a Tab, an arrow key or a request from
 /// assistive technology turns the focus ring on; a pointer press turns it off).
 #[derive(Debug, Default, Clone, Copy)]

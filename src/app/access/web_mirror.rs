@@ -39,6 +39,8 @@ struct DomMirror {
     asked: Vec<NodeId>,
     /// The modifiers egui was told are held.
     held: egui::Modifiers,
+    /// Milliseconds the last update took (the ARIA mapping and the DOM changes).
+    last_ms: f64,
     /// The running app's context (replaced when the renderer starts again).
     ctx: Option<egui::Context>,
 }
@@ -233,6 +235,7 @@ fn start() -> Option<DomMirror> {
         inbox: std::collections::VecDeque::new(),
         asked: Vec::new(),
         held: egui::Modifiers::NONE,
+        last_ms: 0.0,
         ctx: None,
     })
 }
@@ -269,7 +272,10 @@ pub fn apply(update: &TreeUpdate, ctx: &egui::Context) {
         if mirror.ctx.as_ref() != Some(ctx) {
             mirror.ctx = Some(ctx.clone());
         }
-        document().and_then(|document| mirror.update(&document, Mirror::from_update(update)))
+        let started = crate::app::web::now_ms();
+        let focus = document().and_then(|document| mirror.update(&document, Mirror::from_update(update)));
+        mirror.last_ms = crate::app::web::now_ms() - started;
+        focus
     });
     // Focused once the mirror is no longer borrowed: focusing fires `focusin` at once.
     if let Some(target) = focus {
@@ -317,6 +323,11 @@ pub fn feed(input: &mut egui::RawInput) {
             }
         }
     });
+}
+
+/// How many elements the mirror shows and how long its last update took (milliseconds).
+pub fn stats() -> Option<(usize, f64)> {
+    MIRROR.with(|m| m.try_borrow().ok()?.as_ref().map(|mirror| (mirror.shown.iter().flatten().count(), mirror.last_ms)))
 }
 
 impl DomMirror {
