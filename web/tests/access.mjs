@@ -88,7 +88,9 @@ async function at(browser, url, body, viewport = { width: 1400, height: 900 }) {
     document.addEventListener("securitypolicyviolation", (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
   });
   try {
-    await page.goto(url);
+    // (Not waiting for `load`: on a busy machine the WebGPU bundle that is dropped for WebGL2
+    // can hold it past playwright's 30 s; `ready` is what counts.)
+    await page.goto(url, { waitUntil: "domcontentloaded" });
     await ready(page);
     await settle(page, 600);
     await body(page, errors);

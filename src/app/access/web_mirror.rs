@@ -111,6 +111,9 @@ fn on_focus(event: web_sys::Event) {
     };
     if focused != Some(node) {
         send([request(Action::Focus, node, None)]);
+        // A pass with nothing in it: egui lets a widget keep keys of its own (the view's
+        // arrows) only from the pass after the one that focused it.
+        send([]);
     }
 }
 
@@ -295,6 +298,22 @@ pub fn feed(input: &mut egui::RawInput) {
             // egui reads the modifiers held (Shift+arrows in the view) from `ModifiersChanged`,
             // not from each key event: held for the batch's pass, released in the next.
             let mut held = egui::Modifiers::NONE;
+            // A focus that a later one replaces is dropped (Tab pressed many times while a slow
+            // frame draws).
+            let focus_only = |b: &Vec<egui::Event>| {
+                b.iter().all(|e| matches!(e, egui::Event::AccessKitActionRequest(r) if r.action == Action::Focus))
+            };
+            let run = mirror.inbox.iter().take_while(|b| focus_only(b)).count();
+            if run > 2
+                && let Some(last) = (0..run).rev().find(|&i| !mirror.inbox[i].is_empty())
+            {
+                let keep = mirror.inbox[last].clone();
+                mirror.inbox.drain(..run);
+                mirror.inbox.push_front(Vec::new());
+                mirror.inbox.push_front(keep);
+            }
+            // (A focus and the keys after it stay in two passes: the widget that takes the
+            // focus says in its first pass which keys are its own, e.g. the view's arrows.)
             if let Some(batch) = mirror.inbox.pop_front() {
                 held = batch
                     .iter()
