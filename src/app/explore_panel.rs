@@ -170,7 +170,15 @@ impl JaclabApp {
                 } else if run.preview {
                     run.phase = (run.phase + dt) % PREVIEW_PERIOD;
                 }
-                run.shown = run.pose();
+                // The null-space preview swings about a pose that can sit on a joint limit: it
+                // stops there (found by the UI event storm: a snapped pose at −π swung to −3.176).
+                let mut shown = run.pose();
+                for (x, dof) in shown.iter_mut().zip(self.robot.chain.dofs()) {
+                    if let Some(l) = dof.limits {
+                        *x = x.max(l.lower).min(l.upper);
+                    }
+                }
+                run.shown = shown;
                 self.state.q = run.shown.clone();
                 if moving {
                     ctx.request_repaint();
