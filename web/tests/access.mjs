@@ -18,7 +18,7 @@
 import fs from "node:fs";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { check, onEachBackend, root, serveDist } from "./harness.mjs";
+import { check, onEachBackend, pageWithErrors, root, serveDist } from "./harness.mjs";
 
 const axeSource = fs.readFileSync(path.join(root, "web", "node_modules", "axe-core", "axe.min.js"), "utf8");
 /** axe-core's WCAG 2.2 A and AA violations in `target` (a page or a frame): "rule (count): where". */
@@ -33,7 +33,7 @@ async function axe(target) {
 }
 
 const { base, stop } = await serveDist();
-const ready = (target) => target.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 60000 });
+const ready = (target) => target.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 90000 });
 const settle = (page, ms = 400) => page.waitForTimeout(ms);
 /** Waits (up to 15 s: a software-rendered WebGPU frame can take half a second) for `test` of
  * `state()` to hold; returns the state then. */
@@ -73,11 +73,7 @@ async function tabTo(page, want, limit = 80, key = "Tab") {
 }
 
 async function at(browser, url, body, viewport = { width: 1400, height: 900 }) {
-  const context = await browser.newContext({ viewport });
-  const page = await context.newPage();
-  const errors = [];
-  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
-  page.on("pageerror", (e) => errors.push(`${e}`));
+  const { context, page, errors } = await pageWithErrors(browser, viewport);
   // No mouse: any pointer event on the page fails the keyboard walk.
   await page.addInitScript(() => {
     window.__pointer = 0;
@@ -88,9 +84,9 @@ async function at(browser, url, body, viewport = { width: 1400, height: 900 }) {
     document.addEventListener("securitypolicyviolation", (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
   });
   try {
-    // (Not waiting for `load`: on a busy machine the WebGPU bundle that is dropped for WebGL2
-    // can hold it past playwright's 30 s; `ready` is what counts.)
-    await page.goto(url, { waitUntil: "domcontentloaded" });
+    // (Not waiting for `load` or even `DOMContentLoaded`: with the accessibility tree forced on,
+    // a busy machine held them past playwright's 30 s; `ready` is what counts.)
+    await page.goto(url, { waitUntil: "commit" });
     await ready(page);
     await settle(page, 600);
     await body(page, errors);

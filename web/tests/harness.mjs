@@ -43,6 +43,17 @@ export async function serveDist() {
   return { base, stop: () => server.kill() };
 }
 
+/** A fresh context and page of `browser` at `viewport`, with the page's console errors and
+ * uncaught exceptions collected in `errors`. Close `context` when done. */
+export async function pageWithErrors(browser, viewport) {
+  const context = await browser.newContext({ viewport });
+  const page = await context.newPage();
+  const errors = [];
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  page.on("pageerror", (e) => errors.push(`${e}`));
+  return { context, page, errors };
+}
+
 /** Waits until the page has left `data-status="loading"` (ready, or an error): up to 60 s. */
 export const started = (page) =>
   page.waitForFunction(() => document.body.dataset.status !== "loading", null, { timeout: 60000 });

@@ -7,7 +7,7 @@
 import fs from "node:fs";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { check, dist, onEachBackend, serveDist } from "./harness.mjs";
+import { check, dist, onEachBackend, pageWithErrors, serveDist } from "./harness.mjs";
 
 // A malformed lesson beside the example one (step 2 gives the SCARA three joint values).
 fs.mkdirSync(path.join(dist, "lessons"), { recursive: true });
@@ -23,11 +23,7 @@ const ready = (target) => target.waitForFunction(() => document.body?.dataset.st
 
 /** Runs `body` on a fresh page of `browser` at `url` once it is ready, collecting console errors. */
 async function at(browser, url, body, viewport = { width: 1400, height: 900 }) {
-  const context = await browser.newContext({ viewport });
-  const page = await context.newPage();
-  const errors = [];
-  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
-  page.on("pageerror", (e) => errors.push(`${e}`));
+  const { context, page, errors } = await pageWithErrors(browser, viewport);
   try {
     await page.goto(url);
     await ready(page);
