@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Builds the static web app into web/dist/ (index.html, jaclab.js and jaclab_bg.wasm for WebGPU,
+# Builds the static web app into web/dist/ (index.html with main.js and style.css, jaclab.js and jaclab_bg.wasm for WebGPU,
 # jaclab_webgl.js and jaclab_webgl_bg.wasm for the WebGL2 fallback, and the
 # sample description robots/jaclab_sample_description/, the example lesson lessons/; relative paths, deployable as-is to any
 # static host). Installs the wasm target and the wasm-bindgen CLI

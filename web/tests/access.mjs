@@ -251,7 +251,7 @@ async function run(browser, mode) {
   const page = await context.newPage();
   await page.setContent(`<!doctype html><button id="before">before</button>
     <iframe id="app" src="${base}#lesson=note&step=3&embed=1" width="1000" height="640" title="Jacobian Lab lesson"></iframe>
-    <button id="after">after the app</button>`);
+    <button id="after">after the app</button>`, { waitUntil: "domcontentloaded" });
   const frame = await (await page.waitForSelector("#app")).contentFrame();
   await ready(frame);
   const embedded = await axe(frame);
