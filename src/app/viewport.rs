@@ -132,6 +132,7 @@ impl JaclabApp {
             show: self.state.show,
             qdot: Some(self.state.qdot.clone()),
             highlight_joints: analysis
+                .as_ref()
                 .map(|a| a.patterns.iter().flat_map(|p| p.joints.iter().copied()).collect())
                 .unwrap_or_default(),
             highlight_column: self.hovered_column.or(self.lit_column),
@@ -171,12 +172,12 @@ impl JaclabApp {
                 };
                 let draggable = draggable.map(|p| (p, hold));
                 let response = viewport.show(ui, frame, &scene, &self.library, &mut self.camera, draggable);
-                let description = self.view_description();
+                // (Described only while the tree is built: the closure runs only then.)
                 response.ctx.accesskit_node_builder(response.id, |node| {
                     node.set_role(egui::accesskit::Role::Application);
                     node.set_role_description("3-D view");
                     node.set_label("3-D view: arrows orbit, Shift+arrows pan, + and − zoom, 0 resets");
-                    node.set_description(description);
+                    node.set_description(self.view_description(analysis.as_ref()));
                 });
                 if let Some(text) = reading {
                     show_progress(ui, text);

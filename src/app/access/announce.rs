@@ -14,8 +14,6 @@ pub struct Announcer {
     shown_at: Option<f64>,
     /// The newest message not shown yet.
     waiting: Option<String>,
-    /// How many messages were shown.
-    count: u64,
 }
 
 impl Announcer {
@@ -33,7 +31,6 @@ impl Announcer {
             return Some(due - now);
         }
         if let Some(message) = self.waiting.take() {
-            self.count += 1;
             // The same words twice in a row change the region's text only with a trailing space
             // (not read), so the screen reader hears them again.
             self.shown = if message == self.shown.trim_end() && !self.shown.ends_with(' ') {

@@ -109,34 +109,6 @@ impl Mirror {
     pub fn get(&self, id: NodeId) -> Option<&Element> {
         self.index.get(&id).map(|&i| &self.elements[i])
     }
-
-    /// The first element whose accessible name (`aria-label` or text) is `name`.
-    pub fn by_name(&self, name: &str) -> Option<&Element> {
-        self.elements.iter().find(|e| e.attribute("aria-label") == Some(name) || e.text.as_deref() == Some(name))
-    }
-
-    /// The text a screen reader reads in browse mode, element by element in document order
-    /// (roles, names, values and leaves' text), one line each.
-    pub fn reading(&self) -> Vec<String> {
-        self.elements
-            .iter()
-            .filter_map(|e| {
-                let mut parts = Vec::new();
-                if let Some(role) = e.attribute("role") {
-                    parts.push(role.to_owned());
-                }
-                for key in ["aria-label", "aria-valuetext"] {
-                    if let Some(v) = e.attribute(key) {
-                        parts.push(v.to_owned());
-                    }
-                }
-                if let Some(text) = &e.text {
-                    parts.push(text.clone());
-                }
-                (!parts.is_empty()).then(|| parts.join(": "))
-            })
-            .collect()
-    }
 }
 
 /// The accessible name of `node`: its label, else the text of the nodes that label it.

@@ -125,7 +125,8 @@ impl JaclabApp {
 
     /// The 3-D view in words: the robot and its pose, where the tool is, which joints are lit
     /// and why, and the velocity ellipsoid's longest and shortest axes.
-    pub(in crate::app) fn view_description(&self) -> String {
+    /// `analysis` is the current pose's (the view's own, computed once per frame).
+    pub(in crate::app) fn view_description(&self, analysis: Option<&SingularityAnalysis>) -> String {
         let chain = &self.robot.chain;
         let mut out = format!("3-D view of {} ({} joints).", chain.name(), chain.dof_count());
         let pose: Vec<String> = chain
@@ -150,7 +151,7 @@ impl JaclabApp {
         {
             out.push_str(&format!(" Lit: joint {} ({name}), column {} of the Jacobian.", c + 1, c + 1));
         }
-        if let Ok(a) = self.analysis() {
+        if let Some(a) = analysis {
             if !a.patterns.is_empty() {
                 let words: Vec<String> = a.patterns.iter().map(pattern_words).collect();
                 out.push_str(&format!(" Outlined and labelled in the view: {}.", words.join("; ")));

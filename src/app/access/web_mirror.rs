@@ -243,11 +243,20 @@ fn start() -> Option<DomMirror> {
     })
 }
 
-/// Keeps the canvas and eframe's text agent out of the Tab order and the accessibility tree.
+/// Sets attribute `name` of `element` to `value` unless it has it already (this runs every pass:
+/// no DOM write when nothing changed).
+fn ensure_attribute(element: &web_sys::Element, name: &str, value: &str) {
+    if element.get_attribute(name).as_deref() != Some(value) {
+        let _ = element.set_attribute(name, value);
+    }
+}
+
+/// Keeps the canvas and eframe's text agent out of the Tab order and the accessibility tree
+/// (checked every pass: a renderer started again after a lost GPU makes them anew).
 fn hide_canvas(document: &web_sys::Document) {
     if let Some(canvas) = document.get_element_by_id("jaclab_canvas") {
-        let _ = canvas.set_attribute("tabindex", "-1");
-        let _ = canvas.set_attribute("aria-hidden", "true");
+        ensure_attribute(&canvas, "tabindex", "-1");
+        ensure_attribute(&canvas, "aria-hidden", "true");
         if let Some(parent) = canvas.parent_element() {
             let inputs = parent.children();
             for i in 0..inputs.length() {
@@ -255,9 +264,9 @@ fn hide_canvas(document: &web_sys::Document) {
                     && e.tag_name() == "INPUT"
                     && e.get_attribute("type").as_deref() == Some("text")
                 {
-                    let _ = e.set_attribute("tabindex", "-1");
-                    let _ = e.set_attribute("aria-hidden", "true");
-                    let _ = e.set_attribute("data-jaclab-agent", "");
+                    ensure_attribute(&e, "tabindex", "-1");
+                    ensure_attribute(&e, "aria-hidden", "true");
+                    ensure_attribute(&e, "data-jaclab-agent", "");
                 }
             }
         }
