@@ -126,7 +126,7 @@ fn shortcuts_open_with_a_question_mark_and_escape_closes_them() {
     h.key_press(egui::Key::Questionmark);
     h.run();
     assert!(h.state().shortcuts_open());
-    assert!(h.query_by_label("Keyboard shortcuts").is_some());
+    assert!(h.query_by_label("Keys and display").is_some());
     h.key_press(egui::Key::Escape);
     h.run();
     assert!(!h.state().shortcuts_open());
@@ -144,4 +144,30 @@ fn lesson_formulas_are_spoken_not_markup() {
     h.get_by_label("next lesson step").click();
     h.run();
     assert!(announcement(&h).starts_with("lesson step 4 of "), "{}", announcement(&h));
+}
+
+#[test]
+fn the_display_window_picks_high_contrast_and_a_link_keeps_it() {
+    let mut h = harness();
+    h.run();
+    h.get_by_role_and_label(Role::Button, "keys ?").click();
+    h.run();
+    h.get_by_role_and_label(Role::RadioButton, "high contrast").click();
+    h.run();
+    let state: serde_json::Value = serde_json::from_str(&h.state().state_json()).unwrap();
+    assert_eq!(state["display"]["theme"], "high-contrast");
+    assert_eq!(state["display"]["high_contrast"], true);
+    assert_eq!(h.ctx.global_style().visuals.panel_fill, egui::Color32::BLACK);
+    assert!(h.state().hash().ends_with("&theme=high-contrast"), "{}", h.state().hash());
+    h.get_by_role_and_label(Role::CheckBox, "reduce motion").click();
+    h.run();
+    assert!(h.state().hash().ends_with("&theme=high-contrast&motion=reduce"), "{}", h.state().hash());
+    assert_eq!(h.ctx.global_style().animation_time, 0.0);
+    // A link's theme and motion, and a bad one said in the error line.
+    h.state_mut().apply_hash("robot=ur5&theme=light&motion=full");
+    h.run();
+    assert!(!h.ctx.global_style().visuals.dark_mode);
+    assert!(h.ctx.global_style().animation_time > 0.0);
+    h.state_mut().apply_hash("robot=ur5&theme=neon");
+    assert!(h.state().error().is_some_and(|e| e.contains("theme")), "{:?}", h.state().error());
 }

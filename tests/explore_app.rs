@@ -169,3 +169,43 @@ fn the_map_window_matches_its_snapshot() {
     step_until(&mut h, 100, |s| s["map"]["progress"] == 1.0);
     screen_snapshot(&mut h, "app_map");
 }
+
+#[test]
+fn with_reduced_motion_the_snap_lands_at_once_and_self_motion_jumps() {
+    let mut h = harness_sized(1500.0, 1300.0);
+    h.state_mut().display_mut().reduce_motion = true;
+    h.state_mut().set_json(r#"{"robot": "planar2r", "q": [0.3, 0.4]}"#).unwrap();
+    h.run();
+    assert_eq!(state(&h)["display"]["reduced_motion"], true);
+    h.get_by_label("snap to nearest singularity").click();
+    h.step();
+    h.step();
+    // One frame after the click the arm is at the singular pose: no 1 s animation.
+    let s = state(&h);
+    assert_eq!(s["snap"]["t"], 1.0);
+    assert!((numbers(&s["q"])[1]).abs() < 1e-9, "{}", s["q"]);
+    h.get_by_label("back").click();
+    h.step();
+    h.step();
+    assert_eq!(numbers(&state(&h)["q"]), [0.3, 0.4]);
+
+    // A played self-motion path jumps JUMP_POSES at a time and holds each pose.
+    h.state_mut().set_json(r#"{"robot": "panda", "q": [0.2, -0.4, 0.1, -2.0, 0.3, 1.7, 0.6]}"#).unwrap();
+    h.run();
+    h.get_by_label("the tool pose").click();
+    h.run();
+    let start = state(&h)["self_motion"]["index"].as_u64().unwrap();
+    h.get_by_label("play").click();
+    let mut seen = vec![start];
+    for _ in 0..40 {
+        h.step();
+        let index = state(&h)["self_motion"]["index"].as_u64().unwrap();
+        if seen.last() != Some(&index) {
+            seen.push(index);
+        }
+    }
+    assert!(seen.len() >= 2, "it played: {seen:?}");
+    for pair in seen.windows(2) {
+        assert_eq!(pair[0].abs_diff(pair[1]), 60, "jumps of 60 poses, never one pose a frame: {seen:?}");
+    }
+}

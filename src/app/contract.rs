@@ -150,6 +150,12 @@ impl JaclabApp {
                 "pan": [self.camera.pan.0, self.camera.pan.1],
             },
             "announcement": self.narrator.announcer.shown().trim_end(),
+            "display": {
+                "theme": self.display.theme.name(),
+                "reduced_motion": self.display.reduce_motion,
+                "dark": self.ctx.as_ref().map(|c| c.global_style().visuals.dark_mode),
+                "high_contrast": self.ctx.as_ref().map(|c| super::theme::is_high_contrast(&c.global_style().visuals)),
+            },
             "accessibility_mirror": super::access::mirror_json(),
         });
         value.to_string()

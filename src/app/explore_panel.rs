@@ -17,6 +17,11 @@ pub const SNAP_SECONDS: f64 = 1.0;
 const PREVIEW_AMPLITUDE: f64 = 0.25;
 /// Seconds per loop of the preview.
 const PREVIEW_PERIOD: f64 = 2.0;
+/// With reduced motion a played self-motion path jumps this many poses every [`HELD_SECONDS`].
+pub const JUMP_POSES: usize = 60;
+/// How long reduced motion holds each pose it jumps to.
+pub const HELD_SECONDS: f64 = 0.75;
+
 /// Steps of the self-motion path each way, and their length.
 const PATH_STEPS: usize = 300;
 const PATH_STEP: f64 = 0.01;
@@ -47,15 +52,22 @@ pub struct SnapRun {
 }
 
 impl SnapRun {
-    /// The pose at the current point of the animation (smoothstep in time).
-    pub fn pose(&self) -> Vec<f64> {
+    /// The pose at the current point of the animation (smoothstep in time); with `held` (reduced
+    /// motion) the null-space preview holds each end of its swing for half a loop instead of
+    /// moving.
+    pub fn pose(&self, held: bool) -> Vec<f64> {
         let s = self.t * self.t * (3.0 - 2.0 * self.t);
         let mut q: Vec<f64> = self.from.iter().zip(&self.to).map(|(a, b)| a + (b - a) * s).collect();
         if self.preview
             && self.t >= 1.0
             && let Some(n) = &self.null
         {
-            let k = PREVIEW_AMPLITUDE * (std::f64::consts::TAU * self.phase / PREVIEW_PERIOD).sin();
+            let swing = if held {
+                if self.phase < PREVIEW_PERIOD / 2.0 { 1.0 } else { -1.0 }
+            } else {
+                (std::f64::consts::TAU * self.phase / PREVIEW_PERIOD).sin()
+            };
+            let k = PREVIEW_AMPLITUDE * swing;
             for (x, dn) in q.iter_mut().zip(n) {
                 *x += k * dn;
             }
@@ -82,6 +94,9 @@ pub struct SelfMotionPath {
     pub playing: bool,
     /// +1 or −1 while playing.
     pub heading: i64,
+    /// When (egui's clock, s) the last jump was made (reduced motion plays in [`HELD_SECONDS`]
+    /// steps).
+    pub clock: f64,
 }
 
 /// The workspace overlay's dots, kept while the chain and its task rows stay the same.
@@ -156,6 +171,7 @@ impl JaclabApp {
     /// Moves the snap animation and the self-motion play on by the frame's time.
     pub(super) fn animate_explore(&mut self, ctx: &egui::Context) {
         let dt = f64::from(ctx.input(|i| i.stable_dt)).min(0.1);
+        let reduce = self.display.reduce_motion;
         if let Some(run) = &mut self.snap {
             // A pose changed by hand ends the snap (its arrow would describe another pose).
             if self.state.q != run.shown {
@@ -163,7 +179,9 @@ impl JaclabApp {
             } else {
                 let moving = run.heading != 0.0 || run.preview;
                 if run.heading != 0.0 {
-                    run.t = (run.t + run.heading * dt / SNAP_SECONDS).clamp(0.0, 1.0);
+                    // Reduced motion: the snap lands at once.
+                    let step = if reduce { 1.0 } else { dt / SNAP_SECONDS };
+                    run.t = (run.t + run.heading * step).clamp(0.0, 1.0);
                     if run.t <= 0.0 || run.t >= 1.0 {
                         run.heading = 0.0;
                     }
@@ -172,7 +190,7 @@ impl JaclabApp {
                 }
                 // The null-space preview swings about a pose that can sit on a joint limit: it
                 // stops there (found by the UI event storm: a snapped pose at −π swung to −3.176).
-                let mut shown = run.pose();
+                let mut shown = run.pose(reduce);
                 for (x, dof) in shown.iter_mut().zip(self.robot.chain.dofs()) {
                     if let Some(l) = dof.limits {
                         *x = x.max(l.lower).min(l.upper);
@@ -190,14 +208,26 @@ impl JaclabApp {
                 self.self_motion = None;
             } else if path.playing {
                 let last = path.poses.len() - 1;
-                let next = path.index as i64 + path.heading;
-                if next < 0 || next > last as i64 {
-                    path.heading = -path.heading;
-                } else {
-                    path.index = next as usize;
+                // Reduced motion: a jump of JUMP_POSES every HELD_SECONDS, not a pose a frame.
+                let stride = if reduce { JUMP_POSES as i64 } else { 1 };
+                let now = ctx.input(|i| i.time);
+                if !reduce || now - path.clock >= HELD_SECONDS {
+                    path.clock = now;
+                    let next = path.index as i64 + path.heading * stride;
+                    if next < 0 || next > last as i64 {
+                        path.heading = -path.heading;
+                        path.index = next.clamp(0, last as i64) as usize;
+                    } else {
+                        path.index = next as usize;
+                    }
+                    self.state.q = path.poses[path.index].clone();
                 }
-                self.state.q = path.poses[path.index].clone();
-                ctx.request_repaint();
+                if reduce {
+                    let wait = (HELD_SECONDS - (now - path.clock)).max(0.0);
+                    ctx.request_repaint_after(std::time::Duration::from_secs_f64(wait));
+                } else {
+                    ctx.request_repaint();
+                }
             }
         }
     }
@@ -228,6 +258,7 @@ impl JaclabApp {
                     stops: [back.stopped, ahead.stopped],
                     playing: false,
                     heading: 1,
+                    clock: 0.0,
                 });
                 self.error = None;
             }

@@ -18,6 +18,7 @@ mod construction_panel;
 mod contract;
 mod conventions_panel;
 mod define;
+pub mod display;
 mod explore_panel;
 mod export;
 mod fonts;
@@ -139,6 +140,8 @@ pub struct JaclabApp {
     narrator: access::narration::Narrator,
     /// The keyboard shortcuts window (`?`) is open.
     shortcuts: bool,
+    /// The theme and reduced motion.
+    display: display::Display,
 }
 
 impl JaclabApp {
@@ -176,6 +179,7 @@ impl JaclabApp {
         }
         fonts::install(&cc.egui_ctx);
         theme::install(&cc.egui_ctx);
+        self.display.forget_applied();
         access::install(&cc.egui_ctx);
         self.ctx = Some(cc.egui_ctx.clone());
         self.viewport = None;
@@ -248,6 +252,7 @@ impl JaclabApp {
             cloud: None,
             narrator: access::narration::Narrator::default(),
             shortcuts: false,
+            display: display::Display::from_system(),
         })
     }
 
@@ -284,6 +289,16 @@ impl JaclabApp {
     /// The robot shown.
     pub fn robot(&self) -> &Robot {
         &self.robot
+    }
+
+    /// The theme and reduced-motion preferences.
+    pub fn display(&self) -> &display::Display {
+        &self.display
+    }
+
+    /// Changes the theme and reduced-motion preferences (applied at the next frame).
+    pub fn display_mut(&mut self) -> &mut display::Display {
+        &mut self.display
     }
 
     /// The last error shown, if any.
@@ -374,6 +389,7 @@ impl eframe::App for JaclabApp {
                 web::keep_canvas_at_device_pixels(ui.ctx());
             }
         }
+        self.display.apply(ui.ctx());
         self.poll_png(frame);
         #[cfg(not(target_arch = "wasm32"))]
         self.open_dropped(ui.ctx());

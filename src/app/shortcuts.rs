@@ -1,5 +1,6 @@
 //! The keys that work wherever the focus is (Escape closes the top window, `?` lists the
-//! shortcuts, Alt+← / Alt+→ step the lesson) and the shortcuts window they open.
+//! shortcuts, Alt+← / Alt+→ step the lesson) and the keys and display window they open (the
+//! shortcuts, the theme, reduced motion).
 
 use eframe::egui;
 
@@ -54,7 +55,9 @@ impl JaclabApp {
             return;
         }
         let mut open = true;
-        egui::Window::new("Keyboard shortcuts").open(&mut open).collapsible(false).show(ctx, |ui| {
+        let display = &mut self.display;
+        egui::Window::new("Keys and display").open(&mut open).collapsible(false).show(ctx, |ui| {
+            access::heading(ui, "Keyboard shortcuts", 3);
             egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
                 for (keys, what) in access::SHORTCUTS {
                     ui.strong(keys);
@@ -62,6 +65,8 @@ impl JaclabApp {
                     ui.end_row();
                 }
             });
+            ui.separator();
+            display.ui(ui);
         });
         self.shortcuts &= open;
     }

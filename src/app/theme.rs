@@ -1,7 +1,9 @@
 //! The app's colours: egui's dark and light themes (the browser's or system's
-//! `prefers-color-scheme` picks one) made to meet WCAG 2.2 AA contrast, checked by this file's
-//! tests over the actual colours: text at least 4.5:1 against every background it is drawn on,
-//! and controls' boundaries and the focus ring at least 3:1 against the panels.
+//! `prefers-color-scheme` picks one) made to meet WCAG 2.2 AA contrast, and a high-contrast
+//! theme (white on black, yellow focus and selection) that meets AAA's 7:1 for text, checked by
+//! this file's tests over the actual colours: text at least 4.5:1 (7:1) against every
+//! background it is drawn on, and controls' boundaries and the focus ring at least 3:1 (4.5:1)
+//! against the panels.
 
 use eframe::egui::{self, Color32, Visuals};
 
@@ -52,6 +54,50 @@ pub fn accessible(mut visuals: Visuals) -> Visuals {
     visuals.selection.bg_fill = if dark { Color32::from_rgb(60, 140, 230) } else { Color32::from_rgb(40, 100, 200) };
     visuals.selection.stroke.color = if dark { Color32::BLACK } else { Color32::WHITE };
     visuals
+}
+
+/// The high-contrast theme: white text and control outlines on black, yellow for focus,
+/// hover, selection and a pressed control (black text on it). For `prefers-contrast: more`,
+/// `forced-colors: active`, or the user's choice in the display settings. A pressed control
+/// keeps white text (egui's strong text is the pressed control's) inside a thick yellow edge.
+pub fn high_contrast() -> Visuals {
+    let mut v = Visuals::dark();
+    let (black, white, yellow) = (Color32::BLACK, Color32::WHITE, Color32::from_rgb(255, 230, 0));
+    v.panel_fill = black;
+    v.window_fill = black;
+    v.extreme_bg_color = black;
+    v.faint_bg_color = Color32::from_gray(30);
+    v.code_bg_color = Color32::from_gray(30);
+    v.window_stroke = egui::Stroke::new(1.5, white);
+    v.weak_text_color = Some(Color32::from_gray(225));
+    v.warn_fg_color = Color32::from_rgb(255, 200, 60);
+    v.error_fg_color = Color32::from_rgb(255, 140, 140);
+    v.hyperlink_color = Color32::from_rgb(130, 200, 255);
+    v.widgets.noninteractive.bg_stroke = egui::Stroke::new(1.0, Color32::from_gray(200));
+    v.widgets.noninteractive.fg_stroke = egui::Stroke::new(1.0, white);
+    v.widgets.noninteractive.bg_fill = black;
+    for w in [&mut v.widgets.inactive, &mut v.widgets.open] {
+        w.bg_fill = black;
+        w.weak_bg_fill = black;
+        w.bg_stroke = egui::Stroke::new(1.5, white);
+        w.fg_stroke = egui::Stroke::new(1.5, white);
+    }
+    v.widgets.hovered.bg_fill = black;
+    v.widgets.hovered.weak_bg_fill = black;
+    v.widgets.hovered.bg_stroke = egui::Stroke::new(2.0, yellow);
+    v.widgets.hovered.fg_stroke = egui::Stroke::new(1.5, yellow);
+    v.widgets.active.bg_fill = black;
+    v.widgets.active.weak_bg_fill = black;
+    v.widgets.active.bg_stroke = egui::Stroke::new(3.0, yellow);
+    v.widgets.active.fg_stroke = egui::Stroke::new(2.0, white);
+    v.selection.bg_fill = yellow;
+    v.selection.stroke = egui::Stroke::new(1.5, black);
+    v
+}
+
+/// Whether `visuals` is the high-contrast theme.
+pub fn is_high_contrast(visuals: &Visuals) -> bool {
+    visuals.panel_fill == Color32::BLACK && visuals.text_color() == Color32::WHITE
 }
 
 /// Puts the accessible dark and light themes in `ctx`.
@@ -122,6 +168,24 @@ mod tests {
                 .collect();
             assert!(failing.is_empty(), "{name} theme: {failing:#?}");
         }
+    }
+
+    #[test]
+    fn the_high_contrast_theme_meets_aaa_text_contrast() {
+        let v = high_contrast();
+        assert!(is_high_contrast(&v) && !is_high_contrast(&accessible(Visuals::dark())));
+        // AAA (1.4.6): text 7:1; here non-text boundaries and the focus ring 4.5:1 as well.
+        let failing: Vec<String> = pairs(&v)
+            .into_iter()
+            .map(|(fg, bg, what, need)| (fg, bg, what, if need > 4.0 { 7.0 } else { 4.5 }))
+            .filter(|(fg, bg, _, need)| contrast(*fg, *bg) < *need)
+            .map(|(fg, bg, what, need)| format!("{what}: {fg:?} on {bg:?} is {:.2}:1 < {need}", contrast(fg, bg)))
+            .collect();
+        assert!(failing.is_empty(), "high contrast: {failing:#?}");
+        // Every widget state keeps a visible boundary; hovering and pressing change more than hue.
+        assert!(contrast(v.widgets.hovered.bg_stroke.color, v.panel_fill) >= 7.0);
+        assert!(contrast(v.widgets.active.bg_stroke.color, v.panel_fill) >= 7.0);
+        assert!(v.widgets.active.bg_stroke.width > v.widgets.inactive.bg_stroke.width);
     }
 
     #[test]

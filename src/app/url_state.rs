@@ -6,7 +6,7 @@
 //! `file` (the URDF shown inside an opened folder or `.zip`), `base`, `tip` (links of a URDF),
 //! `params` (a built-in's parameters), `q`, `kind`, `frame`, `point`, `show`, `rows` (`wv` for
 //! `[ω; v]`), `build` (the construction step), and for a lesson `lesson` (a built-in name or a
-//! URL), `step` (from 1) and `embed=1`. Numbers are written in shortest round-trip form, so a
+//! URL), `step` (from 1) and `embed=1`; the display's `theme` and `motion` ([`super::display`]). Numbers are written in shortest round-trip form, so a
 //! link restores the same pose to the bit.
 
 use super::JaclabApp;
@@ -199,9 +199,14 @@ impl JaclabApp {
                     defaults.push_str("&point=0.0,0.0,0.0");
                 }
                 let embed = if self.embed { "&embed=1" } else { "" };
-                format!("lesson={}&step={}{embed}&{state}{defaults}", encode(&run.lesson.name), run.step)
+                format!(
+                    "lesson={}&step={}{embed}&{state}{defaults}{}",
+                    encode(&run.lesson.name),
+                    run.step,
+                    self.display.hash_part()
+                )
             }
-            None => state,
+            None => format!("{state}{}", self.display.hash_part()),
         }
     }
 
@@ -218,6 +223,11 @@ impl JaclabApp {
                 .collect()
         };
         let mut problems: Vec<String> = Vec::new();
+        // Display preferences first: they hold whatever else the link waits for.
+        let display = self.display.apply_link(fragment.get("theme").as_deref(), fragment.get("motion").as_deref());
+        if !display.is_empty() {
+            self.error = Some(format!("ignored bad link values: {}", display.join(", ")));
+        }
         if let Some(lesson) = fragment.get("lesson") {
             let step = match fragment.get("step").map(|s| s.trim().parse::<usize>()) {
                 None => Ok(1),
