@@ -15,6 +15,7 @@ use jaclab::render::{HeadlessRenderer, ImageRequest, RenderedImage};
 use jaclab::robots::{self, Robot};
 
 mod common;
+use common::colour_vision::{Vision, delta_e, differing, lab, mean_lab};
 use common::snapshot::{check_snapshot, snapshot_dir};
 
 const WIDTH: u32 = 480;
@@ -159,7 +160,8 @@ fn the_webgl2_colour_path_matches_the_srgb_one() {
     let srgb = renderer.render_scene(&scene, &request).unwrap();
     let target = OffscreenTarget::with_format(&renderer.gpu.device, WIDTH, HEIGHT, 1, DISPLAY_FORMAT).unwrap();
     renderer.draw(&scene, &request, &target).unwrap();
-    let encoded = target.read_rgba(&renderer.gpu.device, &renderer.gpu.queue).unwrap();
+    let mut encoded = target.read_rgba(&renderer.gpu.device, &renderer.gpu.queue).unwrap();
+    jaclab::render::HeadlessRenderer::stamp_labels(&scene, &request, &mut encoded);
     let diffs: Vec<(usize, u8, u8)> = srgb
         .rgba
         .iter()
@@ -210,4 +212,101 @@ fn a_mesh_uploaded_a_slice_per_frame_is_drawn_once_it_is_all_there() {
     }
     assert!(frames > 2, "{frames} frames");
     assert_eq!(last, at_once, "after {frames} frames the picture is the one uploaded at once");
+}
+
+#[test]
+fn colour_vision_simulation_keeps_greys_and_confuses_red_with_green_for_the_red_green_blind() {
+    for v in Vision::ALL {
+        let grey = lab([128, 128, 128], v);
+        assert!(grey[1].abs() < 1.5 && grey[2].abs() < 1.5, "{v:?} keeps grey grey: {grey:?}");
+    }
+    // A textbook confusion pair: this red and this green differ hugely for normal vision and
+    // hardly at all for a deuteranope.
+    let (red, green) = ([200, 80, 60], [120, 110, 40]);
+    assert!(delta_e(lab(red, Vision::Normal), lab(green, Vision::Normal)) > 30.0);
+    assert!(delta_e(lab(red, Vision::Deuteranopia), lab(green, Vision::Deuteranopia)) < 15.0);
+}
+
+/// `scene` drawn without its labels (the colours alone).
+fn colours_only(scene: &jaclab::render::scene::Scene) -> Vec<u8> {
+    use jaclab::render::target::OffscreenTarget;
+    let request = ImageRequest { width: WIDTH, height: HEIGHT, camera: None, sample_count: 1 };
+    let mut renderer = renderer().lock().unwrap_or_else(|e| e.into_inner());
+    let target = OffscreenTarget::new(&renderer.gpu.device, WIDTH, HEIGHT, 1).unwrap();
+    renderer.draw(scene, &request, &target).unwrap();
+    target.read_rgba(&renderer.gpu.device, &renderer.gpu.queue).unwrap()
+}
+
+fn scene_of(robot: &Robot, q: &[f64], options: &SceneOptions) -> jaclab::render::scene::Scene {
+    renderer().lock().unwrap_or_else(|e| e.into_inner()).build_scene(robot, q, options).unwrap()
+}
+
+#[test]
+fn pattern_joints_stand_out_for_every_colour_vision_even_without_their_labels() {
+    // The PUMA's wrist singularity (q5 = 0): joints 4 and 6 glow and get the dashed outline.
+    let bot = robot("puma560");
+    let q = [0.0, 0.5, -0.3, 0.2, 0.0, 0.1];
+    let analysis = bot.chain.analyze(&q, &Default::default()).unwrap();
+    let lit: Vec<usize> = analysis.patterns.iter().flat_map(|p| p.joints.clone()).collect();
+    assert_eq!(lit, [3, 5]);
+    let plain = SceneOptions { show: Show::parse("arm,axes").unwrap(), ..Default::default() };
+    let marked = SceneOptions { highlight_joints: lit, ..plain.clone() };
+    let (a, b) = (colours_only(&scene_of(&bot, &q, &marked)), colours_only(&scene_of(&bot, &q, &plain)));
+    let region = differing(&a, &b);
+    assert!(region.len() > 300, "the marks cover {} pixels", region.len());
+    for vision in Vision::ALL {
+        let mean: f64 = region.iter().map(|&i| delta_e(lab(px(&a, i), vision), lab(px(&b, i), vision))).sum::<f64>()
+            / region.len() as f64;
+        assert!(mean >= 25.0, "{vision:?}: the marked joints differ from unmarked ones by ΔE {mean:.1} only");
+    }
+}
+
+fn px(rgba: &[u8], i: usize) -> [u8; 3] {
+    common::colour_vision::pixel(rgba, i)
+}
+
+#[test]
+fn the_three_ellipsoids_stay_distinguishable_for_every_colour_vision() {
+    // Linear velocity, angular velocity and force ellipsoids, each drawn alone over the arm:
+    // their mean colours as each vision sees them stay apart.
+    use jaclab::render::scene::{ANGULAR_VELOCITY_COLOUR, FORCE_COLOUR, LINEAR_VELOCITY_COLOUR, srgb};
+    let bot = robot("puma560");
+    let q = [0.0, 0.5, -0.3, 0.2, 0.4, 0.1];
+    let options = SceneOptions { show: Show::parse("arm,ellipsoids,force-ellipsoid").unwrap(), ..Default::default() };
+    let full = scene_of(&bot, &q, &options);
+    let colour = |[r, g, b, _]: [u8; 4]| srgb(r, g, b, 1.0);
+    let kinds = [
+        ("linear velocity", colour(LINEAR_VELOCITY_COLOUR)),
+        ("angular velocity", colour(ANGULAR_VELOCITY_COLOUR)),
+        ("force", colour(FORCE_COLOUR)),
+    ];
+    let is = |item: &jaclab::render::scene::DrawItem, c: [f32; 4]| item.color[..3] == c[..3];
+    let keep = |c: Option<[f32; 4]>| {
+        let mut s = full.clone();
+        let wanted = |item: &jaclab::render::scene::DrawItem| {
+            let ellipsoid = kinds.iter().any(|(_, k)| is(item, *k));
+            !ellipsoid || c.is_some_and(|c| is(item, c))
+        };
+        s.opaque.retain(wanted);
+        s.translucent.retain(wanted);
+        s
+    };
+    let base = colours_only(&keep(None));
+    let means: Vec<(&str, Vec<[f64; 3]>)> = kinds
+        .iter()
+        .map(|(name, c)| {
+            let image = colours_only(&keep(Some(*c)));
+            let region = differing(&image, &base);
+            assert!(region.len() > 500, "{name} covers {} pixels", region.len());
+            (*name, Vision::ALL.iter().map(|v| mean_lab(&image, &region, *v)).collect())
+        })
+        .collect();
+    for (k, vision) in Vision::ALL.iter().enumerate() {
+        for i in 0..means.len() {
+            for j in i + 1..means.len() {
+                let d = delta_e(means[i].1[k], means[j].1[k]);
+                assert!(d >= 12.0, "{vision:?}: {} and {} ellipsoids are ΔE {d:.1} apart", means[i].0, means[j].0);
+            }
+        }
+    }
 }

@@ -307,9 +307,16 @@ impl JaclabApp {
                     }
                 }
                 let here = to_screen(self.state.q[view.x], self.state.q[view.y]);
-                let cross = egui::Stroke::new(1.0, egui::Color32::from_rgb(255, 80, 80));
-                painter.line_segment([egui::pos2(rect.left(), here.y), egui::pos2(rect.right(), here.y)], cross);
-                painter.line_segment([egui::pos2(here.x, rect.top()), egui::pos2(here.x, rect.bottom())], cross);
+                // Dashed, with a ring at the pose: told from the solid curves without hue.
+                let cross = egui::Stroke::new(1.5, egui::Color32::from_rgb(255, 80, 80));
+                for line in [
+                    [egui::pos2(rect.left(), here.y), egui::pos2(rect.right(), here.y)],
+                    [egui::pos2(here.x, rect.top()), egui::pos2(here.x, rect.bottom())],
+                ] {
+                    painter.extend(egui::Shape::dashed_line(&line, cross, 6.0, 4.0));
+                }
+                painter.circle_stroke(here, 5.0, egui::Stroke::new(3.0, egui::Color32::BLACK));
+                painter.circle_stroke(here, 5.0, egui::Stroke::new(1.5, egui::Color32::WHITE));
                 if (response.clicked() || response.dragged())
                     && let Some(p) = response.interact_pointer_pos()
                 {
@@ -327,6 +334,7 @@ impl JaclabApp {
                 if let Some(scale) = scale {
                     ui.label(format!("dark {:.3e} → bright {:.3e} (viridis)", scale.dark, scale.bright));
                 }
+                ui.label("solid white lines: singular poses; dashed cross and ring: this pose");
                 match &view.map {
                     Some(map) => {
                         ui.label(format!(

@@ -110,15 +110,10 @@ fn view_plane(camera: &OrbitCamera) -> (nalgebra::Vector3<f64>, nalgebra::Vector
 
 /// Where `point` lands in `rect`, or `None` behind the camera.
 fn project(camera: &OrbitCamera, aspect: f64, rect: egui::Rect, point: &nalgebra::Point3<f64>) -> Option<egui::Pos2> {
-    let clip = camera.clip_from_world(aspect) * point.to_homogeneous();
-    if clip.w <= 0.0 {
-        return None;
-    }
-    let (x, y) = (clip.x / clip.w, clip.y / clip.w);
-    Some(egui::pos2(
-        rect.left() + rect.width() * ((x as f32 + 1.0) / 2.0),
-        rect.top() + rect.height() * ((1.0 - y as f32) / 2.0),
-    ))
+    let clip_from_world = camera.clip_from_world(aspect);
+    let [x, y] =
+        crate::render::labels::project(&clip_from_world, f64::from(rect.width()), f64::from(rect.height()), point)?;
+    Some(rect.min + egui::vec2(x as f32, y as f32))
 }
 
 impl JaclabApp {
@@ -352,6 +347,9 @@ impl Viewport {
             #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
             ViewGpu::WebGl(gpu) => gpu.draw(ui, &view),
         };
+        if drawn.is_ok() {
+            paint_labels(ui, scene, &camera, aspect, rect);
+        }
         if let Err(e) = drawn {
             ui.painter().text(
                 rect.center(),
@@ -362,6 +360,25 @@ impl Viewport {
             );
         }
         response
+    }
+}
+
+/// The scene's labels over the view: a pattern's joints by name (`q4`), `column 3` at the lit
+/// column's, x / y / z at the tips of frame axes long enough on screen; white on a near-black
+/// tag, so they read over any part of the scene.
+fn paint_labels(ui: &egui::Ui, scene: &Scene, camera: &OrbitCamera, aspect: f64, rect: egui::Rect) {
+    let clip_from_world = camera.clip_from_world(aspect);
+    let placed =
+        crate::render::labels::place(scene, &clip_from_world, f64::from(rect.width()), f64::from(rect.height()));
+    let painter = ui.painter_at(rect);
+    for p in placed {
+        let size = if matches!(p.label.kind, crate::render::scene::LabelKind::Axis { .. }) { 12.0 } else { 13.0 };
+        let galley =
+            painter.layout_no_wrap(p.label.text.clone(), egui::FontId::proportional(size), egui::Color32::WHITE);
+        let anchor = rect.min + egui::vec2(p.at[0] as f32 + 6.0, p.at[1] as f32 - 6.0 - galley.size().y);
+        let tag = egui::Rect::from_min_size(anchor, galley.size()).expand2(egui::vec2(4.0, 1.0));
+        painter.rect_filled(tag, 3.0, egui::Color32::from_rgba_unmultiplied(20, 20, 20, 230));
+        painter.galley(anchor, galley, egui::Color32::WHITE);
     }
 }
 

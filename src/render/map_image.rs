@@ -1,5 +1,5 @@
 //! A manipulability map as a picture (CPU only): the cells in [`ColourScale`] colours with
-//! `y` up, the singular curves in white, the pose's crosshair, and a colour bar with its end
+//! `y` up, the singular curves in white, the pose's dashed crosshair, and a colour bar with its end
 //! values. The CLI writes it as a PNG; the app draws the same cells as a texture.
 
 use super::RenderedImage;
@@ -10,6 +10,8 @@ const MARGIN: usize = 12;
 const BAR_WIDTH: usize = 18;
 const LABEL_GAP: usize = 6;
 const GLYPH_SCALE: usize = 2;
+/// The crosshair's dash length (pixels).
+const DASH: usize = 8;
 
 /// Where the sample value `v` of `n` samples over `[lo, hi]` sits across the picture, 0 to 1:
 /// at the centre of its cell, `(i + 0.5) / n` (the PNG and the app's map window both draw so).
@@ -23,30 +25,6 @@ pub fn cell_centre(v: f64, (lo, hi): (f64, f64), n: usize) -> f64 {
 pub fn value_at(f: f64, (lo, hi): (f64, f64), n: usize) -> f64 {
     let n = n as f64;
     lo + ((f * n - 0.5) / (n - 1.0)).clamp(0.0, 1.0) * (hi - lo)
-}
-
-/// The 3 × 5 glyphs of the numbers on the colour bar, rows top first, bit 2 the left column.
-fn glyph(c: char) -> Option<[u8; 5]> {
-    Some(match c {
-        '0' => [7, 5, 5, 5, 7],
-        '1' => [2, 6, 2, 2, 7],
-        '2' => [7, 1, 7, 4, 7],
-        '3' => [7, 1, 7, 1, 7],
-        '4' => [5, 5, 7, 1, 1],
-        '5' => [7, 4, 7, 1, 7],
-        '6' => [7, 4, 7, 5, 7],
-        '7' => [7, 1, 1, 1, 1],
-        '8' => [7, 5, 7, 5, 7],
-        '9' => [7, 5, 7, 1, 7],
-        '.' => [0, 0, 0, 0, 2],
-        '-' => [0, 0, 7, 0, 0],
-        '+' => [0, 2, 7, 2, 0],
-        'e' => [0, 7, 7, 4, 7],
-        'i' => [2, 0, 2, 2, 2],
-        'n' => [0, 6, 5, 5, 5],
-        'f' => [3, 4, 7, 4, 4],
-        _ => return None,
-    })
 }
 
 /// A number as the bar shows it: 3 significant digits.
@@ -97,9 +75,18 @@ impl Canvas {
         }
     }
 
+    /// A one-pixel line from `a` to `b` in dashes of [`DASH`] pixels with gaps of half that.
+    fn dashed_line(&mut self, a: [f64; 2], b: [f64; 2], colour: [u8; 3]) {
+        let steps = ((b[0] - a[0]).abs().max((b[1] - a[1]).abs()).ceil() as usize).max(1);
+        for s in (0..=steps).filter(|s| s % (DASH + DASH / 2) < DASH) {
+            let t = s as f64 / steps as f64;
+            self.put((a[0] + (b[0] - a[0]) * t).floor() as i64, (a[1] + (b[1] - a[1]) * t).floor() as i64, colour);
+        }
+    }
+
     fn text(&mut self, x: usize, y: usize, text: &str, colour: [u8; 3]) {
         for (k, c) in text.chars().enumerate() {
-            let Some(rows) = glyph(c) else { continue };
+            let Some(rows) = super::labels::glyph(c) else { continue };
             for (r, bits) in rows.iter().enumerate() {
                 for col in 0..3 {
                     if bits & (4 >> col) != 0 {
@@ -153,8 +140,9 @@ pub fn map_image(map: &JointMap, pixels_per_cell: usize, crosshair: Option<[f64;
         let p = to_pixel(c);
         let (left, right) = (MARGIN as f64, (MARGIN + map_w) as f64);
         let (top, bottom) = (MARGIN as f64, (MARGIN + map_h) as f64);
-        canvas.line([left, p[1]], [right - 1.0, p[1]], 1, [255, 80, 80]);
-        canvas.line([p[0], top], [p[0], bottom - 1.0], 1, [255, 80, 80]);
+        // Dashed, so that it is told from the (solid) curves by its pattern as well as its hue.
+        canvas.dashed_line([left, p[1]], [right - 1.0, p[1]], [255, 80, 80]);
+        canvas.dashed_line([p[0], top], [p[0], bottom - 1.0], [255, 80, 80]);
     }
     // The colour bar: bright at the top.
     let bar_x = MARGIN + map_w + MARGIN;
@@ -199,6 +187,8 @@ mod tests {
         assert!(bright[0] > 200 && bright[1] > 200, "{bright:?}");
         // The crosshair at q = (0, 0) is red, in the middle column.
         assert_eq!(pixel(MARGIN + 62, MARGIN + 5), [255, 80, 80]);
+        // Dashed: a gap after each DASH pixels.
+        assert_ne!(pixel(MARGIN + 62, MARGIN + DASH + 1), [255, 80, 80]);
         // The bar's top is viridis' yellow.
         assert_eq!(pixel(MARGIN + 124 + MARGIN + 5, MARGIN), [0xfd, 0xe7, 0x25]);
         assert_eq!(label(0.0), "0.000");

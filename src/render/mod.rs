@@ -17,6 +17,7 @@ pub mod colormap;
 pub mod draw_list;
 pub mod gpu;
 pub mod gpu_types;
+pub mod labels;
 pub mod map_image;
 pub mod mesh;
 pub mod mesh_library;
@@ -226,11 +227,21 @@ impl HeadlessRenderer {
         self.render_scene(&scene, request)
     }
 
-    /// Draws a scene already built and reads the image back.
+    /// Stamps the scene's labels (pattern joints, the lit column, axis letters) in the pixel
+    /// font into `rgba`, an image drawn for `request`.
+    pub fn stamp_labels(scene: &Scene, request: &ImageRequest, rgba: &mut [u8]) {
+        let camera = Self::camera_for(scene, request);
+        let (w, h) = (f64::from(request.width), f64::from(request.height));
+        let placed = labels::place(scene, &camera.clip_from_world(w / h.max(1.0)), w, h);
+        labels::stamp(rgba, request.width as usize, request.height as usize, &placed);
+    }
+
+    /// Draws a scene already built, reads the image back and stamps its labels.
     pub fn render_scene(&mut self, scene: &Scene, request: &ImageRequest) -> Result<RenderedImage, RenderError> {
         let target = OffscreenTarget::new(&self.gpu.device, request.width, request.height, request.sample_count)?;
         self.draw(scene, request, &target)?;
-        let rgba = target.read_rgba(&self.gpu.device, &self.gpu.queue)?;
+        let mut rgba = target.read_rgba(&self.gpu.device, &self.gpu.queue)?;
+        Self::stamp_labels(scene, request, &mut rgba);
         Ok(RenderedImage {
             width: request.width,
             height: request.height,

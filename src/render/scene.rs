@@ -109,9 +109,46 @@ pub struct Scene {
     pub frame_points: Vec<Point3<f64>>,
     /// Mesh files that could not be found or read (drawn as primitives instead).
     pub missing_meshes: Vec<String>,
+    /// Text tags at points of the scene (base frame), so that nothing is told by colour alone:
+    /// the app paints them over the view, headless images stamp them ([`super::labels`]).
+    pub labels: Vec<SceneLabel>,
+}
+
+/// What a [`SceneLabel`] names.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LabelKind {
+    /// A joint of a detected singularity pattern (its name, `q4` or `wrist_1`).
+    PatternJoint,
+    /// A joint of the lit (hovered or tapped) Jacobian column (`column 3`).
+    LitJoint,
+    /// The tip of a frame's axis (`x`, `y`, `z`); `from` is the axis' origin, so that a
+    /// painter can leave out axes too short on screen to label.
+    Axis {
+        /// The frame's origin.
+        from: Point3<f64>,
+    },
+}
+
+/// A text tag at a point of the scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneLabel {
+    /// Where (base frame).
+    pub at: Point3<f64>,
+    /// The text.
+    pub text: String,
+    /// What it names.
+    pub kind: LabelKind,
 }
 
 pub use super::teaching::srgb;
+
+/// The linear velocity ellipsoid's sRGB colour and opacity (%). The three ellipsoids' colours
+/// stay apart for protanopia, deuteranopia and tritanopia (tests/snapshots.rs simulates them).
+pub const LINEAR_VELOCITY_COLOUR: [u8; 4] = [33, 150, 243, 35];
+/// The angular velocity ellipsoid's sRGB colour and opacity (%).
+pub const ANGULAR_VELOCITY_COLOUR: [u8; 4] = [230, 159, 0, 35];
+/// The force ellipsoid's sRGB colour and opacity (%).
+pub const FORCE_COLOUR: [u8; 4] = [100, 20, 100, 40];
 
 const NO_GLOW: [f32; 3] = [0.0; 3];
 const PATTERN_GLOW: [f32; 3] = [0.75, 0.02, 0.08];
@@ -185,9 +222,30 @@ impl Builder {
     fn triad(&mut self, frame: &Transform, length: f64) {
         let origin = Point3::from(frame.translation.vector);
         let colors = [srgb(220, 50, 47, 1.0), srgb(50, 160, 60, 1.0), srgb(38, 110, 220, 1.0)];
-        for (k, color) in colors.into_iter().enumerate() {
+        for (k, (color, name)) in colors.into_iter().zip(["x", "y", "z"]).enumerate() {
             let axis = frame.rotation * Vector3::ith(k, 1.0);
             self.arrow(&origin, &(axis * length), length * 0.045, color, NO_GLOW);
+            self.scene.labels.push(SceneLabel {
+                at: origin + axis * (length * 1.12),
+                text: name.to_owned(),
+                kind: LabelKind::Axis { from: origin },
+            });
+        }
+    }
+
+    /// A ring of alternating black and white dashes around the joint at `o` with axis `z`:
+    /// the pattern joints' outline, seen without colour (luminance against any background).
+    fn dashed_ring(&mut self, o: &Point3<f64>, z: &Vector3<f64>, radius: f64) {
+        let r = rotation_from_z(z);
+        let (u, v) = (r * Vector3::x(), r * Vector3::y());
+        const DASHES: usize = 16;
+        let point = |k: usize| {
+            let a = std::f64::consts::TAU * k as f64 / DASHES as f64;
+            o + (u * a.cos() + v * a.sin()) * radius
+        };
+        for k in 0..DASHES {
+            let color = if k % 2 == 0 { srgb(255, 255, 255, 1.0) } else { srgb(10, 10, 10, 1.0) };
+            self.cylinder(&point(k), &point(k + 1), self.size * 0.009, color, NO_GLOW);
         }
     }
 
@@ -246,6 +304,9 @@ fn generated_arm(b: &mut Builder, chain: &Chain, frames: &[Transform], base_from
         let o = Point3::from(frame.translation.vector);
         let z = frame.rotation * joint.axis.into_inner();
         let glow = glow.get(i).copied().unwrap_or(NO_GLOW);
+        if glow == PATTERN_GLOW {
+            b.dashed_ring(&o, &z, 0.085 * s);
+        }
         match joint.kind {
             JointKind::Revolute => {
                 b.cylinder(&(o - z * 0.06 * s), &(o + z * 0.06 * s), 0.055 * s, housing, glow);
@@ -300,6 +361,23 @@ pub fn build_scene(
         }
     }
 
+    // Named as well as lit: a pattern's joints by their names (as the singularities panel
+    // lists them), the lit column's joints as `column 3`.
+    for (i, frame) in frames.iter().enumerate() {
+        let kind = if glow[i] == PATTERN_GLOW {
+            LabelKind::PatternJoint
+        } else if glow[i] == COLUMN_GLOW {
+            LabelKind::LitJoint
+        } else {
+            continue;
+        };
+        let text = match (kind, chain.joints()[i].drive.dof) {
+            (LabelKind::LitJoint, Some(dof)) => format!("column {}", dof + 1),
+            _ => chain.joints()[i].name.clone(),
+        };
+        b.scene.labels.push(SceneLabel { at: Point3::from(frame.translation.vector), text, kind });
+    }
+
     if options.show.arm {
         let mut drew_visuals = false;
         let mut reading = false;
@@ -351,11 +429,15 @@ pub fn build_scene(
         if robot.visuals.is_none() || fallback {
             generated_arm(&mut b, chain, &frames, &base_from_tool, &glow);
         } else {
-            // URDF visuals carry no joint housings; mark highlighted joints with a glowing ring.
+            // URDF visuals carry no joint housings; mark highlighted joints with a glowing ring
+            // (and the pattern's with the dashed outline too).
             for (i, (frame, joint)) in frames.iter().zip(chain.joints()).enumerate() {
                 if glow[i] != NO_GLOW {
                     let o = Point3::from(frame.translation.vector);
                     let z = frame.rotation * joint.axis.into_inner();
+                    if glow[i] == PATTERN_GLOW {
+                        b.dashed_ring(&o, &z, 0.1 * size);
+                    }
                     b.cylinder(
                         &(o - z * 0.03 * size),
                         &(o + z * 0.03 * size),
@@ -433,13 +515,13 @@ pub fn build_scene(
         let e = crate::kinematics::ellipsoid::ellipsoids(&full, &centre, options.rank_tolerance)?;
         let thin = 0.002 * size;
         if options.show.ellipsoids {
-            for (ellipsoid, color) in
-                [(e.linear_velocity, srgb(33, 150, 243, 0.35)), (e.angular_velocity, srgb(255, 112, 67, 0.3))]
+            for (ellipsoid, [r, g, bl, a]) in
+                [(e.linear_velocity, LINEAR_VELOCITY_COLOUR), (e.angular_velocity, ANGULAR_VELOCITY_COLOUR)]
             {
                 let largest = ellipsoid.semi_axes.max();
                 if largest > options.rank_tolerance {
                     let semi = ellipsoid.semi_axes.map(|s| (s * 0.25 * size / largest).max(thin));
-                    b.ellipsoid(&centre, &ellipsoid.axes, &semi, color);
+                    b.ellipsoid(&centre, &ellipsoid.axes, &semi, srgb(r, g, bl, f32::from(a) / 100.0));
                 }
             }
         }
@@ -448,7 +530,8 @@ pub fn build_scene(
             let largest = velocity.max();
             if largest > options.rank_tolerance {
                 let semi = velocity.map(|s| (0.1 * size * largest / s).min(0.5 * size));
-                b.ellipsoid(&centre, &e.force.axes, &semi, srgb(76, 175, 80, 0.22));
+                let [r, g, bl, a] = FORCE_COLOUR;
+                b.ellipsoid(&centre, &e.force.axes, &semi, srgb(r, g, bl, f32::from(a) / 100.0));
             }
         }
     }

@@ -3,6 +3,7 @@
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
 pub mod cli;
+pub mod colour_vision;
 pub mod screen;
 pub mod snapshot;
 
