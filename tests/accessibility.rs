@@ -12,7 +12,7 @@ use jaclab::app::JaclabApp;
 
 mod common;
 
-use common::screen::harness_sized;
+use common::screen::{harness_sized, screen_snapshot};
 
 fn harness() -> Harness<'static, JaclabApp> {
     harness_sized(1500.0, 950.0)
@@ -159,6 +159,7 @@ fn the_display_window_picks_high_contrast_and_a_link_keeps_it() {
     assert_eq!(state["display"]["high_contrast"], true);
     assert_eq!(h.ctx.global_style().visuals.panel_fill, egui::Color32::BLACK);
     assert!(h.state().hash().ends_with("&theme=high-contrast"), "{}", h.state().hash());
+    screen_snapshot(&mut h, "app_high_contrast");
     h.get_by_role_and_label(Role::CheckBox, "reduce motion").click();
     h.run();
     assert!(h.state().hash().ends_with("&theme=high-contrast&motion=reduce"), "{}", h.state().hash());

@@ -76,8 +76,10 @@ pub fn high_contrast() -> Visuals {
     v.widgets.noninteractive.bg_stroke = egui::Stroke::new(1.0, Color32::from_gray(200));
     v.widgets.noninteractive.fg_stroke = egui::Stroke::new(1.0, white);
     v.widgets.noninteractive.bg_fill = black;
+    // A slider's rail is its inactive fill; the part up to the handle is filled in yellow.
+    v.slider_trailing_fill = true;
     for w in [&mut v.widgets.inactive, &mut v.widgets.open] {
-        w.bg_fill = black;
+        w.bg_fill = Color32::from_gray(60);
         w.weak_bg_fill = black;
         w.bg_stroke = egui::Stroke::new(1.5, white);
         w.fg_stroke = egui::Stroke::new(1.5, white);

@@ -14,7 +14,11 @@
 // - the page declares a Content-Security-Policy, and no violation is reported;
 // - inside a course page's <iframe>, Tab leaves the app at its end (no keyboard trap);
 // - axe-core (npm) finds no violation of the WCAG 2.2 A/AA rules on the default screen, a
-//   lesson step, an embedded lesson and the phone layout.
+//   lesson step, an embedded lesson and the phone layout;
+// - browser zoom at 200 % and 400 % reflows to the narrow layout with no sideways scrolling and
+//   no control of the 100 % screen lost;
+// - prefers-reduced-motion, prefers-contrast: more and forced-colors start reduced motion (a
+//   snap jumps) and the high-contrast theme.
 import fs from "node:fs";
 import path from "node:path";
 import { chromium } from "playwright-core";
@@ -95,7 +99,98 @@ async function at(browser, url, body, viewport = { width: 1400, height: 900 }) {
   }
 }
 
+/** The mirror's Tab stops, as "role:name". */
+const controls = (page) => page.evaluate(() => [...document.querySelectorAll("#jaclab_a11y [tabindex='0']")]
+  .map((e) => `${e.getAttribute("role") ?? e.tagName.toLowerCase()}:${(e.getAttribute("aria-label") ?? e.textContent).trim()}`));
+
+/** A page at `url` in a new context with `options` (viewport, zoom, media), once it is ready. */
+async function opened(browser, url, options) {
+  const context = await browser.newContext(options);
+  const page = await context.newPage();
+  const errors = [];
+  page.on("pageerror", (e) => errors.push(`${e}`));
+  await page.goto(url, { waitUntil: "commit" });
+  await ready(page);
+  await settle(page, 600);
+  return { context, page, errors };
+}
+
+/** Browser zoom at 200 % and 400 % of a 1280 × 800 window (the CSS viewport shrinks, the
+ * device pixel ratio grows): the page reflows to the narrow layout with no sideways scrolling,
+ * and every control of the 100 % screen is still there, behind the tabs. */
+async function zoomed(browser, mode) {
+  const url = `${base}#robot=ur5`;
+  const at100 = await opened(browser, url, { viewport: { width: 1280, height: 800 } });
+  const all = new Set(await controls(at100.page));
+  await at100.context.close();
+  for (const zoom of [2, 4]) {
+    const { context, page } = await opened(browser, url,
+      { viewport: { width: 1280 / zoom, height: 800 / zoom }, deviceScaleFactor: zoom });
+    const layout = await page.evaluate(() => window.jaclab.layout());
+    const seen = new Set(await controls(page));
+    const tabs = { Robot: "robot", Joints: "joints", Jacobian: "jacobian", Singular: "singularities", Move: "move" };
+    for (const [title, key] of Object.entries(tabs)) {
+      const found = await page.evaluate((t) => {
+        const tab = [...document.querySelectorAll("#jaclab_a11y [tabindex='0']")].find((e) => e.getAttribute("aria-label") === t);
+        tab?.click();
+        return tab !== undefined;
+      }, title);
+      if (found) {
+        // Until the tab's panel is shown, and a pass more for the mirror to follow.
+        await page.waitForFunction((k) => window.jaclab.layout().panels[k] !== null, key, { timeout: 15000 }).catch(() => {});
+        await settle(page, 400);
+        for (const c of await controls(page)) seen.add(c);
+      }
+    }
+    // (The wide layout's panel divider has no counterpart in the tabs.)
+    const lost = [...all].filter((c) => !seen.has(c) && c !== "separator:Resize panel");
+    const sideways = await page.evaluate(() => document.documentElement.scrollWidth > window.innerWidth);
+    check(layout.class === "narrow" && !sideways && lost.length === 0 && all.size > 30,
+      `${mode}: at ${zoom * 100} % zoom (${layout.width}×${layout.height} CSS px, ${layout.class}) the page reflows without sideways scrolling and all ${all.size} controls of the 100 % screen are reachable${lost.length ? `; lost: ${lost.join(", ")}` : ""}`);
+    await context.close();
+  }
+}
+
+/** The browser's preferences: reduced motion and more contrast start the app with reduced
+ * motion and the high-contrast theme (a snap then jumps, with no pose in between), forced
+ * colours too; with no preference the app follows the system's light or dark. */
+async function preferences(browser, mode) {
+  const url = `${base}#robot=planar2r&q=0.3,0.4`;
+  const reduced = await opened(browser, url, { viewport: { width: 1400, height: 900 }, reducedMotion: "reduce", contrast: "more" });
+  const { page } = reduced;
+  const display = (await page.evaluate(() => window.jaclab.state())).display;
+  check(display.reduced_motion === true && display.theme === "high-contrast" && display.high_contrast === true,
+    `${mode}: prefers-reduced-motion and prefers-contrast: more start reduced motion and the high-contrast theme (${JSON.stringify(display)})`);
+  await page.evaluate(() => {
+    window.__t = [];
+    window.__poll = setInterval(() => { const t = window.jaclab.state().snap?.t; if (t !== undefined) window.__t.push(t); }, 10);
+    [...document.querySelectorAll("#jaclab_a11y [tabindex='0']")].find((e) => e.getAttribute("aria-label") === "snap to nearest singularity")?.click();
+  });
+  const landed = await until(page, () => window.jaclab.state().snap?.t === 1);
+  await settle(page, 300);
+  const seen = await page.evaluate(() => { clearInterval(window.__poll); return [...new Set(window.__t)]; });
+  check(landed.snap?.t === 1 && Math.abs(landed.q[1]) < 1e-9 && seen.every((t) => t === 0 || t === 1),
+    `${mode}: with reduced motion a snap jumps to the singular pose (q2 ${landed.q[1]}), no pose in between (t seen: ${seen.join(", ")})`);
+  check(reduced.errors.length === 0, `${mode}: no page errors with the preferences${reduced.errors.length ? `: ${reduced.errors.join(" | ")}` : ""}`);
+  await reduced.context.close();
+  const forced = await opened(browser, url, { viewport: { width: 1000, height: 700 }, forcedColors: "active" });
+  const forcedDisplay = (await forced.page.evaluate(() => window.jaclab.state())).display;
+  await forced.context.close();
+  const plain = await opened(browser, url, { viewport: { width: 1000, height: 700 }, colorScheme: "light" });
+  const plainDisplay = (await plain.page.evaluate(() => window.jaclab.state())).display;
+  await plain.context.close();
+  check(forcedDisplay.high_contrast === true && plainDisplay.theme === "system" && plainDisplay.reduced_motion === false
+    && plainDisplay.dark === false && plainDisplay.high_contrast === false,
+    `${mode}: forced colours start high contrast too; with no preference the app follows the system (light here): ${JSON.stringify(plainDisplay)}`);
+}
+
+// `node web/tests/access.mjs low-vision` runs only the zoom and preference checks.
+const onlyLowVision = process.argv[2] === "low-vision";
+
 async function run(browser, mode) {
+  await zoomed(browser, mode);
+  await preferences(browser, mode);
+  if (onlyLowVision) return;
   // The default screen (UR5), read as a screen reader gets it.
   await at(browser, `${base}#robot=ur5`, async (page, errors) => {
     const tree = await axTree(page);
