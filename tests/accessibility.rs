@@ -172,3 +172,28 @@ fn the_display_window_picks_high_contrast_and_a_link_keeps_it() {
     h.state_mut().apply_hash("robot=ur5&theme=neon");
     assert!(h.state().error().is_some_and(|e| e.contains("theme")), "{:?}", h.state().error());
 }
+
+#[test]
+fn the_side_by_side_matrices_are_tables() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("side by side: spatial, body and geometric, with Ad(g)").click();
+    h.run();
+    for (kind, what) in [
+        ("spatial", "base axes, base origin"),
+        ("body", "tool axes, tool origin"),
+        ("geometric", "base axes, tool origin"),
+    ] {
+        let caption = format!("{kind} Jacobian, {what}, a column per joint");
+        let table = h.get_by_role_and_label(Role::Table, &caption);
+        let cells = table.query_all_by_role(Role::Cell).count();
+        let headers = table.query_all_by_role(Role::RowHeader).count();
+        assert_eq!((cells, headers), (1 + 36, 6), "{caption}: the corner and 6 × 6 entries, 6 row headers");
+    }
+    // The spatial table's first entry is the spatial Jacobian's.
+    let chain = jaclab::robots::builtin::find("puma560").unwrap().chain(&[]).unwrap();
+    let js = chain.spatial_jacobian(&h.state().state().q).unwrap();
+    let table = h.get_by_role_and_label(Role::Table, "spatial Jacobian, base axes, base origin, a column per joint");
+    let first = table.query_all_by_role(Role::Cell).nth(1).unwrap();
+    assert_eq!(first.accesskit_node().label().unwrap(), entry(js[(0, 0)]));
+}

@@ -6,7 +6,7 @@
 use eframe::egui;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use jaclab::app::JaclabApp;
 use serde_json::Value;
 
@@ -208,4 +208,33 @@ fn with_reduced_motion_the_snap_lands_at_once_and_self_motion_jumps() {
     for pair in seen.windows(2) {
         assert_eq!(pair[0].abs_diff(pair[1]), 60, "jumps of 60 poses, never one pose a frame: {seen:?}");
     }
+}
+
+#[test]
+fn the_map_is_described_and_moves_its_joints_by_keys() {
+    let mut h = harness_sized(1500.0, 1300.0);
+    h.state_mut().set_json(r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, -1.4, 0.2]}"#).unwrap();
+    h.run();
+    h.get_by_label("manipulability map").click();
+    step_until(&mut h, 100, |s| s["map"]["progress"] == 1.0);
+    let map = h.get_by_label("manipulability map over shoulder_lift and elbow: arrows move the two joints a cell");
+    assert_eq!(map.accesskit_node().role(), Role::Application);
+    let description = map.accesskit_node().description().unwrap().to_owned();
+    assert!(description.starts_with("This pose: shoulder_lift -1.20, elbow 1.40, manipulability "), "{description}");
+    assert!(description.contains("singular curve(s)"), "{description}");
+    map.focus();
+    h.run();
+    let before = numbers(&state(&h)["q"]);
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    h.key_press(egui::Key::ArrowDown);
+    h.run();
+    let after = numbers(&state(&h)["q"]);
+    // One cell of the 128-cell map: the UR5's limits are ±2π, so 4π / 127.
+    let s = state(&h);
+    assert_eq!(numbers(&s["map"]["x_range"]), [-std::f64::consts::TAU, std::f64::consts::TAU]);
+    let cell = 2.0 * std::f64::consts::TAU / 127.0;
+    assert!((after[1] - before[1] - cell).abs() < 1e-9, "→ moves shoulder_lift a cell: {before:?} → {after:?}");
+    assert!((after[2] - before[2] + cell).abs() < 1e-9, "↓ moves elbow a cell back: {before:?} → {after:?}");
+    assert_eq!(after[0], before[0]);
 }

@@ -67,20 +67,10 @@ pub(super) fn math(ui: &egui::Ui, pieces: &[(&str, bool)]) -> egui::text::Layout
     job
 }
 
-fn matrix_grid(ui: &mut egui::Ui, id: &str, m: &Jacobian, rows: &[&str], columns: &[String]) {
-    egui::Grid::new(id).striped(true).show(ui, |ui| {
-        ui.label("");
-        for c in columns {
-            ui.strong(c);
-        }
-        ui.end_row();
-        for (r, label) in rows.iter().enumerate() {
-            ui.strong(*label);
-            for c in 0..m.ncols() {
-                ui.monospace(super::cell_text(m[(r, c)]));
-            }
-            ui.end_row();
-        }
+/// `m` as a table (a screen reader reads it as one, captioned `caption`).
+fn matrix_grid(ui: &mut egui::Ui, id: &str, caption: &str, m: &Jacobian, rows: &[&str], columns: &[String]) {
+    super::access::table::matrix_table(ui, id, caption, (m.nrows(), m.ncols()), rows, columns, |r, c| {
+        super::cell_text(m[(r, c)])
     });
 }
 
@@ -144,7 +134,8 @@ impl JaclabApp {
                         ui.vertical(|ui| {
                             ui.label(job);
                             ui.label(what);
-                            matrix_grid(ui, id, m, &rows, &names);
+                            let caption = format!("{id} Jacobian, {what}, a column per joint");
+                            matrix_grid(ui, id, &caption, m, &rows, &names);
                         });
                         ui.add_space(16.0);
                     }
@@ -179,7 +170,7 @@ impl JaclabApp {
             ui.collapsing("Ad(g)", |ui| {
                 let ad = Jacobian::from_column_slice(c.adjoint.as_slice());
                 let columns: Vec<String> = rows.iter().map(|r| (*r).to_owned()).collect();
-                matrix_grid(ui, "adjoint", &ad, &rows, &columns);
+                matrix_grid(ui, "adjoint", "Ad(g), six by six, from body to spatial twists", &ad, &rows, &columns);
             });
         });
         self.compare = open;

@@ -7,6 +7,8 @@ use eframe::egui;
 
 use egui::accesskit::Role;
 
+use super::access::table::{cell, in_row, table_row};
+
 use super::access::name as name_node;
 use super::{JaclabApp, cell_text};
 use crate::kinematics::conventions::RowOrder;
@@ -240,30 +242,4 @@ impl JaclabApp {
             .map(|(c, _)| (j.column(c) - fd.column(c)).abs().max());
         Some(gaps.fold(0.0, f64::max))
     }
-}
-
-/// A row of an accessible table (`key` tells it from the others): a node with no pixels of its
-/// own, with role `Row`; [`in_row`] puts cells under it.
-fn table_row(ui: &mut egui::Ui, key: &str) -> egui::Id {
-    let id = ui.scope_id().with(("table row", key));
-    let response = ui.interact(egui::Rect::NOTHING, id, egui::Sense::hover());
-    response.ctx.accesskit_node_builder(id, |node| node.set_role(Role::Row));
-    id
-}
-
-/// Adds a cell (`add`) whose node belongs to the table row `row`.
-fn in_row<R>(ui: &mut egui::Ui, row: egui::Id, add: impl FnOnce(&mut egui::Ui) -> R) -> R {
-    ui.scope_builder(egui::UiBuilder::new().accessibility_parent(row), add).inner
-}
-
-/// Gives the label `response` the table role `role` (a cell, a row or column header), named by
-/// its own text (so that it reads, and is found, by its words whatever its role).
-fn cell(response: &egui::Response, role: Role) {
-    response.ctx.accesskit_node_builder(response.id, |node| {
-        let text = node.value().map(str::to_owned);
-        node.set_role(role);
-        if let Some(text) = text.filter(|t| !t.is_empty()) {
-            node.set_label(text);
-        }
-    });
 }

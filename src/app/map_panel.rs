@@ -213,6 +213,38 @@ impl MapView {
     }
 }
 
+/// The map in words for a screen reader: the pose's cell and its value against the map's
+/// range, and the singular curves.
+fn map_description(view: &MapView, names: &[String], q: &[f64], scale: Option<&ColourScale>) -> String {
+    let (qx, qy) = (q[view.x], q[view.y]);
+    let mut text = format!("This pose: {} {qx:.2}, {} {qy:.2}", names[view.x], names[view.y]);
+    if let Some((values, xs, ys)) = view.values()
+        && let (Some(&x0), Some(&x1), Some(&y0), Some(&y1)) = (xs.first(), xs.last(), ys.first(), ys.last())
+    {
+        let cell = |v: f64, lo: f64, hi: f64, n: usize| {
+            if n < 2 || hi == lo {
+                0
+            } else {
+                (((v - lo) / (hi - lo)) * (n - 1) as f64).round().clamp(0.0, (n - 1) as f64) as usize
+            }
+        };
+        let (col, row) = (cell(qx, x0, x1, xs.len()), cell(qy, y0, y1, ys.len()));
+        if let Some(value) = values.get(row * xs.len() + col) {
+            text.push_str(&format!(", {} {value:.3e}", view.measure.name()));
+        }
+        if let Some(scale) = scale {
+            text.push_str(&format!(" (the map runs from {:.3e} to {:.3e})", scale.dark, scale.bright));
+        }
+    }
+    match &view.map {
+        Some(map) => {
+            text.push_str(&format!(". {} singular curve(s): {}.", map.singular_curves.len(), map.curves.describe()))
+        }
+        None => text.push_str(&format!(". Computing: {:.0} %.", view.progress() * 100.0)),
+    }
+    text
+}
+
 impl JaclabApp {
     /// The map window (open while `self.map` is set).
     pub(super) fn map_window(&mut self, ctx: &egui::Context) {
@@ -324,7 +356,43 @@ impl JaclabApp {
                     let fy = f64::from((rect.bottom() - p.y) / rect.height());
                     moved = Some((value_at(fx, (x0, x1), w), value_at(fy, (y0, y1), h)));
                 }
+                // By keys once focused: ← → move the x joint a cell, ↑ ↓ the y joint.
+                let (cell_x, cell_y) = ((x1 - x0) / (w.max(2) - 1) as f64, (y1 - y0) / (h.max(2) - 1) as f64);
+                if response.has_focus() {
+                    ui.memory_mut(|m| {
+                        m.set_focus_lock_filter(
+                            response.id,
+                            egui::EventFilter { horizontal_arrows: true, vertical_arrows: true, ..Default::default() },
+                        )
+                    });
+                    let step = ui.input(|i| {
+                        let k = |key| f64::from(u8::from(i.key_pressed(key)));
+                        (
+                            k(egui::Key::ArrowRight) - k(egui::Key::ArrowLeft),
+                            k(egui::Key::ArrowUp) - k(egui::Key::ArrowDown),
+                        )
+                    });
+                    if step != (0.0, 0.0) {
+                        let (qx, qy) = (self.state.q[view.x], self.state.q[view.y]);
+                        moved = Some((
+                            (qx + step.0 * cell_x).clamp(x0.min(x1), x0.max(x1)),
+                            (qy + step.1 * cell_y).clamp(y0.min(y1), y0.max(y1)),
+                        ));
+                    }
+                }
                 let scale = view.values().map(|(v, _, _)| ColourScale::spanning(view.measure, v));
+                let description = map_description(view, &names, &self.state.q, scale.as_ref());
+                response.ctx.accesskit_node_builder(response.id, |node| {
+                    node.set_role(egui::accesskit::Role::Application);
+                    node.set_role_description("map");
+                    node.set_label(format!(
+                        "{} map over {} and {}: arrows move the two joints a cell",
+                        view.measure.name(),
+                        names[view.x],
+                        names[view.y]
+                    ));
+                    node.set_description(description);
+                });
                 ui.horizontal(|ui| {
                     ui.label(format!(
                         "x {} {:.2}…{:.2}, y {} {:.2}…{:.2}",

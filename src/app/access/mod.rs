@@ -17,6 +17,7 @@
 pub mod announce;
 pub mod aria;
 pub mod narration;
+pub mod table;
 #[cfg(target_arch = "wasm32")]
 pub(super) mod web_mirror;
 
@@ -29,7 +30,7 @@ pub use announce::Announcer;
 pub const LIVE_REGION: &str = "jaclab live region";
 
 /// The keyboard shortcuts, as the `?` window lists them: (keys, what they do).
-pub const SHORTCUTS: [(&str, &str); 12] = [
+pub const SHORTCUTS: [(&str, &str); 13] = [
     ("Tab / Shift+Tab", "next / previous control"),
     ("Enter, Space", "press a button, tick a box, pick a choice"),
     ("← → ↑ ↓", "step a slider (Shift: finer; PageUp / PageDown: coarser; Home / End: its limits)"),
@@ -42,6 +43,7 @@ pub const SHORTCUTS: [(&str, &str); 12] = [
     ("construction mode: ← / →", "previous / next column (when no control has the focus)"),
     ("lesson: Alt+← / Alt+→", "previous / next step"),
     ("matrix: Enter on a column header", "light that joint in the view"),
+    ("map: ← → ↑ ↓", "move its two joints a cell"),
 ];
 
 /// Gives the widget `response` the role `role` in the accessibility tree.
