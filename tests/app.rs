@@ -492,3 +492,24 @@ fn two_fingers_pan_and_pinch_in_the_view_without_orbiting() {
     assert!(pinched.zoom < panned.zoom, "fingers spreading apart zoom in: {} -> {}", panned.zoom, pinched.zoom);
     assert_eq!((pinched.yaw, pinched.pitch), (before.yaw, before.pitch));
 }
+
+#[test]
+fn a_square_jacobian_shows_its_determinant_equal_to_the_arm_and_wrist_product() {
+    let mut h = harness();
+    h.state_mut().set_json(r#"{"robot": "elbow", "q": [0, 0.6, -1.2, 0, 0.8, 0]}"#).unwrap();
+    h.run();
+    let prefix = "det J (the 6 × 6 geometric J, rows [v; ω]) ";
+    let node = h.get_by_label_contains(prefix);
+    let label = node.accesskit_node().label().or_else(|| node.value()).unwrap();
+    let shown: f64 = label.strip_prefix(prefix).unwrap().parse().unwrap();
+    let chain = jaclab::robots::builtin::find("elbow").unwrap().chain(&[]).unwrap();
+    let q = [0.0, 0.6, -1.2, 0.0, 0.8, 0.0];
+    let wrist = chain.analyze(&q, &Default::default()).unwrap().wrist.unwrap();
+    let product = wrist.det_j11 * wrist.det_j22;
+    // Four significant digits shown; the block-triangular identity holds to rounding.
+    assert!((shown - product).abs() <= 1e-3 * product.abs(), "{shown} vs det J₁₁ · det J₂₂ = {product}");
+    // A 7-joint arm's J is not square: no determinant line.
+    h.state_mut().set_json(r#"{"robot": "panda"}"#).unwrap();
+    h.run();
+    assert!(h.query_by_label_contains("det J (the 6 × 6").is_none());
+}

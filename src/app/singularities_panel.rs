@@ -1,6 +1,7 @@
 //! The singularities panel: the rows analysed, rank against an explicit tolerance, singular
 //! values, manipulability, condition number, the detected patterns (their joints glow in the
-//! view) and, for a spherical wrist, the arm and wrist determinants.
+//! view), det J of a square matrix shown and, for a spherical wrist, the arm and wrist
+//! determinants.
 
 use eframe::egui;
 
@@ -56,6 +57,15 @@ impl JaclabApp {
         }
         if let Some(w) = a.wrist {
             ui.label(format!("spherical wrist: det J₁₁ (arm) {:.3e}, det J₂₂ (wrist) {:.3e}", w.det_j11, w.det_j22));
+        }
+        // A square matrix shown (six joints) has a determinant. It is the one of the rows
+        // [v; ω] (what lesson questions compute); rows [ω; v] swap three pairs: −det.
+        if let Ok(j) = self.jacobian()
+            && j.ncols() == 6
+        {
+            let det = nalgebra::Matrix6::from_iterator(j.iter().copied()).determinant();
+            let kind = self.state.kind.name();
+            ui.label(format!("det J (the 6 × 6 {kind} J, rows [v; ω]) {det:.4e}"));
         }
     }
 }
