@@ -283,3 +283,51 @@ fn the_point_on_the_tool_is_dragged_in_the_view_and_its_velocity_is_the_points_j
     let jv = h.state().jacobian().unwrap() * nalgebra::DVector::from_column_slice(&qdot);
     assert!((v - jv.fixed_rows::<3>(0)).norm() < 1e-14);
 }
+
+#[test]
+fn an_embedded_lesson_tells_its_course_page_and_obeys_only_allowed_origins() {
+    let mut h = harness_sized(1100.0, 800.0);
+    h.state_mut().set_page_address("https://jaclab.example.org/");
+    h.state_mut().apply_hash("lesson=note&step=1&embed=1&host=https://moodle.example.edu");
+    h.run();
+    let events = h.state_mut().take_course_events();
+    let types: Vec<&str> = events.iter().map(|e| e["type"].as_str().unwrap()).collect();
+    assert_eq!(types, ["jaclab:step", "jaclab:ready"], "{events:?}");
+    assert_eq!(events[1]["lesson"], "https://jaclab.example.org/#lesson=note");
+    assert_eq!((events[1]["step"].clone(), events[1]["steps"].clone()), (serde_json::json!(1), serde_json::json!(36)));
+    // Step 1 asks how many columns the SCARA's Jˢ has: a wrong answer, then the right one.
+    h.state_mut().answer_json("3").unwrap();
+    h.state_mut().answer_json("4").unwrap();
+    let answers = h.state_mut().take_course_events();
+    let correct: Vec<bool> = answers.iter().map(|e| e["correct"].as_bool().unwrap()).collect();
+    assert_eq!(correct, [false, true]);
+    assert_eq!(answers[1]["statement"]["result"]["response"], "4");
+    assert_eq!(answers[1]["statement"]["object"]["id"], "https://jaclab.example.org/#lesson=note&step=1");
+    // The course page moves the lesson; another origin cannot.
+    let goto = serde_json::json!({"type": "jaclab:goto", "step": 3});
+    h.state_mut().course_message("https://evil.example.com", &goto);
+    h.run();
+    assert_eq!(h.state().lesson_run().unwrap().step, 1);
+    h.state_mut().course_message("https://moodle.example.edu", &goto);
+    h.run();
+    assert_eq!(h.state().lesson_run().unwrap().step, 3);
+    h.state_mut().course_message("https://moodle.example.edu", &serde_json::json!({"type": "jaclab:goto", "step": 99}));
+    h.run();
+    let told = h.state_mut().take_course_events();
+    assert_eq!(told.first().map(|e| e["type"].clone()), Some(serde_json::json!("jaclab:step")));
+    assert!(
+        told.iter().any(|e| e["type"] == "jaclab:error" && e["message"].as_str().unwrap().contains("no step 99")),
+        "{told:?}"
+    );
+    let now = state(&h);
+    assert_eq!(now["course"]["hosts"], serde_json::json!(["https://moodle.example.edu"]));
+    assert_eq!(now["course"]["progress"]["seen"], serde_json::json!([1, 3]));
+    assert_eq!(now["course"]["progress"]["answers"]["1"]["correct"], true);
+    assert!(h.state().hash().contains("&embed=1&host=https%3A//moodle.example.edu&"), "{}", h.state().hash());
+    // Reset progress: back to step 1 with nothing seen but it.
+    h.get_by_label("reset progress").click();
+    h.run();
+    let after = state(&h);
+    assert_eq!(after["course"]["progress"]["seen"], serde_json::json!([1]));
+    assert_eq!(after["course"]["progress"]["answers"], serde_json::json!({}));
+}

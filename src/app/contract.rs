@@ -150,6 +150,7 @@ impl JaclabApp {
                 "pan": [self.camera.pan.0, self.camera.pan.1],
             },
             "announcement": self.narrator.announcer.shown().trim_end(),
+            "course": self.course.to_json(),
             "display": {
                 "theme": self.display.theme.name(),
                 "reduced_motion": self.display.reduce_motion,

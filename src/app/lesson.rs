@@ -24,6 +24,8 @@ pub struct LessonRun {
     pub picked: Vec<bool>,
     /// The verdict on the last answer to this step's question.
     pub verdict: Option<Verdict>,
+    /// The absolute URL it was fetched from (`None` for a built-in or a local file).
+    pub url: Option<String>,
 }
 
 /// A lesson on its way by URL.
@@ -55,7 +57,7 @@ impl JaclabApp {
         }
         if BUILTIN_LESSONS.iter().any(|(n, _)| *n == name) {
             let lesson = Lesson::builtin(name).map_err(|e| e.to_string())?;
-            return self.show_lesson(lesson, step);
+            return self.show_lesson(lesson, step, None);
         }
         let lower = name.to_ascii_lowercase();
         let looks_like_a_link = name.contains('/') || lower.ends_with(".json") || lower.starts_with("http");
@@ -70,7 +72,7 @@ impl JaclabApp {
         if !lower.starts_with("http") && std::path::Path::new(name).is_file() {
             let text = std::fs::read_to_string(name).map_err(|e| format!("could not read lesson '{name}': {e}"))?;
             let lesson = Lesson::parse(name, &text).map_err(|e| e.to_string())?;
-            return self.show_lesson(lesson, step);
+            return self.show_lesson(lesson, step, None);
         }
         let url = if lower.starts_with("http://") || lower.starts_with("https://") {
             name.to_owned()
@@ -99,7 +101,7 @@ impl JaclabApp {
                 let text = std::str::from_utf8(bytes).map_err(|_| format!("the lesson {url} is not UTF-8 text"))?;
                 Lesson::parse(&pending.as_given, text).map_err(|e| e.to_string())
             })
-            .and_then(|lesson| self.show_lesson(lesson, pending.step));
+            .and_then(|lesson| self.show_lesson(lesson, pending.step, Some(pending.url.clone())));
         match opened {
             Ok(()) if !pending.rest.is_empty() => self.apply_hash(&pending.rest),
             Ok(()) => {}
@@ -113,12 +115,34 @@ impl JaclabApp {
         self.pending_lesson.is_some()
     }
 
-    fn show_lesson(&mut self, lesson: Lesson, step: usize) -> Result<(), String> {
+    fn show_lesson(&mut self, lesson: Lesson, step: usize, url: Option<String>) -> Result<(), String> {
         // Check the step before anything changes.
         lesson.resolve(step).map_err(|e| e.to_string())?;
-        self.lesson = Some(LessonRun { lesson, step, typed: String::new(), picked: Vec::new(), verdict: None });
+        let id = self.lesson_id(&lesson.name, url.as_deref());
+        if self.course.lesson.as_ref().map(|(l, _)| l) != Some(&id) {
+            self.course_ready = false;
+        }
+        let stored = super::course_link::load_progress(&id, lesson.len());
+        self.course.opened(&id, stored);
+        // A link without `step` continues where the student left off.
+        let step = match (self.lesson_step_given, self.course.resume_step()) {
+            (false, Some(k)) if k <= lesson.len() => k,
+            _ => step,
+        };
+        self.lesson_step_given = true;
+        self.lesson = Some(LessonRun { lesson, step, typed: String::new(), picked: Vec::new(), verdict: None, url });
         self.layout.tab = super::layout::PanelName::Lesson;
         self.go_to_step(step)
+    }
+
+    /// The lesson's id for the course page and the progress store: its URL, or the page's
+    /// `#lesson=NAME` for a built-in (a file's path natively).
+    fn lesson_id(&self, name: &str, url: Option<&str>) -> String {
+        match (url, &self.page_address) {
+            (Some(url), _) => url.to_owned(),
+            (None, Some(page)) if BUILTIN_LESSONS.iter().any(|(n, _)| *n == name) => format!("{page}#lesson={name}"),
+            _ => name.to_owned(),
+        }
     }
 
     /// Shows step `step` (from 1) of the open lesson: robot, parameters, pose, kind, frame,
@@ -166,6 +190,10 @@ impl JaclabApp {
             if run.picked.len() != n || run.verdict.is_none() {
                 run.picked = vec![false; n];
             }
+            let questions = run.lesson.steps.iter().filter(|s| s.question.is_some()).count();
+            let steps = run.lesson.len();
+            self.course.step_shown(step, steps, questions);
+            self.save_progress();
         }
         self.error = None;
         Ok(())
@@ -212,9 +240,13 @@ impl JaclabApp {
         let run = self.lesson.as_ref().ok_or("no lesson is open")?;
         let question = run.lesson.steps[run.step - 1].question.as_ref().ok_or("this step asks no question")?;
         let verdict = question.check(given, &self.live())?;
+        let (kind, title) = (question.kind.name(), run.lesson.steps[run.step - 1].title.clone());
+        let step = run.step;
         if let Some(run) = self.lesson.as_mut() {
             run.verdict = Some(verdict.clone());
         }
+        self.course.answered(step, &title, kind, &given.to_string(), verdict.correct);
+        self.save_progress();
         Ok(verdict)
     }
 

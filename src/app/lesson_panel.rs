@@ -93,7 +93,25 @@ impl JaclabApp {
             if !self.embed && ui.button("close the lesson").clicked() {
                 self.close_lesson();
             }
+            if ui
+                .button("reset progress")
+                .on_hover_text("forget the steps seen and the answers given (kept in this browser only)")
+                .clicked()
+            {
+                self.reset_progress();
+            }
         });
+        if let Some((_, progress)) = &self.course.lesson {
+            let right = progress.answers.values().filter(|a| a.correct).count();
+            ui.label(
+                egui::RichText::new(format!(
+                    "seen {} of {steps} steps; {right} of {} answers right",
+                    progress.seen.len(),
+                    progress.answers.len()
+                ))
+                .small(),
+            );
+        }
         if let Some(error) = &self.error
             && self.embedded()
         {

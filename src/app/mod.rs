@@ -17,6 +17,8 @@ mod compare;
 mod construction_panel;
 mod contract;
 mod conventions_panel;
+pub mod course;
+mod course_link;
 mod define;
 pub mod display;
 mod explore_panel;
@@ -142,6 +144,12 @@ pub struct JaclabApp {
     shortcuts: bool,
     /// The theme and reduced motion.
     display: display::Display,
+    /// The course page: allowed origins, events, progress.
+    course: course::Course,
+    /// `jaclab:ready` was told for the lesson open.
+    course_ready: bool,
+    /// The link gave the lesson's step (else a student coming back resumes where they were).
+    lesson_step_given: bool,
 }
 
 impl JaclabApp {
@@ -253,6 +261,9 @@ impl JaclabApp {
             narrator: access::narration::Narrator::default(),
             shortcuts: false,
             display: display::Display::from_system(),
+            course: course::Course::default(),
+            course_ready: false,
+            lesson_step_given: true,
         })
     }
 
@@ -410,6 +421,7 @@ impl eframe::App for JaclabApp {
         self.global_keys(ui.ctx());
         self.lay_out(ui, frame);
         self.shortcuts_window(ui.ctx());
+        self.exchange_course();
         let now = ui.input(|i| i.time);
         if let Some(wait) = self.narrate(now) {
             ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(wait));

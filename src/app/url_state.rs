@@ -6,7 +6,8 @@
 //! `file` (the URDF shown inside an opened folder or `.zip`), `base`, `tip` (links of a URDF),
 //! `params` (a built-in's parameters), `q`, `kind`, `frame`, `point`, `show`, `rows` (`wv` for
 //! `[ω; v]`), `build` (the construction step), and for a lesson `lesson` (a built-in name or a
-//! URL), `step` (from 1) and `embed=1`; the display's `theme` and `motion` ([`super::display`]). Numbers are written in shortest round-trip form, so a
+//! URL), `step` (from 1; without it a student resumes where they left off), `embed=1` and
+//! `host=ORIGIN` (course pages allowed to command the app, [`super::course`]); the display's `theme` and `motion` ([`super::display`]). Numbers are written in shortest round-trip form, so a
 //! link restores the same pose to the bit.
 
 use super::JaclabApp;
@@ -163,6 +164,11 @@ impl Fragment {
         self.raw(key).map(decode)
     }
 
+    /// Every decoded value of `key`, in order.
+    pub fn all(&self, key: &str) -> Vec<String> {
+        self.fields.iter().filter(|(k, _)| k == key).map(|(_, v)| decode(v)).collect()
+    }
+
     /// The value of `key` as written (still percent-encoded).
     pub fn raw(&self, key: &str) -> Option<&str> {
         self.fields.iter().rev().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
@@ -199,8 +205,9 @@ impl JaclabApp {
                     defaults.push_str("&point=0.0,0.0,0.0");
                 }
                 let embed = if self.embed { "&embed=1" } else { "" };
+                let hosts: String = self.course.hosts.iter().map(|h| format!("&host={}", encode(h))).collect();
                 format!(
-                    "lesson={}&step={}{embed}&{state}{defaults}{}",
+                    "lesson={}&step={}{embed}{hosts}&{state}{defaults}{}",
                     encode(&run.lesson.name),
                     run.step,
                     self.display.hash_part()
@@ -225,8 +232,15 @@ impl JaclabApp {
         let mut problems: Vec<String> = Vec::new();
         // Display preferences first: they hold whatever else the link waits for.
         let display = self.display.apply_link(fragment.get("theme").as_deref(), fragment.get("motion").as_deref());
-        if !display.is_empty() {
-            self.error = Some(format!("ignored bad link values: {}", display.join(", ")));
+        let hosts = fragment.all("host");
+        let bad_hosts =
+            if hosts.is_empty() { Vec::new() } else { self.course.set_hosts(hosts.iter().map(String::as_str)) };
+        let link_problems: Vec<String> = display
+            .into_iter()
+            .chain(bad_hosts.into_iter().map(|h| format!("host ({h:?} is not an http(s) origin)")))
+            .collect();
+        if !link_problems.is_empty() {
+            self.error = Some(format!("ignored bad link values: {}", link_problems.join(", ")));
         }
         if let Some(lesson) = fragment.get("lesson") {
             let step = match fragment.get("step").map(|s| s.trim().parse::<usize>()) {
@@ -234,6 +248,8 @@ impl JaclabApp {
                 Some(Ok(k)) if k >= 1 => Ok(k),
                 Some(_) => Err(()),
             };
+            // Without `step` a student coming back resumes where they left off.
+            self.lesson_step_given = fragment.get("step").is_some();
             match step {
                 Ok(step) => self.open_lesson(&lesson, step),
                 Err(()) => problems.push("step".to_owned()),
@@ -244,7 +260,7 @@ impl JaclabApp {
             }
             // A lesson by URL: the rest of the link applies once the lesson has set its step.
             if let Some(pending) = self.pending_lesson.as_mut() {
-                pending.rest = fragment.without(&["lesson", "step", "embed"]);
+                pending.rest = fragment.without(&["lesson", "step", "embed", "host"]);
                 return;
             }
         }

@@ -1,7 +1,8 @@
 //! The web entry point (wasm32 only): starts the app on `#jaclab_canvas`, keeps
 //! `document.body.dataset.status` (`loading` → `ready` | `error`), shows panics and GPU failures
 //! on the page, exposes `jaclab_state()` / `jaclab_set(json)` behind `window.jaclab`, and
-//! fetches what a robot by link needs (`fetch`, answered through `take_fetched`).
+//! fetches what a robot by link needs (`fetch`, answered through `take_fetched`), and talks to
+//! an embedding course page (`postMessage` both ways, progress in `localStorage`).
 
 use std::cell::RefCell;
 
@@ -13,6 +14,87 @@ use super::web_recovery::{self, Carried};
 thread_local! {
     /// The running app's runner (replaced when the GPU is lost and the renderer starts again).
     pub(super) static RUNNER: RefCell<Option<eframe::WebRunner>> = const { RefCell::new(None) };
+    /// Messages posted to the page (origin, data as JSON), for the app's next frame.
+    static MESSAGES: RefCell<Vec<(String, serde_json::Value)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The browser's `localStorage` (`None` where it is off, e.g. blocked third-party storage).
+fn storage() -> Option<web_sys::Storage> {
+    web_sys::window()?.local_storage().ok().flatten()
+}
+
+/// The stored value of `key`.
+pub fn storage_get(key: &str) -> Option<String> {
+    storage()?.get_item(key).ok().flatten()
+}
+
+/// Stores `value` under `key` (silently nothing where storage is off or full).
+pub fn storage_set(key: &str, value: &str) {
+    if let Some(s) = storage() {
+        let _ = s.set_item(key, value);
+    }
+}
+
+/// Removes `key`.
+pub fn storage_remove(key: &str) {
+    if let Some(s) = storage() {
+        let _ = s.remove_item(key);
+    }
+}
+
+/// Listens for messages posted to the page (a course page's commands); they wait in
+/// [`MESSAGES`] for the app's next frame, which is asked for.
+fn listen_for_messages() {
+    let Some(window) = web_sys::window() else { return };
+    let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(|event: web_sys::MessageEvent| {
+        // Structured data only; a string is read as JSON if it is JSON.
+        let data = js_sys::JSON::stringify(&event.data())
+            .ok()
+            .and_then(|t| t.as_string())
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+        let Some(data) = data else { return };
+        if data.get("type").and_then(|t| t.as_str()).is_none_or(|t| !t.starts_with("jaclab:")) {
+            return;
+        }
+        MESSAGES.with(|m| {
+            let mut m = m.borrow_mut();
+            if m.len() < 100 {
+                m.push((event.origin(), data));
+            }
+        });
+        let _ = with_app(|app| {
+            if let Some(ctx) = &app.ctx {
+                ctx.request_repaint();
+            }
+            Ok(())
+        });
+    });
+    let _ = window.add_event_listener_with_callback("message", on_message.as_ref().unchecked_ref());
+    on_message.forget();
+}
+
+/// The messages posted since the last call.
+pub fn take_messages() -> Vec<(String, serde_json::Value)> {
+    MESSAGES.with(|m| std::mem::take(&mut *m.borrow_mut()))
+}
+
+/// Posts `events` to the embedding page (none when the app is not in a frame): to each of
+/// `hosts`, or to any origin when there are none (the events hold nothing private).
+pub fn post_to_parent(events: &[serde_json::Value], hosts: &[String]) {
+    let Some(window) = web_sys::window() else { return };
+    let Ok(Some(parent)) = window.parent() else { return };
+    if events.is_empty() || js_sys::Object::is(&parent, &window) {
+        return;
+    }
+    for event in events {
+        let Ok(value) = js_sys::JSON::parse(&event.to_string()) else { continue };
+        if hosts.is_empty() {
+            let _ = parent.post_message(&value, "*");
+        }
+        for host in hosts {
+            let _ = parent.post_message(&value, host);
+        }
+    }
 }
 
 /// Whether the CSS media query `query` matches (`(prefers-reduced-motion: reduce)`, …).
@@ -168,6 +250,7 @@ pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
 #[wasm_bindgen(start)]
 pub fn start() {
     set_status("loading");
+    listen_for_messages();
     let canvas = web_sys::window()
         .and_then(|w| w.document())
         .and_then(|d| d.get_element_by_id("jaclab_canvas"))

@@ -150,6 +150,20 @@ pub enum Given {
     Set(Vec<usize>),
 }
 
+impl std::fmt::Display for Given {
+    /// As a course page records the response: `0.25`, `2`, `[4, 6]`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Given::Number(x) => write!(f, "{x}"),
+            Given::Choice(k) => write!(f, "{k}"),
+            Given::Set(set) => {
+                let items: Vec<String> = set.iter().map(usize::to_string).collect();
+                write!(f, "[{}]", items.join(", "))
+            }
+        }
+    }
+}
+
 /// A question of a step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Question {
