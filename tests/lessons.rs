@@ -292,9 +292,9 @@ fn an_embedded_lesson_tells_its_course_page_and_obeys_only_allowed_origins() {
     h.run();
     let events = h.state_mut().take_course_events();
     let types: Vec<&str> = events.iter().map(|e| e["type"].as_str().unwrap()).collect();
-    assert_eq!(types, ["jaclab:step", "jaclab:ready"], "{events:?}");
-    assert_eq!(events[1]["lesson"], "https://jaclab.example.org/#lesson=note");
-    assert_eq!((events[1]["step"].clone(), events[1]["steps"].clone()), (serde_json::json!(1), serde_json::json!(36)));
+    assert_eq!(types, ["jaclab:ready"], "{events:?}");
+    assert_eq!(events[0]["lesson"], "https://jaclab.example.org/#lesson=note");
+    assert_eq!((events[0]["step"].clone(), events[0]["steps"].clone()), (serde_json::json!(1), serde_json::json!(36)));
     // Step 1 asks how many columns the SCARA's Jˢ has: a wrong answer, then the right one.
     h.state_mut().answer_json("3").unwrap();
     h.state_mut().answer_json("4").unwrap();

@@ -4,7 +4,8 @@
 //! - **Events** (`window.parent.postMessage`, version [`EVENT_VERSION`]), each with `type`,
 //!   `version`, `lesson` (the lesson's URL, or the page's `#lesson=NAME` for a built-in) and
 //!   `step`: `jaclab:ready` (`steps`), `jaclab:step` (`steps`), `jaclab:answer` (`question`
-//!   kind, `value` given, `correct`), `jaclab:completed` (`visited`, `right`, `asked`), and
+//!   kind, `value` given, `correct`), `jaclab:completed` once every step has been seen and
+//!   every question answered (`visited`, `right`, `asked`: the last answers), and
 //!   `jaclab:error` (`message`) for a command refused. Answers and completion carry an
 //!   xAPI-shaped `statement` (`verb`, `object`, `result`) for platform plugins. No personal data.
 //! - **Commands** from the page: `jaclab:set` (`set`, the keys of `window.jaclab.set`) and
@@ -107,6 +108,10 @@ pub struct Course {
     sent: usize,
     /// The open lesson's id and its progress.
     pub lesson: Option<(String, Progress)>,
+    /// The open lesson's number of steps, and the steps that ask a question.
+    shape: (usize, BTreeSet<usize>),
+    /// `jaclab:ready` was told for the open lesson (steps are told only after it).
+    ready_told: bool,
 }
 
 /// `origin` as browsers write `MessageEvent.origin`: lower-case scheme and host, no path and
@@ -188,12 +193,20 @@ impl Course {
         }
     }
 
-    /// A lesson `id` of `steps` steps was opened, with its stored progress (if any).
-    pub fn opened(&mut self, id: &str, stored: Option<Progress>) {
+    /// A lesson `id` of `steps` steps, of which `questions` ask one, was opened, with its
+    /// stored progress (if any).
+    pub fn opened(&mut self, id: &str, steps: usize, questions: BTreeSet<usize>, stored: Option<Progress>) {
         if self.lesson.as_ref().is_some_and(|(l, _)| l == id) {
             return;
         }
         self.lesson = Some((id.to_owned(), stored.unwrap_or_default()));
+        self.shape = (steps, questions);
+        self.ready_told = false;
+    }
+
+    /// Whether `jaclab:ready` was told for the open lesson.
+    pub fn ready_told(&self) -> bool {
+        self.ready_told
     }
 
     /// The step to resume at, if the student has been here before.
@@ -201,22 +214,29 @@ impl Course {
         self.lesson.as_ref().map(|(_, p)| p.step).filter(|k| *k >= 1)
     }
 
-    /// The page is ready with step `step` of `steps` shown.
-    pub fn ready(&mut self, step: usize, steps: usize) {
+    /// The page is ready with step `step` shown.
+    pub fn ready(&mut self, step: usize) {
+        if self.lesson.is_none() {
+            return;
+        }
+        self.ready_told = true;
+        let steps = self.shape.0;
         self.post("jaclab:ready", step, json!({"steps": steps}));
+        self.check_completed(step);
     }
 
-    /// Step `step` of `steps` (of which `questions` ask one) is shown: recorded, told, and
+    /// Step `step` is shown: recorded, told (once the page was told it is ready), and
     /// completion checked.
-    pub fn step_shown(&mut self, step: usize, steps: usize, questions: usize) {
+    pub fn step_shown(&mut self, step: usize) {
         let Some((_, progress)) = &mut self.lesson else { return };
         let moved = progress.step != step;
         progress.step = step;
         progress.seen.insert(step);
-        if moved {
+        if moved && self.ready_told {
+            let steps = self.shape.0;
             self.post("jaclab:step", step, json!({"steps": steps}));
         }
-        self.check_completed(step, steps, questions);
+        self.check_completed(step);
     }
 
     /// An answer to step `step`'s question (`kind`, `response`): recorded and told.
@@ -245,15 +265,20 @@ impl Course {
             step,
             json!({"question": kind, "value": response, "correct": correct, "statement": statement}),
         );
+        self.check_completed(step);
     }
 
-    fn check_completed(&mut self, step: usize, steps: usize, asked: usize) {
+    /// `jaclab:completed`, once: every step seen and every question answered (right or wrong).
+    fn check_completed(&mut self, step: usize) {
+        let (steps, questions) = (self.shape.0, &self.shape.1);
         let Some((lesson, progress)) = &mut self.lesson else { return };
-        if progress.completed || progress.seen.len() < steps {
+        let answered_all = questions.iter().all(|k| progress.answers.contains_key(k));
+        if progress.completed || !self.ready_told || progress.seen.len() < steps || !answered_all {
             return;
         }
         progress.completed = true;
-        let right = progress.answers.values().filter(|a| a.correct).count();
+        let asked = questions.len();
+        let right = progress.answers.iter().filter(|(k, a)| a.correct && questions.contains(k)).count();
         let scaled = if asked == 0 { 1.0 } else { right as f64 / asked as f64 };
         let statement = json!({
             "verb": {"id": COMPLETED, "display": {"en-US": "completed"}},
@@ -318,25 +343,28 @@ mod tests {
     #[test]
     fn a_walk_makes_step_answer_and_completed_events_with_statements() {
         let mut c = Course::default();
-        c.opened("https://course.example.edu/lessons/arm.json", None);
-        c.ready(1, 3);
-        c.step_shown(1, 3, 2);
+        c.opened("https://course.example.edu/lessons/arm.json", 3, BTreeSet::from([1, 2]), None);
+        // The first step is shown before the page is ready: told by ready, not by a step event.
+        c.step_shown(1);
+        c.ready(1);
         c.answered(1, "The rank", "numeric", "5", true);
-        c.step_shown(2, 3, 2);
+        c.step_shown(2);
+        c.step_shown(3);
+        c.step_shown(3);
+        // Every step seen, but step 2's question not answered yet: not completed.
+        c.step_shown(2);
         c.answered(2, "Joints", "joints", "[4, 6]", false);
-        c.step_shown(3, 3, 2);
-        c.step_shown(3, 3, 2);
         let events = c.take_events();
         let types: Vec<&str> = events.iter().map(|e| e["type"].as_str().unwrap()).collect();
         assert_eq!(
             types,
             [
                 "jaclab:ready",
-                "jaclab:step",
                 "jaclab:answer",
                 "jaclab:step",
-                "jaclab:answer",
                 "jaclab:step",
+                "jaclab:step",
+                "jaclab:answer",
                 "jaclab:completed"
             ]
         );
@@ -344,7 +372,7 @@ mod tests {
             assert_eq!(e["version"], 1);
             assert_eq!(e["lesson"], "https://course.example.edu/lessons/arm.json");
         }
-        let wrong = &events[4];
+        let wrong = &events[5];
         assert_eq!(
             (wrong["step"].clone(), wrong["correct"].clone(), wrong["value"].clone()),
             (json!(2), json!(false), json!("[4, 6]"))
@@ -363,7 +391,7 @@ mod tests {
         assert_eq!(Progress::from_json(&stored, 2), None, "step 3 no longer exists");
         assert_eq!(Progress::from_json(&json!({"step": "1"}), 3), None);
         // Completion is told once; reset forgets.
-        c.step_shown(1, 3, 2);
+        c.step_shown(1);
         assert_eq!(c.take_events().len(), 1);
         c.reset();
         assert!(c.lesson.as_ref().unwrap().1.seen.is_empty());

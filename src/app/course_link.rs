@@ -81,11 +81,11 @@ impl JaclabApp {
     pub(super) fn exchange_course(&mut self) {
         if self.drawn
             && let Some(run) = &self.lesson
-            && !self.course_ready
+            && !self.course.ready_told()
         {
-            self.course_ready = true;
-            let (step, steps) = (run.step, run.lesson.len());
-            self.course.ready(step, steps);
+            let step = run.step;
+            self.course.ready(step);
+            self.save_progress();
         }
         #[cfg(target_arch = "wasm32")]
         {

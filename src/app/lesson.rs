@@ -119,11 +119,9 @@ impl JaclabApp {
         // Check the step before anything changes.
         lesson.resolve(step).map_err(|e| e.to_string())?;
         let id = self.lesson_id(&lesson.name, url.as_deref());
-        if self.course.lesson.as_ref().map(|(l, _)| l) != Some(&id) {
-            self.course_ready = false;
-        }
         let stored = super::course_link::load_progress(&id, lesson.len());
-        self.course.opened(&id, stored);
+        let questions = (1..=lesson.len()).filter(|k| lesson.steps[k - 1].question.is_some()).collect();
+        self.course.opened(&id, lesson.len(), questions, stored);
         // A link without `step` continues where the student left off.
         let step = match (self.lesson_step_given, self.course.resume_step()) {
             (false, Some(k)) if k <= lesson.len() => k,
@@ -190,9 +188,7 @@ impl JaclabApp {
             if run.picked.len() != n || run.verdict.is_none() {
                 run.picked = vec![false; n];
             }
-            let questions = run.lesson.steps.iter().filter(|s| s.question.is_some()).count();
-            let steps = run.lesson.len();
-            self.course.step_shown(step, steps, questions);
+            self.course.step_shown(step);
             self.save_progress();
         }
         self.error = None;

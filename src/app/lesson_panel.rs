@@ -103,14 +103,11 @@ impl JaclabApp {
         });
         if let Some((_, progress)) = &self.course.lesson {
             let right = progress.answers.values().filter(|a| a.correct).count();
-            ui.label(
-                egui::RichText::new(format!(
-                    "seen {} of {steps} steps; {right} of {} answers right",
-                    progress.seen.len(),
-                    progress.answers.len()
-                ))
-                .small(),
-            );
+            let mut text = format!("seen {} of {steps} steps", progress.seen.len());
+            if !progress.answers.is_empty() {
+                text.push_str(&format!("; {right} of {} answers right", progress.answers.len()));
+            }
+            ui.label(egui::RichText::new(text).small());
         }
         if let Some(error) = &self.error
             && self.embedded()

@@ -146,8 +146,6 @@ pub struct JaclabApp {
     display: display::Display,
     /// The course page: allowed origins, events, progress.
     course: course::Course,
-    /// `jaclab:ready` was told for the lesson open.
-    course_ready: bool,
     /// The link gave the lesson's step (else a student coming back resumes where they were).
     lesson_step_given: bool,
 }
@@ -262,7 +260,6 @@ impl JaclabApp {
             shortcuts: false,
             display: display::Display::from_system(),
             course: course::Course::default(),
-            course_ready: false,
             lesson_step_given: true,
         })
     }

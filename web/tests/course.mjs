@@ -1,24 +1,49 @@
 // Browser test of a lesson embedded in a course page (issue 33 §3), on both backends: a course
-// page on another origin (http://course.test, served by playwright) embeds the app with
-// `&host=http://course.test` and records its postMessage events through a three-step lesson
+// page on another origin (a second local server: Chromium's private-network rules keep a page
+// that is not local from framing a local app) embeds the app with `&host=` that origin and
+// records its postMessage events through a three-step lesson
 // with a right and a wrong answer (jaclab:ready, jaclab:step, jaclab:answer with an xAPI
 // statement, jaclab:completed); the page's jaclab:goto moves the lesson, a bad one is answered
 // by jaclab:error; a page on an origin the link does not allow is told nothing and its commands
 // are ignored; the progress survives a reload of the course page.
+import { spawn } from "node:child_process";
+import { mkdtempSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
 import { chromium } from "playwright-core";
 import { check, onEachBackend, serveDist } from "./harness.mjs";
 
 const { base, stop } = await serveDist();
 const lesson = "lessons/scara-columns.json";
-const app = `${base}#lesson=${lesson}&embed=1&host=http://course.test`;
-const coursePage = `<!doctype html><html lang="en"><title>Course</title>
+
+/** A static server of `dir` on a free local port: its origin and a stop function. */
+async function serveDir(dir) {
+  const port = 9000 + Math.floor(Math.random() * 900);
+  const origin = `http://127.0.0.1:${port}`;
+  const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dir], { stdio: "ignore" });
+  for (let i = 0; i < 100; i += 1) {
+    try { if ((await fetch(`${origin}/page.html`)).ok) break; } catch { /* not up yet */ }
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  return { origin, stop: () => server.kill() };
+}
+
+// The course page, served from two more origins: the one the link allows, and another.
+const pages = mkdtempSync(path.join(tmpdir(), "jaclab-course-"));
+writeFileSync(path.join(pages, "page.html"), "");
+const allowedServer = await serveDir(pages);
+let otherServer = await serveDir(pages);
+while (otherServer.origin === allowedServer.origin) { otherServer.stop(); otherServer = await serveDir(pages); }
+const allowed = allowedServer.origin;
+const elsewhere = otherServer.origin;
+const app = `${base}#lesson=${lesson}&embed=1&host=${allowed}`;
+writeFileSync(path.join(pages, "page.html"), `<!doctype html><html lang="en"><title>Course</title>
 <script>window.events = []; addEventListener("message", (e) => events.push({ origin: e.origin, data: e.data }));</script>
-<iframe id="app" src="${app}" width="1000" height="700" title="Jacobian Lab lesson"></iframe></html>`;
+<iframe id="app" src="${app}" width="1000" height="700" title="Jacobian Lab lesson"></iframe></html>`);
 
 /** The course page at `origin` with the app in its iframe, ready. */
 async function course(context, origin) {
   const page = await context.newPage();
-  await page.route(`${origin}/page.html`, (route) => route.fulfill({ contentType: "text/html", body: coursePage }));
   await page.goto(`${origin}/page.html`, { waitUntil: "commit" });
   const frame = await (await page.waitForSelector("#app")).contentFrame();
   await frame.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 90000 });
@@ -31,7 +56,7 @@ const until = (target, test, arg) => target.waitForFunction(test, arg, { timeout
 
 async function run(browser, mode) {
   const context = await browser.newContext({ viewport: { width: 1100, height: 800 } });
-  const { page, frame } = await course(context, "http://course.test");
+  const { page, frame } = await course(context, allowed);
   await until(page, () => window.events.some((e) => e.data.type === "jaclab:ready"));
   let seen = await events(page);
   const ready = seen.find((e) => e.type === "jaclab:ready");
@@ -43,9 +68,9 @@ async function run(browser, mode) {
   await post(page, { type: "jaclab:goto", step: 2 });
   await until(frame, () => window.jaclab.lesson().step === 2);
   const entry = await frame.evaluate(() => window.jaclab.state().jacobian[0][1]);
-  await frame.evaluate((x) => window.jaclab.answer(JSON.stringify(x)), entry);
+  await frame.evaluate((x) => window.jaclab.answer(x), entry);
   await frame.evaluate(() => window.jaclab.set({ step: 3 }));
-  await frame.evaluate(() => window.jaclab.answer("[1]"));
+  await frame.evaluate(() => window.jaclab.answer([1]));
   await post(page, { type: "jaclab:goto", step: 9 });
   await until(page, () => window.events.some((e) => e.data.type === "jaclab:completed") && window.events.some((e) => e.data.type === "jaclab:error"));
   seen = await events(page);
@@ -66,7 +91,7 @@ async function run(browser, mode) {
   check(seen.every((e) => !JSON.stringify(e).match(/userAgent|cookie|Mozilla/)), `${mode}: the events carry no personal data`);
 
   // A page on an origin the link does not allow: told nothing, obeyed in nothing.
-  const other = await course(context, "http://evil.test");
+  const other = await course(context, elsewhere);
   await other.page.waitForTimeout(1500);
   const before = await other.frame.evaluate(() => ({ step: window.jaclab.lesson().step, q: window.jaclab.state().q }));
   await post(other.page, { type: "jaclab:goto", step: before.step === 1 ? 2 : 1 });
@@ -88,4 +113,9 @@ async function run(browser, mode) {
   await context.close();
 }
 
-await onEachBackend(chromium, run, stop);
+await onEachBackend(chromium, run, () => {
+  stop();
+  allowedServer.stop();
+  otherServer.stop();
+  rmSync(pages, { recursive: true, force: true });
+});
