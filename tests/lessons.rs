@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
 use eframe::egui;
+use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use jaclab::app::JaclabApp;
@@ -330,4 +331,27 @@ fn an_embedded_lesson_tells_its_course_page_and_obeys_only_allowed_origins() {
     let after = state(&h);
     assert_eq!(after["course"]["progress"]["seen"], serde_json::json!([1]));
     assert_eq!(after["course"]["progress"]["answers"], serde_json::json!({}));
+}
+
+#[test]
+fn a_focused_control_keeps_its_arrows_from_the_construction() {
+    let mut h = harness_sized(1500.0, 1000.0);
+    h.state_mut().set_json(r#"{"robot": "scara", "kind": "geometric", "build_step": 2}"#).unwrap();
+    h.run();
+    // The 3-D view focused: → orbits it and leaves the construction's column alone.
+    let yaw = h.state().camera().yaw;
+    h.get_by_role(Role::Application).focus();
+    h.run();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    assert!(h.state().camera().yaw > yaw, "→ orbits the focused view");
+    assert_eq!(h.state().state().build_step, Some(2));
+    // A joint slider focused: → moves that joint only.
+    let q1 = h.state().state().q[0];
+    h.get_by_role_and_label(Role::Slider, "q1").focus();
+    h.run();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    assert!(h.state().state().q[0] > q1, "→ moves the focused slider");
+    assert_eq!(h.state().state().build_step, Some(2));
 }

@@ -94,10 +94,12 @@ impl JaclabApp {
         ctx.request_repaint_after(std::time::Duration::from_millis(100));
     }
 
-    /// ← and → step through the construction (unless a text field has the keyboard).
+    /// ← and → step through the construction when no control has the keyboard focus: a
+    /// focused slider, the 3-D view or the map owns its arrows (a mouse click focuses nothing
+    /// but text fields, so pointer users keep the keys).
     pub(super) fn construction_keys(&mut self, ctx: &egui::Context) {
         let Some(step) = self.state.build_step else { return };
-        if ctx.egui_wants_keyboard_input() {
+        if ctx.egui_wants_keyboard_input() || ctx.memory(|m| m.focused()).is_some() {
             return;
         }
         let (left, right) = ctx.input(|i| (i.key_pressed(egui::Key::ArrowLeft), i.key_pressed(egui::Key::ArrowRight)));
