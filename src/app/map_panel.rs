@@ -381,7 +381,8 @@ impl JaclabApp {
                     }
                 }
                 let scale = view.values().map(|(v, _, _)| ColourScale::spanning(view.measure, v));
-                let description = map_description(view, &names, &self.state.q, scale.as_ref());
+                // (Described only while the tree is built: the closure runs only then.)
+                let q = &self.state.q;
                 response.ctx.accesskit_node_builder(response.id, |node| {
                     node.set_role(egui::accesskit::Role::Application);
                     node.set_role_description("map");
@@ -391,7 +392,7 @@ impl JaclabApp {
                         names[view.x],
                         names[view.y]
                     ));
-                    node.set_description(description);
+                    node.set_description(map_description(view, &names, q, scale.as_ref()));
                 });
                 ui.horizontal(|ui| {
                     ui.label(format!(

@@ -184,7 +184,7 @@ impl JaclabApp {
             map.forget_texture();
         }
         fonts::install(&cc.egui_ctx);
-        theme::install(&cc.egui_ctx);
+        // The themes go in at the first frame (`display.apply`), as on every change.
         self.display.forget_applied();
         access::install(&cc.egui_ctx);
         self.ctx = Some(cc.egui_ctx.clone());
