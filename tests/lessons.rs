@@ -30,7 +30,7 @@ fn every_step_of_every_built_in_lesson_shows_its_state() {
         for k in 1..=lesson.len() {
             let expected = lesson.resolve(k).unwrap();
             let s = h.state().state();
-            assert_eq!(s.robot, expected.robot.name, "{name} step {k}");
+            assert_eq!(s.robot, expected.robot.label(), "{name} step {k}");
             assert_eq!(s.q, expected.q, "{name} step {k}");
             assert_eq!(s.kind, expected.kind, "{name} step {k}");
             assert_eq!(s.show, expected.show, "{name} step {k}");

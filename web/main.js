@@ -70,7 +70,7 @@ if (!webgpu) early?.abort.abort();
 const chosen = webgpu ? early : fetchBundle("jaclab_webgl");
 performance.mark("jaclab:bundle-chosen");
 try {
-  const { default: init, jaclab_state, jaclab_layout, jaclab_set, jaclab_lesson, jaclab_answer, jaclab_open_files, jaclab_export, jaclab_download, jaclab_report, jaclab_test_panic, jaclab_benchmark } =
+  const { default: init, jaclab_state, jaclab_layout, jaclab_set, jaclab_lesson, jaclab_answer, jaclab_open_files, jaclab_open_lesson, jaclab_export, jaclab_download, jaclab_report, jaclab_test_panic, jaclab_benchmark } =
     await chosen.module;
   await init({ module_or_path: await chosen.compiled });
   performance.mark("jaclab:wasm-started");
@@ -122,6 +122,14 @@ try {
       openList(entries).catch(report);
     });
   }
+  const lessonInput = document.getElementById("jaclab_lesson_file");
+  lessonInput.addEventListener("change", () => {
+    const file = lessonInput.files[0];
+    lessonInput.value = "";
+    if (!file) return;
+    if (file.size > 4 * 1024 * 1024) { report(new Error(`${file.name} is larger than a lesson may be (4 MiB)`)); return; }
+    file.text().then((text) => jaclab_open_lesson(file.name, text)).catch(report);
+  });
   // Drops, folders included (walked with the entries API), reach the app here rather than
   // through egui, which sees single files only.
   const walk = async (entry, out, depth) => {

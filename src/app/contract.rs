@@ -189,6 +189,18 @@ impl JaclabApp {
                 Some(v.as_u64().filter(|k| *k >= 1).ok_or("set(): 'step' must be a whole number from 1")? as usize)
             }
         };
+        // A lesson given whole (a lesson file's object, as the editor writes it) is set alone.
+        if let Some(lesson @ Value::Object(_)) = object.get("lesson") {
+            if object.keys().any(|k| k != "lesson" && k != "step") {
+                return Err(
+                    "set(): a lesson object is set alone ({lesson, step}); set the rest once lesson() shows it"
+                        .to_owned(),
+                );
+            }
+            return self
+                .open_lesson_text("the lesson set by the page", &lesson.to_string(), step.unwrap_or(1))
+                .map_err(|e| format!("set(): {e}"));
+        }
         let build_step = match object.get("build_step") {
             None => None,
             Some(Value::Null) => Some(None),
@@ -230,11 +242,22 @@ impl JaclabApp {
             _ => None,
         };
         let target_chain = match &target {
-            Some(t) => Some(t.chain().map_err(|e| e.to_string())?),
+            Some(t) => match self.step_chain(t)? {
+                Some(chain) => Some(chain),
+                // A step on a robot by link not shown yet: it is set alone, as a lesson by URL.
+                None if object.keys().any(|k| k != "lesson" && k != "step") => {
+                    return Err(format!(
+                        "set(): step {} shows a robot by link that is not loaded yet; set the rest once lesson() shows it",
+                        t.number
+                    ));
+                }
+                None => None,
+            },
             None => None,
         };
         let mut prepared: Option<(Prepared, bool)> = None;
-        let shown_robot = target.as_ref().map_or(self.state.robot.as_str(), |t| t.robot.name);
+        let target_label = target.as_ref().map(|t| t.robot.label());
+        let shown_robot = target_label.as_deref().unwrap_or(self.state.robot.as_str());
         if let Some(robot) = text("robot")?
             && robot != shown_robot
         {

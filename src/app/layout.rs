@@ -504,11 +504,12 @@ impl JaclabApp {
         egui::CentralPanel::default().show(ui, |ui| self.view(ui, frame));
     }
 
-    /// The floating windows (side-by-side Jacobians, define a robot).
+    /// The floating windows (side-by-side Jacobians, define a robot, the map, the lesson editor).
     fn windows(&mut self, ctx: &egui::Context) {
         self.compare_window(ctx);
         self.define_window(ctx);
         self.map_window(ctx);
+        self.lesson_editor_window(ctx);
     }
 }
 

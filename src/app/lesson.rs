@@ -6,7 +6,6 @@
 use serde_json::{Value, json};
 
 use super::JaclabApp;
-use super::robot_source::RobotSource;
 use super::viewport::CameraControl;
 use crate::lesson::{BUILTIN_LESSONS, Given, Lesson, Live, QuestionKind, Verdict};
 use crate::robots::remote::resolve_url;
@@ -26,6 +25,9 @@ pub struct LessonRun {
     pub verdict: Option<Verdict>,
     /// The absolute URL it was fetched from (`None` for a built-in or a local file).
     pub url: Option<String>,
+    /// The lesson packed for a link (`#lessondata=`), when it came without a file: by such a
+    /// link, from the editor, or as an object through `set({lesson})`.
+    pub data: Option<String>,
 }
 
 /// A lesson on its way by URL.
@@ -52,7 +54,7 @@ impl JaclabApp {
     }
 
     fn try_open_lesson(&mut self, name: &str, step: usize) -> Result<(), String> {
-        if self.lesson.as_ref().is_some_and(|run| run.lesson.name == name) {
+        if self.lesson.as_ref().is_some_and(|run| run.lesson.name == name && run.data.is_none()) {
             return self.go_to_step(step);
         }
         if BUILTIN_LESSONS.iter().any(|(n, _)| *n == name) {
@@ -103,6 +105,7 @@ impl JaclabApp {
             })
             .and_then(|lesson| self.show_lesson(lesson, pending.step, Some(pending.url.clone())));
         match opened {
+            Ok(()) if self.step_waiting_for_robot.is_some() => self.rest_after_robot = pending.rest,
             Ok(()) if !pending.rest.is_empty() => self.apply_hash(&pending.rest),
             Ok(()) => {}
             Err(e) => self.error = Some(e),
@@ -115,10 +118,24 @@ impl JaclabApp {
         self.pending_lesson.is_some()
     }
 
-    fn show_lesson(&mut self, lesson: Lesson, step: usize, url: Option<String>) -> Result<(), String> {
+    pub(super) fn show_lesson(&mut self, lesson: Lesson, step: usize, url: Option<String>) -> Result<(), String> {
+        self.show_lesson_from(lesson, step, url, None)
+    }
+
+    /// [`Self::show_lesson`] for a lesson that came without a file, packed as `data`.
+    pub(super) fn show_lesson_from(
+        &mut self,
+        lesson: Lesson,
+        step: usize,
+        url: Option<String>,
+        data: Option<String>,
+    ) -> Result<(), String> {
         // Check the step before anything changes.
         lesson.resolve(step).map_err(|e| e.to_string())?;
-        let id = self.lesson_id(&lesson.name, url.as_deref());
+        let id = match &data {
+            Some(data) => super::lesson_record::data_id(data),
+            None => self.lesson_id(&lesson.name, url.as_deref()),
+        };
         let stored = super::course_link::load_progress(&id, lesson.len());
         let questions = (1..=lesson.len()).filter(|k| lesson.steps[k - 1].question.is_some()).collect();
         self.course.opened(&id, lesson.len(), questions, stored);
@@ -128,7 +145,8 @@ impl JaclabApp {
             _ => step,
         };
         self.lesson_step_given = true;
-        self.lesson = Some(LessonRun { lesson, step, typed: String::new(), picked: Vec::new(), verdict: None, url });
+        self.lesson =
+            Some(LessonRun { lesson, step, typed: String::new(), picked: Vec::new(), verdict: None, url, data });
         self.layout.tab = super::layout::PanelName::Lesson;
         self.go_to_step(step)
     }
@@ -147,22 +165,27 @@ impl JaclabApp {
     /// point, overlays, camera, construction step and lit column are the step's.
     pub fn go_to_step(&mut self, step: usize) -> Result<(), String> {
         let Some(run) = self.lesson.as_ref() else { return Err("no lesson is open".to_owned()) };
-        let state = run.lesson.resolve(step).map_err(|e| e.to_string())?;
-        let is_same_builtin = matches!(self.source, RobotSource::Builtin(spec) if spec.name == state.robot.name)
-            && self.state.definition.is_none();
-        if !is_same_builtin {
-            let prepared = Self::prepare_robot(state.robot.name).map_err(|e| e.to_string())?;
-            self.adopt(prepared);
+        let mut state = run.lesson.resolve(step).map_err(|e| e.to_string())?;
+        let (question, name) = (run.lesson.steps[step - 1].question.clone(), run.lesson.name.clone());
+        self.step_waiting_for_robot = None;
+        if self.show_step_robot(&state, step)? == super::lesson_robot::RobotShown::Fetching {
+            // The step shows once its robot has arrived (`robot_arrived_for_step`).
+            if let Some(run) = self.lesson.as_mut() {
+                run.step = step;
+                run.verdict = None;
+                run.typed.clear();
+            }
+            return Ok(());
         }
-        if self.state.params != state.params {
-            self.state.params = state.params.clone();
-            self.rebuild_with_params();
-        }
+        state.settle(&self.robot.chain, question.as_ref(), &name).map_err(|e| e.to_string())?;
         self.robot.chain.check_q(&state.q).map_err(|e| e.to_string())?;
         self.state.q = state.q;
         self.state.qdot = state.qdot;
         self.state.kind = state.kind;
         self.state.frame = state.frame;
+        if let Some(order) = state.row_order {
+            self.state.row_order = order;
+        }
         self.state.point = state.point;
         self.state.show = state.show;
         self.state.build_step = state.build_step;
@@ -311,7 +334,7 @@ mod tests {
         for k in 1..=lesson.len() {
             app.go_to_step(k).unwrap();
             let expected = lesson.resolve(k).unwrap();
-            assert_eq!(app.state().robot, expected.robot.name);
+            assert_eq!(app.state().robot, expected.robot.label());
             assert_eq!(app.state().q, expected.q, "step {k}");
             assert_eq!(app.state().kind, expected.kind);
             assert_eq!(app.state().show, expected.show);
@@ -395,7 +418,7 @@ mod tests {
         }
         // The step's robot is what q is checked against (step 12 shows the planar arm).
         let planar = Lesson::builtin("note").unwrap().resolve(12).unwrap();
-        assert_eq!(planar.robot.name, "planar2r");
+        assert_eq!(planar.robot.label(), "planar2r");
         app.set_json(r#"{"step": 12, "q": [0.1, 0.2], "build_step": 2}"#).unwrap();
         assert_eq!((app.state().q.clone(), app.state().build_step), (vec![0.1, 0.2], Some(2)));
     }

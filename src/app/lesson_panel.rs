@@ -93,6 +93,9 @@ impl JaclabApp {
             if !self.embed && ui.button("close the lesson").clicked() {
                 self.close_lesson();
             }
+            if !self.embed && ui.button("edit this lesson").on_hover_text("open it in the lesson editor").clicked() {
+                self.edit_lesson(true);
+            }
             if ui
                 .button("reset progress")
                 .on_hover_text("forget the steps seen and the answers given (kept in this browser only)")
@@ -130,6 +133,10 @@ impl JaclabApp {
             ui.separator();
             super::access::heading(ui, "Question", 3);
             lesson_text(ui, &question.prompt);
+            let precision = question.precision_text();
+            if !precision.is_empty() {
+                ui.label(egui::RichText::new(format!("answer {precision}")).small());
+            }
             let mut submit: Option<Given> = None;
             let Some(run) = self.lesson.as_mut() else { return };
             match question.kind {

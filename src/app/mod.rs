@@ -28,7 +28,10 @@ mod jacobian_panel;
 mod joints_panel;
 pub mod layout;
 mod lesson;
+mod lesson_editor;
 mod lesson_panel;
+mod lesson_record;
+mod lesson_robot;
 mod map_panel;
 mod open;
 mod rate;
@@ -148,6 +151,12 @@ pub struct JaclabApp {
     course: course::Course,
     /// The link gave the lesson's step (else a student coming back resumes where they were).
     lesson_step_given: bool,
+    /// The lesson step shown once its robot by link has arrived.
+    step_waiting_for_robot: Option<usize>,
+    /// The rest of a link, applied once that step is shown.
+    rest_after_robot: String,
+    /// The lesson editor.
+    editor: lesson_editor::LessonEditor,
 }
 
 impl JaclabApp {
@@ -261,6 +270,9 @@ impl JaclabApp {
             display: display::Display::from_system(),
             course: course::Course::default(),
             lesson_step_given: true,
+            step_waiting_for_robot: None,
+            rest_after_robot: String::new(),
+            editor: lesson_editor::LessonEditor::default(),
         })
     }
 

@@ -25,8 +25,7 @@ pub fn home_pose(spec: &str, robot: &Robot) -> Vec<f64> {
 
 /// The start pose of a robot without named poses: zero, moved inside each joint's limits.
 pub fn start_pose(robot: &Robot) -> Vec<f64> {
-    // (The chain checks lower ≤ upper; max/min cannot panic even if it did not.)
-    robot.chain.dofs().iter().map(|d| d.limits.map_or(0.0, |l| 0.0f64.max(l.lower).min(l.upper))).collect()
+    crate::robots::start_pose(&robot.chain)
 }
 
 impl JaclabApp {

@@ -120,14 +120,18 @@ impl JaclabApp {
                     .and_then(|bytes| self.show_remote(&load, bytes))
                 {
                     Ok(meshes) => {
-                        self.apply_hash(&rest);
                         if !meshes.is_empty() {
                             load.stage = Stage::MeshesDue { meshes };
                             self.remote = Some(load);
                         }
+                        self.apply_hash(&rest);
+                        self.robot_arrived_for_step();
                     }
                     // The previous robot stays.
-                    Err(e) => self.error = Some(e),
+                    Err(e) => {
+                        self.step_waiting_for_robot = None;
+                        self.error = Some(e);
+                    }
                 }
             }
             Stage::Meshes { out, files, failed } => {

@@ -32,6 +32,16 @@ impl JaclabApp {
             }
             self.define.open = true;
         }
+        if ui
+            .button("write a lesson…")
+            .on_hover_text("record views as lesson steps, add questions, share the lesson")
+            .clicked()
+        {
+            if self.editor.draft.steps.is_empty() && self.lesson.is_some() {
+                self.edit_lesson(true);
+            }
+            self.editor.open = true;
+        }
         self.chain_picker(ui);
         if let RobotSource::Builtin(spec) = self.source {
             self.fit_sliders(ui, spec.params.iter().map(|p| p.name));

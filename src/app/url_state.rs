@@ -206,12 +206,11 @@ impl JaclabApp {
                 }
                 let embed = if self.embed { "&embed=1" } else { "" };
                 let hosts: String = self.course.hosts.iter().map(|h| format!("&host={}", encode(h))).collect();
-                format!(
-                    "lesson={}&step={}{embed}{hosts}&{state}{defaults}{}",
-                    encode(&run.lesson.name),
-                    run.step,
-                    self.display.hash_part()
-                )
+                let lesson = match &run.data {
+                    Some(data) => format!("lessondata={data}"),
+                    None => format!("lesson={}", encode(&run.lesson.name)),
+                };
+                format!("{lesson}&step={}{embed}{hosts}&{state}{defaults}{}", run.step, self.display.hash_part())
             }
             None => format!("{state}{}", self.display.hash_part()),
         }
@@ -242,7 +241,9 @@ impl JaclabApp {
         if !link_problems.is_empty() {
             self.error = Some(format!("ignored bad link values: {}", link_problems.join(", ")));
         }
-        if let Some(lesson) = fragment.get("lesson") {
+        let lesson_data = fragment.raw("lessondata").map(str::to_owned);
+        let lesson = fragment.get("lesson").map(|name| (name, false)).or(lesson_data.map(|d| (d, true)));
+        if let Some((lesson, is_data)) = lesson {
             let step = match fragment.get("step").map(|s| s.trim().parse::<usize>()) {
                 None => Ok(1),
                 Some(Ok(k)) if k >= 1 => Ok(k),
@@ -251,6 +252,11 @@ impl JaclabApp {
             // Without `step` a student coming back resumes where they left off.
             self.lesson_step_given = fragment.get("step").is_some();
             match step {
+                Ok(step) if is_data => {
+                    if let Err(e) = self.open_lesson_data(&lesson, step) {
+                        self.error = Some(e);
+                    }
+                }
                 Ok(step) => self.open_lesson(&lesson, step),
                 Err(()) => problems.push("step".to_owned()),
             }
@@ -260,7 +266,12 @@ impl JaclabApp {
             }
             // A lesson by URL: the rest of the link applies once the lesson has set its step.
             if let Some(pending) = self.pending_lesson.as_mut() {
-                pending.rest = fragment.without(&["lesson", "step", "embed", "host"]);
+                pending.rest = fragment.without(&["lesson", "lessondata", "step", "embed", "host"]);
+                return;
+            }
+            // A step whose robot by link is on its way: the rest applies once it is shown.
+            if self.step_waiting_for_robot.is_some() {
+                self.rest_after_robot = fragment.without(&["lesson", "lessondata", "step", "embed", "host"]);
                 return;
             }
         }
@@ -269,7 +280,11 @@ impl JaclabApp {
             let shown =
                 self.state.robot.strip_prefix(URL_PREFIX) == Some(url.as_str()) && self.state.packages == packages;
             if !shown {
-                self.start_remote(&url, &packages, fragment.without(&["urdf", "packages", "lesson", "step", "embed"]));
+                self.start_remote(
+                    &url,
+                    &packages,
+                    fragment.without(&["urdf", "packages", "lesson", "lessondata", "step", "embed"]),
+                );
                 return;
             }
         } else if let Some(compact) = fragment.raw("def") {

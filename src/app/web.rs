@@ -435,6 +435,22 @@ pub fn jaclab_open_files(name: &str, manifest: &str, data: &[u8]) -> Result<(), 
     })
 }
 
+/// A lesson JSON opened from this computer (the lesson editor's *open lesson JSON…*): shown,
+/// and loaded into the editor. A bad file is shown as the app's error and changes nothing.
+#[wasm_bindgen]
+pub fn jaclab_open_lesson(name: &str, text: &str) -> Result<(), JsValue> {
+    with_app(|app| {
+        let result = app.open_lesson_json(name, text);
+        if let Err(e) = &result {
+            app.editor.message = Some(e.clone());
+        }
+        if let Some(ctx) = &app.ctx {
+            ctx.request_repaint();
+        }
+        result
+    })
+}
+
 /// Runs `f` on the running app (`Err` when it is not running or is busy drawing).
 fn with_app<T>(f: impl FnOnce(&mut JaclabApp) -> Result<T, String>) -> Result<T, JsValue> {
     RUNNER.with(|r| {

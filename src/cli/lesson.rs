@@ -3,17 +3,17 @@
 //! handout that works offline.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use clap::Args;
 
 use super::{CliError, Printed};
 use crate::kinematics::DEFAULT_REPRESENTATION_TOLERANCE;
 use crate::lesson::markdown::{escape_html, to_html};
-use crate::lesson::{Lesson, Live, StepState};
+use crate::lesson::{Lesson, Live, RobotLink, StepRobot, StepState};
 use crate::render::scene::SceneOptions;
 use crate::render::{HeadlessRenderer, ImageRequest};
-use crate::robots::Robot;
+use crate::robots::{LoadOptions, Robot};
 
 #[derive(Args, Debug)]
 pub(super) struct LessonArgs {
@@ -28,6 +28,70 @@ pub(super) struct LessonArgs {
     /// Image height in pixels.
     #[arg(long, default_value_t = 640)]
     height: u32,
+    /// Where the files of robots by link are: a URL's path is looked up inside this folder
+    /// (`https://course.example.edu/robots/arm.urdf` → `DIR/robots/arm.urdf`, else
+    /// `DIR/arm.urdf`); relative ones are looked up next to the lesson file first.
+    #[arg(long, value_name = "DIR")]
+    robots: Option<PathBuf>,
+}
+
+/// Where a robot by link's URDF is on this machine: candidates in order, and the first that exists.
+fn find_link_urdf(link: &RobotLink, lesson_file: Option<&Path>, robots: Option<&Path>) -> Result<PathBuf, String> {
+    let lower = link.urdf.to_ascii_lowercase();
+    let mut tried: Vec<PathBuf> = Vec::new();
+    let url_path = if lower.starts_with("http://") || lower.starts_with("https://") {
+        // The path after the host, without query or fragment.
+        let rest = link.urdf.split_once("://").map_or("", |(_, r)| r);
+        rest.split_once('/').map_or("", |(_, p)| p).split(['?', '#']).next().unwrap_or_default().to_owned()
+    } else {
+        if let Some(folder) = lesson_file.and_then(Path::parent) {
+            tried.push(folder.join(&link.urdf));
+        } else {
+            tried.push(PathBuf::from(&link.urdf));
+        }
+        link.urdf.trim_start_matches("./").to_owned()
+    };
+    if let Some(dir) = robots {
+        // The whole path, then with leading folders dropped one by one.
+        let parts: Vec<&str> = url_path.split('/').filter(|p| !p.is_empty() && *p != ".." && *p != ".").collect();
+        for k in 0..parts.len() {
+            tried.push(dir.join(parts[k..].join("/")));
+        }
+    }
+    tried.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
+        let looked: Vec<String> = tried.iter().map(|p| p.display().to_string()).collect();
+        if looked.is_empty() {
+            "give --robots DIR, a folder holding the course's robot files".to_owned()
+        } else if robots.is_none() {
+            format!("no file at {}; give --robots DIR, a folder holding the course's robot files", looked.join(", "))
+        } else {
+            format!("no file at {}", looked.join(", "))
+        }
+    })
+}
+
+/// Step `number` settled on its robot: a built-in or defined robot as the lesson says, a robot
+/// by link read from its files here.
+fn step_on_its_robot(
+    lesson: &Lesson,
+    number: usize,
+    lesson_file: Option<&Path>,
+    robots: Option<&Path>,
+) -> Result<(StepState, Robot), CliError> {
+    let state = lesson.resolve(number)?;
+    let StepRobot::Link(link) = &state.robot else {
+        let robot = Robot::new(state.chain()?);
+        return Ok((state, robot));
+    };
+    let path = find_link_urdf(link, lesson_file, robots).map_err(|reason| CliError::LessonRobot {
+        step: number,
+        urdf: link.urdf.clone(),
+        reason,
+    })?;
+    let options = LoadOptions { base: link.base.as_deref(), tip: link.tip.as_deref(), ..Default::default() };
+    let robot = crate::robots::load_robot(&path.to_string_lossy(), &options)?;
+    let state = lesson.resolve_on(number, &robot.chain)?;
+    Ok((state, robot))
 }
 
 fn read_lesson(name: &str) -> Result<Lesson, CliError> {
@@ -68,9 +132,13 @@ fn matrix_html(state: &StepState, chain: &crate::kinematics::Chain) -> String {
     out
 }
 
-fn step_html(state: &StepState, lesson: &Lesson, image: &str) -> Result<String, CliError> {
+fn step_html(
+    state: &StepState,
+    chain: &crate::kinematics::Chain,
+    lesson: &Lesson,
+    image: &str,
+) -> Result<String, CliError> {
     let step = &lesson.steps[state.number - 1];
-    let chain = state.chain()?;
     let mut out = String::new();
     let _ = writeln!(out, "<section id=\"step-{}\">", state.number);
     let _ = writeln!(out, "<h2>{}. {}</h2>", state.number, escape_html(&step.title));
@@ -79,7 +147,7 @@ fn step_html(state: &StepState, lesson: &Lesson, image: &str) -> Result<String, 
     let _ = writeln!(
         out,
         "<p class=\"state\">{} · {} · q = ({})</p>",
-        state.robot.name,
+        escape_html(&state.robot.label()),
         state.kind.name(),
         state.q.iter().map(|x| crate::kinematics::construction::number(*x)).collect::<Vec<_>>().join(", ")
     );
@@ -92,21 +160,23 @@ fn step_html(state: &StepState, lesson: &Lesson, image: &str) -> Result<String, 
             let _ = writeln!(out, "<p>{}</p>", escape_html(&s.explanation));
         }
     }
-    out.push_str(&matrix_html(state, &chain));
+    out.push_str(&matrix_html(state, chain));
     if let Some(question) = &step.question {
         let live = Live {
-            chain: &chain,
+            chain,
             q: &state.q,
             qdot: &state.qdot,
             kind: state.kind,
             reference: state.reference(),
-            rows: state.robot.task_rows,
+            rows: state.robot.task_rows(),
             point: nalgebra::Vector3::from(state.point),
         };
+        let precision = question.precision_text();
         let _ = writeln!(
             out,
-            "<div class=\"question\"><p><strong>Question.</strong> {}</p>",
-            escape_html(&question.prompt)
+            "<div class=\"question\"><p><strong>Question.</strong> {}{}</p>",
+            escape_html(&question.prompt),
+            if precision.is_empty() { String::new() } else { format!(" <em>({})</em>", escape_html(&precision)) }
         );
         if !question.choices.is_empty() {
             out.push_str("<ol>");
@@ -141,13 +211,14 @@ section{margin-bottom:3rem}";
 
 pub(super) fn run_lesson(args: &LessonArgs) -> Result<Printed, CliError> {
     let lesson = read_lesson(&args.name)?;
+    let lesson_file = Path::new(&args.name);
+    let lesson_file = lesson_file.is_file().then_some(lesson_file);
     std::fs::create_dir_all(&args.out).map_err(|source| CliError::WriteFile { path: args.out.clone(), source })?;
     let mut renderer = HeadlessRenderer::new()?;
     let mut sections = String::new();
     let mut toc = String::from("<ol>\n");
     for number in 1..=lesson.len() {
-        let state = lesson.resolve(number)?;
-        let robot = Robot::new(state.chain()?);
+        let (state, robot) = step_on_its_robot(&lesson, number, lesson_file, args.robots.as_deref())?;
         let options = SceneOptions {
             show: state.show,
             qdot: Some(state.qdot.clone()),
@@ -168,7 +239,7 @@ pub(super) fn run_lesson(args: &LessonArgs) -> Result<Printed, CliError> {
         std::fs::write(&path, image.png()?).map_err(|source| CliError::WriteFile { path, source })?;
         let _ =
             writeln!(toc, "<li><a href=\"#step-{number}\">{}</a></li>", escape_html(&lesson.steps[number - 1].title));
-        sections.push_str(&step_html(&state, &lesson, &file)?);
+        sections.push_str(&step_html(&state, &robot.chain, &lesson, &file)?);
     }
     toc.push_str("</ol>\n");
     let html = format!(

@@ -117,6 +117,16 @@ pub enum CliError {
     /// A lesson could not be read or rendered.
     #[error(transparent)]
     Lesson(#[from] crate::lesson::LessonError),
+    /// A lesson step's robot by link has no files here.
+    #[error("step {step}'s robot '{urdf}': {reason}")]
+    LessonRobot {
+        /// The step, from 1.
+        step: usize,
+        /// The URDF as the lesson gives it.
+        urdf: String,
+        /// Where it was looked for.
+        reason: String,
+    },
     /// An output file could not be written.
     #[error("cannot write '{path}': {source}")]
     WriteFile {

@@ -7,16 +7,23 @@
 //! construction step's range, and every question. [`Lesson::resolve`] then gives the full state
 //! of step `k`, folding steps 1 … k (a step says only what changes).
 
+pub mod draft;
 pub mod formula;
 pub mod markdown;
 pub mod question;
+pub mod robot;
+pub mod share;
 
 use serde_json::{Map, Value};
 
+#[cfg(test)]
+use crate::robots::builtin;
+
+use crate::kinematics::conventions::RowOrder;
 use crate::kinematics::{JacobianKind, ReferenceFrame};
 use crate::render::show::Show;
-use crate::robots::builtin::{self, BuiltinRobot};
 pub use question::{Answer, Compute, Given, Live, Question, QuestionKind, Verdict};
+pub use robot::{RobotLink, StepRobot};
 
 /// The lessons compiled in: `(name, JSON text)`.
 pub const BUILTIN_LESSONS: &[(&str, &str)] = &[("note", include_str!("../../assets/lessons/note.json"))];
@@ -61,6 +68,14 @@ pub enum LessonError {
         /// The built-in names.
         known: String,
     },
+    /// A step's robot is by link and its URDF has not been read.
+    #[error("step {step}'s robot is by link ({urdf}): its chain is known once its URDF is read")]
+    RobotByLink {
+        /// The step.
+        step: usize,
+        /// The robot's label.
+        urdf: String,
+    },
     /// A step number out of range.
     #[error("lesson '{name}' has steps 1 to {steps}; there is no step {step}")]
     NoSuchStep {
@@ -80,9 +95,9 @@ pub struct Step {
     pub title: String,
     /// Its text (markdown subset, see [`markdown`]).
     pub text: String,
-    /// A built-in robot.
-    pub robot: Option<String>,
-    /// Parameter values by name.
+    /// The robot (a built-in, a defined robot or a robot by link).
+    pub robot: Option<StepRobot>,
+    /// Parameter values by name (built-ins).
     pub params: Vec<(String, f64)>,
     /// Joint values.
     pub q: Option<Vec<f64>>,
@@ -92,6 +107,8 @@ pub struct Step {
     pub kind: Option<JacobianKind>,
     /// Axes of the geometric Jacobian.
     pub frame: Option<ReferenceFrame>,
+    /// The order the matrix's rows are shown in (`vw` or `wv`).
+    pub row_order: Option<RowOrder>,
     /// Reference point, tool coordinates.
     pub point: Option<[f64; 3]>,
     /// Overlays.
@@ -124,18 +141,21 @@ pub struct Lesson {
 pub struct StepState {
     /// Step number, 1-based.
     pub number: usize,
-    /// The built-in robot.
-    pub robot: &'static BuiltinRobot,
-    /// Its parameter values, in its parameter order.
+    /// The robot.
+    pub robot: StepRobot,
+    /// A built-in's parameter values, in its parameter order (empty for other robots).
     pub params: Vec<f64>,
-    /// Joint values.
+    /// Joint values (empty for a robot by link whose steps gave none: its start pose, filled
+    /// in by [`StepState::settle`] once its chain is known).
     pub q: Vec<f64>,
-    /// Joint rates.
+    /// Joint rates (empty like `q`: zeros).
     pub qdot: Vec<f64>,
     /// The Jacobian shown.
     pub kind: JacobianKind,
     /// Axes of the geometric Jacobian.
     pub frame: ReferenceFrame,
+    /// The rows' order shown (`None`: as the student has it).
+    pub row_order: Option<RowOrder>,
     /// Reference point (tool coordinates).
     pub point: [f64; 3],
     /// Overlays.
@@ -148,7 +168,7 @@ pub struct StepState {
     pub highlight_column: Option<usize>,
 }
 
-const STEP_FIELDS: [&str; 14] = [
+const STEP_FIELDS: [&str; 15] = [
     "title",
     "text",
     "robot",
@@ -157,6 +177,7 @@ const STEP_FIELDS: [&str; 14] = [
     "qdot",
     "kind",
     "frame",
+    "row_order",
     "point",
     "show",
     "camera",
@@ -299,15 +320,23 @@ fn parse_step(lesson: &str, index: usize, value: &Value) -> Result<Step, LessonE
         Some(Value::Object(map)) => Some(question::parse(lesson, index, map)?),
         Some(_) => return Err(f.error("question", "must be an object")),
     };
+    let robot = f.get("robot").map(|v| robot::parse(&f, v)).transpose()?;
+    let row_order = match f.string("row_order")? {
+        None => None,
+        Some(text) => Some(RowOrder::from_name(&text).ok_or_else(|| {
+            f.error("row_order", format!("'{text}' is neither 'vw' ([v; ω], linear first) nor 'wv' ([ω; v])"))
+        })?),
+    };
     Ok(Step {
         title: f.required_string("title")?,
         text: f.required_string("text")?,
-        robot: f.string("robot")?,
+        robot,
         params,
         q: f.numbers("q")?,
         qdot: f.numbers("qdot")?,
         kind,
         frame,
+        row_order,
         point: f.triple("point")?,
         show: parse_show(&f)?,
         camera: f.triple("camera")?,
@@ -318,9 +347,68 @@ fn parse_step(lesson: &str, index: usize, value: &Value) -> Result<Step, LessonE
 }
 
 impl StepState {
-    /// The step's chain (its robot with its parameters).
-    pub fn chain(&self) -> Result<crate::kinematics::Chain, crate::robots::RobotError> {
-        self.robot.chain_with_values(&self.params)
+    /// The step's chain (its robot with its parameters); a robot by link has none before its
+    /// URDF is read.
+    pub fn chain(&self) -> Result<crate::kinematics::Chain, LessonError> {
+        match self.robot.chain(&self.params) {
+            Some(chain) => chain.map_err(|reason| LessonError::Field {
+                name: String::new(),
+                place: format!("step {}, field 'robot'", self.number),
+                reason,
+            }),
+            None => Err(LessonError::RobotByLink { step: self.number, urdf: self.robot.label() }),
+        }
+    }
+
+    /// Fills in what waits for the chain (a robot by link's start pose and zero rates) and
+    /// checks the step against it: pose and rate lengths, construction step, lit column and
+    /// the question's joints. `lesson` names the lesson in errors.
+    pub fn settle(
+        &mut self,
+        chain: &crate::kinematics::Chain,
+        question: Option<&Question>,
+        lesson: &str,
+    ) -> Result<(), LessonError> {
+        let err = |field: &str, reason: String| LessonError::Field {
+            name: lesson.to_owned(),
+            place: format!("step {}, field '{field}'", self.number),
+            reason,
+        };
+        let n = chain.dof_count();
+        let robot = self.robot.label();
+        if self.q.is_empty() {
+            self.q = crate::robots::start_pose(chain);
+        }
+        if self.qdot.is_empty() {
+            self.qdot = vec![0.0; n];
+        }
+        if self.q.len() != n {
+            return Err(err(
+                "q",
+                format!("{robot} has {n} joints ({}); got {} values", chain.dof_names().join(", "), self.q.len()),
+            ));
+        }
+        if self.qdot.len() != n {
+            return Err(err("qdot", format!("{robot} has {n} joints; got {} rates", self.qdot.len())));
+        }
+        let steps_of_kind = chain.joints().len() + usize::from(self.kind.euler_convention().is_some());
+        if let Some(b) = self.build_step
+            && b > steps_of_kind
+        {
+            return Err(err(
+                "build_step",
+                format!("{} kind on {robot} has construction steps 1 to {steps_of_kind}", self.kind.name()),
+            ));
+        }
+        if let Some(c) = self.highlight_column
+            && c >= n
+        {
+            return Err(err("highlight_column", format!("{robot} has columns 1 to {n}")));
+        }
+        if let Some(question) = question {
+            question.check_fits(n).map_err(|reason| err("question", reason))?;
+        }
+        Ok(())
     }
 
     /// The step's reference (frame and point) for its kind, as the app applies it.
@@ -411,6 +499,14 @@ impl Lesson {
         state.ok_or(LessonError::NoSuchStep { name: self.name.clone(), step: number, steps: self.steps.len() })
     }
 
+    /// Resolves step `number` (from 1) and settles it on `chain`, the chain its robot has
+    /// (the app and `jaclab lesson` call this for a robot by link once its URDF is read).
+    pub fn resolve_on(&self, number: usize, chain: &crate::kinematics::Chain) -> Result<StepState, LessonError> {
+        let mut state = self.resolve(number)?;
+        state.settle(chain, self.steps[number - 1].question.as_ref(), &self.name)?;
+        Ok(state)
+    }
+
     fn next_state(&self, previous: Option<&StepState>, k: usize) -> Result<StepState, LessonError> {
         let step = &self.steps[k];
         let err = |field: &str, reason: String| LessonError::Field {
@@ -418,83 +514,139 @@ impl Lesson {
             place: format!("step {}, field '{field}'", k + 1),
             reason,
         };
-        let robot_name = step.robot.as_deref().or(previous.map(|p| p.robot.name));
-        let Some(robot_name) = robot_name else {
+        let Some(robot) = step.robot.clone().or_else(|| previous.map(|p| p.robot.clone())) else {
             return Err(err("robot", "the first step must name a robot".to_owned()));
         };
-        let robot = builtin::find(robot_name).ok_or_else(|| {
-            let known: Vec<&str> = builtin::BUILTINS.iter().map(|r| r.name).collect();
-            err("robot", format!("unknown robot '{robot_name}' (built-in: {})", known.join(", ")))
-        })?;
-        let same_robot = previous.is_some_and(|p| p.robot.name == robot.name);
-        let mut params = match previous {
-            Some(p) if same_robot => p.params.clone(),
-            _ => robot.defaults(),
+        let same_robot = previous.is_some_and(|p| p.robot == robot);
+        let mut params = match (previous, robot.builtin()) {
+            (Some(p), Some(_)) if same_robot => p.params.clone(),
+            (_, Some(b)) => b.defaults(),
+            (_, None) => Vec::new(),
         };
-        for (name, value) in &step.params {
-            let Some(i) = robot.params.iter().position(|p| p.name == name) else {
-                let known: Vec<&str> = robot.params.iter().map(|p| p.name).collect();
-                return Err(err(
-                    "params",
-                    format!("{} has no parameter '{name}' (it has: {})", robot.name, known.join(", ")),
-                ));
-            };
-            params[i] = *value;
+        if let Some(b) = robot.builtin() {
+            for (name, value) in &step.params {
+                let Some(i) = b.params.iter().position(|p| p.name == name) else {
+                    let known: Vec<&str> = b.params.iter().map(|p| p.name).collect();
+                    return Err(err(
+                        "params",
+                        format!("{} has no parameter '{name}' (it has: {})", b.name, known.join(", ")),
+                    ));
+                };
+                params[i] = *value;
+            }
+        } else if !step.params.is_empty() {
+            return Err(err("params", "parameters belong to built-in robots; edit the definition instead".to_owned()));
         }
-        let chain = robot.chain_with_values(&params).map_err(|e| err("params", e.to_string()))?;
-        let n = chain.dof_count();
-        let home = robot.poses.first().map(|(_, q)| q.to_vec()).unwrap_or_else(|| vec![0.0; n]);
+        let chain = robot.chain(&params).transpose().map_err(|reason| err("robot", reason))?;
+        let home = match (robot.builtin(), &chain) {
+            (Some(b), Some(c)) => b.poses.first().map(|(_, q)| q.to_vec()).unwrap_or_else(|| vec![0.0; c.dof_count()]),
+            (None, Some(c)) => crate::robots::start_pose(c),
+            (_, None) => Vec::new(),
+        };
         let q = match (&step.q, previous) {
             (Some(q), _) => q.clone(),
             (None, Some(p)) if same_robot => p.q.clone(),
             _ => home,
         };
-        if q.len() != n {
-            return Err(err(
-                "q",
-                format!("{} has {n} joints ({}); got {} values", robot.name, chain.dof_names().join(", "), q.len()),
-            ));
-        }
         let qdot = match (&step.qdot, previous) {
             (Some(v), _) => v.clone(),
             (None, Some(p)) if same_robot => p.qdot.clone(),
-            _ => vec![0.0; n],
+            _ => chain.as_ref().map_or_else(|| vec![0.0; q.len()], |c| vec![0.0; c.dof_count()]),
         };
-        if qdot.len() != n {
-            return Err(err("qdot", format!("{} has {n} joints; got {} rates", robot.name, qdot.len())));
-        }
-        let kind = step.kind.or(previous.map(|p| p.kind)).unwrap_or(JacobianKind::Geometric);
-        let steps_of_kind = chain.joints().len() + usize::from(kind.euler_convention().is_some());
-        if let Some(b) = step.build_step
-            && b > steps_of_kind
-        {
-            return Err(err(
-                "build_step",
-                format!("{} kind on {} has construction steps 1 to {steps_of_kind}", kind.name(), robot.name),
-            ));
-        }
-        if let Some(c) = step.highlight_column
-            && c > n
-        {
-            return Err(err("highlight_column", format!("{} has columns 1 to {n}", robot.name)));
-        }
-        if let Some(question) = &step.question {
-            question.check_fits(n).map_err(|reason| err("question", reason))?;
-        }
-        Ok(StepState {
+        let mut state = StepState {
             number: k + 1,
             robot,
             params,
             q,
             qdot,
-            kind,
+            kind: step.kind.or(previous.map(|p| p.kind)).unwrap_or(JacobianKind::Geometric),
             frame: step.frame.or(previous.map(|p| p.frame)).unwrap_or_default(),
+            row_order: step.row_order.or(previous.and_then(|p| p.row_order)),
             point: step.point.or(previous.map(|p| p.point)).unwrap_or([0.0; 3]),
             show: step.show.or(previous.map(|p| p.show)).unwrap_or(Show { arm: true, axes: true, ..Show::default() }),
             camera: step.camera,
             build_step: step.build_step,
             highlight_column: step.highlight_column.map(|c| c - 1),
-        })
+        };
+        if let Some(chain) = &chain {
+            state.settle(chain, step.question.as_ref(), &self.name)?;
+        }
+        Ok(state)
+    }
+
+    /// Whether any step shows a robot by link (checked in full only once its URDF is read).
+    pub fn has_robots_by_link(&self) -> bool {
+        self.steps.iter().any(|s| matches!(s.robot, Some(StepRobot::Link(_))))
+    }
+
+    /// The lesson as a file (`"version": 1`): what [`Lesson::parse`] reads back to the same
+    /// lesson. Numbers keep every digit.
+    pub fn to_json(&self) -> String {
+        file_json(&self.title, &self.description, &self.steps)
+    }
+}
+
+/// A lesson file's text (`"version": 1`) from its parts.
+pub(crate) fn file_json(title: &str, description: &str, steps: &[Step]) -> String {
+    let mut out = Map::new();
+    out.insert("version".into(), Value::from(1));
+    out.insert("title".into(), Value::from(title));
+    if !description.is_empty() {
+        out.insert("description".into(), Value::from(description));
+    }
+    out.insert("steps".into(), Value::Array(steps.iter().map(Step::to_json).collect()));
+    serde_json::to_string_pretty(&Value::Object(out)).unwrap_or_default()
+}
+
+impl Step {
+    /// The step as the lesson file writes it (fields it does not set are left out).
+    pub fn to_json(&self) -> Value {
+        let mut out = Map::new();
+        let mut put = |key: &str, value: Value| {
+            out.insert(key.to_owned(), value);
+        };
+        put("title", Value::from(self.title.clone()));
+        put("text", Value::from(self.text.clone()));
+        if let Some(robot) = &self.robot {
+            put("robot", robot.to_json());
+        }
+        if !self.params.is_empty() {
+            put("params", Value::Object(self.params.iter().map(|(n, v)| (n.clone(), Value::from(*v))).collect()));
+        }
+        if let Some(q) = &self.q {
+            put("q", Value::from(q.clone()));
+        }
+        if let Some(qdot) = &self.qdot {
+            put("qdot", Value::from(qdot.clone()));
+        }
+        if let Some(kind) = self.kind {
+            put("kind", Value::from(kind.name()));
+        }
+        if let Some(frame) = self.frame {
+            put("frame", Value::from(if frame == ReferenceFrame::Tool { "tool" } else { "base" }));
+        }
+        if let Some(order) = self.row_order {
+            put("row_order", Value::from(order.name()));
+        }
+        if let Some(point) = self.point {
+            put("point", Value::from(point.to_vec()));
+        }
+        if let Some(show) = self.show {
+            put("show", Value::from(show.names()));
+        }
+        if let Some(camera) = self.camera {
+            put("camera", Value::from(camera.to_vec()));
+        }
+        if let Some(b) = self.build_step {
+            put("build_step", Value::from(b));
+        }
+        if let Some(c) = self.highlight_column {
+            put("highlight_column", Value::from(c));
+        }
+        if let Some(question) = &self.question {
+            put("question", question.to_json());
+        }
+        Value::Object(out)
     }
 }
 
@@ -513,7 +665,7 @@ mod tests {
         let lesson = Lesson::parse("small", SMALL).unwrap();
         assert_eq!(lesson.len(), 3);
         let s1 = lesson.resolve(1).unwrap();
-        assert_eq!((s1.robot.name, s1.kind, s1.build_step), ("scara", JacobianKind::Spatial, Some(2)));
+        assert_eq!((s1.robot.label().as_str(), s1.kind, s1.build_step), ("scara", JacobianKind::Spatial, Some(2)));
         assert_eq!(s1.q, builtin::find("scara").unwrap().poses[0].1);
         let s2 = lesson.resolve(2).unwrap();
         assert_eq!(s2.q, [0.1, std::f64::consts::FRAC_PI_4, 0.0, 0.2]);
@@ -570,6 +722,52 @@ mod tests {
             assert!(e.contains(expected), "{text}\n→ {e}");
         }
         assert!(matches!(Lesson::builtin("nope"), Err(LessonError::Unknown { .. })));
+    }
+
+    #[test]
+    fn steps_on_defined_robots_and_robots_by_link_read_back_from_their_json() {
+        let text = r#"{"version": 1, "title": "t", "steps": [
+            {"title": "a", "text": "x", "robot": {"def": "dh;standard;two;r,0.5,0,0,0;r,0.4,0,0,0"}, "row_order": "wv",
+             "question": {"kind": "numeric", "prompt": "?", "compute": "tool:x", "significant_figures": 3}},
+            {"title": "b", "text": "y", "robot": {"urdf": "robots/arm.urdf", "base": "base_link", "tip": "tool0",
+             "packages": "arm=robots/arm"}, "q": [0, 1, 2]},
+            {"title": "c", "text": "z", "robot": "scara", "params": {"l1": 0.5}, "camera": [0.1, 0.2, 1.5],
+             "highlight_column": 2, "build_step": 3, "point": [0, 0, 0.1], "show": ["arm", "screws"]}
+        ]}"#;
+        let lesson = Lesson::parse("t", text).unwrap();
+        let s1 = lesson.resolve(1).unwrap();
+        assert_eq!((s1.robot.label().as_str(), s1.q.as_slice()), ("defined:two", [0.0, 0.0].as_slice()));
+        assert_eq!(s1.row_order, Some(RowOrder::AngularFirst));
+        let s2 = lesson.resolve(2).unwrap();
+        let StepRobot::Link(link) = &s2.robot else { panic!("{:?}", s2.robot) };
+        assert_eq!((link.tip.as_deref(), link.packages_text().as_str()), (Some("tool0"), "arm=robots/arm"));
+        assert_eq!(s2.row_order, Some(RowOrder::AngularFirst), "the row order carries over");
+        assert!(matches!(s2.chain(), Err(LessonError::RobotByLink { step: 2, .. })));
+        assert!(lesson.has_robots_by_link());
+        let back = Lesson::parse("t", &lesson.to_json()).unwrap();
+        assert_eq!(back.steps, lesson.steps);
+        assert_eq!(back.steps[1].robot, lesson.steps[1].robot);
+        // Settling on a chain of the wrong size names the step and field.
+        let three = builtin::find("planar2r").unwrap().chain(&[]).unwrap();
+        let e = lesson.resolve_on(2, &three).unwrap_err().to_string();
+        assert!(e.contains("step 2, field 'q'") && e.contains("2 joints"), "{e}");
+        for (robot, says) in [
+            (r#"{"def": "dh;standard;x;r,0,zero,0,0"}"#, "field 'def'"),
+            (r#"{"urdf": "a.urdf", "def": "dh;standard;x;r,0,0,0,0"}"#, "exactly one of"),
+            (r#"{"def": "dh;standard;x;r,0,0,0,0", "tip": "t"}"#, "belongs to a robot by link"),
+            (r#"{"urdf": "a.urdf", "packages": {"p": 3}}"#, "non-empty URL"),
+            (r#"{"urdf": "a.urdf", "colour": 1}"#, "unknown field"),
+            (r#"7"#, "must be a built-in's name or an object"),
+        ] {
+            let text = format!(
+                r#"{{"version": 1, "title": "t", "steps": [{{"title": "a", "text": "x", "robot": {robot}}}]}}"#
+            );
+            let e = Lesson::parse("bad", &text).unwrap_err().to_string();
+            assert!(e.contains(says), "{robot} → {e}");
+        }
+        let params_on_defined = r#"{"version": 1, "title": "t", "steps": [{"title": "a", "text": "x",
+            "robot": {"def": "dh;standard;x;r,0,0,0,0"}, "params": {"l1": 1}}]}"#;
+        assert!(Lesson::parse("bad", params_on_defined).unwrap_err().to_string().contains("built-in robots"));
     }
 
     #[test]

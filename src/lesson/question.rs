@@ -53,6 +53,10 @@ pub enum Compute {
     Det,
     /// `det B(α)`.
     DetB,
+    /// `det J₁₁` of a spherical-wrist arm (the arm's 3 × 3 block about the wrist centre).
+    DetJ11,
+    /// `det J₂₂` of a spherical-wrist arm (the wrist's axes).
+    DetJ22,
     /// Tool origin coordinate (0 = x, 1 = y, 2 = z).
     Tool(usize),
     /// `|v_p|`.
@@ -79,6 +83,8 @@ impl Compute {
             "condition_number" => Some(Compute::ConditionNumber),
             "det" => Some(Compute::Det),
             "det_b" => Some(Compute::DetB),
+            "det_j11" => Some(Compute::DetJ11),
+            "det_j22" => Some(Compute::DetJ22),
             "tool:x" => Some(Compute::Tool(0)),
             "tool:y" => Some(Compute::Tool(1)),
             "tool:z" => Some(Compute::Tool(2)),
@@ -114,8 +120,41 @@ impl Compute {
         None
     }
 
+    /// As the lesson file writes it (`rank`, `entry:2,1`, `pattern:four-parallel`; numbers from 1).
+    pub fn name(self) -> String {
+        match self {
+            Compute::Rank => "rank".into(),
+            Compute::Dof => "dof".into(),
+            Compute::SigmaMin => "sigma_min".into(),
+            Compute::Manipulability => "manipulability".into(),
+            Compute::ConditionNumber => "condition_number".into(),
+            Compute::Entry(r, c) => format!("entry:{},{}", r + 1, c + 1),
+            Compute::Det => "det".into(),
+            Compute::DetB => "det_b".into(),
+            Compute::DetJ11 => "det_j11".into(),
+            Compute::DetJ22 => "det_j22".into(),
+            Compute::Tool(k) => format!("tool:{}", ["x", "y", "z"][k.min(2)]),
+            Compute::PointSpeed => "point_speed".into(),
+            Compute::Singular => "singular".into(),
+            Compute::RepresentationSingular => "representation-singular".into(),
+            Compute::Pattern(kind) => format!("pattern:{}", kind.name()),
+            Compute::ColumnsIndependentOf(k) => format!("columns-independent-of:{}", k + 1),
+            Compute::Prismatic => "prismatic".into(),
+        }
+    }
+
+    /// Reads a name written by [`Compute::name`].
+    pub fn from_name(text: &str) -> Option<Self> {
+        Self::parse(text)
+    }
+
+    /// Whether the analysis's rank tolerance decides it (rank, singular, the patterns).
+    pub fn uses_rank_tolerance(self) -> bool {
+        matches!(self, Compute::Rank | Compute::Singular)
+    }
+
     /// The answer kind this quantity fits.
-    fn fits(self) -> QuestionKind {
+    pub fn fits(self) -> QuestionKind {
         match self {
             Compute::Singular | Compute::RepresentationSingular => QuestionKind::Single,
             Compute::Pattern(_) | Compute::ColumnsIndependentOf(_) | Compute::Prismatic => QuestionKind::Joints,
@@ -179,6 +218,10 @@ pub struct Question {
     pub compute: Option<Compute>,
     /// Absolute tolerance (numeric).
     pub tolerance: f64,
+    /// Numeric answers checked to this many significant figures instead of `tolerance`.
+    pub significant_figures: Option<u32>,
+    /// A singular value `σ ≤ rank_tolerance` counts as zero (rank, singular).
+    pub rank_tolerance: f64,
     /// Shown with the verdict.
     pub explanation: String,
 }
@@ -211,9 +254,32 @@ pub struct Verdict {
     pub explanation: String,
 }
 
+impl Question {
+    /// Reads one question object as a lesson file writes it (the editor builds its questions
+    /// so, with every check of a file).
+    pub fn from_json(value: &Value) -> Result<Question, LessonError> {
+        let object = value.as_object().ok_or_else(|| LessonError::Field {
+            name: "the editor".to_owned(),
+            place: "question".to_owned(),
+            reason: "must be an object".to_owned(),
+        })?;
+        parse("the editor", 0, object)
+    }
+}
+
 pub(crate) fn parse(lesson: &str, index: usize, object: &Map<String, Value>) -> Result<Question, LessonError> {
     let f = Fields { lesson, place: format!("step {}, question, ", index + 1), object };
-    f.only(&["kind", "prompt", "choices", "answer", "compute", "tolerance", "explanation"])?;
+    f.only(&[
+        "kind",
+        "prompt",
+        "choices",
+        "answer",
+        "compute",
+        "tolerance",
+        "significant_figures",
+        "rank_tolerance",
+        "explanation",
+    ])?;
     let kind = match f.required_string("kind")?.as_str() {
         "numeric" => QuestionKind::Numeric,
         "single" => QuestionKind::Single,
@@ -298,6 +364,25 @@ pub(crate) fn parse(lesson: &str, index: usize, object: &Map<String, Value>) -> 
         None if compute.is_some_and(Compute::is_integer) => 0.5,
         None => 1e-3,
     };
+    let significant_figures = match f.get("significant_figures") {
+        None => None,
+        Some(_) if kind != QuestionKind::Numeric => {
+            return Err(f.error("significant_figures", "belongs to a numeric question"));
+        }
+        Some(_) if f.get("tolerance").is_some() => {
+            return Err(f.error("significant_figures", "give either 'tolerance' or 'significant_figures', not both"));
+        }
+        Some(Value::Number(n)) => match n.as_u64() {
+            Some(k @ 1..=15) => Some(k as u32),
+            _ => return Err(f.error("significant_figures", "must be a whole number from 1 to 15")),
+        },
+        Some(_) => return Err(f.error("significant_figures", "must be a whole number from 1 to 15")),
+    };
+    let rank_tolerance = match f.number("rank_tolerance")? {
+        Some(t) if t > 0.0 => t,
+        Some(_) => return Err(f.error("rank_tolerance", "must be positive")),
+        None => crate::kinematics::DEFAULT_RANK_TOLERANCE,
+    };
     Ok(Question {
         kind,
         prompt: f.required_string("prompt")?,
@@ -305,8 +390,22 @@ pub(crate) fn parse(lesson: &str, index: usize, object: &Map<String, Value>) -> 
         answer,
         compute,
         tolerance,
+        significant_figures,
+        rank_tolerance,
         explanation: f.string("explanation")?.unwrap_or_default(),
     })
+}
+
+/// `x` to `figures` significant figures, in decimals (`0.00123`, `1230`, `-4.50`).
+pub fn significant(x: f64, figures: u32) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let exponent = x.abs().log10().floor() as i32;
+    let decimals = (figures as i32 - 1 - exponent).max(0) as usize;
+    let scale = 10f64.powi(exponent - figures as i32 + 1);
+    let rounded = (x / scale).round() * scale;
+    format!("{rounded:.decimals$}")
 }
 
 /// `[1, 3]` as `1, 3` (or `none`).
@@ -341,7 +440,10 @@ impl Question {
         let Some(compute) = self.compute else { return Err("the question has no answer".to_owned()) };
         let analysis = || {
             live.chain
-                .analyze(live.q, &AnalysisOptions { rows: live.rows, ..Default::default() })
+                .analyze(
+                    live.q,
+                    &AnalysisOptions { rows: live.rows, rank_tolerance: self.rank_tolerance, ..Default::default() },
+                )
                 .map_err(|e| e.to_string())
         };
         let shown = || {
@@ -381,6 +483,13 @@ impl Question {
                 Answer::Number(nalgebra::DMatrix::from_iterator(6, 6, j.iter().copied()).determinant())
             }
             Compute::DetB => Answer::Number(det_b()?),
+            Compute::DetJ11 | Compute::DetJ22 => {
+                let wrist = analysis()?.wrist.ok_or_else(|| {
+                    "det J₁₁ and det J₂₂ need a six-joint arm with a spherical wrist (its last three axes meeting)"
+                        .to_owned()
+                })?;
+                Answer::Number(if compute == Compute::DetJ11 { wrist.det_j11 } else { wrist.det_j22 })
+            }
             Compute::Tool(k) => {
                 Answer::Number(live.chain.base_from_tool(live.q).map_err(|e| e.to_string())?.translation.vector[k])
             }
@@ -505,7 +614,10 @@ impl Question {
         match answer {
             Answer::Number(want) if self.compute.is_some_and(Compute::is_integer) => format!("{want}"),
             Answer::Number(want) if want.is_infinite() => "∞".to_owned(),
-            Answer::Number(want) => format!("{want:.4}"),
+            Answer::Number(want) => match self.significant_figures {
+                Some(figures) => significant(*want, figures),
+                None => format!("{want:.4}"),
+            },
             Answer::Choice(want) => self.choices.get(want - 1).cloned().unwrap_or_default(),
             Answer::Set(want) if self.kind == QuestionKind::Multiple => {
                 let names: Vec<&str> =
@@ -516,6 +628,76 @@ impl Question {
         }
     }
 
+    /// How far a numeric answer may be from `want`: the absolute tolerance, or half a unit in
+    /// the last significant figure asked for (`0.0005` for 3 figures of `0.123`).
+    pub fn allowed_error(&self, want: f64) -> f64 {
+        match self.significant_figures {
+            Some(figures) if want != 0.0 && want.is_finite() => {
+                let exponent = want.abs().log10().floor() as i32 - figures as i32 + 1;
+                0.5 * 10f64.powi(exponent) * (1.0 + 1e-9)
+            }
+            // Zero has no significant figures: to that many decimals.
+            Some(figures) => 0.5 * 10f64.powi(-(figures as i32)),
+            None => self.tolerance,
+        }
+    }
+
+    /// How exact a numeric answer must be, as the student reads it ("to 3 significant figures",
+    /// "within ±0.001"); empty for other kinds and for whole-number quantities.
+    pub fn precision_text(&self) -> String {
+        if self.kind != QuestionKind::Numeric {
+            return String::new();
+        }
+        match self.significant_figures {
+            Some(1) => "to 1 significant figure".to_owned(),
+            Some(k) => format!("to {k} significant figures"),
+            None if self.compute.is_some_and(Compute::is_integer) && self.tolerance == 0.5 => String::new(),
+            None => format!("within ±{}", self.tolerance),
+        }
+    }
+
+    /// The question as the lesson file writes it.
+    pub fn to_json(&self) -> Value {
+        let mut out = Map::new();
+        out.insert("kind".into(), Value::from(self.kind.name()));
+        out.insert("prompt".into(), Value::from(self.prompt.clone()));
+        if !self.choices.is_empty() {
+            out.insert("choices".into(), Value::from(self.choices.clone()));
+        }
+        match &self.answer {
+            Some(Answer::Number(x)) => {
+                out.insert("answer".into(), Value::from(*x));
+            }
+            Some(Answer::Choice(k)) => {
+                out.insert("answer".into(), Value::from(*k));
+            }
+            Some(Answer::Set(set)) => {
+                out.insert("answer".into(), Value::from(set.clone()));
+            }
+            None => {}
+        }
+        if let Some(c) = self.compute {
+            out.insert("compute".into(), Value::from(c.name()));
+        }
+        if self.kind == QuestionKind::Numeric {
+            match self.significant_figures {
+                Some(k) => {
+                    out.insert("significant_figures".into(), Value::from(k));
+                }
+                None => {
+                    out.insert("tolerance".into(), Value::from(self.tolerance));
+                }
+            }
+        }
+        if self.rank_tolerance != crate::kinematics::DEFAULT_RANK_TOLERANCE {
+            out.insert("rank_tolerance".into(), Value::from(self.rank_tolerance));
+        }
+        if !self.explanation.is_empty() {
+            out.insert("explanation".into(), Value::from(self.explanation.clone()));
+        }
+        Value::Object(out)
+    }
+
     /// Checks `given` against the answer at the live state.
     pub fn check(&self, given: &Given, live: &Live<'_>) -> Result<Verdict, String> {
         let expected = self.expected(live)?;
@@ -524,7 +706,7 @@ impl Question {
                 if want.is_infinite() {
                     got.is_infinite() && got.signum() == want.signum()
                 } else {
-                    (got - want).abs() <= self.tolerance
+                    (got - want).abs() <= self.allowed_error(*want)
                 }
             }
             (Answer::Choice(want), Given::Choice(got)) => want == got,
@@ -613,6 +795,47 @@ mod tests {
         assert!(!entry.check(&Given::Number(js[(0, 1)] + 1e-6), &spatial).unwrap().correct);
         let prismatic = question(r#"{"kind": "joints", "prompt": "?", "compute": "prismatic"}"#).unwrap();
         assert_eq!(prismatic.expected(&spatial).unwrap(), Answer::Set(vec![4]));
+    }
+
+    #[test]
+    fn significant_figures_and_the_wrist_determinants() {
+        let chain = builtin::find("puma560").unwrap().chain(&[]).unwrap();
+        let q = [0.1, 0.5, -0.3, 0.2, 0.4, 0.1];
+        let qdot = [0.0; 6];
+        let l = live(&chain, &q, &qdot, JacobianKind::Geometric);
+        let sig =
+            question(r#"{"kind": "numeric", "prompt": "?", "compute": "det_j11", "significant_figures": 3}"#).unwrap();
+        let Answer::Number(want) = sig.expected(&l).unwrap() else { panic!() };
+        let analysis = chain.analyze(&q, &AnalysisOptions::default()).unwrap();
+        let wrist = analysis.wrist.unwrap();
+        assert_eq!(want, wrist.det_j11);
+        // det J₁₁ · det J₂₂ = det J (the decoupling), each from its own compute.
+        let j22 = question(r#"{"kind": "numeric", "prompt": "?", "compute": "det_j22"}"#).unwrap();
+        let Answer::Number(d22) = j22.expected(&l).unwrap() else { panic!() };
+        assert!((want * d22 - wrist.det_j).abs() <= 1e-12 * wrist.det_j.abs().max(1.0));
+        let rounded: f64 = significant(want, 3).parse().unwrap();
+        assert!(sig.check(&Given::Number(rounded), &l).unwrap().correct, "{rounded} for {want}");
+        let off = rounded + 2.0 * sig.allowed_error(want);
+        assert!(!sig.check(&Given::Number(off), &l).unwrap().correct, "{off} for {want}");
+        assert_eq!(sig.precision_text(), "to 3 significant figures");
+        assert_eq!((significant(0.0012345, 3).as_str(), significant(-1234.5, 2).as_str()), ("0.00123", "-1200"));
+        assert_eq!(significant(2.5, 3), "2.50");
+        // Half a unit in the third figure of 0.123 is 0.0005.
+        assert!((sig.allowed_error(0.123) - 0.0005).abs() < 1e-12);
+        let both = r#"{"kind": "numeric", "prompt": "?", "answer": 1, "tolerance": 0.1, "significant_figures": 2}"#;
+        assert!(question(both).unwrap_err().to_string().contains("not both"));
+        // A planar arm has no spherical wrist: the determinants say so.
+        let planar = builtin::find("planar2r").unwrap().chain(&[]).unwrap();
+        let lp = live(&planar, &[0.1, 0.2], &[0.0, 0.0], JacobianKind::Geometric);
+        assert!(sig.expected(&lp).unwrap_err().contains("spherical wrist"));
+        // The rank's own tolerance decides it, and the question writes back as it was read.
+        let rank = question(r#"{"kind": "numeric", "prompt": "?", "compute": "rank", "rank_tolerance": 10}"#).unwrap();
+        assert_eq!(rank.expected(&l).unwrap(), Answer::Number(0.0), "every σ is below 10");
+        let back = Question::from_json(&rank.to_json()).unwrap();
+        assert_eq!(back, rank);
+        for name in ["entry:2,3", "pattern:four-parallel", "columns-independent-of:4", "tool:z", "det_j22"] {
+            assert_eq!(Compute::from_name(name).unwrap().name(), name);
+        }
     }
 
     #[test]

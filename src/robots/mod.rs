@@ -283,6 +283,12 @@ fn classify(spec: &str) -> Result<Spec<'_>, RobotError> {
     })
 }
 
+/// The start pose of a robot without named poses: zero, moved inside each joint's limits.
+pub fn start_pose(chain: &Chain) -> Vec<f64> {
+    // (The chain checks lower ≤ upper; max/min cannot panic even if it did not.)
+    chain.dofs().iter().map(|d| d.limits.map_or(0.0, |l| 0.0f64.max(l.lower).min(l.upper))).collect()
+}
+
 /// Loads a robot's chain: `spec` is a built-in name, a `.urdf` file, a folder or `.zip` holding
 /// URDFs and their meshes, or a robot definition `.json` ([`definition`]).
 pub fn load(spec: &str, options: &LoadOptions<'_>) -> Result<Chain, RobotError> {
