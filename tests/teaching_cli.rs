@@ -5,7 +5,7 @@
 mod common;
 
 use common::cli::json;
-use common::cli::run;
+use common::cli::{ok, run};
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("jaclab-{name}-{}", std::process::id()));
@@ -135,5 +135,50 @@ fn lesson_slides_are_written_with_a_handout_that_links_them() {
     assert_eq!((code, stdout.as_str()), (1, ""));
     assert!(stderr.contains("step 1, field 'kind'"), "{stderr}");
     assert!(!dir.join("bad").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn an_authored_lesson_draws_its_defined_robot_and_its_robots_by_link() {
+    let dir = temp_dir("authored");
+    std::fs::create_dir_all(&dir).unwrap();
+    let lesson = dir.join("arm.json");
+    std::fs::write(
+        &lesson,
+        r#"{"version": 1, "title": "Our lab's arm", "steps": [
+          {"title": "A defined arm", "text": "three joints from a DH table",
+           "robot": {"def": "dh;standard;three;r,0,pi/2,0.4,0;r,0.5,0,0,0;r,0.4,0,0,0"}, "q": [0.1, 0.4, -0.6]},
+          {"title": "Our arm, by link", "text": "the course hosts its files",
+           "robot": {"urdf": "robots/jaclab_sample_description/urdf/one_arm.urdf", "tip": "tool0"},
+           "q": [0.2, -0.4, 0.9, 0.1, 0.6, 0.3], "row_order": "vw",
+           "question": {"kind": "numeric", "prompt": "σ_min?", "compute": "sigma_min", "significant_figures": 3}},
+          {"title": "The same arm by an absolute URL", "text": "x",
+           "robot": {"urdf": "https://course.example.edu/robots/jaclab_sample_description/urdf/one_arm.urdf"}}
+        ]}"#,
+    )
+    .unwrap();
+    let out = dir.join("handout");
+    let robots = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("web");
+    let args =
+        ["lesson", lesson.to_str().unwrap(), "--out", out.to_str().unwrap(), "--width", "320", "--height", "240"];
+    // Without the robots' files: which step, which URDF, and how to give them.
+    let (code, stdout, stderr) = run(&args);
+    assert_eq!((code, stdout.as_str()), (1, ""));
+    assert!(stderr.contains("step 2's robot 'robots/jaclab_sample_description/urdf/one_arm.urdf'"), "{stderr}");
+    assert!(stderr.contains("--robots DIR"), "{stderr}");
+    let mut with_robots: Vec<&str> = args.to_vec();
+    with_robots.extend(["--robots", robots.to_str().unwrap()]);
+    let stdout = ok(&with_robots);
+    assert!(stdout.contains("wrote 3 steps"), "{stdout}");
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("defined:three · geometric · q = (0.1000, 0.4000, −0.6000)"), "{html}");
+    assert!(html.contains("url:robots/jaclab_sample_description/urdf/one_arm.urdf"));
+    assert!(html.contains("<em>(to 3 significant figures)</em>"));
+    // The URDF's joints head the matrix of steps 2 and 3.
+    assert!(html.matches("<th>shoulder_pan</th>").count() >= 2, "{html}");
+    let (_, _, first) = pixels(&out.join("step-01.png"));
+    let (_, _, second) = pixels(&out.join("step-02.png"));
+    assert!(colours(&first) > 50 && colours(&second) > 50);
+    assert_ne!(first, second, "two robots, two pictures");
     std::fs::remove_dir_all(&dir).unwrap();
 }

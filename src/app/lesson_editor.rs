@@ -289,9 +289,11 @@ impl JaclabApp {
             return;
         }
         let mut open = true;
+        let screen = ctx.content_rect();
         egui::Window::new("Lesson editor")
             .open(&mut open)
-            .default_width(420.0)
+            .default_width(440.0_f32.min(screen.width()))
+            .default_height(screen.height() * 0.85)
             .vscroll(true)
             .show(ctx, |ui| self.editor_contents(ui));
         self.editor.open &= open;

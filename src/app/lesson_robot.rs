@@ -5,7 +5,7 @@
 //! natively read from the file next to the lesson file.
 
 use super::JaclabApp;
-use super::robot_source::{RobotSource, URL_PREFIX};
+use super::robot_source::{RobotSource, UrdfOrigin};
 use crate::lesson::{RobotLink, StepRobot, StepState};
 use crate::robots::remote::{RemoteUrdf, resolve_url};
 
@@ -29,20 +29,22 @@ pub(super) enum RobotShown {
 }
 
 impl JaclabApp {
-    /// Where the open lesson's robot by link is: its URL against the lesson's URL (a lesson
-    /// opened from a file: next to the file; otherwise against the page).
+    /// Where the open lesson's robot by link is: its URL against the lesson's URL (natively, a
+    /// lesson opened from a file: next to the file; otherwise against the page).
     pub(super) fn link_place(&self, link: &RobotLink) -> Result<LinkPlace, String> {
-        let run = self.lesson.as_ref().ok_or("no lesson is open")?;
+        // (The editor's draft has no lesson open: its links are the page's.)
+        let run = self.lesson.as_ref();
         let lower = link.urdf.to_ascii_lowercase();
         let is_url = lower.starts_with("http://") || lower.starts_with("https://");
         #[cfg(not(target_arch = "wasm32"))]
-        if run.url.is_none() && !is_url {
+        if run.is_none_or(|r| r.url.is_none()) && !is_url && self.page_address.is_none() {
             // Natively: relative to the lesson file (or to the working folder).
-            let folder = std::path::Path::new(&run.lesson.name).parent().unwrap_or(std::path::Path::new(""));
+            let name = run.map_or("", |r| r.lesson.name.as_str());
+            let folder = std::path::Path::new(name).parent().unwrap_or(std::path::Path::new(""));
             // (`package://` meshes resolve as for any URDF file: in the folders above it.)
             return Ok(LinkPlace::File(folder.join(&link.urdf).to_string_lossy().into_owned()));
         }
-        let base = run.url.clone().or_else(|| self.page_address.clone());
+        let base = run.and_then(|r| r.url.clone()).or_else(|| self.page_address.clone());
         let resolve = |reference: &str| -> Result<String, String> {
             if is_url && reference == link.urdf {
                 return Ok(reference.to_owned());
@@ -87,9 +89,7 @@ impl JaclabApp {
             }
             StepRobot::Link(link) => match self.link_place(link)? {
                 LinkPlace::Url { url, packages } => {
-                    let shown = self.state.robot.strip_prefix(URL_PREFIX) == Some(url.as_str())
-                        && self.state.packages == packages;
-                    if !shown {
+                    if !self.shows_url(&url, &packages) {
                         self.start_remote(&url, &packages, String::new());
                         if self.waiting_for_urdf() {
                             self.step_waiting_for_robot = Some(step);
@@ -112,6 +112,14 @@ impl JaclabApp {
         Ok(RobotShown::Ready)
     }
 
+    /// Whether the robot shown is the URDF at `url` with `packages` (`NAME=URL,…`, absolute),
+    /// however its link wrote them (relative to the page, or absolute).
+    fn shows_url(&self, url: &str, packages: &str) -> bool {
+        let Some(UrdfOrigin::Url { remote, .. }) = self.source.urdf().map(|u| &u.origin) else { return false };
+        let wanted = RemoteUrdf::parse_packages(url, packages).and_then(|p| RemoteUrdf::new(url, p));
+        wanted.is_ok_and(|w| w.url() == remote.url() && w.packages() == remote.packages())
+    }
+
     /// The base and tip a robot by link names, picked in the URDF shown.
     fn pick_link_chain(&mut self, link: &RobotLink) -> Result<(), String> {
         let differs = |now: &Option<String>, asked: &Option<String>| asked.is_some() && asked != now;
@@ -127,10 +135,7 @@ impl JaclabApp {
         match &state.robot {
             StepRobot::Link(link) => {
                 let shown = match self.link_place(link)? {
-                    LinkPlace::Url { url, packages } => {
-                        self.state.robot.strip_prefix(URL_PREFIX) == Some(url.as_str())
-                            && self.state.packages == packages
-                    }
+                    LinkPlace::Url { url, packages } => self.shows_url(&url, &packages),
                     LinkPlace::File(path) => self.state.robot == path,
                 };
                 let same_chain = |now: &Option<String>, asked: &Option<String>| asked.is_none() || asked == now;

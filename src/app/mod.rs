@@ -28,7 +28,7 @@ mod jacobian_panel;
 mod joints_panel;
 pub mod layout;
 mod lesson;
-mod lesson_editor;
+pub mod lesson_editor;
 mod lesson_panel;
 mod lesson_record;
 mod lesson_robot;

@@ -88,7 +88,9 @@ fn step_on_its_robot(
         urdf: link.urdf.clone(),
         reason,
     })?;
-    let options = LoadOptions { base: link.base.as_deref(), tip: link.tip.as_deref(), ..Default::default() };
+    // The tip as the app picks it (an ambiguous default chosen by name).
+    let options =
+        LoadOptions { base: link.base.as_deref(), tip: link.tip.as_deref(), lenient_tip: true, ..Default::default() };
     let robot = crate::robots::load_robot(&path.to_string_lossy(), &options)?;
     let state = lesson.resolve_on(number, &robot.chain)?;
     Ok((state, robot))

@@ -370,6 +370,7 @@ fn load_source(args: &SourceArgs, loader: Loader) -> Result<robots::Robot, CliEr
         urdf: args.urdf.as_deref(),
         base: args.base.as_deref(),
         tip: args.tip.as_deref(),
+        lenient_tip: false,
     };
     Ok(loader(&args.robot, &options)?)
 }

@@ -245,6 +245,9 @@ pub struct LoadOptions<'a> {
     pub base: Option<&'a str>,
     /// The tip link (default: the end of the longest movable chain, refused when ambiguous).
     pub tip: Option<&'a str>,
+    /// An ambiguous default tip is chosen as the app chooses it (by name, with a note) rather
+    /// than refused (`jaclab lesson` draws a lesson's robots as the app shows them).
+    pub lenient_tip: bool,
 }
 
 /// What a `--robot` value names.
@@ -318,7 +321,7 @@ fn load_with(spec: &str, options: &LoadOptions<'_>, with_visuals: bool) -> Resul
     if options.urdf.is_some() && !matches!(kind, Spec::Folder(_) | Spec::Zip(_)) {
         return Err(RobotError::UrdfOnNonFolder { robot: spec.to_owned() });
     }
-    let policy = urdf::TipPolicy::Strict;
+    let policy = if options.lenient_tip { urdf::TipPolicy::Lenient } else { urdf::TipPolicy::Strict };
     let pick = |document: &urdf::UrdfDocument| {
         if with_visuals {
             document.pick(options.base, options.tip, policy)

@@ -1,0 +1,174 @@
+//! A lecturer writes a lesson in the app (egui_kittest on a wgpu device): three steps recorded
+//! from the view (a built-in, a defined robot, a robot by link served from `web/robots`),
+//! reordered, questions made by pointing at live quantities, undo and redo, the JSON downloaded
+//! and read back, the lesson tried as a student with answers checked at the live pose, and the
+//! `#lessondata=` link that holds the whole lesson.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use jaclab::app::JaclabApp;
+use jaclab::app::lesson_editor::FormKind;
+use jaclab::lesson::{Given, Lesson, StepRobot};
+
+mod common;
+
+use common::screen::harness_sized;
+
+const PAGE: &str = "http://127.0.0.1:8000/course/index.html";
+
+/// Answers the app's fetches from `web/` as a server at `http://127.0.0.1:8000/course/` would
+/// (natively nothing fetches: a frame drawn with requests left would refuse them).
+fn serve(h: &mut Harness<'_, JaclabApp>) {
+    for _ in 0..6 {
+        let asked = h.state_mut().take_fetch_requests();
+        if asked.is_empty() {
+            break;
+        }
+        for url in asked {
+            let path = url.strip_prefix("http://127.0.0.1:8000/course/").unwrap_or("");
+            let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("web").join(path);
+            let answer = std::fs::read(&file).map_err(|_| "HTTP 404 Not Found".to_owned());
+            h.state_mut().fetched(&url, answer);
+        }
+        // One frame: the meshes are asked for after the first frame with the robot.
+        h.step();
+    }
+    h.run();
+}
+
+fn click(h: &mut Harness<'_, JaclabApp>, label: &str) {
+    h.get_by_label(label).click();
+    h.run();
+}
+
+#[test]
+fn a_lecturer_records_three_robots_adds_questions_and_the_downloaded_lesson_reads_back() {
+    let mut h = harness_sized(1500.0, 1100.0);
+    h.state_mut().set_page_address(PAGE);
+    h.run();
+    click(&mut h, "write a lesson…");
+    click(&mut h, "new lesson");
+    // 1. A built-in: the UR5 with θ₅ = 0 (four parallel axes: rank 5).
+    h.state_mut().set_json(r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, 0, 0.2]}"#).unwrap();
+    h.run();
+    click(&mut h, "add this view as a step");
+    // 2. A robot defined in the app (a link's def=).
+    h.state_mut().apply_hash("def=dh;standard;arm;r,0,pi/2,0.4,0;r,0.5,0,0,0;r,0.4,0,0,0&q=0.1,0.2,0.3");
+    h.run();
+    click(&mut h, "add this view as a step");
+    // 3. A robot by link, fetched from the course site, at a pose of its own.
+    h.state_mut().apply_hash("urdf=robots/jaclab_sample_description/urdf/one_arm.urdf");
+    serve(&mut h);
+    assert!(h.state().error().is_none(), "{:?}", h.state().error());
+    h.state_mut().set_json(r#"{"q": [0.2, -0.4, 0.9, 0.1, 0.6, 0.3]}"#).unwrap();
+    h.run();
+    click(&mut h, "add this view as a step");
+    assert_eq!(h.state_mut().lesson_editor().draft.steps.len(), 3);
+    // Reorder: the robot by link second.
+    click(&mut h, "move up step 3");
+    let labels: Vec<String> =
+        h.state_mut().lesson_editor().draft.steps.iter().map(|s| s.robot.as_ref().unwrap().label()).collect();
+    assert_eq!(labels[0], "ur5");
+    assert_eq!(labels[1], "url:http://127.0.0.1:8000/course/robots/jaclab_sample_description/urdf/one_arm.urdf");
+    assert_eq!(labels[2], "defined:arm");
+    // A joints question on step 1: the detected four-parallel pattern.
+    click(&mut h, "1. Step 1");
+    {
+        let editor = h.state_mut().lesson_editor();
+        editor.draft.steps[0].title = "The UR5 with θ₅ = 0".to_owned();
+        editor.form.kind = FormKind::Joints;
+        editor.form.joints_from = 3;
+        editor.form.prompt = "Which four axes are parallel?".to_owned();
+    }
+    h.run();
+    click(&mut h, "set the question");
+    let draft = h.state_mut().lesson_editor().draft.lesson("draft").unwrap();
+    let message = h.state_mut().lesson_editor().message.clone();
+    assert_eq!(h.state().answer_at_step(&draft, 1), Ok("2, 3, 4, 6".to_owned()), "{message:?}");
+    assert!(h.query_by_label_contains("answer at the recorded step: 2, 3, 4, 6").is_some());
+    // A numeric question on step 2: σ_min of the lab's arm, to 3 significant figures.
+    click(&mut h, "2. Step 3");
+    {
+        let editor = h.state_mut().lesson_editor();
+        editor.form.kind = FormKind::Numeric;
+        editor.form.quantity = 1;
+        editor.form.by_figures = true;
+        editor.form.figures = 3;
+        editor.form.prompt = "What is σ_min here?".to_owned();
+    }
+    h.run();
+    click(&mut h, "set the question");
+    let recorded = h.state_mut().lesson_editor().draft.clone();
+    let lesson = recorded.lesson("draft").unwrap();
+    let sigma = h.state().answer_at_step(&lesson, 2).unwrap();
+    assert!(
+        h.query_by_label_contains(&format!("answer at the recorded step: {sigma} (to 3 significant figures)"))
+            .is_some()
+    );
+    // Undo takes the question away, redo brings it back.
+    click(&mut h, "undo");
+    assert!(h.state_mut().lesson_editor().draft.steps[1].question.is_none());
+    click(&mut h, "redo");
+    assert!(h.state_mut().lesson_editor().draft.steps[1].question.is_some());
+    // Download, and read the file back: the same steps and answers.
+    let dir = std::env::temp_dir().join(format!("jaclab-editor-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    h.state_mut().set_export_dir(dir.to_str().unwrap());
+    click(&mut h, "download lesson JSON");
+    let text = std::fs::read_to_string(dir.join("A_new_lesson.json"))
+        .unwrap_or_else(|_| panic!("downloaded: {:?}", std::fs::read_dir(&dir).unwrap().collect::<Vec<_>>()));
+    std::fs::remove_dir_all(&dir).unwrap();
+    let file = Lesson::parse("downloaded", &text).unwrap();
+    assert_eq!(file.steps, recorded.steps);
+    assert!(matches!(file.steps[1].robot, Some(StepRobot::Link(_))));
+    assert!(matches!(file.steps[2].robot, Some(StepRobot::Defined(_))));
+    assert_eq!(h.state().answer_at_step(&file, 2).unwrap(), sigma);
+    // Tried as a student: step 1 right, then the arm moves and the same answer is wrong.
+    click(&mut h, "1. The UR5 with θ₅ = 0 · question");
+    click(&mut h, "try the lesson");
+    assert_eq!(h.state().lesson_run().map(|r| r.step), Some(1));
+    assert!(h.state_mut().answer(&Given::Set(vec![2, 3, 4, 6])).unwrap().correct);
+    h.state_mut().set_json(r#"{"q": [0.3, -1.2, 1.4, -1.6, 0.4, 0.2]}"#).unwrap();
+    h.run();
+    assert!(!h.state_mut().answer(&Given::Set(vec![2, 3, 4, 6])).unwrap().correct, "no four parallel axes now");
+    assert!(h.state_mut().answer(&Given::Set(vec![])).unwrap().correct);
+    // Step 2 shows the robot by link at its recorded pose; σ_min to 3 figures is right.
+    h.state_mut().go_to_step(2).unwrap();
+    serve(&mut h);
+    assert_eq!(h.state().state().q, [0.2, -0.4, 0.9, 0.1, 0.6, 0.3]);
+    let typed: f64 = sigma.parse().unwrap();
+    assert!(h.state_mut().answer(&Given::Number(typed)).unwrap().correct, "{typed}");
+    assert!(!h.state_mut().answer(&Given::Number(typed * 1.01)).unwrap().correct);
+    // The link that holds the whole lesson opens it in a fresh app at the same step.
+    let hash = h.state().hash();
+    assert!(hash.starts_with("lessondata="), "{hash}");
+    let mut other = JaclabApp::headless().unwrap();
+    other.set_page_address(PAGE);
+    other.apply_hash(&hash);
+    assert_eq!(other.lesson_run().map(|r| (r.step, r.lesson.steps.clone())), Some((2, recorded.steps.clone())));
+}
+
+#[test]
+fn a_robot_opened_from_files_cannot_be_recorded_and_the_editor_says_why() {
+    let mut h = harness_sized(1500.0, 1000.0);
+    h.run();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("web/robots");
+    let mut files = jaclab::robots::files::FileSet::new("jaclab_sample_description");
+    files.add_dir(&root.join("jaclab_sample_description")).unwrap();
+    h.state_mut().open_files(files).unwrap();
+    h.run();
+    click(&mut h, "write a lesson…");
+    click(&mut h, "add this view as a step");
+    assert!(h.state_mut().lesson_editor().draft.steps.is_empty());
+    let said = h.state_mut().lesson_editor().message.clone().unwrap_or_default();
+    assert!(said.contains("opened from files on this computer"), "{said}");
+    // A built-in records; a lesson link of a small lesson fits.
+    h.state_mut().set_json(r#"{"robot": "planar2r"}"#).unwrap();
+    h.run();
+    click(&mut h, "add this view as a step");
+    assert_eq!(h.state_mut().lesson_editor().draft.steps.len(), 1);
+    assert!(h.state_mut().lesson_editor().message.is_none(), "the message goes");
+    click(&mut h, "copy lesson link");
+    assert!(h.state_mut().lesson_editor().message.is_none(), "{:?}", h.state_mut().lesson_editor().message);
+}
