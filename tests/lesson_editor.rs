@@ -172,3 +172,51 @@ fn a_robot_opened_from_files_cannot_be_recorded_and_the_editor_says_why() {
     click(&mut h, "copy lesson link");
     assert!(h.state_mut().lesson_editor().message.is_none(), "{:?}", h.state_mut().lesson_editor().message);
 }
+
+#[test]
+fn every_control_of_the_editor_is_named_for_a_screen_reader() {
+    use eframe::egui::accesskit::Role;
+    use egui_kittest::kittest::NodeT;
+    let mut h = harness_sized(1500.0, 1100.0);
+    h.run();
+    click(&mut h, "write a lesson…");
+    click(&mut h, "add this view as a step");
+    h.state_mut().lesson_editor().draft.steps[0].text = "The **PUMA** at home: e^{ξ̂₁θ₁}".to_owned();
+    for kind in [FormKind::Numeric, FormKind::Joints, FormKind::Multiple] {
+        {
+            let editor = h.state_mut().lesson_editor();
+            editor.form.kind = kind;
+            editor.form.quantity = 2; // an entry (i, j): row and column controls
+            editor.form.joints_from = 4; // columns independent of a joint: the joint control
+            editor.form.choices = "yes\nno".to_owned();
+        }
+        h.run();
+        let window = h.get_by_label("Lesson editor");
+        let window = window.parent().unwrap_or(window);
+        let controls = [
+            Role::Button,
+            Role::TextInput,
+            Role::MultilineTextInput,
+            Role::CheckBox,
+            Role::ComboBox,
+            Role::RadioButton,
+            Role::SpinButton,
+            Role::Slider,
+        ];
+        let mut seen = 0;
+        for node in window.children_recursive() {
+            let a = node.accesskit_node();
+            if controls.contains(&a.role()) {
+                seen += 1;
+                let name = a.label().unwrap_or_default();
+                assert!(!name.trim().is_empty(), "{kind:?}: an unnamed {:?} in the editor ({:?})", a.role(), a.value());
+            }
+        }
+        assert!(seen >= 15, "{kind:?}: {seen} controls found");
+    }
+    // The preview reads the formula as words, as the lesson panel does.
+    let window = h.get_by_label("Lesson editor");
+    let window = window.parent().unwrap_or(window);
+    let spoken: Vec<String> = window.children_recursive().filter_map(|n| n.accesskit_node().value()).collect();
+    assert!(spoken.iter().any(|v| v.contains("PUMA") && v.contains("to the power")), "{spoken:?}");
+}
