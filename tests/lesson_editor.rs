@@ -150,25 +150,53 @@ fn a_lecturer_records_three_robots_adds_questions_and_the_downloaded_lesson_read
 }
 
 #[test]
-fn a_robot_opened_from_files_cannot_be_recorded_and_the_editor_says_why() {
+fn a_robot_opened_from_files_is_recorded_where_the_course_will_host_it() {
     let mut h = harness_sized(1500.0, 1000.0);
+    h.state_mut().set_page_address(PAGE);
     h.run();
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("web/robots");
     let mut files = jaclab::robots::files::FileSet::new("jaclab_sample_description");
     files.add_dir(&root.join("jaclab_sample_description")).unwrap();
     h.state_mut().open_files(files).unwrap();
+    h.state_mut()
+        .set_json(r#"{"urdf": "urdf/one_arm.urdf", "tip": "tool0", "q": [0.2, -0.4, 0.9, 0.1, 0.6, 0.3]}"#)
+        .unwrap();
     h.run();
     click(&mut h, "write a lesson…");
     click(&mut h, "add this view as a step");
-    assert!(h.state_mut().lesson_editor().draft.steps.is_empty());
-    let said = h.state_mut().lesson_editor().message.clone().unwrap_or_default();
-    assert!(said.contains("opened from files on this computer"), "{said}");
-    // A built-in records; a lesson link of a small lesson fits.
-    h.state_mut().set_json(r#"{"robot": "planar2r"}"#).unwrap();
+    let editor = h.state_mut().lesson_editor();
+    let Some(StepRobot::Link(link)) = editor.draft.steps[0].robot.clone() else { panic!("{:?}", editor.draft.steps) };
+    assert_eq!(link.urdf, "../robots/jaclab_sample_description/urdf/one_arm.urdf");
+    let note = editor.hosting.clone().unwrap_or_default();
+    assert!(note.contains("put the folder 'jaclab_sample_description' into robots/"), "{note}");
+    assert!(h.query_by_label_contains("beside the folder of the lesson file").is_some());
+    // While the files are open they are that robot: the answer is computed, the lesson tried.
+    {
+        let editor = h.state_mut().lesson_editor();
+        editor.form.kind = FormKind::Numeric;
+        editor.form.quantity = 0;
+        editor.form.prompt = "rank?".to_owned();
+    }
     h.run();
-    click(&mut h, "add this view as a step");
-    assert_eq!(h.state_mut().lesson_editor().draft.steps.len(), 1);
-    assert!(h.state_mut().lesson_editor().message.is_none(), "the message goes");
+    click(&mut h, "set the question");
+    let draft = h.state_mut().lesson_editor().draft.lesson("d").unwrap();
+    assert_eq!(h.state().answer_at_step(&draft, 1), Ok("6".to_owned()));
+    assert!(h.query_by_label_contains("answer at the recorded step: 6").is_some());
+    click(&mut h, "try the lesson");
+    assert!(h.state_mut().take_fetch_requests().is_empty(), "no fetch: the open files are the robot");
+    assert!(h.state_mut().answer(&Given::Number(6.0)).unwrap().correct);
+    // Hosted as the note says (lessons/x.json beside robots/), the same lesson fetches it there.
+    let text = h.state_mut().lesson_editor().draft.to_json();
+    let mut hosted = JaclabApp::headless().unwrap();
+    hosted.set_page_address("https://lms.example.edu/course/view.php");
+    hosted.open_lesson("https://site.example.edu/lessons/x.json", 1);
+    let _ = hosted.take_fetch_requests();
+    assert!(hosted.lesson_fetched("https://site.example.edu/lessons/x.json", &Ok(text.into_bytes())));
+    assert_eq!(
+        hosted.take_fetch_requests(),
+        ["https://site.example.edu/robots/jaclab_sample_description/urdf/one_arm.urdf"]
+    );
+    // A lesson link of a small lesson fits.
     click(&mut h, "copy lesson link");
     assert!(h.state_mut().lesson_editor().message.is_none(), "{:?}", h.state_mut().lesson_editor().message);
 }

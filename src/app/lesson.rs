@@ -92,9 +92,9 @@ impl JaclabApp {
         Ok(())
     }
 
-    /// A fetch finished that may be the lesson on its way; returns whether it was.
-    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
-    pub(super) fn lesson_fetched(&mut self, url: &str, result: &Result<Vec<u8>, String>) -> bool {
+    /// A fetch finished that may be the lesson on its way; returns whether it was (the page
+    /// hands each answer here first, then to [`JaclabApp::fetched`]).
+    pub fn lesson_fetched(&mut self, url: &str, result: &Result<Vec<u8>, String>) -> bool {
         let Some(pending) = self.pending_lesson.take_if(|p| p.url == url) else { return false };
         let opened = result
             .as_ref()

@@ -235,6 +235,8 @@ pub struct LessonEditor {
     pub form: QuestionForm,
     /// What the last action did, or why it could not.
     pub message: Option<String>,
+    /// Where to host the files of a robot recorded from this computer.
+    pub hosting: Option<String>,
     /// Natively: the path of a lesson JSON to open.
     #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     path: String,
@@ -271,8 +273,10 @@ impl JaclabApp {
     pub fn add_view_as_step(&mut self) -> Result<usize, String> {
         let n = self.editor.draft.steps.len() + 1;
         let step = self.step_from_view(&format!("Step {n}"), "")?;
+        let note = super::lesson_record::hosting_note(&step);
         let at = self.editor.draft.insert(self.editor.selected, step);
         self.editor.select(Some(at));
+        self.editor.hosting = note;
         Ok(at)
     }
 
@@ -355,6 +359,9 @@ impl JaclabApp {
             Some(Ok(())) => self.editor.message = None,
             Some(Err(e)) => self.editor.message = Some(e),
             None => {}
+        }
+        if let Some(note) = &self.editor.hosting {
+            ui.add(egui::Label::new(egui::RichText::new(note).small()).wrap());
         }
         if let Some(message) = &self.editor.message {
             let text = egui::RichText::new(message).color(ui.visuals().warn_fg_color);

@@ -16,6 +16,25 @@ pub(super) fn data_id(data: &str) -> String {
     format!("lessondata:{hash:016x}")
 }
 
+/// Where a lesson names a robot opened from files on this computer: `../robots/PATH` (the
+/// lesson in `lessons/`, the robot's folder in `robots/` beside it on the course site).
+pub(super) fn upload_link(urdf_in_upload: &str) -> String {
+    format!("../robots/{}", urdf_in_upload.trim_start_matches('/'))
+}
+
+/// What a lecturer must do for a step recorded on a robot opened from files, or `None`.
+pub(super) fn hosting_note(step: &Step) -> Option<String> {
+    let Some(StepRobot::Link(link)) = &step.robot else { return None };
+    let inside = link.urdf.strip_prefix("../robots/")?;
+    let folder = inside.split('/').next().unwrap_or(inside);
+    Some(format!(
+        "This robot came from files on this computer: the lesson names it as {}. On the course site, put the \
+         folder '{folder}' into robots/ beside the folder of the lesson file (lessons/arm.json next to \
+         robots/{folder}/).",
+        link.urdf
+    ))
+}
+
 /// What a shareable link for a lesson is, or why there is none.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum LessonLink {
@@ -44,12 +63,9 @@ impl JaclabApp {
                     UrdfOrigin::Url { remote, .. } => remote.url().to_owned(),
                     UrdfOrigin::File(path) => path.to_string_lossy().into_owned(),
                     UrdfOrigin::Folder(dir) => dir.join(&u.urdf).to_string_lossy().into_owned(),
-                    UrdfOrigin::Upload(_) => {
-                        return Err("this robot was opened from files on this computer, which a lesson cannot reach: \
-                                    put its files on the course site, open it there by link (#urdf=URL), and record \
-                                    the step again"
-                            .to_owned());
-                    }
+                    // Files from this computer: named where the course will host them,
+                    // `robots/` beside the lesson's folder (`hosting_note` says so).
+                    UrdfOrigin::Upload(_) => upload_link(&u.urdf),
                 };
                 let packages = match &u.origin {
                     UrdfOrigin::Url { remote, .. } => remote.packages().to_vec(),

@@ -100,7 +100,7 @@ impl JaclabApp {
                     self.pick_link_chain(link)?;
                 }
                 LinkPlace::File(path) => {
-                    if self.state.robot != path {
+                    if !self.shows_file(&path) {
                         let prepared = Self::prepare_robot(&path)
                             .map_err(|e| format!("could not load the lesson's robot '{path}': {e}"))?;
                         self.adopt(prepared);
@@ -115,9 +115,29 @@ impl JaclabApp {
     /// Whether the robot shown is the URDF at `url` with `packages` (`NAME=URL,…`, absolute),
     /// however its link wrote them (relative to the page, or absolute).
     fn shows_url(&self, url: &str, packages: &str) -> bool {
-        let Some(UrdfOrigin::Url { remote, .. }) = self.source.urdf().map(|u| &u.origin) else { return false };
-        let wanted = RemoteUrdf::parse_packages(url, packages).and_then(|p| RemoteUrdf::new(url, p));
-        wanted.is_ok_and(|w| w.url() == remote.url() && w.packages() == remote.packages())
+        let Some(urdf) = self.source.urdf() else { return false };
+        match &urdf.origin {
+            UrdfOrigin::Url { remote, .. } => {
+                let wanted = RemoteUrdf::parse_packages(url, packages).and_then(|p| RemoteUrdf::new(url, p));
+                wanted.is_ok_and(|w| w.url() == remote.url() && w.packages() == remote.packages())
+            }
+            // Files opened from this computer, recorded as `../robots/PATH` (to be hosted
+            // there): while they are open, they are that robot.
+            UrdfOrigin::Upload(_) => url.ends_with(&super::lesson_record::upload_link(&urdf.urdf)[2..]),
+            _ => false,
+        }
+    }
+
+    /// Whether the robot shown is the URDF file at `path` (natively), or files opened from this
+    /// computer that a lesson names there (`…/robots/PATH`).
+    fn shows_file(&self, path: &str) -> bool {
+        if self.state.robot == path {
+            return true;
+        }
+        let Some(urdf) = self.source.urdf() else { return false };
+        let path = path.replace('\\', "/");
+        matches!(urdf.origin, UrdfOrigin::Upload(_))
+            && path.ends_with(&super::lesson_record::upload_link(&urdf.urdf)[2..])
     }
 
     /// The base and tip a robot by link names, picked in the URDF shown.
@@ -136,7 +156,7 @@ impl JaclabApp {
             StepRobot::Link(link) => {
                 let shown = match self.link_place(link)? {
                     LinkPlace::Url { url, packages } => self.shows_url(&url, &packages),
-                    LinkPlace::File(path) => self.state.robot == path,
+                    LinkPlace::File(path) => self.shows_file(&path),
                 };
                 let same_chain = |now: &Option<String>, asked: &Option<String>| asked.is_none() || asked == now;
                 Ok((shown && same_chain(&self.state.base, &link.base) && same_chain(&self.state.tip, &link.tip))
