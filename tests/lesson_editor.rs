@@ -248,3 +248,32 @@ fn every_control_of_the_editor_is_named_for_a_screen_reader() {
     let spoken: Vec<String> = window.children_recursive().filter_map(|n| n.accesskit_node().value()).collect();
     assert!(spoken.iter().any(|v| v.contains("PUMA") && v.contains("to the power")), "{spoken:?}");
 }
+
+#[test]
+fn an_entry_question_points_at_the_matrix_cell_clicked() {
+    let mut h = harness_sized(1500.0, 1100.0);
+    h.run();
+    h.state_mut().set_json(r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, 0.7, 0.2], "row_order": "wv"}"#).unwrap();
+    h.run();
+    click(&mut h, "write a lesson…");
+    click(&mut h, "add this view as a step");
+    {
+        let editor = h.state_mut().lesson_editor();
+        editor.form.kind = FormKind::Numeric;
+        editor.form.quantity = 2;
+        editor.form.by_figures = false;
+        editor.form.prompt = "What is this entry?".to_owned();
+    }
+    h.run();
+    // Row vy (2 in [v; ω]), column 3: shown in the fifth row with ω first.
+    let j = h.state().jacobian().unwrap();
+    let text = format!("{:+.4}", j[(1, 2)]);
+    let same = (0..6).flat_map(|r| (0..6).map(move |c| (r, c))).filter(|&(r, c)| format!("{:+.4}", j[(r, c)]) == text);
+    assert_eq!(same.count(), 1, "{text} is one cell");
+    h.get_by_label(&text).click();
+    h.run();
+    assert_eq!(h.state_mut().lesson_editor().form.entry, (2, 3));
+    click(&mut h, "set the question");
+    let draft = h.state_mut().lesson_editor().draft.lesson("d").unwrap();
+    assert_eq!(h.state().answer_at_step(&draft, 1).unwrap(), format!("{:.4}", j[(1, 2)]));
+}

@@ -122,6 +122,7 @@ impl JaclabApp {
                 let names = self.robot.chain.dof_names();
                 let labels = order.labels(self.shown_kind());
                 let mut tapped = None;
+                let mut picked_entry: Option<(usize, usize)> = None;
                 let (lit, mut hovered) = (self.lit_column, None);
                 let first = match order {
                     RowOrder::LinearFirst => "linear",
@@ -174,6 +175,12 @@ impl JaclabApp {
                                     }
                                     if response.clicked() {
                                         tapped = Some(c);
+                                        // The lesson editor's entry question points at a cell.
+                                        let row_in_vw = match order {
+                                            RowOrder::LinearFirst => r,
+                                            RowOrder::AngularFirst => (r + 3) % 6,
+                                        };
+                                        picked_entry = Some((row_in_vw + 1, c + 1));
                                     }
                                     if let Some(fd) = &fd {
                                         let text = egui::RichText::new(cell_text(fd[(r, c)])).monospace().weak();
@@ -209,6 +216,9 @@ impl JaclabApp {
                 self.hovered_column = hovered;
                 if let Some(c) = tapped {
                     self.lit_column = if self.lit_column == Some(c) { None } else { Some(c) };
+                }
+                if let Some(entry) = picked_entry {
+                    self.point_at_entry(entry);
                 }
                 ui.label(egui::RichText::new("tap or hover a column: its joint glows in the view").small());
             }

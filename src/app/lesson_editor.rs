@@ -280,6 +280,16 @@ impl JaclabApp {
         Ok(at)
     }
 
+    /// A matrix entry clicked (row in `[v; ω]` order and column, from 1): the entry of the
+    /// editor's question, while it asks for one.
+    pub(super) fn point_at_entry(&mut self, entry: (usize, usize)) {
+        let form = &mut self.editor.form;
+        if self.editor.open && form.kind == FormKind::Numeric && matches!(NUMERIC[form.quantity].1, Compute::Entry(..))
+        {
+            form.entry = entry;
+        }
+    }
+
     /// Sets the selected step's question from the form.
     pub fn apply_question_form(&mut self) -> Result<(), String> {
         let i = self.editor.selected.ok_or("select a step first")?;
@@ -485,6 +495,7 @@ impl JaclabApp {
                         ui.add(egui::DragValue::new(&mut form.entry.1).range(1..=n.max(1)).prefix("column "));
                         ui.label("(rows [v; ω]: vx vy vz ωx ωy ωz)");
                     });
+                    ui.label(egui::RichText::new("or click the entry in the Jacobian panel's matrix").small());
                 }
                 ui.horizontal_wrapped(|ui| {
                     ui.radio_value(&mut form.by_figures, true, "significant figures");
