@@ -7,7 +7,7 @@ use super::JaclabApp;
 use super::export::{ExportFile, file_stem};
 use super::robot_source::{RobotSource, UrdfOrigin};
 use crate::lesson::draft::Draft;
-use crate::lesson::{Lesson, Live, RobotLink, Step, StepRobot, share};
+use crate::lesson::{Lesson, RobotLink, Step, StepRobot, share};
 
 /// The progress-store and course-page id of a lesson without a file: `lessondata:` and a
 /// 64-bit FNV-1a hash of its packed text (the same lesson, the same id, on any page).
@@ -107,16 +107,7 @@ impl JaclabApp {
             .step_chain(&state)?
             .ok_or("the step's robot is by link: show the step once, and its answer is computed")?;
         state.settle(&chain, Some(question), &lesson.name).map_err(|e| e.to_string())?;
-        let live = Live {
-            chain: &chain,
-            q: &state.q,
-            qdot: &state.qdot,
-            kind: state.kind,
-            reference: state.reference(),
-            rows: state.robot.task_rows(),
-            point: nalgebra::Vector3::from(state.point),
-        };
-        question.expected(&live).map(|a| question.answer_text(&a))
+        question.expected(&state.live(&chain)).map(|a| question.answer_text(&a))
     }
 
     /// Opens the lesson packed in a `#lessondata=` link at `step`.

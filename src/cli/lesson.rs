@@ -10,7 +10,7 @@ use clap::Args;
 use super::{CliError, Printed};
 use crate::kinematics::DEFAULT_REPRESENTATION_TOLERANCE;
 use crate::lesson::markdown::{escape_html, to_html};
-use crate::lesson::{Lesson, Live, RobotLink, StepRobot, StepState};
+use crate::lesson::{Lesson, RobotLink, StepRobot, StepState};
 use crate::render::scene::SceneOptions;
 use crate::render::{HeadlessRenderer, ImageRequest};
 use crate::robots::{LoadOptions, Robot};
@@ -164,15 +164,7 @@ fn step_html(
     }
     out.push_str(&matrix_html(state, chain));
     if let Some(question) = &step.question {
-        let live = Live {
-            chain,
-            q: &state.q,
-            qdot: &state.qdot,
-            kind: state.kind,
-            reference: state.reference(),
-            rows: state.robot.task_rows(),
-            point: nalgebra::Vector3::from(state.point),
-        };
+        let live = state.live(chain);
         let precision = question.precision_text();
         let _ = writeln!(
             out,

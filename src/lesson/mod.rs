@@ -360,6 +360,19 @@ impl StepState {
         }
     }
 
+    /// The step's live state on `chain` (its chain), as its question is checked at the step.
+    pub fn live<'a>(&'a self, chain: &'a crate::kinematics::Chain) -> Live<'a> {
+        Live {
+            chain,
+            q: &self.q,
+            qdot: &self.qdot,
+            kind: self.kind,
+            reference: self.reference(),
+            rows: self.robot.task_rows(),
+            point: nalgebra::Vector3::from(self.point),
+        }
+    }
+
     /// Fills in what waits for the chain (a robot by link's start pose and zero rates) and
     /// checks the step against it: pose and rate lengths, construction step, lit column and
     /// the question's joints. `lesson` names the lesson in errors.

@@ -19,22 +19,8 @@
 //   no control of the 100 % screen lost;
 // - prefers-reduced-motion, prefers-contrast: more and forced-colors start reduced motion (a
 //   snap jumps) and the high-contrast theme.
-import fs from "node:fs";
-import path from "node:path";
 import { chromium } from "playwright-core";
-import { check, onEachBackend, pageWithErrors, root, serveDist } from "./harness.mjs";
-
-const axeSource = fs.readFileSync(path.join(root, "web", "node_modules", "axe-core", "axe.min.js"), "utf8");
-/** axe-core's WCAG 2.2 A and AA violations in `target` (a page or a frame): "rule (count): where". */
-async function axe(target) {
-  // (Evaluated by the test's protocol, which the page's Content-Security-Policy does not bind.)
-  await target.evaluate(axeSource);
-  return target.evaluate(async () => {
-    const tags = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22a", "wcag22aa"];
-    const result = await window.axe.run(document, { runOnly: { type: "tag", values: tags } });
-    return result.violations.map((v) => `${v.id} (${v.nodes.length}): ${v.nodes.slice(0, 3).map((n) => n.target.join(" ")).join(", ")}`);
-  });
-}
+import { axe, check, onEachBackend, pageWithErrors, serveDist } from "./harness.mjs";
 
 const { base, stop } = await serveDist();
 const ready = (target) => target.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 90000 });

@@ -3,29 +3,16 @@
 //   robots/ beside it), embedded in a course page on another origin: the robot is fetched
 //   relative to the lesson (not the page), its meshes follow, and the answers reach the page;
 // - the lesson editor by its controls (the accessibility mirror, as a keyboard or screen-reader
-//   user reaches them): the view recorded as a step, the lesson downloaded as JSON that reads
-//   back in set({lesson});
+//   user reaches them): the view recorded as a step, no axe-core WCAG 2.2 A/AA violation with
+//   the editor open, the lesson downloaded as JSON that reads back in set({lesson});
 // - a `#lessondata=` link round-trips: the lesson it holds opens in a fresh page at its step.
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
-import { spawn } from "node:child_process";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { check, onEachBackend, serveDist } from "./harness.mjs";
+import { axe, check, onEachBackend, serveDir, serveDist } from "./harness.mjs";
 
 const { base, stop } = await serveDist();
-
-/** A static server of `dir` on a free local port: its origin and a stop function. */
-async function serveDir(dir) {
-  const port = 9000 + Math.floor(Math.random() * 900);
-  const origin = `http://127.0.0.1:${port}`;
-  const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dir], { stdio: "ignore" });
-  for (let i = 0; i < 100; i += 1) {
-    try { if ((await fetch(`${origin}/page.html`)).ok) break; } catch { /* not up yet */ }
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  return { origin, stop: () => server.kill() };
-}
 
 const pages = mkdtempSync(path.join(tmpdir(), "jaclab-authoring-"));
 writeFileSync(path.join(pages, "page.html"), "");
@@ -82,6 +69,8 @@ async function run(browser, mode) {
   check(await press(page, "write a lesson…"), `${mode}: the editor opens from its button`);
   await press(page, "add this view as a step");
   await until(page, () => [...document.querySelectorAll("#jaclab_a11y [aria-label]")].some((e) => e.getAttribute("aria-label") === "1. Step 1"));
+  const violations = await axe(page);
+  check(violations.length === 0, `${mode}: axe-core, the lesson editor open with a step: no WCAG 2.2 A/AA violation${violations.length ? `: ${violations.join("; ")}` : ""}`);
   const downloaded = page.waitForEvent("download", { timeout: 20000 }).catch(() => null);
   await press(page, "download lesson JSON");
   const file = await downloaded;

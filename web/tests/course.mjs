@@ -6,27 +6,14 @@
 // statement, jaclab:completed); the page's jaclab:goto moves the lesson, a bad one is answered
 // by jaclab:error; a page on an origin the link does not allow is told nothing and its commands
 // are ignored; the progress survives a reload of the course page.
-import { spawn } from "node:child_process";
 import { mkdtempSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { chromium } from "playwright-core";
-import { check, onEachBackend, serveDist } from "./harness.mjs";
+import { check, onEachBackend, serveDir, serveDist } from "./harness.mjs";
 
 const { base, stop } = await serveDist();
 const lesson = "lessons/scara-columns.json";
-
-/** A static server of `dir` on a free local port: its origin and a stop function. */
-async function serveDir(dir) {
-  const port = 9000 + Math.floor(Math.random() * 900);
-  const origin = `http://127.0.0.1:${port}`;
-  const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dir], { stdio: "ignore" });
-  for (let i = 0; i < 100; i += 1) {
-    try { if ((await fetch(`${origin}/page.html`)).ok) break; } catch { /* not up yet */ }
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  return { origin, stop: () => server.kill() };
-}
 
 // The course page, served from two more origins: the one the link allows, and another.
 const pages = mkdtempSync(path.join(tmpdir(), "jaclab-course-"));

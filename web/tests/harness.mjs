@@ -1,8 +1,8 @@
 // What the browser tests share: the Chromium flags of this project (WebGPU on SwiftShader, or
 // the WebGL2 fallback without them), a static server for web/dist, a Chromium with a fresh
-// profile, and the ok/FAIL tally.
+// profile, course pages on other origins, axe-core, and the ok/FAIL tally.
 import { spawn } from "node:child_process";
-import { mkdtempSync, rmSync } from "node:fs";
+import { mkdtempSync, readFileSync, rmSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
@@ -41,6 +41,33 @@ export async function serveDist() {
     await new Promise((r) => setTimeout(r, 100));
   }
   return { base, stop: () => server.kill() };
+}
+
+/** A static server of `dir` on another free local port (a course page on an origin of its
+ * own: Chromium's private-network rules keep a page that is not local from framing a local
+ * app); its origin and a stop function. `dir` must hold page.html. */
+export async function serveDir(dir) {
+  const port = 9000 + Math.floor(Math.random() * 900);
+  const origin = `http://127.0.0.1:${port}`;
+  const server = spawn("python3", ["-m", "http.server", String(port), "--bind", "127.0.0.1", "--directory", dir], { stdio: "ignore" });
+  for (let i = 0; i < 100; i += 1) {
+    try { if ((await fetch(`${origin}/page.html`)).ok) break; } catch { /* not up yet */ }
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  return { origin, stop: () => server.kill() };
+}
+
+let axeSource = null;
+/** axe-core's WCAG 2.2 A and AA violations in `target` (a page or a frame): "rule (count): where". */
+export async function axe(target) {
+  axeSource ??= readFileSync(path.join(root, "web", "node_modules", "axe-core", "axe.min.js"), "utf8");
+  // (Evaluated by the test's protocol, which the page's Content-Security-Policy does not bind.)
+  await target.evaluate(axeSource);
+  return target.evaluate(async () => {
+    const tags = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22a", "wcag22aa"];
+    const result = await window.axe.run(document, { runOnly: { type: "tag", values: tags } });
+    return result.violations.map((v) => `${v.id} (${v.nodes.length}): ${v.nodes.slice(0, 3).map((n) => n.target.join(" ")).join(", ")}`);
+  });
 }
 
 /** A fresh context and page of `browser` at `viewport`, with the page's console errors and
