@@ -277,3 +277,22 @@ fn an_entry_question_points_at_the_matrix_cell_clicked() {
     let draft = h.state_mut().lesson_editor().draft.lesson("d").unwrap();
     assert_eq!(h.state().answer_at_step(&draft, 1).unwrap(), format!("{:.4}", j[(1, 2)]));
 }
+
+#[test]
+fn a_lesson_file_opened_or_dropped_opens_the_lesson_and_the_editor_on_it() {
+    let mut h = harness_sized(1500.0, 1000.0);
+    h.run();
+    let text = std::fs::read(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("web/lessons/scara-columns.json"));
+    let mut files = jaclab::robots::files::FileSet::new("scara-columns.json");
+    files.add("scara-columns.json", text.unwrap()).unwrap();
+    h.state_mut().open_files(files).unwrap();
+    h.run();
+    assert_eq!(h.state().lesson_run().map(|r| (r.step, r.lesson.len())), Some((1, 3)));
+    assert_eq!(h.state().state().robot, "scara");
+    assert_eq!(h.state_mut().lesson_editor().draft.steps.len(), 3);
+    let mut bad = jaclab::robots::files::FileSet::new("bad.json");
+    bad.add("bad.json", br#"{"version": 1, "title": "t", "steps": [{"title": "a"}]}"#.to_vec()).unwrap();
+    let e = h.state_mut().open_files(bad).unwrap_err();
+    assert!(e.contains("step 1, field 'text'"), "{e}");
+    assert_eq!(h.state().lesson_run().map(|r| r.lesson.len()), Some(3), "the open lesson stays");
+}

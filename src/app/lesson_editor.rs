@@ -627,6 +627,7 @@ impl JaclabApp {
 
     /// A lesson JSON opened from this computer: shown, and loaded into the editor.
     pub fn open_lesson_json(&mut self, name: &str, text: &str) -> Result<(), String> {
+        self.lesson_step_given = true;
         self.open_lesson_text(name, text, 1)?;
         if let Some(run) = &self.lesson {
             self.editor.draft = Draft::from_lesson(&run.lesson);

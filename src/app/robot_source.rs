@@ -434,7 +434,8 @@ impl JaclabApp {
     }
 
     /// Opens `files` (an upload: a folder, loose files or a `.zip`): its URDF by the default rule
-    /// with its meshes, or a robot definition `.json` when it has no URDF.
+    /// with its meshes, or a robot definition `.json` when it has no URDF (a lesson `.json`
+    /// opens as the lesson, and in the lesson editor).
     pub fn open_files(&mut self, files: FileSet) -> Result<(), String> {
         let name = files.name().to_owned();
         // A robot definition when the files hold no URDF and no xacro (which gets its own message).
@@ -442,6 +443,14 @@ impl JaclabApp {
         let definition = (files.urdfs().is_empty() && !has_xacro)
             .then(|| files.paths().find(|p| p.to_ascii_lowercase().ends_with(".json")).map(str::to_owned))
             .flatten();
+        // A lesson file (an object with `steps`) opens as a lesson, into the editor too.
+        if let Some(json) = &definition {
+            let text = String::from_utf8_lossy(files.get(json).unwrap_or_default()).into_owned();
+            let is_lesson = serde_json::from_str::<serde_json::Value>(&text).is_ok_and(|v| v.get("steps").is_some());
+            if is_lesson {
+                return self.open_lesson_json(json, &text).inspect_err(|e| self.error = Some(e.clone()));
+            }
+        }
         let prepared = match definition {
             Some(json) => {
                 let text = String::from_utf8_lossy(files.get(&json).unwrap_or_default()).into_owned();
