@@ -296,3 +296,25 @@ fn a_lesson_file_opened_or_dropped_opens_the_lesson_and_the_editor_on_it() {
     assert!(e.contains("step 1, field 'text'"), "{e}");
     assert_eq!(h.state().lesson_run().map(|r| r.lesson.len()), Some(3), "the open lesson stays");
 }
+
+#[test]
+fn the_editor_matches_its_snapshot() {
+    let mut h = harness_sized(1500.0, 1000.0);
+    h.state_mut().set_json(r#"{"robot": "ur5", "q": [0.3, -1.2, 1.4, -1.6, 0, 0.2]}"#).unwrap();
+    h.run();
+    click(&mut h, "write a lesson…");
+    click(&mut h, "add this view as a step");
+    {
+        let editor = h.state_mut().lesson_editor();
+        editor.draft.title = "The UR5's singularities".to_owned();
+        editor.draft.steps[0].title = "Wrist 2 at zero".to_owned();
+        editor.draft.steps[0].text =
+            "Four axes are parallel: **rank 5**. The columns are ξ'ᵢ = Ad(e^{ξ̂₁θ₁}) ξᵢ.".to_owned();
+        editor.form.kind = FormKind::Numeric;
+        editor.form.quantity = 0;
+        editor.form.prompt = "What is the rank of J?".to_owned();
+    }
+    h.run();
+    click(&mut h, "set the question");
+    common::screen::screen_snapshot(&mut h, "app_lesson_editor");
+}

@@ -175,7 +175,9 @@ impl QuestionForm {
                 };
                 put(&mut value, "kind", json!("numeric"));
                 put(&mut value, "compute", json!(compute.name()));
-                if self.by_figures {
+                // Whole numbers (rank, joints) are right within ±0.5, the default.
+                if compute.is_integer() {
+                } else if self.by_figures {
                     put(&mut value, "significant_figures", json!(self.figures));
                 } else {
                     put(&mut value, "tolerance", json!(self.tolerance));
@@ -461,7 +463,7 @@ impl JaclabApp {
         super::access::heading(ui, "Question", 3);
         let n = self.robot.chain.dof_count();
         let form = &mut self.editor.form;
-        egui::ComboBox::from_label("asks")
+        egui::ComboBox::from_label("question kind")
             .selected_text(match form.kind {
                 FormKind::None => "nothing",
                 FormKind::Numeric => "a number from a live quantity",
@@ -497,20 +499,27 @@ impl JaclabApp {
                     });
                     ui.label(egui::RichText::new("or click the entry in the Jacobian panel's matrix").small());
                 }
-                ui.horizontal_wrapped(|ui| {
-                    ui.radio_value(&mut form.by_figures, true, "significant figures");
-                    ui.radio_value(&mut form.by_figures, false, "absolute tolerance");
-                    if form.by_figures {
-                        ui.add(egui::DragValue::new(&mut form.figures).range(1..=15).suffix(" figures"));
-                    } else {
-                        ui.add(egui::DragValue::new(&mut form.tolerance).range(0.0..=1e6).speed(1e-4).prefix("± "));
-                    }
-                });
+                let whole = NUMERIC[form.quantity].1.is_integer();
+                if whole {
+                    ui.label("a whole number: right within ±0.5");
+                } else {
+                    ui.horizontal_wrapped(|ui| {
+                        ui.radio_value(&mut form.by_figures, true, "significant figures");
+                        ui.radio_value(&mut form.by_figures, false, "absolute tolerance");
+                        if form.by_figures {
+                            ui.add(egui::DragValue::new(&mut form.figures).range(1..=15).suffix(" figures"));
+                        } else {
+                            ui.add(egui::DragValue::new(&mut form.tolerance).range(0.0..=1e6).speed(1e-4).prefix("± "));
+                        }
+                    });
+                }
                 if NUMERIC[form.quantity].1.uses_rank_tolerance() {
                     ui.add(
                         egui::DragValue::new(&mut form.rank_tolerance)
                             .range(1e-15..=1.0)
-                            .speed(1e-10)
+                            .speed(0.0)
+                            .custom_formatter(|v, _| format!("{v:e}"))
+                            .custom_parser(|t| t.trim().parse::<f64>().ok())
                             .prefix("rank tolerance: σ ≤ "),
                     );
                 }

@@ -162,7 +162,8 @@ impl Compute {
         }
     }
 
-    fn is_integer(self) -> bool {
+    /// Whether its value is a whole number (rank, number of joints): right within ±0.5.
+    pub fn is_integer(self) -> bool {
         matches!(self, Compute::Rank | Compute::Dof)
     }
 }
