@@ -326,6 +326,8 @@ impl JaclabApp {
         let mut download = false;
         let screen = ctx.content_rect();
         egui::Window::new("Define a robot")
+            // (A collapsible title bar is a button without a name for a screen reader.)
+            .collapsible(false)
             .open(&mut open)
             .default_width(560.0_f32.min(screen.width() - 16.0))
             .max_width(screen.width() - 16.0)

@@ -307,6 +307,8 @@ impl JaclabApp {
         let mut open = true;
         let screen = ctx.content_rect();
         egui::Window::new("Lesson editor")
+            // (A collapsible title bar is a button without a name for a screen reader.)
+            .collapsible(false)
             .open(&mut open)
             .default_width(440.0_f32.min(screen.width()))
             .default_height(screen.height() * 0.85)

@@ -261,6 +261,8 @@ impl JaclabApp {
         // Over the view's top-left corner, away from the panels' controls.
         let corner = self.layout.last.view.left_top() + egui::vec2(8.0, 8.0);
         egui::Window::new("Manipulability map")
+            // (A collapsible title bar is a button without a name for a screen reader.)
+            .collapsible(false)
             .default_pos(corner)
             .open(&mut open)
             .resizable(false)
