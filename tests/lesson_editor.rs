@@ -8,7 +8,7 @@
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use jaclab::app::JaclabApp;
-use jaclab::app::lesson_editor::FormKind;
+use jaclab::lesson::question_form::FormKind;
 use jaclab::lesson::{Given, Lesson, StepRobot};
 
 mod common;
