@@ -184,6 +184,12 @@ pub fn lesson(data: &[u8]) {
                 check_chain(&chain);
             }
         }
+        // What the editor writes (and a #lessondata= link carries) reads back the same.
+        let written = lesson.to_json();
+        let again = jaclab::lesson::Lesson::parse("fuzz", &written).expect("a lesson written reads back");
+        assert_eq!(again.steps, lesson.steps, "a lesson written reads back to the same steps");
+        let link = jaclab::lesson::share::encode(&written);
+        assert_eq!(jaclab::lesson::share::decode(&link).as_deref(), Ok(written.as_str()));
     }
     let _ = jaclab::lesson::markdown::parse(text);
 }

@@ -41,9 +41,10 @@ pub fn smallest_sliced(slice: usize) -> u64 {
 }
 
 /// The number of triangles of a binary STL file (`None` for anything else). The rules are
-/// mesh-loader's: the size decides the count (a wrong count field is tolerated, as are a
-/// trailing `\n` or `\r\n`), and a file that starts with `solid` followed by a `facet` or
-/// `endsolid` line is ASCII.
+/// mesh-loader's, so that a big file read in slices and the same file read whole (the command
+/// line, small files) are one decision: the size decides the count (a wrong count field is
+/// tolerated, as are a trailing `\n` or `\r\n`), and a file that starts with `solid` is read
+/// as binary only where mesh-loader falls back to binary ([`read_as_binary`]).
 pub fn binary_triangle_count(bytes: &[u8]) -> Option<usize> {
     let body = bytes.len().checked_sub(FIRST_TRIANGLE)?;
     let rest = &bytes[FIRST_TRIANGLE..];
@@ -53,18 +54,29 @@ pub fn binary_triangle_count(bytes: &[u8]) -> Option<usize> {
         2 => rest.ends_with(b"\r\n"),
         _ => false,
     };
-    (tolerated && !looks_ascii(bytes)).then_some(body / TRIANGLE_BYTES)
+    (tolerated && read_as_binary(bytes)).then_some(body / TRIANGLE_BYTES)
 }
 
-/// Whether mesh-loader would read `bytes` as ASCII STL: `solid` (after blank space), the rest
-/// of that line, then a `facet` or `endsolid` token.
-fn looks_ascii(bytes: &[u8]) -> bool {
-    let start = bytes.iter().position(|b| !b.is_ascii_whitespace()).unwrap_or(bytes.len());
-    let Some(after) = bytes[start..].strip_prefix(b"solid") else { return false };
-    let Some(line_end) = after.iter().position(|&b| b == b'\n' || b == b'\r') else { return false };
-    let next = &after[line_end..];
-    let token = next.iter().position(|b| !b.is_ascii_whitespace()).map_or(&[][..], |i| &next[i..]);
-    token.starts_with(b"facet") || token.starts_with(b"endsolid")
+/// Whether mesh-loader 0.1.13 (`stl::from_slice_internal`) reads `bytes` as binary STL. A file
+/// that starts with `solid` (after spaces, tabs and line breaks) is read as ASCII first, and
+/// falls back to binary only when its `solid` line is not a line of text: no space or tab after
+/// `solid`, no line break after that, or a byte that is not ASCII before the line break. Past a
+/// text `solid` line the file is ASCII or an error, never binary (a binary header such as
+/// `solid part\n` followed by triangles is refused whole, so it must not be read in slices;
+/// found by fuzzing the `mesh` target, `fuzz/corpus/mesh/regression-solid-text-line-binary-size`).
+fn read_as_binary(bytes: &[u8]) -> bool {
+    let blank = |b: &u8| matches!(b, b' ' | b'\t' | b'\r' | b'\n');
+    let start = bytes.iter().position(|b| !blank(b)).unwrap_or(bytes.len());
+    let Some(after) = bytes[start..].strip_prefix(b"solid") else { return true };
+    let spaces = after.iter().take_while(|&&b| b == b' ' || b == b'\t').count();
+    if spaces == 0 {
+        return true;
+    }
+    let line = &after[spaces..];
+    match line.iter().position(|&b| b == b'\n' || b == b'\r') {
+        None => true,
+        Some(end) => !line[..end].is_ascii(),
+    }
 }
 
 impl StlReader {
@@ -212,6 +224,46 @@ mod tests {
         odd.push(7);
         assert_eq!(binary_triangle_count(&odd), None, "a size no triangle count explains");
         assert_eq!(binary_triangle_count(&[0; 83]), None);
+    }
+
+    #[test]
+    fn binary_or_not_is_mesh_loaders_decision() {
+        // The fuzz finding: `solid =b1e` and a line break, then bytes of a 7-triangle binary
+        // size. mesh-loader reads the text line as ASCII STL and refuses the rest; read in
+        // slices it was taken for binary.
+        let found = std::fs::read(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("fuzz/corpus/mesh/regression-solid-text-line-binary-size"),
+        )
+        .unwrap();
+        let file = &found[1..];
+        assert_eq!((file.len() - 84) % 50, 0, "the size of a binary STL");
+        assert_eq!(binary_triangle_count(file), None);
+        assert!(at_once(file).is_err());
+        assert!(StlReader::start(Path::new("m.stl"), file.to_vec(), 1).unwrap().is_none());
+        // Each way mesh-loader falls back to binary, and each way it does not.
+        let with_header = |header: &[u8]| {
+            let mut bytes = stl(3, b"");
+            bytes[..header.len()].copy_from_slice(header);
+            bytes
+        };
+        for (header, binary) in [
+            (&b"solid\x00name"[..], true),  // no space after solid
+            (b"solid binary header", true), // the triangles' bytes: not ASCII before a line break
+            (b"solid n\xe9\n", true),       // not ASCII before the line break
+            (b"  \t\nsolid x\n", false),    // a text line: ASCII or an error, never binary
+            (b"solid part1\r\n", false),
+            (b"\x0csolid x\n", true), // a form feed is not blank to mesh-loader
+        ] {
+            let bytes = with_header(header);
+            assert_eq!(binary_triangle_count(&bytes).is_some(), binary, "{:?}", String::from_utf8_lossy(header));
+            assert_eq!(
+                at_once(&bytes).is_ok_and(|m| m.indices.len() == 9),
+                binary,
+                "{:?}",
+                String::from_utf8_lossy(header)
+            );
+        }
     }
 
     #[test]
