@@ -241,6 +241,23 @@ fn every_control_of_the_editor_is_named_for_a_screen_reader() {
             }
         }
         assert!(seen >= 15, "{kind:?}: {seen} controls found");
+        // Nothing in the whole screen is a command without a name (egui's window title bar
+        // was one: axe-core's aria-command-name in the browser).
+        for node in h.root().children_recursive() {
+            let a = node.accesskit_node();
+            let pressable = a.data().supports_action(eframe::egui::accesskit::Action::Click);
+            let command = matches!(a.role(), Role::Button | Role::Unknown | Role::GenericContainer);
+            if pressable && command {
+                let name = a.label().or(a.value()).unwrap_or_default();
+                assert!(
+                    !name.trim().is_empty(),
+                    "{kind:?}: a nameless {:?} you can press at {:?} ({:?})",
+                    a.role(),
+                    a.bounding_box(),
+                    a.data()
+                );
+            }
+        }
     }
     // The preview reads the formula as words, as the lesson panel does.
     let window = h.get_by_label("Lesson editor");

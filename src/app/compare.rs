@@ -87,8 +87,10 @@ impl JaclabApp {
         // A matrix's width: its row labels, then per joint the wider of name and number.
         let matrix_width = 40.0 + names.iter().map(|n| (n.chars().count() as f32 * 6.5).max(60.0) + 8.0).sum::<f32>();
         let window = egui::Window::new("Jacobians side by side")
-            // (A collapsible title bar is a button without a name for a screen reader.)
+            // Moved by dragging anywhere, with no collapse: egui's title-bar widget for either is
+            // a button without a name for a screen reader (axe-core's aria-command-name).
             .collapsible(false)
+            .drag_area(egui::WindowDrag::Anywhere)
             .open(&mut open)
             .default_width((3.0 * (matrix_width + 16.0)).min(ctx.content_rect().width() * 0.95))
             .default_height(ctx.content_rect().height() * 0.8)

@@ -326,8 +326,10 @@ impl JaclabApp {
         let mut download = false;
         let screen = ctx.content_rect();
         egui::Window::new("Define a robot")
-            // (A collapsible title bar is a button without a name for a screen reader.)
+            // Moved by dragging anywhere, with no collapse: egui's title-bar widget for either is
+            // a button without a name for a screen reader (axe-core's aria-command-name).
             .collapsible(false)
+            .drag_area(egui::WindowDrag::Anywhere)
             .open(&mut open)
             .default_width(560.0_f32.min(screen.width() - 16.0))
             .max_width(screen.width() - 16.0)

@@ -98,8 +98,10 @@ impl JaclabApp {
         let mut open = true;
         let screen = ctx.content_rect();
         egui::Window::new("Lesson editor")
-            // (A collapsible title bar is a button without a name for a screen reader.)
+            // Moved by dragging anywhere, with no collapse: egui's title-bar widget for either is
+            // a button without a name for a screen reader (axe-core's aria-command-name).
             .collapsible(false)
+            .drag_area(egui::WindowDrag::Anywhere)
             .open(&mut open)
             .default_width(440.0_f32.min(screen.width()))
             .default_height(screen.height() * 0.85)

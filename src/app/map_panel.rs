@@ -261,8 +261,10 @@ impl JaclabApp {
         // Over the view's top-left corner, away from the panels' controls.
         let corner = self.layout.last.view.left_top() + egui::vec2(8.0, 8.0);
         egui::Window::new("Manipulability map")
-            // (A collapsible title bar is a button without a name for a screen reader.)
+            // Moved by dragging anywhere, with no collapse: egui's title-bar widget for either is
+            // a button without a name for a screen reader (axe-core's aria-command-name).
             .collapsible(false)
+            .drag_area(egui::WindowDrag::Anywhere)
             .default_pos(corner)
             .open(&mut open)
             .resizable(false)

@@ -56,7 +56,9 @@ impl JaclabApp {
         }
         let mut open = true;
         let display = &mut self.display;
-        egui::Window::new("Keys and display").open(&mut open).collapsible(false).show(ctx, |ui| {
+        let window = egui::Window::new("Keys and display").open(&mut open).collapsible(false);
+        // (Dragged anywhere: egui's title-bar drag widget is a button without a name.)
+        window.drag_area(egui::WindowDrag::Anywhere).show(ctx, |ui| {
             access::heading(ui, "Keyboard shortcuts", 3);
             egui::Grid::new("shortcuts").striped(true).show(ui, |ui| {
                 for (keys, what) in access::SHORTCUTS {
