@@ -206,6 +206,9 @@ pub(crate) fn parse(lesson: &str, index: usize, object: &Map<String, Value>) -> 
         return Err(f.error("", "a question has exactly one of 'answer' (a fixed key) and 'compute'"));
     }
     let tolerance = match f.number("tolerance")? {
+        // Only a number has a tolerance; on other kinds the field means nothing and is dropped
+        // (so the lesson writes back the same: found by fuzzing the `lesson` target).
+        Some(_) if kind != QuestionKind::Numeric => 1e-3,
         Some(t) if t >= 0.0 => t,
         Some(_) => return Err(f.error("tolerance", "must not be negative")),
         None if compute.is_some_and(Compute::is_integer) => 0.5,
@@ -575,6 +578,10 @@ mod tests {
         assert_eq!(rank.expected(&l).unwrap(), Answer::Number(0.0), "every σ is below 10");
         let back = Question::from_json(&rank.to_json()).unwrap();
         assert_eq!(back, rank);
+        // A tolerance means nothing to a joints question: dropped, so the question writes back the same.
+        let joints =
+            question(r#"{"kind": "joints", "prompt": "?", "compute": "prismatic", "tolerance": 1.001}"#).unwrap();
+        assert_eq!(Question::from_json(&joints.to_json()).unwrap(), joints);
         for name in ["entry:2,3", "pattern:four-parallel", "columns-independent-of:4", "tool:z", "det_j22"] {
             assert_eq!(Compute::from_name(name).unwrap().name(), name);
         }
