@@ -335,3 +335,23 @@ fn the_editor_matches_its_snapshot() {
     click(&mut h, "set the question");
     common::screen::screen_snapshot(&mut h, "app_lesson_editor");
 }
+
+#[test]
+fn deleting_a_step_from_the_list_keeps_the_editor_running() {
+    // Found by the UI event storm: a delete inside the list's loop left it walking steps that
+    // were gone.
+    let mut h = harness_sized(1500.0, 1000.0);
+    h.run();
+    click(&mut h, "write a lesson…");
+    click(&mut h, "add this view as a step");
+    click(&mut h, "add this view as a step");
+    click(&mut h, "delete step 1");
+    assert_eq!(h.state_mut().lesson_editor().draft.steps.len(), 1);
+    assert_eq!(h.state_mut().lesson_editor().selected, Some(0));
+    click(&mut h, "duplicate step 1");
+    click(&mut h, "move up step 2");
+    click(&mut h, "delete step 2");
+    click(&mut h, "delete step 1");
+    assert!(h.state_mut().lesson_editor().draft.steps.is_empty());
+    assert_eq!(h.state_mut().lesson_editor().selected, None);
+}

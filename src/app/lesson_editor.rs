@@ -178,43 +178,75 @@ impl JaclabApp {
     }
 
     fn step_list(&mut self, ui: &mut egui::Ui, outcome: &mut Option<Result<(), String>>) {
+        /// What a step's buttons asked for (applied after the list: a delete or a move inside the
+        /// loop would change the steps it walks; found by the UI event storm).
+        enum Asked {
+            Select(usize),
+            Up(usize),
+            Down(usize),
+            Copy(usize),
+            Delete(usize),
+            Show(usize),
+        }
         let count = self.editor.draft.steps.len();
         if count == 0 {
             ui.label("no steps yet: set up the view, then add it as a step");
         }
+        let mut asked = None;
         for i in 0..count {
-            let title = self.editor.draft.steps[i].title.clone();
-            let asks = if self.editor.draft.steps[i].question.is_some() { " · question" } else { "" };
+            let step = &self.editor.draft.steps[i];
+            let asks = if step.question.is_some() { " · question" } else { "" };
+            let label = format!("{}. {}{asks}", i + 1, step.title);
+            let selected = self.editor.selected == Some(i);
             ui.horizontal_wrapped(|ui| {
-                let selected = self.editor.selected == Some(i);
-                if ui.selectable_label(selected, format!("{}. {title}{asks}", i + 1)).clicked() {
-                    self.editor.select(Some(i));
+                if ui.selectable_label(selected, label).clicked() {
+                    asked = Some(Asked::Select(i));
                 }
                 let name = |what: &str| format!("{what} step {}", i + 1);
                 if super::access::name(ui.add_enabled(i > 0, egui::Button::new("↑")), &name("move up")).clicked() {
-                    let j = self.editor.draft.move_step(i, true);
-                    self.editor.select(Some(j));
+                    asked = Some(Asked::Up(i));
                 }
                 if super::access::name(ui.add_enabled(i + 1 < count, egui::Button::new("↓")), &name("move down"))
                     .clicked()
                 {
-                    let j = self.editor.draft.move_step(i, false);
-                    self.editor.select(Some(j));
+                    asked = Some(Asked::Down(i));
                 }
                 if super::access::name(ui.button("copy"), &name("duplicate")).clicked() {
-                    let j = self.editor.draft.duplicate(i);
-                    self.editor.select(Some(j));
+                    asked = Some(Asked::Copy(i));
                 }
                 if super::access::name(ui.button("delete"), &name("delete")).clicked() {
-                    self.editor.draft.delete(i);
-                    let left = self.editor.draft.steps.len();
-                    self.editor.select((left > 0).then(|| i.min(left - 1)));
+                    asked = Some(Asked::Delete(i));
                 }
                 if super::access::name(ui.button("show"), &name("show as the student sees")).clicked() {
-                    let draft = self.editor.draft.clone();
-                    *outcome = Some(self.try_draft(&draft, i + 1));
+                    asked = Some(Asked::Show(i));
                 }
             });
+        }
+        let editor = &mut self.editor;
+        match asked {
+            None => {}
+            Some(Asked::Select(i)) => editor.select(Some(i)),
+            Some(Asked::Up(i)) => {
+                let j = editor.draft.move_step(i, true);
+                editor.select(Some(j));
+            }
+            Some(Asked::Down(i)) => {
+                let j = editor.draft.move_step(i, false);
+                editor.select(Some(j));
+            }
+            Some(Asked::Copy(i)) => {
+                let j = editor.draft.duplicate(i);
+                editor.select(Some(j));
+            }
+            Some(Asked::Delete(i)) => {
+                editor.draft.delete(i);
+                let left = editor.draft.steps.len();
+                editor.select((left > 0).then(|| i.min(left - 1)));
+            }
+            Some(Asked::Show(i)) => {
+                let draft = editor.draft.clone();
+                *outcome = Some(self.try_draft(&draft, i + 1));
+            }
         }
     }
 
