@@ -123,22 +123,24 @@ impl JaclabApp {
     /// page), named `name`, at `step`; it travels in the page's link as `#lessondata=`.
     pub fn open_lesson_text(&mut self, name: &str, text: &str, step: usize) -> Result<(), String> {
         let lesson = Lesson::parse(name, text).map_err(|e| e.to_string())?;
-        let data = share::encode(&lesson.to_json());
-        if self.lesson.as_ref().is_some_and(|run| run.data.as_deref() == Some(data.as_str())) {
-            return self.go_to_step(step);
-        }
-        self.show_lesson_from(lesson, step, None, Some(data))
+        self.show_packed(lesson, step)
     }
 
     /// Shows the editor's draft as the lesson, at step `number` (from 1), as a student sees it.
     pub(super) fn try_draft(&mut self, draft: &Draft, number: usize) -> Result<(), String> {
         let lesson = draft.lesson(&draft.title).map_err(|e| e.to_string())?;
+        self.show_packed(lesson, number)
+    }
+
+    /// Shows `lesson`, which came without a file, at `step`: packed for the page's link, and
+    /// when it is the lesson already open (the same packed text), only moved to the step, so
+    /// the student's progress stays.
+    fn show_packed(&mut self, lesson: Lesson, step: usize) -> Result<(), String> {
         let data = share::encode(&lesson.to_json());
-        let keep_progress = self.lesson.as_ref().is_some_and(|run| run.data.as_deref() == Some(data.as_str()));
-        if keep_progress {
-            return self.go_to_step(number);
+        if self.lesson.as_ref().is_some_and(|run| run.data.as_deref() == Some(data.as_str())) {
+            return self.go_to_step(step);
         }
-        self.show_lesson_from(lesson, number, None, Some(data))
+        self.show_lesson_from(lesson, step, None, Some(data))
     }
 
     /// The draft as a file to download (`TITLE.json`).
