@@ -3,6 +3,7 @@
 //! bundle's GLSL (`shaders/webgl/`) shades with the WGSL's constants.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // a failing test panics; that is its report
 
+use jaclab::render::blit::BLIT_SHADER;
 use jaclab::render::renderer::{LINE_SHADER, MESH_SHADER};
 
 fn validate(name: &str, source: &str) -> naga::Module {
@@ -17,7 +18,7 @@ fn validate(name: &str, source: &str) -> naga::Module {
 #[test]
 fn shipped_shaders_validate_with_no_optional_capabilities() {
     // Capabilities::empty(): what WebGL2 can run.
-    for (name, source) in [("mesh.wgsl", MESH_SHADER), ("lines.wgsl", LINE_SHADER)] {
+    for (name, source) in [("mesh.wgsl", MESH_SHADER), ("lines.wgsl", LINE_SHADER), ("blit.wgsl", BLIT_SHADER)] {
         let module = validate(name, source);
         let stages: Vec<_> = module.entry_points.iter().map(|e| (e.name.as_str(), e.stage)).collect();
         assert!(stages.contains(&("vs_main", naga::ShaderStage::Vertex)), "{name}");
@@ -36,11 +37,15 @@ fn every_file_in_shaders_is_used_and_valid() {
             let body = std::fs::read_to_string(&path).unwrap();
             let source = format!("{globals}{body}");
             validate(&path.display().to_string(), &source);
-            assert!(source == MESH_SHADER || source == LINE_SHADER, "{} is not used by the renderer", path.display());
+            assert!(
+                [MESH_SHADER, LINE_SHADER, BLIT_SHADER].contains(&source.as_str()),
+                "{} is not used by the renderer",
+                path.display()
+            );
             count += 1;
         }
     }
-    assert_eq!(count, 2);
+    assert_eq!(count, 3);
 }
 
 #[test]

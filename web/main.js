@@ -69,6 +69,24 @@ const webgpu = early !== null && await (async () => {
 if (!webgpu) early?.abort.abort();
 const chosen = webgpu ? early : fetchBundle("jaclab_webgl");
 performance.mark("jaclab:bundle-chosen");
+// The app owns a touch gesture that starts on it (a slider drag, orbiting the view): eframe
+// listens for touchmove and touchend on the document and cancels them there, but Chrome treats
+// a document's touch listeners that do not say otherwise as passive, ignores the cancel and
+// logs "Unable to preventDefault inside passive event listener". Touch listeners on the
+// document that do not say are registered with passive: false (the page never scrolls: its body does not overflow).
+{
+  const add = Document.prototype.addEventListener;
+  Document.prototype.addEventListener = function (type, listener, options) {
+    const touch = type === "touchstart" || type === "touchmove" || type === "touchend" || type === "touchcancel";
+    if (touch && (options === undefined || options === null || typeof options === "boolean")) {
+      return add.call(this, type, listener, { capture: options === true, passive: false });
+    }
+    if (touch && typeof options === "object" && !("passive" in options)) {
+      return add.call(this, type, listener, { ...options, passive: false });
+    }
+    return add.call(this, type, listener, options);
+  };
+}
 try {
   const { default: init, jaclab_state, jaclab_layout, jaclab_set, jaclab_lesson, jaclab_answer, jaclab_open_files, jaclab_open_lesson, jaclab_export, jaclab_download, jaclab_report, jaclab_test_panic, jaclab_benchmark } =
     await chosen.module;

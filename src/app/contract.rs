@@ -156,7 +156,9 @@ impl JaclabApp {
                 "reduced_motion": self.display.reduce_motion,
                 "dark": self.ctx.as_ref().map(|c| c.global_style().visuals.dark_mode),
                 "high_contrast": self.ctx.as_ref().map(|c| super::theme::is_high_contrast(&c.global_style().visuals)),
+                "quality": self.quality.to_json(),
             },
+            "frames": self.ctx.as_ref().map(|c| c.cumulative_frame_nr()),
             "accessibility_mirror": super::access::mirror_json(),
         });
         value.to_string()

@@ -317,7 +317,7 @@ impl JaclabApp {
     }
 
     fn title_bar(&mut self, ui: &mut egui::Ui, class: WidthClass) {
-        egui::Panel::top("title").show(ui, |ui| {
+        egui::Panel::top("title").frame(self.panel_frame(ui, false)).show(ui, |ui| {
             ui.horizontal_wrapped(|ui| {
                 if class == WidthClass::Narrow {
                     let title = ui.strong("Jacobian Lab");
@@ -408,18 +408,18 @@ impl JaclabApp {
     }
 
     fn wide(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        egui::Panel::left("robot").resizable(true).show(ui, |ui| {
+        egui::Panel::left("robot").resizable(true).frame(self.panel_frame(ui, false)).show(ui, |ui| {
             if self.lesson.is_some() {
                 self.column(ui, &[PanelName::Lesson, PanelName::Robot, PanelName::Joints]);
             } else {
                 self.column(ui, &[PanelName::Robot, PanelName::Joints]);
             }
         });
-        egui::Panel::right("jacobian").resizable(true).show(ui, |ui| {
+        egui::Panel::right("jacobian").resizable(true).frame(self.panel_frame(ui, false)).show(ui, |ui| {
             self.column(ui, &[PanelName::Jacobian, PanelName::Singularities, PanelName::Move]);
         });
         self.windows(ui.ctx());
-        egui::CentralPanel::default().show(ui, |ui| self.view(ui, frame));
+        egui::CentralPanel::default().frame(self.panel_frame(ui, true)).show(ui, |ui| self.view(ui, frame));
     }
 
     /// The tab buttons, `width` points each (or as wide as their labels).
@@ -450,14 +450,17 @@ impl JaclabApp {
     fn medium(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let width = (ui.max_rect().width() * 0.38).clamp(320.0, 460.0);
         if self.layout.drawer_open {
-            egui::Panel::right("drawer").resizable(false).exact_size(width).show(ui, |ui| {
-                ui.horizontal_wrapped(|ui| self.tab_bar(ui, None));
-                ui.separator();
-                self.tab_panel(ui);
-            });
+            egui::Panel::right("drawer").resizable(false).exact_size(width).frame(self.panel_frame(ui, false)).show(
+                ui,
+                |ui| {
+                    ui.horizontal_wrapped(|ui| self.tab_bar(ui, None));
+                    ui.separator();
+                    self.tab_panel(ui);
+                },
+            );
         }
         self.windows(ui.ctx());
-        egui::CentralPanel::default().show(ui, |ui| self.view(ui, frame));
+        egui::CentralPanel::default().frame(self.panel_frame(ui, true)).show(ui, |ui| self.view(ui, frame));
     }
 
     fn narrow(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
@@ -467,7 +470,7 @@ impl JaclabApp {
             .exact_size(height)
             .frame(egui::Frame::NONE)
             .show(ui, |ui| self.view(ui, frame));
-        egui::Panel::top("tabs").resizable(false).show(ui, |ui| {
+        egui::Panel::top("tabs").resizable(false).frame(self.panel_frame(ui, false)).show(ui, |ui| {
             ui.horizontal(|ui| {
                 let gap = ui.spacing().item_spacing.x;
                 let count = self.tabs().len() as f32;
@@ -476,7 +479,7 @@ impl JaclabApp {
             });
         });
         self.windows(ui.ctx());
-        egui::CentralPanel::default().show(ui, |ui| self.tab_panel(ui));
+        egui::CentralPanel::default().frame(self.panel_frame(ui, true)).show(ui, |ui| self.tab_panel(ui));
     }
 
     /// `&embed=1`: the lesson panel and the 3-D view only, side by side from 640 points wide,
@@ -492,16 +495,30 @@ impl JaclabApp {
         };
         if screen.width() >= 640.0 {
             let width = (screen.width() * 0.42).clamp(300.0, 520.0);
-            egui::Panel::left("lesson").resizable(false).exact_size(width).show(ui, |ui| lesson(self, ui));
+            egui::Panel::left("lesson")
+                .resizable(false)
+                .exact_size(width)
+                .frame(self.panel_frame(ui, false))
+                .show(ui, |ui| lesson(self, ui));
         } else {
             let height = (ui.ctx().content_rect().height() * 0.45).round();
             egui::Panel::top("view").resizable(false).exact_size(height).frame(egui::Frame::NONE).show(ui, |ui| {
                 self.view(ui, frame);
             });
-            egui::CentralPanel::default().show(ui, |ui| lesson(self, ui));
+            egui::CentralPanel::default().frame(self.panel_frame(ui, true)).show(ui, |ui| lesson(self, ui));
             return;
         }
-        egui::CentralPanel::default().show(ui, |ui| self.view(ui, frame));
+        egui::CentralPanel::default().frame(self.panel_frame(ui, true)).show(ui, |ui| self.view(ui, frame));
+    }
+
+    /// A panel's frame: egui's own (`central` or side/top), its fill left to the frame's clear
+    /// colour, which is the same colour, where the runner paints it (`clear_paints_panels`):
+    /// the same picture with one full-screen fill less per frame, which a software renderer
+    /// feels (benches/README.md).
+    fn panel_frame(&self, ui: &egui::Ui, central: bool) -> egui::Frame {
+        let frame =
+            if central { egui::Frame::central_panel(ui.style()) } else { egui::Frame::side_top_panel(ui.style()) };
+        if self.clear_paints_panels { frame.fill(egui::Color32::TRANSPARENT) } else { frame }
     }
 
     /// The floating windows (side-by-side Jacobians, define a robot, the map, the lesson editor).

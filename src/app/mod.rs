@@ -36,6 +36,7 @@ mod map_panel;
 mod open;
 mod rate;
 mod remote;
+pub mod render_quality;
 mod robot_panel;
 mod robot_source;
 mod shortcuts;
@@ -157,12 +158,20 @@ pub struct JaclabApp {
     rest_after_robot: String,
     /// The lesson editor.
     editor: lesson_editor::LessonEditor,
+    /// How much the 3-D view draws while it moves (`render_quality`).
+    quality: render_quality::RenderQuality,
+    /// The panels leave their background to the frame's clear colour (the same colour, one
+    /// full-screen fill less per frame: `layout::JaclabApp::panel_frame`). On in the real
+    /// runners; off in kittest, whose renderer clears to transparent.
+    clear_paints_panels: bool,
 }
 
 impl JaclabApp {
     /// The app at its start-up state (PUMA 560 at home), on eframe's GPU.
     pub fn new(cc: &eframe::CreationContext<'_>) -> Result<Self, RobotError> {
-        Self::with_samples(cc, viewport::ON_SCREEN_SAMPLES)
+        let mut app = Self::with_samples(cc, viewport::ON_SCREEN_SAMPLES)?;
+        app.clear_paints_panels = true;
+        Ok(app)
     }
 
     /// [`JaclabApp::new`] with the 3-D view drawn at `samples` (1 or 4) per pixel; screen
@@ -200,6 +209,7 @@ impl JaclabApp {
         self.viewport = None;
         self.drawn = false;
         if let Some((viewport, backend)) = Viewport::new(cc, samples) {
+            self.quality.software = viewport.software;
             self.viewport = Some(viewport);
             self.backend = backend;
         }
@@ -273,6 +283,8 @@ impl JaclabApp {
             step_waiting_for_robot: None,
             rest_after_robot: String::new(),
             editor: lesson_editor::LessonEditor::default(),
+            quality: render_quality::RenderQuality::default(),
+            clear_paints_panels: false,
         })
     }
 
@@ -394,6 +406,11 @@ impl JaclabApp {
 }
 
 impl eframe::App for JaclabApp {
+    /// The panels' own colour (they leave their background to it: `clear_paints_panels`).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         #[cfg(target_arch = "wasm32")]
         {

@@ -56,6 +56,7 @@ impl JaclabApp {
         }
         let mut open = true;
         let display = &mut self.display;
+        let quality = &mut self.quality;
         let window = egui::Window::new("Keys and display").open(&mut open).collapsible(false);
         // (Dragged anywhere: egui's title-bar drag widget is a button without a name.)
         window.drag_area(egui::WindowDrag::Anywhere).show(ctx, |ui| {
@@ -69,6 +70,7 @@ impl JaclabApp {
             });
             ui.separator();
             display.ui(ui);
+            quality.ui(ui);
         });
         self.shortcuts &= open;
     }

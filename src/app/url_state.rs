@@ -210,9 +210,14 @@ impl JaclabApp {
                     Some(data) => format!("lessondata={data}"),
                     None => format!("lesson={}", encode(&run.lesson.name)),
                 };
-                format!("{lesson}&step={}{embed}{hosts}&{state}{defaults}{}", run.step, self.display.hash_part())
+                format!(
+                    "{lesson}&step={}{embed}{hosts}&{state}{defaults}{}{}",
+                    run.step,
+                    self.display.hash_part(),
+                    self.quality.hash_part()
+                )
             }
-            None => format!("{state}{}", self.display.hash_part()),
+            None => format!("{state}{}{}", self.display.hash_part(), self.quality.hash_part()),
         }
     }
 
@@ -230,7 +235,13 @@ impl JaclabApp {
         };
         let mut problems: Vec<String> = Vec::new();
         // Display preferences first: they hold whatever else the link waits for.
-        let display = self.display.apply_link(fragment.get("theme").as_deref(), fragment.get("motion").as_deref());
+        let mut display = self.display.apply_link(fragment.get("theme").as_deref(), fragment.get("motion").as_deref());
+        if let Some(text) = fragment.get("quality") {
+            match super::render_quality::QualityChoice::parse(&text) {
+                Some(choice) => self.quality.choice = choice,
+                None => display.push(format!("quality ({text:?}: auto, full or fast)")),
+            }
+        }
         let hosts = fragment.all("host");
         let bad_hosts =
             if hosts.is_empty() { Vec::new() } else { self.course.set_hosts(hosts.iter().map(String::as_str)) };

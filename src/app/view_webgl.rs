@@ -30,8 +30,24 @@ fn context() -> Option<Gl> {
     canvas.get_context("webgl2").ok()??.dyn_into().ok()
 }
 
+/// Whether `gl` draws on the CPU: its renderer (WEBGL_debug_renderer_info) is SwiftShader,
+/// llvmpipe or another software rasteriser.
+fn is_software(gl: &Gl) -> bool {
+    const UNMASKED_RENDERER_WEBGL: u32 = 0x9246;
+    let renderer = gl
+        .get_extension("WEBGL_debug_renderer_info")
+        .ok()
+        .flatten()
+        .and_then(|_| gl.get_parameter(UNMASKED_RENDERER_WEBGL).ok())
+        .and_then(|v| v.as_string())
+        .unwrap_or_default();
+    super::render_quality::names_software_renderer(&renderer)
+}
+
 /// WebGL2 resources of the view.
 pub struct WebGlView {
+    /// The context draws on the CPU (its target is then linear, see `render::webgl::WebGlTarget`).
+    pub software: bool,
     gl: Gl,
     renderer: Result<(WebGlRenderer, Rc<Compositor>), String>,
     samples: u32,
@@ -53,7 +69,8 @@ impl WebGlView {
             r.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
             Ok((r, Rc::new(Compositor::new(&gl)?)))
         });
-        Some(Self { gl, renderer, samples, target: None, png_requested: false, png: None })
+        let software = is_software(&gl);
+        Some(Self { software, gl, renderer, samples, target: None, png_requested: false, png: None })
     }
 
     /// Drops the GPU buffers of freed library meshes.
@@ -61,6 +78,11 @@ impl WebGlView {
         if let Ok((renderer, _)) = &mut self.renderer {
             renderer.forget(&self.gl, indices);
         }
+    }
+
+    /// A PNG has been asked for and not yet drawn.
+    pub fn png_pending(&self) -> bool {
+        self.png_requested
     }
 
     /// Asks for a PNG of the next frame drawn.
@@ -83,7 +105,7 @@ impl WebGlView {
             if let Some(old) = self.target.take() {
                 old.delete(&self.gl);
             }
-            self.target = Some(Rc::new(WebGlTarget::new(&self.gl, width, height, self.samples)?));
+            self.target = Some(Rc::new(WebGlTarget::new(&self.gl, width, height, self.samples, self.software)?));
         }
         let Some(target) = &self.target else { return Ok(()) };
         renderer.draw(&self.gl, target, view.scene, view.library, view.camera)?;
@@ -120,8 +142,10 @@ impl WebGlView {
                     let ppp = info.pixels_per_point;
                     let left = (info.viewport.min.x * ppp).round() as i32;
                     let top = (info.viewport.min.y * ppp).round() as i32;
-                    let bottom = info.screen_size_px[1] as i32 - top - target.height as i32;
-                    compositor.draw(gl, target, left, bottom);
+                    let width = (info.viewport.width() * ppp).round() as i32;
+                    let height = (info.viewport.height() * ppp).round() as i32;
+                    let bottom = info.screen_size_px[1] as i32 - top - height;
+                    compositor.draw(gl, target, [left, bottom, width, height]);
                 }
             });
         });

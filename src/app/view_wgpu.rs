@@ -1,10 +1,14 @@
 //! The view's wgpu side (native, and the WebGPU page): `render::renderer::SceneRenderer` draws
-//! into the renderer's own offscreen target (depth, MSAA), which egui shows as a native texture.
+//! into the renderer's own offscreen target (depth, MSAA), and an egui paint callback copies
+//! that picture into egui's pass where egui lays out the view (`render::blit`, no blending:
+//! cheaper per pixel than egui's own image shader, which matters where the browser renders in
+//! software).
 
 use eframe::egui;
-use eframe::egui_wgpu::RenderState;
+use eframe::egui_wgpu::{self, RenderState};
 
 use super::viewport::{UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use crate::render::blit::Blit;
 use crate::render::renderer::SceneRenderer;
 use crate::render::target::{OffscreenTarget, PendingReadback};
 use crate::render::wgpu;
@@ -14,7 +18,10 @@ pub struct WgpuView {
     renderer: SceneRenderer,
     format: wgpu::TextureFormat,
     samples: u32,
-    target: Option<(OffscreenTarget, egui::TextureId)>,
+    /// The target and what the paint callback copies from it.
+    target: Option<(OffscreenTarget, wgpu::BindGroup)>,
+    /// The copy onto egui's pass (in eframe's output format).
+    blit: Blit,
     /// A PNG of the next drawn frame was asked for.
     png_requested: bool,
     /// The copy of a drawn frame on its way back.
@@ -22,23 +29,38 @@ pub struct WgpuView {
 }
 
 impl WgpuView {
-    /// Pipelines on eframe's device, drawing with `samples` (1 or 4) per pixel, and the
-    /// backend's name.
-    pub fn new(render_state: &RenderState, samples: u32) -> (Self, String) {
-        let format = OffscreenTarget::display_format(&render_state.adapter);
+    /// Pipelines on eframe's device, drawing with `samples` (1 or 4) per pixel; the backend's
+    /// name; whether the adapter renders on the CPU (a fallback adapter on the web:
+    /// SwiftShader; llvmpipe or lavapipe natively). There the target is not sRGB (the shaders
+    /// encode): SwiftShader's writing and resolving of sRGB samples costs more than the
+    /// drawing itself (benches/README.md).
+    pub fn new(render_state: &RenderState, samples: u32) -> (Self, String, bool) {
+        let info = render_state.adapter.get_info();
+        let software = info.device_type == wgpu::DeviceType::Cpu;
+        let format = if software {
+            crate::render::target::DISPLAY_FORMAT
+        } else {
+            OffscreenTarget::display_format(&render_state.adapter)
+        };
         let mut renderer = SceneRenderer::new(&render_state.device, format, samples);
         renderer.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
-        let backend = match render_state.adapter.get_info().backend {
+        let backend = match info.backend {
             wgpu::Backend::BrowserWebGpu => "webgpu".to_owned(),
             other => format!("{other:?}").to_lowercase(),
         };
-        let view = Self { renderer, format, samples, target: None, png_requested: false, readback: None };
-        (view, backend)
+        let blit = Blit::new(&render_state.device, render_state.target_format);
+        let view = Self { renderer, format, samples, target: None, blit, png_requested: false, readback: None };
+        (view, backend, software)
     }
 
     /// Drops the GPU buffers of freed library meshes.
     pub fn forget_meshes(&mut self, indices: &[usize]) {
         self.renderer.forget(indices);
+    }
+
+    /// A PNG has been asked for and not yet drawn.
+    pub fn png_pending(&self) -> bool {
+        self.png_requested
     }
 
     /// Asks for a PNG of the next frame drawn.
@@ -70,22 +92,10 @@ impl WgpuView {
         if resize {
             let target = OffscreenTarget::with_format(device, width, height, self.samples, self.format)
                 .map_err(|e| e.to_string())?;
-            let mut egui_renderer = render_state.renderer.write();
-            let id = match self.target.take() {
-                Some((_, id)) => {
-                    egui_renderer.update_egui_texture_from_wgpu_texture(
-                        device,
-                        &target.display_view,
-                        wgpu::FilterMode::Linear,
-                        id,
-                    );
-                    id
-                }
-                None => egui_renderer.register_native_texture(device, &target.display_view, wgpu::FilterMode::Linear),
-            };
-            self.target = Some((target, id));
+            let bound = self.blit.bind(device, &target.display_view);
+            self.target = Some((target, bound));
         }
-        let Some((target, texture)) = &self.target else { return Ok(()) };
+        let Some((target, bound)) = &self.target else { return Ok(()) };
         let aspect = f64::from(width) / f64::from(height);
         let frame = self.renderer.prepare(device, &render_state.queue, view.scene, view.library, view.camera, aspect);
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
@@ -103,12 +113,26 @@ impl WgpuView {
         if self.readback.is_some() {
             ui.ctx().request_repaint();
         }
-        ui.painter().image(
-            *texture,
-            view.rect,
-            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-            egui::Color32::WHITE,
-        );
+        let copy = ViewCopy { blit: self.blit.clone(), bound: bound.clone() };
+        ui.painter().add(egui_wgpu::Callback::new_paint_callback(view.rect, copy));
         Ok(())
+    }
+}
+
+/// The paint callback: the picture copied over the view's rectangle (egui has set the pass's
+/// viewport to it and its scissor to the view's clip).
+struct ViewCopy {
+    blit: Blit,
+    bound: wgpu::BindGroup,
+}
+
+impl egui_wgpu::CallbackTrait for ViewCopy {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        render_pass: &mut wgpu::RenderPass<'static>,
+        _resources: &egui_wgpu::CallbackResources,
+    ) {
+        self.blit.draw(render_pass, &self.bound);
     }
 }

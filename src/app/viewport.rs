@@ -54,6 +54,11 @@ pub struct Viewport {
     /// In target mode the framing is held (look-at point, distance), so the ball stays under
     /// the pointer while the arm moves after it.
     held_framing: Option<(Point3<f64>, f64)>,
+    /// The renderer draws on the CPU (`render_quality`).
+    pub software: bool,
+    /// Render pixels per screen pixel of the next frames (1, or less while a reduced view
+    /// moves: `render_quality`).
+    pub render_scale: f32,
 }
 
 /// What draws the view: wgpu (native, the WebGPU page) or WebGL2 (the fallback page).
@@ -74,9 +79,9 @@ pub(super) struct ViewFrame<'a> {
     pub camera: &'a OrbitCamera,
     /// Where in the UI (points).
     pub rect: egui::Rect,
-    /// Size in pixels.
+    /// Size in pixels of the picture (the rectangle's on screen times the render scale).
     pub width: u32,
-    /// Size in pixels.
+    /// Size in pixels of the picture.
     pub height: u32,
 }
 
@@ -158,8 +163,17 @@ impl JaclabApp {
             .flatten();
         let dragged_point = base_from_tool.map(|g| g * Point3::from(nalgebra::Vector3::from(self.state.point)));
         let mut point = dragged_point;
+        let moving = self.view_moving(ui);
         match (scene, self.viewport.as_mut()) {
             (Ok(scene), Some(viewport)) => {
+                // A moving view on a software renderer draws fewer pixels, and the full
+                // picture once it has settled (render_quality).
+                let (now, ppp) = (ui.input(|i| i.time), ui.ctx().pixels_per_point());
+                let (scale, refine) = self.quality.frame(moving, now, ppp, viewport.png_pending());
+                viewport.render_scale = scale;
+                if let Some(after) = refine {
+                    ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(after.max(0.0)));
+                }
                 let hold = self.rate.target.is_some();
                 let draggable = match self.rate.target.as_mut() {
                     Some(target) => Some(target),
@@ -196,22 +210,59 @@ impl JaclabApp {
     }
 }
 
+impl JaclabApp {
+    /// Whether the view is moving this frame: a pointer held down (a slider, the camera or the
+    /// target dragged), a scroll or pinch, or one of the app's own motions (resolved rate, a
+    /// snap, a played construction or self-motion path, the null-space preview).
+    fn view_moving(&self, ui: &egui::Ui) -> bool {
+        let input = ui
+            .input(|i| i.pointer.any_down() || i.smooth_scroll_delta != egui::Vec2::ZERO || i.multi_touch().is_some());
+        input
+            || self.rate_active()
+            || self.construction_playing
+            || self.snap.as_ref().is_some_and(|r| r.heading != 0.0 || r.preview)
+            || self.self_motion.as_ref().is_some_and(|p| p.playing)
+    }
+}
+
 impl Viewport {
     /// The view on the renderer eframe started (`cc`), drawing with `samples` (1 or 4) per
     /// pixel, and the backend's name for `window.jaclab.state().backend` (`webgpu`, `webgl2`,
     /// `vulkan`, …); `None` without a GPU.
     pub fn new(cc: &eframe::CreationContext<'_>, samples: u32) -> Option<(Self, String)> {
-        let made: Option<(ViewGpu, String)> = None;
+        let made: Option<(ViewGpu, String, bool)> = None;
         #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
         let made = made.or_else(|| {
-            let (view, backend) = WgpuView::new(cc.wgpu_render_state.as_ref()?, samples);
-            Some((ViewGpu::Wgpu(view), backend))
+            let (view, backend, software) = WgpuView::new(cc.wgpu_render_state.as_ref()?, samples);
+            Some((ViewGpu::Wgpu(view), backend, software))
         });
         #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
-        let made = made.or_else(|| Some((ViewGpu::WebGl(WebGlView::new(samples)?), "webgl2".to_owned())));
+        let made = made.or_else(|| {
+            let view = WebGlView::new(samples)?;
+            let software = view.software;
+            Some((ViewGpu::WebGl(view), "webgl2".to_owned(), software))
+        });
         let _ = (cc, samples);
-        let (gpu, backend) = made?;
-        Some((Self { gpu, dragging_target: false, target_on_screen: None, held_framing: None }, backend))
+        let (gpu, backend, software) = made?;
+        let view = Self {
+            gpu,
+            dragging_target: false,
+            target_on_screen: None,
+            held_framing: None,
+            software,
+            render_scale: 1.0,
+        };
+        Some((view, backend))
+    }
+
+    /// Whether a PNG of the view has been asked for and not yet drawn (it is drawn in full).
+    pub fn png_pending(&self) -> bool {
+        match &self.gpu {
+            #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+            ViewGpu::Wgpu(view) => view.png_pending(),
+            #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+            ViewGpu::WebGl(view) => view.png_pending(),
+        }
     }
 
     /// Drops the GPU buffers of freed library meshes.
@@ -331,8 +382,9 @@ impl Viewport {
             self.held_framing = None;
         }
         let ppp = ui.ctx().pixels_per_point();
-        let width = ((rect.width() * ppp).round() as u32).max(1);
-        let height = ((rect.height() * ppp).round() as u32).max(1);
+        let density = ppp * self.render_scale;
+        let width = ((rect.width() * density).round() as u32).max(1);
+        let height = ((rect.height() * density).round() as u32).max(1);
         let aspect = f64::from(width) / f64::from(height);
         let camera = camera_for(scene, control, aspect, self.held_framing);
         self.target_on_screen = drawn_target.and_then(|t| project(&camera, aspect, rect, &t));

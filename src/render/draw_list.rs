@@ -12,6 +12,12 @@ use super::scene::{DrawItem, MeshKey, Scene};
 /// The clear colour behind the robot (a soft slide white), linear RGBA.
 pub const BACKGROUND: [f64; 4] = [0.91, 0.925, 0.945, 1.0];
 
+/// The sRGB encoding of a linear colour channel (what an sRGB target stores for it): the clear
+/// colour of a target that is not sRGB.
+pub fn srgb_encode(c: f64) -> f64 {
+    if c <= 0.0031308 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+}
+
 /// The ambient light level of every frame.
 pub const AMBIENT: f64 = 0.22;
 

@@ -10,6 +10,7 @@
 //! with the same shading (GLSL ES in `shaders/webgl/`) where wgpu's GL path would cost the
 //! fallback bundle wgpu-core and naga. Nothing here knows about egui. WGSL lives in `shaders/`.
 
+pub mod blit;
 pub mod camera;
 pub mod cloud;
 pub mod collada;

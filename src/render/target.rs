@@ -106,7 +106,7 @@ impl OffscreenTarget {
     /// The colour attachment (rendering into the MSAA texture and resolving, when on), cleared
     /// to the linear colour `clear` (sRGB-encoded here when the target is not sRGB).
     pub fn color_attachment(&self, clear: wgpu::Color) -> wgpu::RenderPassColorAttachment<'_> {
-        let encode = |c: f64| if c <= 0.0031308 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 };
+        let encode = super::draw_list::srgb_encode;
         let clear = if self.format.is_srgb() {
             clear
         } else {

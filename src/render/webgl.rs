@@ -169,12 +169,17 @@ impl GlMesh {
 /// The offscreen picture: a multisampled sRGB framebuffer (when `samples` > 1) resolved into a
 /// single-sample SRGB8_ALPHA8 texture of the same size. sRGB, as the WebGPU page's target is:
 /// the shaders write linear colour, blending happens in linear light, and the stored bytes are
-/// sRGB-encoded (what a PNG holds).
+/// sRGB-encoded (what a PNG holds). A `linear` target (a software renderer: writing and
+/// resolving sRGB samples costs SwiftShader more than the drawing, benches/README.md) is plain
+/// RGBA8 into which the shaders write sRGB-encoded colour themselves: the same bytes where
+/// nothing blends, blending and edge smoothing in gamma space.
 pub struct WebGlTarget {
     /// Width in pixels.
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
+    /// Plain RGBA8, the shaders encoding sRGB (else SRGB8_ALPHA8).
+    pub linear: bool,
     samples: u32,
     draw: WebGlFramebuffer,
     resolved: WebGlFramebuffer,
@@ -185,15 +190,16 @@ pub struct WebGlTarget {
 
 impl WebGlTarget {
     /// A target of `width` × `height` with `samples` per pixel (1, or up to the device's
-    /// `MAX_SAMPLES`; one sample where the multisampled framebuffer is refused).
-    pub fn new(gl: &Gl, width: u32, height: u32, samples: u32) -> Result<Self, WebGlError> {
-        match Self::with_samples(gl, width, height, samples) {
-            Err(_) if samples > 1 => Self::with_samples(gl, width, height, 1),
+    /// `MAX_SAMPLES`; one sample where the multisampled framebuffer is refused), `linear` or sRGB.
+    pub fn new(gl: &Gl, width: u32, height: u32, samples: u32, linear: bool) -> Result<Self, WebGlError> {
+        match Self::with_samples(gl, width, height, samples, linear) {
+            Err(_) if samples > 1 => Self::with_samples(gl, width, height, 1, linear),
             made => made,
         }
     }
 
-    fn with_samples(gl: &Gl, width: u32, height: u32, samples: u32) -> Result<Self, WebGlError> {
+    fn with_samples(gl: &Gl, width: u32, height: u32, samples: u32, linear: bool) -> Result<Self, WebGlError> {
+        let format = if linear { Gl::RGBA8 } else { Gl::SRGB8_ALPHA8 };
         let limit = |name| gl.get_parameter(name).ok().and_then(|v| v.as_f64()).unwrap_or(0.0);
         let max_size = limit(Gl::MAX_RENDERBUFFER_SIZE).min(limit(Gl::MAX_TEXTURE_SIZE));
         if width == 0 || height == 0 || f64::from(width.max(height)) > max_size {
@@ -203,7 +209,7 @@ impl WebGlTarget {
         let (w, h) = (width as i32, height as i32);
         let picture = gl.create_texture().ok_or("WebGL2 could not create a texture (context lost?)")?;
         gl.bind_texture(Gl::TEXTURE_2D, Some(&picture));
-        gl.tex_storage_2d(Gl::TEXTURE_2D, 1, Gl::SRGB8_ALPHA8, w, h);
+        gl.tex_storage_2d(Gl::TEXTURE_2D, 1, format, w, h);
         for (name, value) in [
             (Gl::TEXTURE_MIN_FILTER, Gl::LINEAR),
             (Gl::TEXTURE_MAG_FILTER, Gl::LINEAR),
@@ -229,7 +235,7 @@ impl WebGlTarget {
                 Ok(rb)
             };
             let depth = storage(Gl::DEPTH_COMPONENT24)?;
-            let color = if samples > 1 { Some(storage(Gl::SRGB8_ALPHA8)?) } else { None };
+            let color = if samples > 1 { Some(storage(format)?) } else { None };
             let mut framebuffer = |color: Option<&WebGlRenderbuffer>, depth: Option<&WebGlRenderbuffer>| {
                 let fb = gl.create_framebuffer().ok_or("WebGL2 could not create a framebuffer (context lost?)")?;
                 framebuffers.push(fb.clone());
@@ -267,7 +273,7 @@ impl WebGlTarget {
         })();
         match made {
             Ok((draw, resolved)) => {
-                Ok(Self { width, height, samples, draw, resolved, picture, renderbuffers, framebuffers })
+                Ok(Self { width, height, linear, samples, draw, resolved, picture, renderbuffers, framebuffers })
             }
             Err(e) => {
                 Self::free(gl, &picture, &framebuffers, &renderbuffers);
@@ -328,13 +334,17 @@ impl Compositor {
         Ok(Self { picture: gl.get_uniform_location(&program, "picture"), encode: camera_position, program, vao })
     }
 
-    /// Draws `target`'s picture, sRGB-encoded, pixel for pixel with its bottom left corner at
-    /// (`left`, `bottom`) in the bound framebuffer; leaves no program, vertex array or texture
-    /// bound (and the viewport changed).
-    pub fn draw(&self, gl: &Gl, target: &WebGlTarget, left: i32, bottom: i32) {
-        gl.viewport(left, bottom, target.width as i32, target.height as i32);
+    /// Draws `target`'s picture, sRGB-encoded, over `width` × `height` pixels with its bottom
+    /// left corner at (`left`, `bottom`) in the bound framebuffer (pixel for pixel at the
+    /// target's size, smoothly scaled up from a smaller one); leaves no program, vertex array
+    /// or texture bound (and the viewport changed).
+    pub fn draw(&self, gl: &Gl, target: &WebGlTarget, [left, bottom, width, height]: [i32; 4]) {
+        gl.viewport(left, bottom, width, height);
         gl.use_program(Some(&self.program));
-        gl.uniform4fv_with_f32_array(self.encode.as_ref(), &[0.0, 0.0, 0.0, 1.0]);
+        // An sRGB picture samples as linear colour and is encoded here; a linear target holds
+        // encoded bytes already.
+        let encode = if target.linear { 0.0 } else { 1.0 };
+        gl.uniform4fv_with_f32_array(self.encode.as_ref(), &[0.0, 0.0, 0.0, encode]);
         gl.uniform1i(self.picture.as_ref(), 0);
         gl.active_texture(Gl::TEXTURE0);
         gl.bind_texture(Gl::TEXTURE_2D, Some(&target.picture));
@@ -439,16 +449,17 @@ impl WebGlRenderer {
     ) -> Result<(), WebGlError> {
         self.upload_meshes(gl, scene, library)?;
         let aspect = f64::from(target.width) / f64::from(target.height);
-        // The target is sRGB: the shaders write linear colour.
-        let list = DrawList::new(scene, camera, aspect, false);
+        // An sRGB target: the shaders write linear colour; a linear one: they encode it.
+        let list = DrawList::new(scene, camera, aspect, target.linear);
 
         gl.bind_framebuffer(Gl::FRAMEBUFFER, Some(&target.draw));
         gl.viewport(0, 0, target.width as i32, target.height as i32);
         gl.disable(Gl::SCISSOR_TEST);
         gl.color_mask(true, true, true, true);
         gl.depth_mask(true);
-        let [r, g, b, a] = BACKGROUND.map(|c| c as f32);
-        gl.clear_color(r, g, b, a);
+        let [r, g, b, a] = BACKGROUND;
+        let encode = |c: f64| if target.linear { super::draw_list::srgb_encode(c) } else { c };
+        gl.clear_color(encode(r) as f32, encode(g) as f32, encode(b) as f32, a as f32);
         gl.clear_depth(1.0);
         gl.clear(Gl::COLOR_BUFFER_BIT | Gl::DEPTH_BUFFER_BIT);
         gl.enable(Gl::DEPTH_TEST);

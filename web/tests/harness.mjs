@@ -8,7 +8,8 @@ import path from "node:path";
 import { fileURLToPath } from "node:url";
 
 export const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..", "..");
-export const dist = path.join(root, "web", "dist");
+/** The built app served (JACLAB_DIST to measure another build). */
+export const dist = process.env.JACLAB_DIST ?? path.join(root, "web", "dist");
 export const common = ["--no-sandbox", "--no-first-run", "--disable-background-networking",
   "--disable-component-update", "--disable-sync", "--disable-quic"];
 export const webgpu = ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader",

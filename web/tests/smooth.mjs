@@ -1,0 +1,221 @@
+// How the page answers a drag (a measurement, not a test; CI does not run it): a 3 s mouse drag
+// on the first joint slider of #robot=ur5, on each backend, at 1366×800 and on the phone layout
+// (390×844, devicePixelRatio 3), beside the three.js page of web/tests/three-scene/ (a similar
+// scene drawn by a plain WebGL page, the reference of issue 34) in the same browser, same run.
+// Prints per case:
+// - the requestAnimationFrame interval during the drag, median and 90th percentile (ms);
+// - the app's own frames during the drag (its frame counter, state().frames), and how far q1 moved;
+// - the longest pointer event (Event Timing API: from the input to the next paint, ms);
+// - the longest task on the page's thread during the drag (Long Tasks API, ms);
+// - the three.js page's rAF interval median (its window.__frames) on the same screen.
+// With --trace FILE, the first desktop drag of each backend is traced (CDP; Perfetto or
+// chrome://tracing opens it) and the busiest threads of every process are listed.
+// benches/README.md keeps what it found.
+//
+//   node web/tests/smooth.mjs [--rounds N=1] [--only desktop|phone] [--trace PREFIX] [--threads]   (serves web/dist: bash web/build.sh)
+import { chromium } from "playwright-core";
+import { copyFileSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { backends, common, firstSlider, root, serveDir, serveDist, started } from "./harness.mjs";
+
+const args = process.argv.slice(2);
+const rounds = args.includes("--rounds") ? Number(args[args.indexOf("--rounds") + 1]) : 1;
+const tracePrefix = args.includes("--trace") ? args[args.indexOf("--trace") + 1] : null;
+const only = args.includes("--only") ? args[args.indexOf("--only") + 1] : null;
+const threads = args.includes("--threads");
+const DRAG_MS = 3000;
+const allScreens = [
+  ["1366×800", { viewport: { width: 1366, height: 800 }, deviceScaleFactor: 1 }],
+  ["phone 390×844 @3", { viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true }],
+];
+const screens = allScreens.filter(([name]) => !only || (only === "phone") === name.startsWith("phone"));
+
+// The three.js page served beside its build files (npm three@0.187.0, a dev dependency).
+const anchor = mkdtempSync(path.join(tmpdir(), "jaclab-three-"));
+copyFileSync(path.join(root, "web", "tests", "three-scene", "index.html"), path.join(anchor, "page.html"));
+for (const f of ["three.module.js", "three.core.js"]) {
+  copyFileSync(path.join(root, "web", "node_modules", "three", "build", f), path.join(anchor, f));
+}
+const { base, stop } = await serveDist();
+const three = await serveDir(anchor);
+
+const median = (xs) => (xs.length ? [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)] : NaN);
+const quantile = (xs, p) => (xs.length ? [...xs].sort((a, b) => a - b)[Math.min(xs.length - 1, Math.floor(xs.length * p))] : NaN);
+const intervals = (ts) => ts.slice(1).map((t, i) => t - ts[i]);
+const f0 = (x) => (Number.isFinite(x) ? x.toFixed(0) : "-");
+
+/** Starts recording in the page: rAF times, event timings, long tasks. */
+const record = (page) => page.evaluate(() => {
+  const r = { raf: [], events: [], long: [], frames0: window.jaclab?.state?.().frames ?? 0 };
+  window.__smooth = r;
+  const tick = (t) => { if (window.__smooth === r) { r.raf.push(t); requestAnimationFrame(tick); } };
+  requestAnimationFrame(tick);
+  new PerformanceObserver((l) => { for (const e of l.getEntries()) r.events.push([e.name, e.duration, e.startTime]); })
+    .observe({ type: "event", durationThreshold: 16 });
+  new PerformanceObserver((l) => { for (const e of l.getEntries()) r.long.push([e.duration, e.startTime]); })
+    .observe({ type: "longtask" });
+});
+/** Stops recording; what was recorded (the app's frames counted since the start). */
+const collect = (page) => page.evaluate(async () => {
+  // (Event timings of the last events arrive after their paint.)
+  await new Promise((resolve) => setTimeout(resolve, 300));
+  const r = window.__smooth;
+  window.__smooth = null;
+  return { ...r, frames: (window.jaclab?.state?.().frames ?? 0) - r.frames0 };
+});
+
+/** A drag of DRAG_MS along the slider row (a move every 16 ms of wall time, as a hand moves;
+ * the moves wait for the page as real input does). */
+async function drag(page, slider, touch) {
+  const x0 = slider.x + 22;
+  const x1 = slider.x + Math.min(slider.w - 30, 260);
+  const at = (s) => x0 + (x1 - x0) * (0.5 - 0.5 * Math.cos(2 * Math.PI * s));
+  const cdp = touch ? await page.context().newCDPSession(page) : null;
+  const touchAt = (type, x) => cdp.send("Input.dispatchTouchEvent", { type, touchPoints: type === "touchEnd" ? [] : [{ x, y: slider.y }] });
+  if (touch) await touchAt("touchStart", x0); else { await page.mouse.move(x0, slider.y); await page.mouse.down(); }
+  const start = Date.now();
+  for (;;) {
+    const s = (Date.now() - start) / DRAG_MS;
+    if (s >= 1) break;
+    if (touch) await touchAt("touchMove", at(s)); else await page.mouse.move(at(s), slider.y);
+    await new Promise((resolve) => setTimeout(resolve, 16));
+  }
+  if (touch) await touchAt("touchEnd", x0); else await page.mouse.up();
+}
+
+/** The app's drag on `screen`: its figures. */
+async function appDrag(context, page, options, trace) {
+  const warnings = [];
+  page.on("console", (m) => { if (m.type() === "error" || m.type() === "warning") warnings.push(m.text()); });
+  await page.goto(`${base}${process.env.JACLAB_QUERY ?? ""}#robot=ur5${process.env.JACLAB_HASH ?? ""}`);
+  await started(page);
+  await page.waitForTimeout(1500);
+  const slider = firstSlider(await page.evaluate(() => window.jaclab.layout()));
+  const q0 = await page.evaluate(() => window.jaclab.state().q[0]);
+  const tracer = trace ? await startTrace(context, page) : null;
+  const cpu0 = threads ? threadTimes() : null;
+  await record(page);
+  await drag(page, slider, options.hasTouch);
+  const r = await collect(page);
+  if (cpu0) printThreads(cpu0, threadTimes());
+  if (tracer) await tracer.stop();
+  const q1 = await page.evaluate(() => window.jaclab.state().q[0]);
+  const pointer = r.events.filter(([name]) => /^pointer|^mouse|^touch/.test(name)).map(([, d]) => d);
+  return {
+    raf: intervals(r.raf), frames: r.frames, moved: Math.abs(q1 - q0), pointer: Math.max(0, ...pointer),
+    long: Math.max(0, ...r.long.map(([d]) => d)), warnings: [...new Set(warnings)],
+  };
+}
+
+/** CPU time (ms) of every thread of every Chromium process (Linux /proc): "process type/thread name #tid" → ms. */
+function threadTimes() {
+  const out = new Map();
+  for (const pid of readdirSync("/proc").filter((d) => /^\d+$/.test(d))) {
+    try {
+      const cmdline = readFileSync(`/proc/${pid}/cmdline`, "utf8").split("\0");
+      if (!cmdline[0].includes("chromium")) continue;
+      const type = cmdline.join(" ").match(/--type=([a-z-]+)/)?.[1] ?? (cmdline.join(" ").includes("--utility-sub-type") ? "utility" : "browser");
+      for (const tid of readdirSync(`/proc/${pid}/task`)) {
+        const stat = readFileSync(`/proc/${pid}/task/${tid}/stat`, "utf8");
+        const fields = stat.slice(stat.lastIndexOf(")") + 2).split(" ");
+        const comm = stat.slice(stat.indexOf("(") + 1, stat.lastIndexOf(")"));
+        // utime + stime, in clock ticks of 10 ms.
+        out.set(`${type}/${comm} #${tid}`, (Number(fields[11]) + Number(fields[12])) * 10);
+      }
+    } catch { /* gone */ }
+  }
+  return out;
+}
+/** The threads that used the most CPU between two `threadTimes()`. */
+function printThreads(before, after) {
+  const used = [...after].map(([k, ms]) => [k, ms - (before.get(k) ?? 0)]).filter(([, ms]) => ms > 0).sort((a, b) => b[1] - a[1]);
+  const total = used.reduce((n, [, ms]) => n + ms, 0);
+  console.log(`  CPU during the drag: ${total} ms in all; ${used.slice(0, 10).map(([k, ms]) => `${k} ${ms}`).join(", ")}`);
+}
+
+/** The three.js page on the same screen: its rAF intervals over DRAG_MS after a second's warm-up. */
+async function threeFrames(page) {
+  await page.goto(`${three.origin}/page.html`);
+  await page.waitForFunction(() => (window.__frames?.length ?? 0) > 2, null, { timeout: 60000 });
+  await page.waitForTimeout(1000);
+  const n0 = await page.evaluate(() => window.__frames.length);
+  const cpu0 = threads ? threadTimes() : null;
+  await page.waitForTimeout(DRAG_MS);
+  if (cpu0) printThreads(cpu0, threadTimes());
+  return intervals(await page.evaluate((n) => window.__frames.slice(n), n0));
+}
+
+/** A CDP trace of the page from now on; `stop()` writes it and prints the busiest threads. */
+async function startTrace(context, page) {
+  const cdp = await context.newCDPSession(page);
+  const events = [];
+  cdp.on("Tracing.dataCollected", (e) => events.push(...e.value));
+  const complete = new Promise((resolve) => cdp.once("Tracing.tracingComplete", resolve));
+  await cdp.send("Tracing.start", {
+    transferMode: "ReportEvents",
+    traceConfig: { includedCategories: ["devtools.timeline", "disabled-by-default-devtools.timeline", "toplevel", "gpu", "v8", "blink.user_timing", "cc", "viz", "gpu.dawn", "disabled-by-default-gpu.dawn", "webgpu", "disabled-by-default-webgpu", "skia", "gpu.service"] },
+  });
+  return {
+    stop: async () => {
+      await cdp.send("Tracing.end");
+      await complete;
+      const name = `${tracePrefix}-${page.__backend}.json`;
+      writeFileSync(name, JSON.stringify({ traceEvents: events }));
+      busiest(events, name);
+    },
+  };
+}
+
+/** The threads with the most CPU time in `events` (complete events' thread durations). */
+function busiest(events, name) {
+  const names = new Map();
+  const cpu = new Map();
+  for (const e of events) {
+    if (e.ph === "M" && e.name === "thread_name") names.set(`${e.pid}/${e.tid}`, e.args.name);
+    if (e.ph === "M" && e.name === "process_name") names.set(`${e.pid}`, e.args.name);
+  }
+  // Top-level tasks only (ThreadControllerImpl::RunTask and the like), so nesting is not counted twice.
+  for (const e of events) {
+    if (e.ph === "X" && e.tdur && (e.name === "ThreadControllerImpl::RunTask" || e.name === "RunTask" || e.name === "ThreadPool_RunTask")) {
+      const k = `${e.pid}/${e.tid}`;
+      cpu.set(k, (cpu.get(k) ?? 0) + e.tdur);
+    }
+  }
+  const top = [...cpu].sort((a, b) => b[1] - a[1]).slice(0, 8)
+    .map(([k, us]) => `${names.get(k.split("/")[0]) ?? k.split("/")[0]}:${names.get(k) ?? k} ${(us / 1000).toFixed(0)} ms`);
+  console.log(`  trace ${name}: busiest threads (CPU over the drag): ${top.join(", ")}`);
+}
+
+try {
+  for (const [backend, flags, id] of backends) {
+    for (const [screen, options] of screens) {
+      for (let round = 0; round < rounds; round += 1) {
+        // (A browser of its own per case, with a fresh profile; a context per page, with the screen's scale and touch.)
+        const launched = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...flags] });
+        try {
+          const appContext = await launched.newContext(options);
+          const appPage = await appContext.newPage();
+          appPage.__backend = id;
+          const app = await appDrag(appContext, appPage, options, tracePrefix !== null && round === 0 && screen.startsWith("1366"));
+          await appContext.close();
+          const threeContext = await launched.newContext(options);
+          const threeRaf = await threeFrames(await threeContext.newPage());
+          await threeContext.close();
+          const m = median(app.raf);
+          const t = median(threeRaf);
+          console.log(`${backend} ${screen}: rAF interval during the drag median ${f0(m)} ms, p90 ${f0(quantile(app.raf, 0.9))} ms ` +
+            `(${app.raf.length} rAF, ${app.frames} app frames, q1 moved ${app.moved.toFixed(2)} rad); longest pointer event ${f0(app.pointer)} ms; ` +
+            `longest task ${f0(app.long)} ms; three.js page median ${f0(t)} ms (app/three.js ${(m / t).toFixed(2)}×)` +
+            (app.warnings.length ? `; console: ${app.warnings.join(" | ")}` : ""));
+        } finally {
+          await launched.close();
+        }
+      }
+    }
+  }
+} finally {
+  stop();
+  three.stop();
+  rmSync(anchor, { recursive: true, force: true });
+}
