@@ -101,11 +101,13 @@ impl WebGlView {
     pub fn draw(&mut self, ui: &egui::Ui, view: &ViewFrame<'_>) -> Result<(), String> {
         let (renderer, compositor) = self.renderer.as_mut().map_err(|e| e.clone())?;
         let (width, height) = (view.width, view.height);
-        if self.target.as_ref().is_none_or(|t| t.width != width || t.height != height) {
+        // A reduced picture of a moving view is drawn with one sample per pixel.
+        let samples = if view.reduced { 1 } else { self.samples };
+        if self.target.as_ref().is_none_or(|t| t.width != width || t.height != height || t.asked_samples != samples) {
             if let Some(old) = self.target.take() {
                 old.delete(&self.gl);
             }
-            self.target = Some(Rc::new(WebGlTarget::new(&self.gl, width, height, self.samples, self.software)?));
+            self.target = Some(Rc::new(WebGlTarget::new(&self.gl, width, height, samples, self.software)?));
         }
         let Some(target) = &self.target else { return Ok(()) };
         renderer.draw(&self.gl, target, view.scene, view.library, view.camera)?;

@@ -42,7 +42,9 @@ impl WgpuView {
         } else {
             OffscreenTarget::display_format(&render_state.adapter)
         };
-        let mut renderer = SceneRenderer::new(&render_state.device, format, samples);
+        // A reduced picture of a moving view is drawn with one sample (render_quality).
+        let counts: &[u32] = if samples > 1 { &[samples, 1] } else { &[samples] };
+        let mut renderer = SceneRenderer::with_sample_counts(&render_state.device, format, counts);
         renderer.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
         let backend = match info.backend {
             wgpu::Backend::BrowserWebGpu => "webgpu".to_owned(),
@@ -88,10 +90,15 @@ impl WgpuView {
     pub fn draw(&mut self, ui: &egui::Ui, render_state: &RenderState, view: &ViewFrame<'_>) -> Result<(), String> {
         let (width, height) = (view.width, view.height);
         let device = &render_state.device;
-        let resize = self.target.as_ref().is_none_or(|(t, _)| t.width != width || t.height != height);
+        // A reduced picture of a moving view is drawn with one sample per pixel.
+        let samples = if view.reduced { 1 } else { self.samples };
+        let resize = self
+            .target
+            .as_ref()
+            .is_none_or(|(t, _)| t.width != width || t.height != height || t.sample_count != samples);
         if resize {
-            let target = OffscreenTarget::with_format(device, width, height, self.samples, self.format)
-                .map_err(|e| e.to_string())?;
+            let target =
+                OffscreenTarget::with_format(device, width, height, samples, self.format).map_err(|e| e.to_string())?;
             let bound = self.blit.bind(device, &target.display_view);
             self.target = Some((target, bound));
         }

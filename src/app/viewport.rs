@@ -83,6 +83,9 @@ pub(super) struct ViewFrame<'a> {
     pub width: u32,
     /// Size in pixels of the picture.
     pub height: u32,
+    /// The picture is a reduced one of a moving view (`render_quality`): drawn with one sample
+    /// per pixel where the backend can switch (WebGL2).
+    pub reduced: bool,
 }
 
 /// How close (points) to the target ball a drag must start to grab it.
@@ -388,7 +391,7 @@ impl Viewport {
         let aspect = f64::from(width) / f64::from(height);
         let camera = camera_for(scene, control, aspect, self.held_framing);
         self.target_on_screen = drawn_target.and_then(|t| project(&camera, aspect, rect, &t));
-        let view = ViewFrame { scene, library, camera: &camera, rect, width, height };
+        let view = ViewFrame { scene, library, camera: &camera, rect, width, height, reduced: self.render_scale < 1.0 };
         let _ = (frame, &view);
         let drawn: Result<(), String> = match &mut self.gpu {
             #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]

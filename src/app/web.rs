@@ -278,12 +278,28 @@ fn web_options() -> eframe::WebOptions {
     options
 }
 
+/// The WebGL2 bundle makes the canvas's context itself, before eframe asks for one (which then
+/// gets this one): no multisampling, depth or stencil in the canvas's own framebuffer (egui
+/// smooths its shapes itself, and the 3-D view has its own multisampled target), and opaque.
+/// The browser's default (antialias: true) multisampled every egui triangle and resolved the
+/// whole canvas each frame, a cost a software renderer feels (benches/README.md).
+#[cfg(not(feature = "webgpu"))]
+fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) {
+    let options = js_sys::Object::new();
+    for (key, value) in [("antialias", false), ("depth", false), ("stencil", false), ("alpha", false)] {
+        let _ = js_sys::Reflect::set(&options, &key.into(), &value.into());
+    }
+    let _ = canvas.get_context_with_context_options("webgl2", &options);
+}
+
 /// Starts a renderer on `canvas` with the app `carried` (a new one, or the one that ran
 /// before its GPU was lost) and keeps it in [`RUNNER`].
 pub(super) fn run_on(canvas: web_sys::HtmlCanvasElement, carried: Carried) {
     let runner = eframe::WebRunner::new();
     web_recovery::install_panic_hook();
     RUNNER.with(|r| *r.borrow_mut() = Some(runner.clone()));
+    #[cfg(not(feature = "webgpu"))]
+    make_webgl2_context(&canvas);
     wasm_bindgen_futures::spawn_local(async move {
         let watched = canvas.clone();
         let result = runner

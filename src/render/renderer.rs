@@ -97,11 +97,18 @@ pub struct PreparedFrame {
     lines: Option<(wgpu::Buffer, u32)>,
 }
 
+/// The pipelines for one sample count.
+struct Pipelines {
+    sample_count: u32,
+    opaque: wgpu::RenderPipeline,
+    translucent: wgpu::RenderPipeline,
+    lines: wgpu::RenderPipeline,
+}
+
 /// Pipelines and meshes for drawing scenes.
 pub struct SceneRenderer {
-    opaque_pipeline: wgpu::RenderPipeline,
-    translucent_pipeline: wgpu::RenderPipeline,
-    line_pipeline: wgpu::RenderPipeline,
+    /// For each sample count it draws with (the first is the default).
+    pipelines: Vec<Pipelines>,
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     primitives: HashMap<MeshKey, GpuMesh>,
@@ -132,6 +139,13 @@ fn depth_state(write: bool) -> wgpu::DepthStencilState {
 impl SceneRenderer {
     /// Pipelines for colour `format` and `sample_count` (1 or 4).
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Self {
+        Self::with_sample_counts(device, format, &[sample_count])
+    }
+
+    /// Pipelines for colour `format` and each of `sample_counts` (1 or 4; a target of any of
+    /// them can be drawn into: the app's view on a software renderer draws a moving view with
+    /// one sample: `app::render_quality`).
+    pub fn with_sample_counts(device: &wgpu::Device, format: wgpu::TextureFormat, sample_counts: &[u32]) -> Self {
         let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("globals"),
             entries: &[wgpu::BindGroupLayoutEntry {
@@ -169,75 +183,84 @@ impl SceneRenderer {
             label: Some("lines.wgsl"),
             source: wgpu::ShaderSource::Wgsl(LINE_SHADER.into()),
         });
-        let multisample = wgpu::MultisampleState { count: sample_count, mask: !0, alpha_to_coverage_enabled: false };
-        let mesh_buffers = [
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<MeshVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &MESH_ATTRIBUTES,
-            }),
-            Some(wgpu::VertexBufferLayout {
-                array_stride: std::mem::size_of::<MeshInstance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &INSTANCE_ATTRIBUTES,
-            }),
-        ];
-        let mesh_pipeline = |label, blend, depth_write_enabled, cull_mode| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
+        let pipelines_for = |sample_count: u32| {
+            let multisample =
+                wgpu::MultisampleState { count: sample_count, mask: !0, alpha_to_coverage_enabled: false };
+            let mesh_buffers = [
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &MESH_ATTRIBUTES,
+                }),
+                Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<MeshInstance>() as u64,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &INSTANCE_ATTRIBUTES,
+                }),
+            ];
+            let mesh_pipeline = |label, blend, depth_write_enabled, cull_mode| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&layout),
+                    vertex: wgpu::VertexState {
+                        module: &mesh_module,
+                        entry_point: Some("vs_main"),
+                        compilation_options: Default::default(),
+                        buffers: &mesh_buffers,
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module: &mesh_module,
+                        entry_point: Some("fs_main"),
+                        compilation_options: Default::default(),
+                        targets: &[Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })],
+                    }),
+                    primitive: wgpu::PrimitiveState { cull_mode, ..Default::default() },
+                    depth_stencil: Some(depth_state(depth_write_enabled)),
+                    multisample,
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+            // Opaque meshes are not culled: URDF meshes often have inconsistent winding.
+            let opaque_pipeline = mesh_pipeline("opaque meshes", Some(wgpu::BlendState::REPLACE), true, None);
+            let translucent_pipeline = mesh_pipeline(
+                "translucent meshes",
+                Some(wgpu::BlendState::ALPHA_BLENDING),
+                false,
+                Some(wgpu::Face::Back),
+            );
+            let line_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("lines"),
                 layout: Some(&layout),
                 vertex: wgpu::VertexState {
-                    module: &mesh_module,
+                    module: &line_module,
                     entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
-                    buffers: &mesh_buffers,
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: std::mem::size_of::<LineVertex>() as u64,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: &LINE_ATTRIBUTES,
+                    })],
                 },
                 fragment: Some(wgpu::FragmentState {
-                    module: &mesh_module,
+                    module: &line_module,
                     entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState { format, blend, write_mask: wgpu::ColorWrites::ALL })],
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
                 }),
-                primitive: wgpu::PrimitiveState { cull_mode, ..Default::default() },
-                depth_stencil: Some(depth_state(depth_write_enabled)),
+                primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
+                depth_stencil: Some(depth_state(true)),
                 multisample,
                 multiview_mask: None,
                 cache: None,
-            })
+            });
+            Pipelines { sample_count, opaque: opaque_pipeline, translucent: translucent_pipeline, lines: line_pipeline }
         };
-        // Opaque meshes are not culled: URDF meshes often have inconsistent winding.
-        let opaque_pipeline = mesh_pipeline("opaque meshes", Some(wgpu::BlendState::REPLACE), true, None);
-        let translucent_pipeline =
-            mesh_pipeline("translucent meshes", Some(wgpu::BlendState::ALPHA_BLENDING), false, Some(wgpu::Face::Back));
-        let line_pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("lines"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &line_module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<LineVertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &LINE_ATTRIBUTES,
-                })],
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &line_module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::LineList, ..Default::default() },
-            depth_stencil: Some(depth_state(true)),
-            multisample,
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipelines = sample_counts.iter().map(|&n| pipelines_for(n)).collect();
         let primitives = [
             (MeshKey::Cylinder, MeshData::unit_cylinder()),
             (MeshKey::Cone, MeshData::unit_cone()),
@@ -248,9 +271,7 @@ impl SceneRenderer {
         .map(|(key, mesh)| (key, GpuMesh::new(device, &mesh)))
         .collect();
         Self {
-            opaque_pipeline,
-            translucent_pipeline,
-            line_pipeline,
+            pipelines,
             globals,
             bind_group,
             primitives,
@@ -345,22 +366,27 @@ impl SceneRenderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        self.render(&mut pass, frame);
+        self.render(&mut pass, frame, target.sample_count);
     }
 
-    /// Records the frame's draws: grid, opaque meshes, translucent meshes.
-    pub fn render<'pass>(&'pass self, pass: &mut wgpu::RenderPass<'pass>, frame: &'pass PreparedFrame) {
+    /// Records the frame's draws (grid, opaque meshes, translucent meshes) into a pass whose
+    /// target has `sample_count` samples (one the renderer was made for; else nothing).
+    pub fn render<'pass>(
+        &'pass self,
+        pass: &mut wgpu::RenderPass<'pass>,
+        frame: &'pass PreparedFrame,
+        sample_count: u32,
+    ) {
+        let Some(pipelines) = self.pipelines.iter().find(|p| p.sample_count == sample_count) else { return };
         pass.set_bind_group(0, &self.bind_group, &[]);
         if let Some((buffer, count)) = &frame.lines {
-            pass.set_pipeline(&self.line_pipeline);
+            pass.set_pipeline(&pipelines.lines);
             pass.set_vertex_buffer(0, buffer.slice(..));
             pass.draw(0..*count, 0..1);
         }
         let Some(instances) = &frame.instances else { return };
         pass.set_vertex_buffer(1, instances.slice(..));
-        for (pipeline, batches) in
-            [(&self.opaque_pipeline, &frame.opaque), (&self.translucent_pipeline, &frame.translucent)]
-        {
+        for (pipeline, batches) in [(&pipelines.opaque, &frame.opaque), (&pipelines.translucent, &frame.translucent)] {
             pass.set_pipeline(pipeline);
             for &Batch { mesh: key, first, count } in batches {
                 let mesh = match key {

@@ -180,6 +180,8 @@ pub struct WebGlTarget {
     pub height: u32,
     /// Plain RGBA8, the shaders encoding sRGB (else SRGB8_ALPHA8).
     pub linear: bool,
+    /// Samples per pixel asked for (the framebuffer may have fewer: [`WebGlTarget::new`]).
+    pub asked_samples: u32,
     samples: u32,
     draw: WebGlFramebuffer,
     resolved: WebGlFramebuffer,
@@ -192,10 +194,11 @@ impl WebGlTarget {
     /// A target of `width` × `height` with `samples` per pixel (1, or up to the device's
     /// `MAX_SAMPLES`; one sample where the multisampled framebuffer is refused), `linear` or sRGB.
     pub fn new(gl: &Gl, width: u32, height: u32, samples: u32, linear: bool) -> Result<Self, WebGlError> {
-        match Self::with_samples(gl, width, height, samples, linear) {
+        let made = match Self::with_samples(gl, width, height, samples, linear) {
             Err(_) if samples > 1 => Self::with_samples(gl, width, height, 1, linear),
             made => made,
-        }
+        };
+        made.map(|target| Self { asked_samples: samples, ..target })
     }
 
     fn with_samples(gl: &Gl, width: u32, height: u32, samples: u32, linear: bool) -> Result<Self, WebGlError> {
@@ -272,9 +275,18 @@ impl WebGlTarget {
             }
         })();
         match made {
-            Ok((draw, resolved)) => {
-                Ok(Self { width, height, linear, samples, draw, resolved, picture, renderbuffers, framebuffers })
-            }
+            Ok((draw, resolved)) => Ok(Self {
+                width,
+                height,
+                linear,
+                asked_samples: samples,
+                samples,
+                draw,
+                resolved,
+                picture,
+                renderbuffers,
+                framebuffers,
+            }),
             Err(e) => {
                 Self::free(gl, &picture, &framebuffers, &renderbuffers);
                 Err(e)
