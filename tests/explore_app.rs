@@ -23,6 +23,18 @@ fn numbers(v: &Value) -> Vec<f64> {
 }
 
 /// Steps until `done` holds (at most `frames` frames), then lets the app settle.
+/// Steps frame by frame until the snap search has found its pose (it runs a slice per frame,
+/// longer in a debug build) and the snap has started.
+fn until_snap_found(h: &mut Harness<'_, JaclabApp>) {
+    for _ in 0..200 {
+        if !state(h)["snap"].is_null() {
+            return;
+        }
+        h.step();
+    }
+    panic!("the snap search did not finish: {}", state(h));
+}
+
 fn step_until(h: &mut Harness<'_, JaclabApp>, frames: usize, done: impl Fn(&Value) -> bool) {
     for _ in 0..frames {
         if done(&state(h)) {
@@ -40,7 +52,7 @@ fn the_snap_button_moves_to_the_nearest_singularity_and_back() {
     h.state_mut().set_json(r#"{"robot": "planar2r", "q": [0.3, 0.4]}"#).unwrap();
     h.run();
     h.get_by_label("snap to nearest singularity").click();
-    h.step();
+    until_snap_found(&mut h);
     let snap = &state(&h)["snap"];
     // The nearest singular pose of the two-link arm from q2 = 0.4 is q2 = 0 (stretched).
     let to = numbers(&snap["to"]);
@@ -178,9 +190,9 @@ fn with_reduced_motion_the_snap_lands_at_once_and_self_motion_jumps() {
     h.run();
     assert_eq!(state(&h)["display"]["reduced_motion"], true);
     h.get_by_label("snap to nearest singularity").click();
+    until_snap_found(&mut h);
     h.step();
-    h.step();
-    // One frame after the click the arm is at the singular pose: no 1 s animation.
+    // One frame after the snap is found the arm is at the singular pose: no 1 s animation.
     let s = state(&h);
     assert_eq!(s["snap"]["t"], 1.0);
     assert!((numbers(&s["q"])[1]).abs() < 1e-9, "{}", s["q"]);

@@ -83,7 +83,7 @@ impl JaclabApp {
         let tips: Vec<&str> = urdf.map(|u| u.tips.iter().map(|t| t.link.as_str()).collect()).unwrap_or_default();
         let tip_dofs: serde_json::Map<String, Value> =
             urdf.map(|u| u.tips.iter().map(|t| (t.link.clone(), t.dofs.into())).collect()).unwrap_or_default();
-        let value = json!({
+        let mut value = json!({
             "robot": self.state.robot,
             "q": self.state.q,
             "kind": self.state.kind.name(),
@@ -158,9 +158,13 @@ impl JaclabApp {
                 "high_contrast": self.ctx.as_ref().map(|c| super::theme::is_high_contrast(&c.global_style().visuals)),
                 "quality": self.quality.to_json(),
             },
-            "frames": self.ctx.as_ref().map(|c| c.cumulative_frame_nr()),
             "accessibility_mirror": super::access::mirror_json(),
         });
+        // (Beyond what one json! takes.)
+        if let Value::Object(map) = &mut value {
+            map.insert("snap_search".to_owned(), json!(self.snap_search_progress()));
+            map.insert("frames".to_owned(), json!(self.ctx.as_ref().map(|c| c.cumulative_frame_nr())));
+        }
         value.to_string()
     }
 

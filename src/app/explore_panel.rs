@@ -8,8 +8,11 @@ use eframe::egui;
 
 use super::JaclabApp;
 use crate::kinematics::self_motion::{SelfMotionOptions, Stop};
-use crate::kinematics::snap::SnapOptions;
+use crate::kinematics::snap::{SnapOptions, SnapSearch};
 use crate::kinematics::{AnalysisOptions, RowSet};
+
+/// Milliseconds of the snap search computed per frame.
+pub const SNAP_SLICE_MS: f64 = 12.0;
 
 /// Seconds the arm takes to move to the singular pose (or back).
 pub const SNAP_SECONDS: f64 = 1.0;
@@ -129,13 +132,59 @@ impl JaclabApp {
         dots
     }
 
-    /// Snaps to the nearest singular pose of the task rows: computes it and starts moving there.
+    /// Snaps to the nearest singular pose of the task rows: searches for it (a slice of at most
+    /// [`SNAP_SLICE_MS`] now and in each frame after, so the page's thread is never blocked for
+    /// long: a UR5 takes about 0.1 s, a Panda more) and starts moving there once it is found.
     pub fn start_snap(&mut self) {
         let rows = self.task_rows();
         let options = SnapOptions { rows, ..Default::default() };
-        let chain = &self.robot.chain;
-        match chain.nearest_singularity(&self.state.q, &options) {
-            Ok(Some(snap)) => {
+        match SnapSearch::new(&self.robot.chain, &self.state.q, &options) {
+            Ok(search) => {
+                self.snap = None;
+                self.snap_search = Some(search);
+                self.continue_snap_search();
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+    }
+
+    /// The snap search's progress (0 to 1) while it runs.
+    pub(super) fn snap_search_progress(&self) -> Option<f64> {
+        self.snap_search.as_ref().map(SnapSearch::progress)
+    }
+
+    /// Computes the next slice of the snap search; once it is done, starts the snap.
+    pub(super) fn continue_snap_search(&mut self) {
+        let Some(search) = self.snap_search.as_mut() else { return };
+        // A pose changed meanwhile (a slider, a link) ends the search: its answer would be stale.
+        if search.start() != self.state.q.as_slice() || search.chain_dofs() != self.robot.chain.dof_count() {
+            self.snap_search = None;
+            return;
+        }
+        let until = super::map_panel::now_ms() + SNAP_SLICE_MS;
+        loop {
+            match search.step() {
+                Ok(true) if super::map_panel::now_ms() < until => {}
+                Ok(true) => {
+                    if let Some(ctx) = &self.ctx {
+                        ctx.request_repaint();
+                    }
+                    return;
+                }
+                Ok(false) => break,
+                Err(e) => {
+                    self.error = Some(e.to_string());
+                    self.snap_search = None;
+                    return;
+                }
+            }
+        }
+        let rows = search.rows();
+        let found = search.result().flatten();
+        self.snap_search = None;
+        match found {
+            Some(snap) => {
+                let chain = &self.robot.chain;
                 let analysis = chain.analyze(&snap.q, &AnalysisOptions { rows, ..Default::default() }).ok();
                 let lost = analysis.as_ref().and_then(|a| a.lost_directions.first()).map(|d| {
                     let (start, _) = rows.range();
@@ -160,16 +209,19 @@ impl JaclabApp {
                     shown: self.state.q.clone(),
                 });
                 self.error = None;
+                if let Some(ctx) = &self.ctx {
+                    ctx.request_repaint();
+                }
             }
-            Ok(None) => {
+            None => {
                 self.error = Some(format!("no singular pose of the {} rows within the joint limits", rows.name()));
             }
-            Err(e) => self.error = Some(e.to_string()),
         }
     }
 
     /// Moves the snap animation and the self-motion play on by the frame's time.
     pub(super) fn animate_explore(&mut self, ctx: &egui::Context) {
+        self.continue_snap_search();
         let dt = f64::from(ctx.input(|i| i.stable_dt)).min(0.1);
         let reduce = self.display.reduce_motion;
         if let Some(run) = &mut self.snap {
@@ -277,6 +329,10 @@ impl JaclabApp {
                 .clicked()
             {
                 self.start_snap();
+            }
+            if let Some(progress) = self.snap_search_progress() {
+                ui.add(egui::ProgressBar::new(progress as f32).desired_width(90.0).text("searching…"))
+                    .on_hover_text("the nearest singular pose is being searched for, a slice per frame");
             }
             let mut open = self.map.is_some();
             if ui.toggle_value(&mut open, "manipulability map").changed() {

@@ -20,7 +20,7 @@ pub const SIZES: [usize; 3] = [64, 128, 256];
 const SIDE: f32 = 256.0;
 
 /// A clock in milliseconds (the page's `performance.now()` on the web).
-fn now_ms() -> f64 {
+pub(super) fn now_ms() -> f64 {
     #[cfg(target_arch = "wasm32")]
     return super::web::now_ms();
     #[cfg(not(target_arch = "wasm32"))]

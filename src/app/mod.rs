@@ -136,6 +136,8 @@ pub struct JaclabApp {
     fd_epsilon: f64,
     /// A snap to the nearest singularity, moving or done.
     snap: Option<explore_panel::SnapRun>,
+    /// The search for the nearest singular pose, computed a slice per frame.
+    snap_search: Option<crate::kinematics::snap::SnapSearch>,
     /// A self-motion path being followed.
     self_motion: Option<explore_panel::SelfMotionPath>,
     /// The manipulability map window, while open.
@@ -272,6 +274,7 @@ impl JaclabApp {
             play_clock: 0.0,
             fd_epsilon: construction_panel::DEFAULT_FD_EPSILON,
             snap: None,
+            snap_search: None,
             self_motion: None,
             map: None,
             cloud: None,

@@ -87,6 +87,7 @@ fn deficiency(j: &DMatrix<f64>) -> Result<(f64, Pairs), KinematicsError> {
     Ok((sigma, pairs))
 }
 
+#[derive(Debug, Clone)]
 struct Limits {
     lower: Vec<f64>,
     upper: Vec<f64>,
@@ -305,45 +306,162 @@ fn project(
     Ok((sigma <= options.tolerance).then_some((q, 100, sigma)))
 }
 
-impl Chain {
-    /// The nearest singular pose to `q0` within the joint limits (see the module
-    /// documentation), or `None` where none was found (a Cartesian robot has none).
-    pub fn nearest_singularity(&self, q0: &[f64], options: &SnapOptions) -> Result<Option<Snap>, KinematicsError> {
-        self.check_q(q0)?;
+/// Where a [`SnapSearch`] is.
+#[derive(Debug, Clone, PartialEq)]
+enum Stage {
+    /// The single-joint scan of joint `k`.
+    Single(usize),
+    /// The pairs' grid and the seeded perturbations.
+    Seeds,
+    /// The projection from start `i`.
+    Project(usize),
+    /// Finished.
+    Done,
+}
+
+/// [`Chain::nearest_singularity`] in steps, for a caller that must not block (the app's page
+/// thread computes a step at a time between frames): the same candidates in the same order, so
+/// the same answer. Each [`SnapSearch::step`] is one joint's scan, the pairs' grid, or one
+/// projection.
+#[derive(Debug, Clone)]
+pub struct SnapSearch {
+    chain: Chain,
+    q0: Vec<f64>,
+    options: SnapOptions,
+    limits: Limits,
+    stage: Stage,
+    starts: Vec<Vec<f64>>,
+    candidates: Vec<(Vec<f64>, usize, f64)>,
+    /// Set at once where `q0` itself is singular.
+    found_at_start: Option<Snap>,
+}
+
+impl SnapSearch {
+    /// A search from `q0` on `chain` (checked here: a wrong length or a bad tolerance is an
+    /// error now, not at a step).
+    pub fn new(chain: &Chain, q0: &[f64], options: &SnapOptions) -> Result<Self, KinematicsError> {
+        chain.check_q(q0)?;
         if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
             return Err(KinematicsError::BadTolerance { what: "the rank tolerance", value: options.tolerance });
         }
-        let limits = Limits::of(self, q0);
-        let mut candidates: Vec<(Vec<f64>, usize, f64)> = Vec::new();
-        let sigma0 = sigma_min(&task_jacobian(self, q0, options.rows)?)?;
-        if sigma0 <= options.tolerance && limits.contains(q0) {
-            return Ok(Some(Snap { q: q0.to_vec(), distance: 0.0, iterations: 0, sigma_min: sigma0 }));
-        }
-        let mut starts: Vec<Vec<f64>> = vec![q0.to_vec()];
-        for k in 0..self.dof_count() {
-            for q in single_joint_candidates(self, q0, k, (limits.lower[k], limits.upper[k]), options)? {
-                let sigma = sigma_min(&task_jacobian(self, &q, options.rows)?)?;
-                candidates.push((q.clone(), 0, sigma));
-                starts.push(q);
+        let limits = Limits::of(chain, q0);
+        let sigma0 = sigma_min(&task_jacobian(chain, q0, options.rows)?)?;
+        let found_at_start = (sigma0 <= options.tolerance && limits.contains(q0)).then(|| Snap {
+            q: q0.to_vec(),
+            distance: 0.0,
+            iterations: 0,
+            sigma_min: sigma0,
+        });
+        let stage = if found_at_start.is_some() {
+            Stage::Done
+        } else if chain.dof_count() > 0 {
+            Stage::Single(0)
+        } else {
+            Stage::Seeds
+        };
+        Ok(Self {
+            chain: chain.clone(),
+            q0: q0.to_vec(),
+            options: *options,
+            limits,
+            stage,
+            starts: vec![q0.to_vec()],
+            candidates: Vec::new(),
+            found_at_start,
+        })
+    }
+
+    /// Does the next part of the search; returns whether there is more to do.
+    pub fn step(&mut self) -> Result<bool, KinematicsError> {
+        let (chain, q0, options, limits) = (&self.chain, &self.q0, &self.options, &self.limits);
+        match self.stage {
+            Stage::Single(k) => {
+                for q in single_joint_candidates(chain, q0, k, (limits.lower[k], limits.upper[k]), options)? {
+                    let sigma = sigma_min(&task_jacobian(chain, &q, options.rows)?)?;
+                    self.candidates.push((q.clone(), 0, sigma));
+                    self.starts.push(q);
+                }
+                self.stage = if k + 1 < chain.dof_count() { Stage::Single(k + 1) } else { Stage::Seeds };
             }
-        }
-        starts.extend(pair_seeds(self, q0, &limits, options)?);
-        // Seeded perturbations, reproducible.
-        let mut rng = super::sampling::Xorshift64::new(0x9E37_79B9_7F4A_7C15);
-        for _ in 0..options.random_starts {
-            let start: Vec<f64> = q0.iter().map(|x| x + (rng.next_unit() - 0.5)).collect();
-            starts.push(start);
-        }
-        for start in &starts {
-            if let Some(found) = project(self, q0, start, &limits, options)? {
-                candidates.push(found);
+            Stage::Seeds => {
+                self.starts.extend(pair_seeds(chain, q0, limits, options)?);
+                // Seeded perturbations, reproducible.
+                let mut rng = super::sampling::Xorshift64::new(0x9E37_79B9_7F4A_7C15);
+                for _ in 0..options.random_starts {
+                    let start: Vec<f64> = q0.iter().map(|x| x + (rng.next_unit() - 0.5)).collect();
+                    self.starts.push(start);
+                }
+                self.stage = Stage::Project(0);
             }
+            Stage::Project(i) => {
+                if let Some(found) = project(chain, q0, &self.starts[i], limits, options)? {
+                    self.candidates.push(found);
+                }
+                self.stage = if i + 1 < self.starts.len() { Stage::Project(i + 1) } else { Stage::Done };
+            }
+            Stage::Done => {}
         }
-        let best = candidates
-            .into_iter()
-            .filter(|(q, _, _)| limits.contains(q))
+        Ok(self.stage != Stage::Done)
+    }
+
+    /// The pose the search started from.
+    pub fn start(&self) -> &[f64] {
+        &self.q0
+    }
+
+    /// The joints of the chain searched.
+    pub fn chain_dofs(&self) -> usize {
+        self.chain.dof_count()
+    }
+
+    /// The task rows searched.
+    pub fn rows(&self) -> RowSet {
+        self.options.rows
+    }
+
+    /// How far the search is, from 0 to 1 (the projections counted once their starts are known).
+    pub fn progress(&self) -> f64 {
+        let n = self.chain.dof_count() as f64;
+        match self.stage {
+            Stage::Single(k) => 0.3 * k as f64 / n.max(1.0),
+            Stage::Seeds => 0.3,
+            Stage::Project(i) => 0.4 + 0.6 * i as f64 / self.starts.len().max(1) as f64,
+            Stage::Done => 1.0,
+        }
+    }
+
+    /// The answer once [`SnapSearch::step`] has returned `false`: the nearest singular pose, or
+    /// `None` where none was found; `None` too while the search is not finished.
+    pub fn result(&self) -> Option<Option<Snap>> {
+        if self.stage != Stage::Done {
+            return None;
+        }
+        if let Some(found) = &self.found_at_start {
+            return Some(Some(found.clone()));
+        }
+        let q0 = &self.q0;
+        let best = self
+            .candidates
+            .iter()
+            .filter(|(q, _, _)| self.limits.contains(q))
             .min_by(|a, b| distance(&a.0, q0).total_cmp(&distance(&b.0, q0)));
-        Ok(best.map(|(q, iterations, sigma_min)| Snap { distance: distance(&q, q0), q, iterations, sigma_min }))
+        Some(best.map(|(q, iterations, sigma_min)| Snap {
+            distance: distance(q, q0),
+            q: q.clone(),
+            iterations: *iterations,
+            sigma_min: *sigma_min,
+        }))
+    }
+}
+
+impl Chain {
+    /// The nearest singular pose to `q0` within the joint limits (see the module
+    /// documentation), or `None` where none was found (a Cartesian robot has none). All at
+    /// once; [`SnapSearch`] does the same in steps.
+    pub fn nearest_singularity(&self, q0: &[f64], options: &SnapOptions) -> Result<Option<Snap>, KinematicsError> {
+        let mut search = SnapSearch::new(self, q0, options)?;
+        while search.step()? {}
+        Ok(search.result().flatten())
     }
 }
 
@@ -363,5 +481,29 @@ mod tests {
         let options = SnapOptions { rows: RowSet::Linear, ..Default::default() };
         let snap = planar.nearest_singularity(&[0.3, 0.2], &options).unwrap().unwrap();
         assert!((snap.q[1]).abs() < 1e-9 && (snap.distance - 0.2).abs() < 1e-9, "{snap:?}");
+    }
+
+    #[test]
+    fn a_search_in_steps_gives_the_same_answer_and_reports_progress() {
+        let ur5 = builtin::find("ur5").unwrap().chain(&[]).unwrap();
+        let q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
+        let options = SnapOptions::default();
+        let whole = ur5.nearest_singularity(&q, &options).unwrap().unwrap();
+        let mut search = SnapSearch::new(&ur5, &q, &options).unwrap();
+        let (mut steps, mut last) = (0, 0.0);
+        assert!(search.result().is_none(), "no answer before the end");
+        while search.step().unwrap() {
+            steps += 1;
+            assert!(search.progress() >= last && search.progress() < 1.0);
+            last = search.progress();
+        }
+        assert!(steps > 6, "{steps} steps");
+        assert_eq!(search.progress(), 1.0);
+        assert_eq!(search.result().unwrap().unwrap(), whole);
+        // A singular start is the answer at once; a wrong length is refused up front.
+        let stretched = [0.0, -1.2, 0.0, -1.6, -1.4, 0.2];
+        let at_start = SnapSearch::new(&ur5, &stretched, &options).unwrap();
+        assert_eq!(at_start.result().unwrap().unwrap().distance, 0.0);
+        assert!(SnapSearch::new(&ur5, &[0.0; 5], &options).is_err());
     }
 }
