@@ -26,6 +26,51 @@ export const firstSlider = (layout) => {
 
 let passed = 0;
 let failed = 0;
+
+/** Long tasks on an app page's thread after it was ready (`jaclab:ready` mark), over 100 ms, by
+ * backend: [ms, page URL]. A report printed by `finish`, not a check: issue 34 asks that no
+ * interaction of a browser test block the page's thread for longer (Long Tasks API). */
+const longTasks = new Map();
+/** In every page of `context`: a Long Tasks observer that logs each long task after `ready`. */
+async function probeLongTasks(context, mode) {
+  await context.addInitScript(() => {
+    try {
+      new PerformanceObserver((list) => {
+        const ready = performance.getEntriesByName("jaclab:ready")[0]?.startTime;
+        if (ready === undefined) return;
+        for (const e of list.getEntries()) {
+          if (e.startTime >= ready && e.duration > 100) console.debug(`jaclab:longtask ${Math.round(e.duration)}`);
+        }
+      }).observe({ type: "longtask" });
+    } catch { /* no Long Tasks API */ }
+  });
+  context.on("console", (m) => {
+    const found = m.type() === "debug" && /^jaclab:longtask (\d+)$/.exec(m.text());
+    if (found) {
+      if (!longTasks.has(mode)) longTasks.set(mode, []);
+      longTasks.get(mode).push([Number(found[1]), m.page()?.url() ?? m.location().url ?? ""]);
+    }
+  });
+  return context;
+}
+/** The backend a set of Chromium flags gives. */
+const modeOf = (args) => (args.includes("--enable-unsafe-webgpu") ? "WebGPU" : "WebGL2");
+/** `browser` whose new contexts (and pages made without one) watch their long tasks. */
+export function watchLongTasks(browser, args) {
+  const newContext = browser.newContext.bind(browser);
+  browser.newContext = async (options) => probeLongTasks(await newContext(options), modeOf(args));
+  browser.newPage = async (options) => (await browser.newContext(options)).newPage();
+  return browser;
+}
+/** Prints the long tasks seen after ready. */
+function reportLongTasks() {
+  for (const [mode, tasks] of longTasks) {
+    const sorted = [...tasks].sort((a, b) => b[0] - a[0]);
+    const where = sorted.slice(0, 4).map(([ms, url]) => `${ms} ms (${url.replace(/^https?:\/\/[^/]+\//, "").slice(0, 70) || "/"})`);
+    console.log(`long tasks after ready over 100 ms, ${mode}: ${tasks.length}; longest ${where.join(", ")}`);
+  }
+  if (longTasks.size === 0) console.log("long tasks after ready over 100 ms: none");
+}
 /** Counts and prints one check. */
 export const check = (ok, what) => {
   if (ok) { passed += 1; console.log(`ok   ${what}`); } else { failed += 1; console.log(`FAIL ${what}`); }
@@ -94,6 +139,7 @@ export async function withFreshProfile(chromium, args, viewport, body) {
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args], viewport,
   });
+  await probeLongTasks(context, modeOf(args));
   try {
     return await body(context, context.pages()[0] ?? await context.newPage());
   } finally {
@@ -112,6 +158,7 @@ export async function finish(body, cleanup) {
   } finally {
     cleanup();
   }
+  reportLongTasks();
   console.log(`${passed} passed, ${failed} failed`);
   process.exit(failed === 0 ? 0 : 1);
 }
@@ -121,7 +168,8 @@ export async function finish(body, cleanup) {
 export async function onEachBackend(chromium, run, cleanup) {
   await finish(async () => {
     for (const [mode, args] of backends) {
-      const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
+      const browser = watchLongTasks(
+        await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] }), args);
       try {
         await run(browser, mode);
       } finally {

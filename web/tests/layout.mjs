@@ -4,7 +4,7 @@
 // the window), a tab tap and a touch drag on a joint slider change what is shown, a touch
 // drag in the view orbits, and a resize from wide to narrow keeps the state.
 import { chromium } from "playwright-core";
-import { backends, check, common, finish, firstSlider, serveDist } from "./harness.mjs";
+import { backends, check, common, finish, firstSlider, serveDist, watchLongTasks } from "./harness.mjs";
 
 const { base, stop } = await serveDist();
 const q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
@@ -153,7 +153,8 @@ async function iframe(browser, mode) {
 
 await finish(async () => {
   for (const [mode, args] of backends) {
-    const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
+    const browser = watchLongTasks(
+      await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] }), args);
     try {
       await phone(browser, mode);
       await desktop(browser, mode);
