@@ -148,6 +148,23 @@ export async function withFreshProfile(chromium, args, viewport, body) {
   }
 }
 
+/** Starts a CDP trace of `page` (in `context`) with trace `categories`; `stop()` ends it and
+ * returns its events (Perfetto and chrome://tracing open `{traceEvents}`). */
+export async function startTrace(context, page, categories) {
+  const cdp = await context.newCDPSession(page);
+  const events = [];
+  cdp.on("Tracing.dataCollected", (e) => events.push(...e.value));
+  const complete = new Promise((resolve) => cdp.once("Tracing.tracingComplete", resolve));
+  await cdp.send("Tracing.start", { transferMode: "ReportEvents", traceConfig: { includedCategories: categories } });
+  return {
+    stop: async () => {
+      await cdp.send("Tracing.end");
+      await complete;
+      return events;
+    },
+  };
+}
+
 /** Runs `body`, counts an exception as a failure, prints the tally and exits with it. */
 export async function finish(body, cleanup) {
   try {

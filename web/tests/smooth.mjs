@@ -13,11 +13,14 @@
 // benches/README.md keeps what it found.
 //
 //   node web/tests/smooth.mjs [--rounds N=1] [--only desktop|phone] [--trace PREFIX] [--threads]   (serves web/dist: bash web/build.sh)
+//
+// JACLAB_DIST=DIR measures another build; JACLAB_QUERY (e.g. "?backend=webgl2") and JACLAB_HASH
+// (e.g. "&quality=full") are added to the app's link.
 import { chromium } from "playwright-core";
 import { copyFileSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import path from "node:path";
-import { backends, common, firstSlider, root, serveDir, serveDist, started } from "./harness.mjs";
+import { backends, common, firstSlider, root, serveDir, serveDist, startTrace, started } from "./harness.mjs";
 
 const args = process.argv.slice(2);
 const rounds = args.includes("--rounds") ? Number(args[args.indexOf("--rounds") + 1]) : 1;
@@ -93,7 +96,7 @@ async function appDrag(context, page, options, trace) {
   await page.waitForTimeout(1500);
   const slider = firstSlider(await page.evaluate(() => window.jaclab.layout()));
   const q0 = await page.evaluate(() => window.jaclab.state().q[0]);
-  const tracer = trace ? await startTrace(context, page) : null;
+  const tracer = trace ? await traceDrag(context, page) : null;
   const cpu0 = threads ? threadTimes() : null;
   await record(page);
   await drag(page, slider, options.hasTouch);
@@ -147,19 +150,13 @@ async function threeFrames(page) {
 }
 
 /** A CDP trace of the page from now on; `stop()` writes it and prints the busiest threads. */
-async function startTrace(context, page) {
-  const cdp = await context.newCDPSession(page);
-  const events = [];
-  cdp.on("Tracing.dataCollected", (e) => events.push(...e.value));
-  const complete = new Promise((resolve) => cdp.once("Tracing.tracingComplete", resolve));
-  await cdp.send("Tracing.start", {
-    transferMode: "ReportEvents",
-    traceConfig: { includedCategories: ["devtools.timeline", "disabled-by-default-devtools.timeline", "toplevel", "gpu", "v8", "blink.user_timing", "cc", "viz", "gpu.dawn", "disabled-by-default-gpu.dawn", "webgpu", "disabled-by-default-webgpu", "skia", "gpu.service"] },
-  });
+async function traceDrag(context, page) {
+  const trace = await startTrace(context, page, ["devtools.timeline", "disabled-by-default-devtools.timeline", "toplevel",
+    "gpu", "v8", "blink.user_timing", "cc", "viz", "gpu.dawn", "disabled-by-default-gpu.dawn", "webgpu",
+    "disabled-by-default-webgpu", "skia", "gpu.service"]);
   return {
     stop: async () => {
-      await cdp.send("Tracing.end");
-      await complete;
+      const events = await trace.stop();
       const name = `${tracePrefix}-${page.__backend}.json`;
       writeFileSync(name, JSON.stringify({ traceEvents: events }));
       busiest(events, name);

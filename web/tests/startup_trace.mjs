@@ -16,7 +16,7 @@ import { spawnSync } from "node:child_process";
 import { readFileSync, writeFileSync } from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { backends, dist, serveDist, started as ready, withFreshProfile } from "./harness.mjs";
+import { backends, dist, serveDist, startTrace, started as ready, withFreshProfile } from "./harness.mjs";
 
 const args = process.argv.slice(2);
 const out = args.includes("--out") ? args[args.indexOf("--out") + 1] : null;
@@ -26,22 +26,12 @@ const ms = (us) => (us / 1000).toFixed(1);
 /** One cold load under a trace: the trace's events. */
 async function tracedLoad(base) {
   return withFreshProfile(chromium, webgpuFlags, { width: 1400, height: 900 }, async (context, page) => {
-    const cdp = await context.newCDPSession(page);
-    const events = [];
-    cdp.on("Tracing.dataCollected", (e) => events.push(...e.value));
-    const complete = new Promise((resolve) => cdp.once("Tracing.tracingComplete", resolve));
-    await cdp.send("Tracing.start", {
-      transferMode: "ReportEvents",
-      traceConfig: {
-        includedCategories: ["devtools.timeline", "disabled-by-default-devtools.timeline", "v8", "v8.wasm",
-          "disabled-by-default-v8.wasm.detailed", "blink.user_timing", "toplevel", "gpu", "loading"],
-      },
-    });
+    const trace = await startTrace(context, page, ["devtools.timeline", "disabled-by-default-devtools.timeline", "v8",
+      "v8.wasm", "disabled-by-default-v8.wasm.detailed", "blink.user_timing", "toplevel", "gpu", "loading"]);
     await page.goto(base);
     await ready(page);
     await page.waitForTimeout(500);
-    await cdp.send("Tracing.end");
-    await complete;
+    const events = await trace.stop();
     return events;
   });
 }
