@@ -87,6 +87,26 @@ performance.mark("jaclab:bundle-chosen");
     return add.call(this, type, listener, options);
   };
 }
+// egui-wgpu's fragment shader chooses at run time, by a uniform, between the GPU's texture
+// filtering and a manual four-tap one (RendererOptions::predictable_texture_filtering, for
+// kittest's snapshots; eframe's web painter leaves it off). A renderer on the CPU (SwiftShader,
+// llvmpipe) runs both sides of such a branch for every pixel, masked: egui's pixels cost three
+// times what the side taken costs (a full-screen quad 150 ms against 50 ms a frame here). The
+// page compiles that module with the branch fixed to the side the web painter takes: the same
+// picture, the same pixels. The mark jaclab:egui-shader-specialised tells the tests it happened;
+// a later egui whose shader reads differently is left as it is (and web/tests/e2e.mjs fails).
+if (typeof GPUDevice !== "undefined") {
+  const create = GPUDevice.prototype.createShaderModule;
+  const branch = "if r_locals.predictable_texture_filtering == 0 {";
+  GPUDevice.prototype.createShaderModule = function (descriptor) {
+    const code = descriptor?.code;
+    if (typeof code === "string" && code.includes(branch) && code.includes("fn fs_main_gamma_framebuffer")) {
+      performance.mark("jaclab:egui-shader-specialised");
+      return create.call(this, { ...descriptor, code: code.replace(branch, "if true {") });
+    }
+    return create.call(this, descriptor);
+  };
+}
 try {
   const { default: init, jaclab_state, jaclab_layout, jaclab_set, jaclab_lesson, jaclab_answer, jaclab_open_files, jaclab_open_lesson, jaclab_export, jaclab_download, jaclab_report, jaclab_test_panic, jaclab_benchmark } =
     await chosen.module;

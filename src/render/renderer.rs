@@ -222,7 +222,8 @@ impl SceneRenderer {
                 })
             };
             // Opaque meshes are not culled: URDF meshes often have inconsistent winding.
-            let opaque_pipeline = mesh_pipeline("opaque meshes", Some(wgpu::BlendState::REPLACE), true, None);
+            // (No blend state at all: a REPLACE blend is still a blend to a renderer on the CPU.)
+            let opaque_pipeline = mesh_pipeline("opaque meshes", None, true, None);
             let translucent_pipeline = mesh_pipeline(
                 "translucent meshes",
                 Some(wgpu::BlendState::ALPHA_BLENDING),

@@ -50,6 +50,11 @@ async function run(mode, args, backend) {
     if (status !== "ready") return;
     const state = await page.evaluate(() => window.jaclab.state());
     check(state.backend === backend, `${mode}: backend ${state.backend} (expected ${backend})`);
+    // web/main.js compiles egui-wgpu's shader with its filtering branch fixed (issue 34): a
+    // WebGPU page does it once; a later egui whose shader reads differently fails here.
+    const specialised = await page.evaluate(() => performance.getEntriesByName("jaclab:egui-shader-specialised").length);
+    check(specialised === (backend === "webgpu" ? 1 : 0),
+      `${mode}: egui's shader compiled with its filtering branch fixed ${specialised} time(s) (${backend === "webgpu" ? "once" : "never: WebGL2"})`);
     // One bundle fetched: WebGPU's where the browser has an adapter, the WebGL2 one elsewhere.
     // (Where the browser has navigator.gpu but no adapter, as Chromium here without the WebGPU
     // flags, the WebGPU one is requested while the adapter is asked for, then dropped.)
