@@ -12,7 +12,7 @@ use jaclab::app::JaclabApp;
 use jaclab::kinematics::{AnalysisOptions, Chain};
 use jaclab::render::stl_slices::StlReader;
 use jaclab::robots::definition::RobotDefinition;
-use jaclab::robots::files::{FileSet, MAX_FILE_SET_BYTES};
+use jaclab::robots::files::{FileSet, FileSetBuilder, MAX_FILE_SET_BYTES};
 
 /// A property check of one target.
 pub type Check = fn(&[u8]);
@@ -61,7 +61,27 @@ pub fn urdf(data: &[u8]) {
 /// and any URDF in it loads or is refused.
 pub fn zip(data: &[u8]) {
     let mut files = FileSet::new("fuzz.zip");
-    if files.add("upload/fuzz.zip", data.to_vec()).is_err() {
+    let added = files.add("upload/fuzz.zip", data.to_vec());
+    // Taken in an entry at a time (as the web page takes an upload in over frames): the same
+    // files, or the same refusal.
+    let mut builder = FileSetBuilder::new("fuzz.zip");
+    builder.push("upload/fuzz.zip", data.to_vec());
+    let stepped = loop {
+        match builder.step(1) {
+            Ok(true) => break Ok(builder.finish()),
+            Ok(false) => {}
+            Err(e) => break Err(e),
+        }
+    };
+    match (&added, stepped) {
+        (Ok(()), Ok(set)) => {
+            assert!(set.paths().eq(files.paths()), "stepped and whole unpacking differ");
+            assert!(set.paths().all(|p| set.get(p) == files.get(p)), "stepped and whole bytes differ");
+        }
+        (Err(a), Err(b)) => assert_eq!(a, &b),
+        (a, b) => panic!("whole {a:?}, stepped {:?}", b.map(|s| s.len())),
+    }
+    if added.is_err() {
         return;
     }
     let mut total = 0u64;

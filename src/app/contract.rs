@@ -103,7 +103,7 @@ impl JaclabApp {
             "missing_meshes": self.missing_meshes(),
             "tip_dofs": tip_dofs,
             "notes": self.notes,
-            "loading": self.loading() + self.library.reading().len(),
+            "loading": self.loading() + self.library.reading().len() + self.library.waiting() + usize::from(self.upload.is_some()),
             "lit_column": self.lit_column,
             "error": self.error,
             "row_order": "vw",

@@ -8,7 +8,7 @@
 //! `rate`, `compare`, `export`, `construction_panel`, `conventions_panel`, `lesson_panel`,
 //! `explore_panel` (snap, self-motion), `map_panel`), the
 //! lesson being followed (`lesson`), where the robot comes from and switching it (`robot_source`,
-//! `open`, `remote`), the URL fragment (`url_state`), the page contract (`contract`), the 3-D
+//! `open`, `remote`, `upload`), the URL fragment (`url_state`), the page contract (`contract`), the 3-D
 //! view (`viewport`) and the web entry (`web`).
 
 pub mod access;
@@ -42,6 +42,7 @@ mod robot_source;
 mod shortcuts;
 mod singularities_panel;
 pub mod theme;
+mod upload;
 mod url_state;
 #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
 mod view_webgl;
@@ -107,6 +108,8 @@ pub struct JaclabApp {
     define: DefineEditor,
     /// A robot by link being fetched.
     remote: Option<remote::RemoteLoad>,
+    /// An upload being taken in, a step per frame (`upload`).
+    upload: Option<crate::robots::files::FileSetBuilder>,
     /// URLs to fetch (the web layer takes them each frame).
     fetch_requests: Vec<String>,
     /// The page's address without its fragment (web), to resolve relative links against.
@@ -260,6 +263,7 @@ impl JaclabApp {
             rate: RateControl::default(),
             define: DefineEditor::default(),
             remote: None,
+            upload: None,
             fetch_requests: Vec::new(),
             page_address: None,
             backend: "none".to_owned(),
@@ -434,6 +438,7 @@ impl eframe::App for JaclabApp {
         #[cfg(not(target_arch = "wasm32"))]
         self.open_dropped(ui.ctx());
         self.exchange_fetches(ui.ctx());
+        self.continue_upload(ui.ctx());
         if self.rate_active() {
             let dt = f64::from(ui.input(|i| i.stable_dt)).min(rate::MAX_STEP);
             if let Err(e) = self.rate_step(dt) {

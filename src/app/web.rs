@@ -419,25 +419,31 @@ pub fn click_element(id: &str) {
 }
 
 /// Files from the page (file input, folder input or a drop): `manifest` is a JSON array of
-/// `[path, length]` pairs and `data` their bytes one after another. Opens the URDF among them;
-/// an error (also shown in the app) leaves the robot as it was.
+/// `[path, length]` pairs and `data` their bytes one after another. Opens the URDF among them
+/// once the frames after have taken them in (`app::upload`: a zip is unpacked a few megabytes
+/// a frame); an error (shown in the app) leaves the robot as it was.
 #[wasm_bindgen]
 pub fn jaclab_open_files(name: &str, manifest: &str, data: &[u8]) -> Result<(), JsValue> {
-    let files = (|| -> Result<crate::robots::files::FileSet, String> {
+    // The files are handed over here; a zip among them is unpacked over the next frames and
+    // the set opened once it is all in (app::upload).
+    let files = (|| -> Result<crate::robots::files::FileSetBuilder, String> {
         let entries: Vec<(String, usize)> =
             serde_json::from_str(manifest).map_err(|e| format!("bad file list: {e}"))?;
-        let mut files = crate::robots::files::FileSet::new(name);
+        let mut files = crate::robots::files::FileSetBuilder::new(name);
         let mut at = 0usize;
         for (path, length) in entries {
             let bytes = data.get(at..at.saturating_add(length)).ok_or("the file list does not match the bytes")?;
             at += length;
-            files.add(&path, bytes.to_vec()).map_err(|e| e.to_string())?;
+            files.push(&path, bytes.to_vec());
         }
         Ok(files)
     })();
     with_app(|app| {
         let result = match files {
-            Ok(files) => app.open_files(files),
+            Ok(files) => {
+                app.start_upload(files);
+                Ok(())
+            }
             Err(e) => {
                 let message = format!("could not open '{name}': {e}");
                 app.error = Some(message.clone());

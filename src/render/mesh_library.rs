@@ -1,5 +1,8 @@
 //! Mesh files loaded once and shared by every frame, big binary STL files a slice per frame
-//! ([`super::stl_slices`]) where the library is made [`MeshLibrary::sliced`] (the app).
+//! ([`super::stl_slices`]) where the library is made [`MeshLibrary::sliced`] (the app); there
+//! the files read whole (COLLADA, OBJ, small STL) are read a few per frame too, up to
+//! [`WHOLE_BYTES_PER_FRAME`] of them, so a description of many big meshes does not hold the
+//! page's thread for the length of all of them.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -8,13 +11,20 @@ use super::mesh::MeshData;
 use super::stl_slices::{self, StlReader};
 use crate::robots::visual::MeshSource;
 
+/// Bytes of files read whole that a sliced library reads in one frame (between two
+/// [`MeshLibrary::advance`] calls); a bigger file is read alone in its frame. With it,
+/// Universal Robots' description (42 mesh files, the biggest 2.4 MB of COLLADA) opens in the
+/// WebGPU page from its folder with no task over 100 ms (`web/tests/upload.mjs`, benches/README.md).
+pub const WHOLE_BYTES_PER_FRAME: u64 = 1 << 20;
+
 /// Which mesh file: the upload's id (0 for files on disk) and the path.
 type Key = (u64, PathBuf);
 
 /// Why [`MeshLibrary::get`] has no mesh to draw.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MeshMiss {
-    /// A big STL still being read (drawn once [`MeshLibrary::advance`] has read its last slice).
+    /// A big STL still being read (drawn once [`MeshLibrary::advance`] has read its last
+    /// slice), or, in a sliced library, a file waiting for a later frame to be read whole.
     Reading,
     /// The file could not be read or is not a mesh: the reason.
     Failed(String),
@@ -33,6 +43,10 @@ pub struct MeshLibrary {
     reading: Vec<(Key, StlReader)>,
     /// Triangles per slice; `None`: every mesh is read at once (the CLI, snapshots).
     slice: Option<usize>,
+    /// Bytes of files read whole since the last [`MeshLibrary::advance`] (sliced library).
+    whole_bytes: u64,
+    /// Files asked for since the last advance that wait for a later frame (sliced library).
+    waiting: Vec<Key>,
 }
 
 impl MeshLibrary {
@@ -70,6 +84,17 @@ impl MeshLibrary {
                 }
             }
         }
+        if self.slice.is_some() {
+            // A file's turn: the first of a frame, or while the frame's bytes allow it.
+            let size = source_size(source).unwrap_or(0);
+            if self.whole_bytes > 0 && self.whole_bytes.saturating_add(size) > WHOLE_BYTES_PER_FRAME {
+                if !self.waiting.contains(&key) {
+                    self.waiting.push(key);
+                }
+                return Err(MeshMiss::Reading);
+            }
+            self.whole_bytes = self.whole_bytes.saturating_add(size.max(1));
+        }
         let entry = MeshData::load_source(source).map_err(|e| e.to_string()).map(|mesh| {
             self.meshes.push(mesh);
             self.meshes.len() - 1
@@ -78,9 +103,18 @@ impl MeshLibrary {
         entry.map_err(MeshMiss::Failed)
     }
 
-    /// Reads the next slice of the oldest STL being read; `true` while any is left to read.
+    /// Files asked for since the last [`MeshLibrary::advance`] that wait for a later frame to
+    /// be read whole (a sliced library reads at most [`WHOLE_BYTES_PER_FRAME`] a frame).
+    pub fn waiting(&self) -> usize {
+        self.waiting.len()
+    }
+
+    /// Starts a frame: reads the next slice of the oldest STL being read, and lets files wait
+    /// no longer for their turn to be read whole; `true` while any STL is left to read.
     pub fn advance(&mut self) -> bool {
         let Some(slice) = self.slice else { return false };
+        self.whole_bytes = 0;
+        self.waiting.clear();
         let Some((_, reader)) = self.reading.first_mut() else { return false };
         if reader.step(slice) {
             let (key, reader) = self.reading.remove(0);
@@ -111,6 +145,7 @@ impl MeshLibrary {
     pub fn release_uploads_except(&mut self, keep: Option<u64>) -> Vec<usize> {
         let stays = |upload: u64| upload == 0 || Some(upload) == keep;
         self.reading.retain(|((upload, _), _)| stays(*upload));
+        self.waiting.retain(|(upload, _)| stays(*upload));
         let mut freed = Vec::new();
         self.index.retain(|(upload, _), entry| {
             let kept = stays(*upload);
@@ -132,10 +167,7 @@ impl MeshLibrary {
 /// A file too short to hold more than `slice` triangles is not read here at all.
 fn start_reading(source: &MeshSource, slice: usize) -> Result<Option<StlReader>, String> {
     let path = source.path();
-    let size = match source {
-        MeshSource::File(p) => std::fs::metadata(p).map(|m| m.len()).ok(),
-        MeshSource::Memory { files, .. } => files.get(&path.to_string_lossy()).map(|b| b.len() as u64),
-    };
+    let size = source_size(source);
     // (A file that cannot be read is left to MeshData::load_source, which says why.)
     if size.is_none_or(|n| n < stl_slices::smallest_sliced(slice)) {
         return Ok(None);
@@ -146,6 +178,14 @@ fn start_reading(source: &MeshSource, slice: usize) -> Result<Option<StlReader>,
     }
     .map_err(|source| super::RenderError::MeshLoad { path: path.to_owned(), source }.to_string())?;
     StlReader::start(path, bytes, slice).map_err(|e| e.to_string())
+}
+
+/// The size of the file at `source` in bytes (`None` when it cannot be found).
+fn source_size(source: &MeshSource) -> Option<u64> {
+    match source {
+        MeshSource::File(p) => std::fs::metadata(p).map(|m| m.len()).ok(),
+        MeshSource::Memory { files, .. } => files.get(&source.path().to_string_lossy()).map(|b| b.len() as u64),
+    }
 }
 
 #[cfg(test)]
@@ -194,6 +234,41 @@ mod tests {
         assert_ne!(index, small_index);
         assert_eq!(library.mesh(index), Some(&expected));
         assert!(!library.advance());
+    }
+
+    #[test]
+    fn a_sliced_library_reads_files_whole_up_to_a_frames_bytes_and_the_rest_in_later_frames() {
+        // 12 000 triangles: 600 084 bytes each, two of them more than a frame's bytes.
+        let mut files = FileSet::new("up");
+        for name in ["a.stl", "b.stl", "c.stl"] {
+            files.add(name, stl(12_000)).unwrap();
+        }
+        files.add("small.stl", stl(40)).unwrap();
+        let files = Arc::new(files);
+        let source = |path: &str| MeshSource::Memory { files: files.clone(), path: path.to_owned() };
+        // Slices bigger than any file here: every one of them is read whole.
+        let mut library = MeshLibrary::sliced(1_000_000);
+        let a = library.get(&source("a.stl")).expect("the first file of a frame is read");
+        assert_eq!(library.get(&source("small.stl")).map(|_| ()), Ok(()), "2 084 more bytes fit the frame");
+        assert_eq!(library.get(&source("b.stl")), Err(MeshMiss::Reading));
+        assert_eq!(library.get(&source("c.stl")), Err(MeshMiss::Reading));
+        assert_eq!(library.get(&source("b.stl")), Err(MeshMiss::Reading), "asked again: still waiting");
+        assert_eq!(library.waiting(), 2);
+        assert_eq!(library.get(&source("a.stl")), Ok(a), "a file read is not read again");
+        assert!(!library.advance(), "no STL is being read in slices");
+        assert_eq!(library.waiting(), 0);
+        let b = library.get(&source("b.stl")).expect("the next frame reads the next file");
+        assert_eq!(library.get(&source("c.stl")), Err(MeshMiss::Reading));
+        library.advance();
+        let c = library.get(&source("c.stl")).unwrap();
+        assert_eq!(library.mesh(b), library.mesh(c), "the same bytes, the same mesh");
+        assert_eq!(library.mesh(a).map(|m| m.indices.len()), Some(36_000));
+        // Without slicing (the CLI, snapshots) everything is read at once.
+        let mut whole = MeshLibrary::default();
+        for name in ["a.stl", "b.stl", "c.stl"] {
+            assert!(whole.get(&source(name)).is_ok());
+        }
+        assert_eq!(whole.waiting(), 0);
     }
 
     #[test]

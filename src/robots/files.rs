@@ -12,15 +12,14 @@
 //! folder is in the upload, only files inside it are candidates, so another package's mesh
 //! with the same name is never taken.
 //!
-//! The zip reader takes stored and deflated entries (what every zip tool writes by default),
-//! ZIP64 archives, data descriptors and non-UTF-8 names ([`unzip`]), checks each entry's
-//! CRC-32, and refuses encrypted entries, other compression methods (Deflate64, which Windows
-//! Explorer uses only for files over 2 GB) and archives that would unpack to more than
-//! [`MAX_FILE_SET_BYTES`]. It was measured against the `zip` crate (fuzz/README.md): 10 % faster
-//! natively, the same in wasm, 39 kB less gzipped wasm.
+//! A `.zip` is unpacked by [`super::zip`] (all at once by [`FileSet::add`], an entry at a
+//! time by [`FileSetBuilder`], which the web page steps a frame at a time).
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
+
+use super::zip::ZipEntries;
+pub use super::zip::unzip;
 
 /// The most bytes one file set may hold (unpacked): 256 MiB.
 pub const MAX_FILE_SET_BYTES: u64 = 256 * 1024 * 1024;
@@ -244,12 +243,89 @@ pub fn normalize(path: &str) -> String {
     parts.join("/")
 }
 
+fn is_zip(path: &str) -> bool {
+    path.to_ascii_lowercase().ends_with(".zip")
+}
+
 fn parent(path: &str) -> &str {
     path.rsplit_once('/').map_or("", |(dir, _)| dir)
 }
 
 fn join(dir: &str, rest: &str) -> String {
     if dir.is_empty() { normalize(rest) } else { normalize(&format!("{dir}/{rest}")) }
+}
+
+/// A [`FileSet`] taken in over several steps, so that the web page answers while a big
+/// upload goes in (Universal Robots' description is 25 MB in 42 mesh files, 7.9 MB as a zip):
+/// [`FileSetBuilder::step`] unpacks zip entries up to a number of bytes a step. Pushing every
+/// file and stepping to the end gives the set, or the error, that [`FileSet::add`] of each
+/// file in the same order gives.
+#[derive(Debug)]
+pub struct FileSetBuilder {
+    set: FileSet,
+    /// Files given and not added yet, in order.
+    queued: std::collections::VecDeque<(String, Vec<u8>)>,
+    /// The zip being unpacked: its folder in the set and its entries.
+    zip: Option<(String, ZipEntries<Vec<u8>>)>,
+}
+
+impl FileSetBuilder {
+    /// An empty builder of a set called `name`.
+    pub fn new(name: &str) -> Self {
+        Self { set: FileSet::new(name), queued: std::collections::VecDeque::new(), zip: None }
+    }
+
+    /// Gives the next file (added, or unpacked when a `.zip`, by the coming steps).
+    pub fn push(&mut self, path: &str, bytes: Vec<u8>) {
+        self.queued.push_back((path.to_owned(), bytes));
+    }
+
+    /// The set's name.
+    pub fn name(&self) -> &str {
+        self.set.name()
+    }
+
+    /// Files in the set so far.
+    pub fn files_in(&self) -> usize {
+        self.set.len()
+    }
+
+    /// Adds the files given, unpacking zip entries until `bytes` have been unpacked in this
+    /// step (always at least one entry); `Ok(true)` once every file is in.
+    pub fn step(&mut self, bytes: u64) -> Result<bool, FilesError> {
+        let mut unpacked = 0u64;
+        loop {
+            if let Some((dir, entries)) = &mut self.zip {
+                if unpacked >= bytes.max(1) {
+                    return Ok(false);
+                }
+                let before = entries.unpacked();
+                match entries.next() {
+                    Some(entry) => {
+                        let (entry, data) = entry?;
+                        unpacked += entries.unpacked() - before;
+                        let dir = dir.clone();
+                        self.set.add_zip_entry(&dir, &entry, data)?;
+                    }
+                    None => self.zip = None,
+                }
+                continue;
+            }
+            let Some((path, data)) = self.queued.pop_front() else { return Ok(true) };
+            let path = normalize(&path);
+            if is_zip(&path) {
+                let budget = MAX_FILE_SET_BYTES.saturating_sub(self.set.bytes);
+                self.zip = Some((parent(&path).to_owned(), ZipEntries::new(&path, data, budget)?));
+            } else {
+                self.set.insert(path, data)?;
+            }
+        }
+    }
+
+    /// The set (complete once [`FileSetBuilder::step`] has said so).
+    pub fn finish(self) -> FileSet {
+        self.set
+    }
 }
 
 impl FileSet {
@@ -261,21 +337,26 @@ impl FileSet {
     /// Adds a file; a `.zip` is unpacked in place (its entries under the zip's folder).
     pub fn add(&mut self, path: &str, bytes: Vec<u8>) -> Result<(), FilesError> {
         let path = normalize(path);
-        if path.to_ascii_lowercase().ends_with(".zip") {
+        if is_zip(&path) {
             let dir = parent(&path).to_owned();
             for (entry, data) in unzip(&path, &bytes, MAX_FILE_SET_BYTES.saturating_sub(self.bytes))? {
-                // Normalised first, so `../` in an entry cannot climb out of the zip's folder;
-                // an entry that normalises to nothing (`./`, `a/..`) names no file (found by
-                // fuzzing: it became a file named after the folder).
-                let entry = normalize(&entry);
-                if entry.is_empty() {
-                    continue;
-                }
-                self.insert(join(&dir, &entry), data)?;
+                self.add_zip_entry(&dir, &entry, data)?;
             }
             return Ok(());
         }
         self.insert(path, bytes)
+    }
+
+    /// Adds a zip's entry `entry` under the zip's folder `dir`.
+    fn add_zip_entry(&mut self, dir: &str, entry: &str, data: Vec<u8>) -> Result<(), FilesError> {
+        // Normalised first, so `../` in an entry cannot climb out of the zip's folder; an entry
+        // that normalises to nothing (`./`, `a/..`) names no file (found by fuzzing: it became
+        // a file named after the folder).
+        let entry = normalize(entry);
+        if entry.is_empty() {
+            return Ok(());
+        }
+        self.insert(join(dir, &entry), data)
     }
 
     /// Reads the robot files ([`is_robot_file`]) of a folder on disk as an upload named after
@@ -424,169 +505,9 @@ pub fn by_tail<'a>(paths: &[&'a str], reference: &str, package: Option<&str>) ->
     None
 }
 
-// Offsets come from the archive, so every sum is checked (usize is 32 bits on wasm).
-fn u16_at(b: &[u8], at: usize) -> Option<u16> {
-    Some(u16::from_le_bytes(b.get(at..at.checked_add(2)?)?.try_into().ok()?))
-}
-fn u32_at(b: &[u8], at: usize) -> Option<u32> {
-    Some(u32::from_le_bytes(b.get(at..at.checked_add(4)?)?.try_into().ok()?))
-}
-fn u64_at(b: &[u8], at: usize) -> Option<u64> {
-    Some(u64::from_le_bytes(b.get(at..at.checked_add(8)?)?.try_into().ok()?))
-}
-fn add(values: &[usize]) -> Option<usize> {
-    values.iter().try_fold(0usize, |sum, v| sum.checked_add(*v))
-}
-
-const END_OF_DIRECTORY: u32 = 0x0605_4b50;
-const ZIP64_END_OF_DIRECTORY: u32 = 0x0606_4b50;
-const ZIP64_LOCATOR: u32 = 0x0706_4b50;
-const DIRECTORY_ENTRY: u32 = 0x0201_4b50;
-const LOCAL_HEADER: u32 = 0x0403_4b50;
-const ZIP64_EXTRA: u16 = 0x0001;
-const UNICODE_PATH_EXTRA: u16 = 0x7075;
-
-/// The body of the extra field `id` among `extra`'s (id, length, body) records.
-fn extra_field(extra: &[u8], id: u16) -> Option<&[u8]> {
-    let mut i = 0;
-    while let (Some(tag), Some(len)) = (u16_at(extra, i), u16_at(extra, i + 2)) {
-        let body = extra.get(i + 4..add(&[i, 4, len as usize])?)?;
-        if tag == id {
-            return Some(body);
-        }
-        i += 4 + len as usize;
-    }
-    None
-}
-
-/// Code page 437, bytes 0x80..=0xFF (what DOS and Windows Explorer on en-US write).
-const CP437_HIGH: &str = "ÇüéâäàåçêëèïîìÄÅÉæÆôöòûùÿÖÜ¢£¥₧ƒáíóúñÑªº¿⌐¬½¼¡«»░▒▓│┤╡╢╖╕╣║╗╝╜╛┐└┴┬├─┼╞╟╚╔╩╦╠═╬╧╨╤╥╙╘╒╓╫╪┘┌█▄▌▐▀αßΓπΣσµτΦΘΩδ∞φε∩≡±≥≤⌠⌡÷≈°∙·√ⁿ²■\u{a0}";
-
-fn entry_name(raw: &[u8], flags: u16, extra: &[u8]) -> String {
-    // Info-ZIP Unicode Path: version 1, CRC-32 of the header's name, the UTF-8 name.
-    if let Some(up) = extra_field(extra, UNICODE_PATH_EXTRA)
-        && up.first() == Some(&1)
-        && u32_at(up, 1) == Some(crc32fast::hash(raw))
-        && let Some(Ok(name)) = up.get(5..).map(std::str::from_utf8)
-    {
-        return name.to_owned();
-    }
-    match std::str::from_utf8(raw) {
-        Ok(name) => name.to_owned(),
-        Err(_) if flags & 0x0800 != 0 => String::from_utf8_lossy(raw).into_owned(),
-        Err(_) => raw
-            .iter()
-            .map(|&b| if b < 0x80 { b as char } else { CP437_HIGH.chars().nth(b as usize - 0x80).unwrap_or('?') })
-            .collect(),
-    }
-}
-
-/// The files of a zip archive (folders and `__MACOSX/` skipped), at most `budget` bytes
-/// unpacked in all. Reads ZIP64 archives (what `zip -fz`, streaming writers and archives of more
-/// than 65 535 entries have: the ZIP64 end record and the `0x0001` extra field), data
-/// descriptors (sizes are taken from the central directory) and file names in UTF-8, in the
-/// Info-ZIP Unicode Path extra field (`0x7075`, what Windows Explorer adds) or else in code page
-/// 437.
-pub fn unzip(name: &str, zip: &[u8], budget: u64) -> Result<Vec<(String, Vec<u8>)>, FilesError> {
-    let bad = |reason: &str| FilesError::BadZip { name: name.to_owned(), reason: reason.to_owned() };
-    let unsupported = |entry: &str, feature: &str| FilesError::UnsupportedZip {
-        name: name.to_owned(),
-        entry: entry.to_owned(),
-        feature: feature.to_owned(),
-    };
-    // The end-of-directory record is in the last 22 + 65535 bytes (its comment is at most 64 KiB).
-    let search_from = zip.len().saturating_sub(22 + 0xFFFF);
-    let end = (search_from..zip.len().saturating_sub(21))
-        .rev()
-        .find(|&i| u32_at(zip, i) == Some(END_OF_DIRECTORY))
-        .ok_or_else(|| bad("no end-of-directory record"))?;
-    let mut count = u16_at(zip, end + 10).ok_or_else(|| bad("truncated"))? as u64;
-    let mut directory = u32_at(zip, end + 16).ok_or_else(|| bad("truncated"))? as u64;
-    if count == 0xFFFF || directory == 0xFFFF_FFFF {
-        // ZIP64: the locator (20 bytes, just before the end record) gives the ZIP64 end record's
-        // offset; that record holds the 64-bit entry count (at 32) and directory offset (at 48).
-        let locator = end.checked_sub(20).filter(|&l| u32_at(zip, l) == Some(ZIP64_LOCATOR));
-        let record = locator
-            .and_then(|l| u64_at(zip, l + 8))
-            .and_then(|r| usize::try_from(r).ok())
-            .filter(|&r| u32_at(zip, r) == Some(ZIP64_END_OF_DIRECTORY))
-            .ok_or_else(|| bad("damaged ZIP64 end-of-directory record"))?;
-        count = u64_at(zip, record + 32).ok_or_else(|| bad("truncated"))?;
-        directory = u64_at(zip, record + 48).ok_or_else(|| bad("truncated"))?;
-    }
-    let mut files = Vec::new();
-    let mut unpacked = 0u64;
-    let mut at = usize::try_from(directory).map_err(|_| bad("truncated"))?;
-    for _ in 0..count {
-        if u32_at(zip, at) != Some(DIRECTORY_ENTRY) {
-            return Err(bad("damaged central directory"));
-        }
-        let field = |offset: usize| add(&[at, offset]).and_then(|i| u16_at(zip, i)).ok_or_else(|| bad("truncated"));
-        let field32 = |offset: usize| add(&[at, offset]).and_then(|i| u32_at(zip, i)).ok_or_else(|| bad("truncated"));
-        let (flags, method) = (field(8)?, field(10)?);
-        let (crc, mut packed, mut size) = (field32(16)?, field32(20)? as u64, field32(24)? as u64);
-        let (name_len, extra_len, comment_len) = (field(28)? as usize, field(30)? as usize, field(32)? as usize);
-        let mut local = field32(42)? as u64;
-        let name_start = add(&[at, 46]).ok_or_else(|| bad("truncated"))?;
-        let name_end = add(&[name_start, name_len]).ok_or_else(|| bad("truncated"))?;
-        let extra_end = add(&[name_end, extra_len]).ok_or_else(|| bad("truncated"))?;
-        let entry_bytes = zip.get(name_start..name_end).ok_or_else(|| bad("truncated"))?;
-        let extra = zip.get(name_end..extra_end).ok_or_else(|| bad("truncated"))?;
-        let entry = entry_name(entry_bytes, flags, extra);
-        at = add(&[extra_end, comment_len]).ok_or_else(|| bad("truncated"))?;
-        // Folders, and the `__MACOSX/` AppleDouble twins (`._base.stl`) that macOS Finder adds.
-        if entry.ends_with('/') || entry.starts_with("__MACOSX/") {
-            continue;
-        }
-        if flags & 1 != 0 {
-            return Err(unsupported(&entry, "encryption"));
-        }
-        if size == 0xFFFF_FFFF || packed == 0xFFFF_FFFF || local == 0xFFFF_FFFF {
-            // ZIP64 extra: 8-byte values in this order, only for the fields set to 0xFFFFFFFF.
-            let mut values = extra_field(extra, ZIP64_EXTRA)
-                .ok_or_else(|| bad(&format!("entry '{entry}' lacks its ZIP64 extra field")))?
-                .chunks_exact(8)
-                .map(|v| u64::from_le_bytes(v.try_into().unwrap_or_default()));
-            for value in [&mut size, &mut packed, &mut local] {
-                if *value == 0xFFFF_FFFF {
-                    *value =
-                        values.next().ok_or_else(|| bad(&format!("entry '{entry}' has a short ZIP64 extra field")))?;
-                }
-            }
-        }
-        unpacked = unpacked.saturating_add(size);
-        if unpacked > budget {
-            return Err(FilesError::TooLarge { name: name.to_owned(), limit: MAX_FILE_SET_BYTES });
-        }
-        let (local, packed) = match (usize::try_from(local), usize::try_from(packed)) {
-            (Ok(local), Ok(packed)) => (local, packed),
-            _ => return Err(bad("entry runs past the end")),
-        };
-        if u32_at(zip, local) != Some(LOCAL_HEADER) {
-            return Err(bad("damaged local header"));
-        }
-        let local_field =
-            |offset: usize| add(&[local, offset]).and_then(|i| u16_at(zip, i)).ok_or_else(|| bad("truncated"));
-        let start =
-            add(&[local, 30, local_field(26)? as usize, local_field(28)? as usize]).ok_or_else(|| bad("truncated"))?;
-        let data_end = add(&[start, packed]).ok_or_else(|| bad("entry runs past the end"))?;
-        let data = zip.get(start..data_end).ok_or_else(|| bad("entry runs past the end"))?;
-        let bytes = match method {
-            0 => data.to_vec(),
-            8 => miniz_oxide::inflate::decompress_to_vec_with_limit(data, size as usize)
-                .map_err(|_| bad(&format!("entry '{entry}' does not inflate")))?,
-            other => return Err(unsupported(&entry, &format!("compression method {other}"))),
-        };
-        if bytes.len() as u64 != size || crc32fast::hash(&bytes) != crc {
-            return Err(bad(&format!("entry '{entry}' fails its CRC-32 check")));
-        }
-        files.push((entry, bytes));
-    }
-    Ok(files)
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::zip::{DIRECTORY_ENTRY, END_OF_DIRECTORY, LOCAL_HEADER};
     use super::*;
 
     /// A zip with stored entries, written by hand (the format's layout, nothing borrowed).
@@ -746,6 +667,63 @@ mod tests {
             two.resolve("package://gripper/meshes/base.stl", "arm/urdf/arm.urdf").as_deref(),
             Some("gripper/meshes/base.stl")
         );
+    }
+
+    /// The files of `set`, path and bytes, in order.
+    fn contents(set: &FileSet) -> Vec<(String, Vec<u8>)> {
+        set.paths().map(|p| (p.to_owned(), set.get(p).unwrap().to_vec())).collect()
+    }
+
+    #[test]
+    fn a_builder_stepped_gives_what_adding_each_file_gives() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/zips");
+        let mut zips: Vec<(String, Vec<u8>)> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "zip"))
+            .map(|p| (format!("up/{}", p.file_name().unwrap().to_string_lossy()), std::fs::read(p).unwrap()))
+            .collect();
+        zips.sort();
+        assert!(zips.len() >= 12);
+        let good = stored_zip(&[("pkg/robot.urdf", b"<robot/>"), ("./", b""), ("../x.stl", b"solid")]);
+        let mut broken = good.clone();
+        let at = broken.windows(5).position(|w| w == b"solid").unwrap();
+        broken[at] = b'S';
+        let cases: Vec<Vec<(String, Vec<u8>)>> = vec![
+            // Loose files, then every archive of a real tool into one set.
+            [vec![("a/arm.urdf".to_owned(), b"<robot/>".to_vec()), ("a/./m/b.stl".to_owned(), b"x".to_vec())], zips]
+                .concat(),
+            vec![("pkg/in.zip".to_owned(), good.clone()), ("pkg/robot.urdf".to_owned(), b"<robot name='b'/>".to_vec())],
+            // A damaged archive after a good one: the same error.
+            vec![("one.zip".to_owned(), good), ("two.zip".to_owned(), broken), ("later.urdf".to_owned(), Vec::new())],
+            vec![("not.zip".to_owned(), b"not a zip".to_vec())],
+        ];
+        for (i, files) in cases.iter().enumerate() {
+            let mut added = FileSet::new("up");
+            let expected = files.iter().try_for_each(|(p, b)| added.add(p, b.clone())).map(|()| contents(&added));
+            for step in [1, 4096, u64::MAX] {
+                let mut builder = FileSetBuilder::new("up");
+                for (p, b) in files {
+                    builder.push(p, b.clone());
+                }
+                let mut steps = 0;
+                let got = loop {
+                    steps += 1;
+                    match builder.step(step) {
+                        Ok(true) => break Ok(contents(&builder.finish())),
+                        Ok(false) => {}
+                        Err(e) => break Err(e),
+                    }
+                };
+                assert_eq!(got, expected, "case {i}, {step} bytes a step");
+                if step == 1 && i == 0 {
+                    assert!(steps > 20, "one entry a step: {steps} steps");
+                }
+                if step == u64::MAX {
+                    assert_eq!(steps, 1, "case {i}: everything in one step");
+                }
+            }
+        }
     }
 
     #[test]

@@ -10,6 +10,7 @@ pub mod lynch_park;
 pub mod remote;
 pub mod urdf;
 pub mod visual;
+pub mod zip;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
