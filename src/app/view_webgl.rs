@@ -11,7 +11,7 @@ use eframe::egui;
 use wasm_bindgen::JsCast;
 use web_sys::WebGl2RenderingContext as Gl;
 
-use super::viewport::{UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use super::viewport::{LastPicture, UPLOAD_BYTES_PER_FRAME, ViewFrame};
 use crate::render::webgl::{Compositor, WebGlRenderer, WebGlTarget};
 
 /// What the paint callback draws: the context, the picture and the program that copies it.
@@ -44,6 +44,18 @@ fn is_software(gl: &Gl) -> bool {
     super::render_quality::names_software_renderer(&renderer)
 }
 
+/// A target and the picture it holds.
+struct Held {
+    target: Rc<WebGlTarget>,
+    picture: LastPicture,
+}
+
+impl Held {
+    fn fits(&self, width: u32, height: u32, samples: u32) -> bool {
+        self.target.width == width && self.target.height == height && self.target.asked_samples == samples
+    }
+}
+
 /// WebGL2 resources of the view.
 pub struct WebGlView {
     /// The context draws on the CPU (its target is then linear, see `render::webgl::WebGlTarget`).
@@ -51,7 +63,12 @@ pub struct WebGlView {
     gl: Gl,
     renderer: Result<(WebGlRenderer, Rc<Compositor>), String>,
     samples: u32,
-    target: Option<Rc<WebGlTarget>>,
+    /// The target shown, and what it holds.
+    shown: Option<Held>,
+    /// The other target kept (a still picture's while a reduced one is shown, and the other
+    /// way round: making one asks WebGL synchronous questions, each a wait for the GPU
+    /// process).
+    other: Option<Held>,
     /// A PNG of the next drawn frame was asked for.
     png_requested: bool,
     /// The PNG read back, until collected.
@@ -70,7 +87,7 @@ impl WebGlView {
             Ok((r, Rc::new(Compositor::new(&gl)?)))
         });
         let software = is_software(&gl);
-        Some(Self { software, gl, renderer, samples, target: None, png_requested: false, png: None })
+        Some(Self { software, gl, renderer, samples, shown: None, other: None, png_requested: false, png: None })
     }
 
     /// Drops the GPU buffers of freed library meshes.
@@ -97,20 +114,45 @@ impl WebGlView {
         self.png.take()
     }
 
-    /// Draws `view` and has egui show it in its rectangle.
+    /// Makes the shown target one of `width` × `height` at `samples` (the other target when
+    /// it is that, else a new one; the one shown before is kept as the other).
+    fn show_target(&mut self, width: u32, height: u32, samples: u32) -> Result<(), String> {
+        if self.shown.as_ref().is_some_and(|h| h.fits(width, height, samples)) {
+            return Ok(());
+        }
+        let before = self.shown.take();
+        self.shown = match self.other.take() {
+            Some(other) if other.fits(width, height, samples) => Some(other),
+            stale => {
+                if let Some(stale) = stale {
+                    stale.target.delete(&self.gl);
+                }
+                let target = Rc::new(WebGlTarget::new(&self.gl, width, height, samples, self.software)?);
+                Some(Held { target, picture: LastPicture::default() })
+            }
+        };
+        self.other = before;
+        Ok(())
+    }
+
+    /// Draws `view` and has egui show it in its rectangle (a picture the target holds already
+    /// is not drawn again).
     pub fn draw(&mut self, ui: &egui::Ui, view: &ViewFrame<'_>) -> Result<(), String> {
-        let (renderer, compositor) = self.renderer.as_mut().map_err(|e| e.clone())?;
-        let (width, height) = (view.width, view.height);
         // A reduced picture of a moving view is drawn with one sample per pixel.
         let samples = if view.reduced { 1 } else { self.samples };
-        if self.target.as_ref().is_none_or(|t| t.width != width || t.height != height || t.asked_samples != samples) {
-            if let Some(old) = self.target.take() {
-                old.delete(&self.gl);
+        self.show_target(view.width, view.height, samples)?;
+        let (renderer, compositor) = self.renderer.as_mut().map_err(|e| e.clone())?;
+        let Some(shown) = self.shown.as_mut() else { return Ok(()) };
+        // Drawn unless the target holds this picture already (and no mesh is still arriving).
+        if self.png_requested || renderer.uploading() || !shown.picture.is(view) {
+            if let Err(e) = renderer.draw(&self.gl, &shown.target, view.scene, view.library, view.camera) {
+                shown.picture = LastPicture::default();
+                return Err(e);
             }
-            self.target = Some(Rc::new(WebGlTarget::new(&self.gl, width, height, samples, self.software)?));
+            shown.picture.set(view);
         }
-        let Some(target) = &self.target else { return Ok(()) };
-        renderer.draw(&self.gl, target, view.scene, view.library, view.camera)?;
+        let target = Rc::clone(&shown.target);
+        let (width, height) = (view.width, view.height);
         if renderer.uploading() {
             ui.ctx().request_repaint();
         }
@@ -135,7 +177,7 @@ impl WebGlView {
             self.png = Some(png);
             ui.ctx().request_repaint();
         }
-        SHOWN.with(|s| *s.borrow_mut() = Some((self.gl.clone(), Rc::clone(target), Rc::clone(compositor))));
+        SHOWN.with(|s| *s.borrow_mut() = Some((self.gl.clone(), Rc::clone(&target), Rc::clone(compositor))));
         // The picture goes pixel for pixel where egui put the view (egui_glow's own viewport
         // is clamped to the canvas, which would squash it), under egui's clip (the scissor).
         let callback = eframe::egui_glow::CallbackFn::new(|info, _painter| {

@@ -7,7 +7,7 @@
 use eframe::egui;
 use eframe::egui_wgpu::{self, RenderState};
 
-use super::viewport::{UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use super::viewport::{LastPicture, UPLOAD_BYTES_PER_FRAME, ViewFrame};
 use crate::render::blit::Blit;
 use crate::render::renderer::SceneRenderer;
 use crate::render::target::{OffscreenTarget, PendingReadback};
@@ -26,6 +26,8 @@ pub struct WgpuView {
     png_requested: bool,
     /// The copy of a drawn frame on its way back.
     readback: Option<PendingReadback>,
+    /// What the target holds.
+    last: LastPicture,
 }
 
 impl WgpuView {
@@ -51,7 +53,16 @@ impl WgpuView {
             other => format!("{other:?}").to_lowercase(),
         };
         let blit = Blit::new(&render_state.device, render_state.target_format);
-        let view = Self { renderer, format, samples, target: None, blit, png_requested: false, readback: None };
+        let view = Self {
+            renderer,
+            format,
+            samples,
+            target: None,
+            blit,
+            png_requested: false,
+            readback: None,
+            last: LastPicture::default(),
+        };
         (view, backend, software)
     }
 
@@ -103,11 +114,17 @@ impl WgpuView {
             self.target = Some((target, bound));
         }
         let Some((target, bound)) = &self.target else { return Ok(()) };
-        let aspect = f64::from(width) / f64::from(height);
-        let frame = self.renderer.prepare(device, &render_state.queue, view.scene, view.library, view.camera, aspect);
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
-        self.renderer.encode_pass(&mut encoder, target, &frame);
-        render_state.queue.submit([encoder.finish()]);
+        // Drawn unless the target holds this picture already (and no mesh is still arriving).
+        if resize || self.png_requested || self.renderer.uploading() || !self.last.is(view) {
+            self.last.set(view);
+            let aspect = f64::from(width) / f64::from(height);
+            let frame =
+                self.renderer.prepare(device, &render_state.queue, view.scene, view.library, view.camera, aspect);
+            let mut encoder =
+                device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
+            self.renderer.encode_pass(&mut encoder, target, &frame);
+            render_state.queue.submit([encoder.finish()]);
+        }
         // A big mesh goes to the GPU a slice per frame (it is drawn once it is all there).
         if self.renderer.uploading() {
             ui.ctx().request_repaint();

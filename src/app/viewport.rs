@@ -88,6 +88,25 @@ pub(super) struct ViewFrame<'a> {
     pub reduced: bool,
 }
 
+/// What a view's target holds: the scene and camera last drawn into it. A frame where neither
+/// changed (a hover, a panel's numbers, a lesson's text) shows that picture again instead of
+/// drawing it anew: the same pixels without the 3-D work, which is most of such a frame where
+/// the browser renders in software.
+#[derive(Debug, Default)]
+pub(super) struct LastPicture(Option<(Scene, OrbitCamera)>);
+
+impl LastPicture {
+    /// Whether this is `view`'s picture.
+    pub fn is(&self, view: &ViewFrame<'_>) -> bool {
+        self.0.as_ref().is_some_and(|(scene, camera)| scene == view.scene && camera == view.camera)
+    }
+
+    /// Takes `view`'s picture as the one drawn.
+    pub fn set(&mut self, view: &ViewFrame<'_>) {
+        self.0 = Some((view.scene.clone(), *view.camera));
+    }
+}
+
 /// How close (points) to the target ball a drag must start to grab it.
 const GRAB_RADIUS: f32 = 24.0;
 
@@ -149,9 +168,16 @@ impl JaclabApp {
         // A big STL is read a slice per frame (render::stl_slices), so the page stays responsive.
         self.library.advance();
         let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);
-        let reading = self.library.reading().first().map(|(path, fraction, triangles)| {
-            format!("reading {}: {:.0} % of {triangles} triangles", path.display(), fraction * 100.0)
-        });
+        let waiting = self.library.waiting();
+        let reading = self
+            .library
+            .reading()
+            .first()
+            .map(|(path, fraction, triangles)| {
+                format!("reading {}: {:.0} % of {triangles} triangles", path.display(), fraction * 100.0)
+            })
+            .or_else(|| (waiting > 0).then(|| format!("reading mesh files: {waiting} to go")))
+            .or_else(|| self.upload_progress());
         if reading.is_some() {
             ui.ctx().request_repaint();
         }
@@ -166,7 +192,9 @@ impl JaclabApp {
             .flatten();
         let dragged_point = base_from_tool.map(|g| g * Point3::from(nalgebra::Vector3::from(self.state.point)));
         let mut point = dragged_point;
-        let moving = self.view_moving(ui);
+        // A scene still filling in (meshes being read, an upload taken in) changes every frame
+        // too: drawn as a moving one, the full picture once it is complete.
+        let moving = self.view_moving(ui) || reading.is_some();
         match (scene, self.viewport.as_mut()) {
             (Ok(scene), Some(viewport)) => {
                 // A moving view on a software renderer draws fewer pixels, and the full
