@@ -20,7 +20,7 @@
 // - prefers-reduced-motion, prefers-contrast: more and forced-colors start reduced motion (a
 //   snap jumps) and the high-contrast theme.
 import { chromium } from "playwright-core";
-import { axe, check, onEachBackend, pageWithErrors, serveDist } from "./harness.mjs";
+import { asTheTests, axe, check, onEachBackend, pageWithErrors, serveDist } from "./harness.mjs";
 
 const { base, stop } = await serveDist();
 const ready = (target) => target.waitForFunction(() => document.body?.dataset.status === "ready", null, { timeout: 90000 });
@@ -36,10 +36,14 @@ const cellText = (x) => { const v = Math.abs(x) < 5e-5 ? 0 : x; return `${v >= 0
 /** The accessibility tree's nodes as a screen reader gets them: role, name, value, and whether
  * the node is focusable. */
 async function axTree(page) {
-  const client = await page.context().newCDPSession(page);
-  await client.send("Accessibility.enable");
-  const { nodes } = await client.send("Accessibility.getFullAXTree");
-  await client.detach();
+  // (The browser builds the tree on the page's thread: the tests' work, not the app's.)
+  const nodes = await asTheTests(page, async () => {
+    const client = await page.context().newCDPSession(page);
+    await client.send("Accessibility.enable");
+    const { nodes } = await client.send("Accessibility.getFullAXTree");
+    await client.detach();
+    return nodes;
+  });
   const prop = (n, name) => n.properties?.find((p) => p.name === name)?.value?.value;
   return nodes.filter((n) => !n.ignored).map((n) => ({
     role: n.role?.value, name: n.name?.value ?? "", value: n.value?.value, description: n.description?.value,

@@ -38,8 +38,13 @@ async function probeLongTasks(context, mode) {
       new PerformanceObserver((list) => {
         const ready = performance.getEntriesByName("jaclab:ready")[0]?.startTime;
         if (ready === undefined) return;
+        // The tests' own work in the page (axe-core's run, by `axe` below) is not the app's.
+        const busy = window.__jaclabTestBusy;
+        const tests = window.__jaclabTestWindows ?? [];
+        const theTests = (e) => (busy != null && e.startTime + e.duration >= busy) ||
+          tests.some(([from, to]) => e.startTime < to && e.startTime + e.duration > from);
         for (const e of list.getEntries()) {
-          if (e.startTime >= ready && e.duration > 100) console.debug(`jaclab:longtask ${Math.round(e.duration)}`);
+          if (e.startTime >= ready && e.duration > 100 && !theTests(e)) console.debug(`jaclab:longtask ${Math.round(e.duration)}`);
         }
       }).observe({ type: "longtask" });
     } catch { /* no Long Tasks API */ }
@@ -103,16 +108,33 @@ export async function serveDir(dir) {
   return { origin, stop: () => server.kill() };
 }
 
+/** Runs `body()` as the tests' own work in `target` (a page or a frame): the long tasks it
+ * causes there (axe-core's run, the browser building its accessibility tree for CDP) are not
+ * counted as the app's (probeLongTasks). Returns what `body` returns. */
+export async function asTheTests(target, body) {
+  await target.evaluate(() => { window.__jaclabTestBusy = performance.now(); });
+  try {
+    return await body();
+  } finally {
+    await target.evaluate(() => {
+      (window.__jaclabTestWindows ??= []).push([window.__jaclabTestBusy, performance.now()]);
+      window.__jaclabTestBusy = null;
+    }).catch(() => {});
+  }
+}
+
 let axeSource = null;
 /** axe-core's WCAG 2.2 A and AA violations in `target` (a page or a frame): "rule (count): where". */
 export async function axe(target) {
   axeSource ??= readFileSync(path.join(root, "web", "node_modules", "axe-core", "axe.min.js"), "utf8");
-  // (Evaluated by the test's protocol, which the page's Content-Security-Policy does not bind.)
-  await target.evaluate(axeSource);
-  return target.evaluate(async () => {
-    const tags = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22a", "wcag22aa"];
-    const result = await window.axe.run(document, { runOnly: { type: "tag", values: tags } });
-    return result.violations.map((v) => `${v.id} (${v.nodes.length}): ${v.nodes.slice(0, 3).map((n) => n.target.join(" ")).join(", ")}`);
+  return asTheTests(target, async () => {
+    // (Evaluated by the test's protocol, which the page's Content-Security-Policy does not bind.)
+    await target.evaluate(axeSource);
+    return target.evaluate(async () => {
+      const tags = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa", "wcag22a", "wcag22aa"];
+      const result = await window.axe.run(document, { runOnly: { type: "tag", values: tags } });
+      return result.violations.map((v) => `${v.id} (${v.nodes.length}): ${v.nodes.slice(0, 3).map((n) => n.target.join(" ")).join(", ")}`);
+    });
   });
 }
 
