@@ -61,11 +61,12 @@ const fetchBundle = (name) => {
 };
 const forced = new URLSearchParams(location.search).get("backend") === "webgl2";
 const early = !forced && navigator.gpu ? fetchBundle("jaclab") : null;
-const webgpu = early !== null && await (async () => {
+const adapter = early === null ? null : await (async () => {
   // (An adapter request that hangs counts as none after 3 s.)
   const timeout = new Promise((resolve) => setTimeout(() => resolve(null), 3000));
-  try { return Boolean(await Promise.race([navigator.gpu.requestAdapter(), timeout])); } catch { return false; }
+  try { return await Promise.race([navigator.gpu.requestAdapter(), timeout]); } catch { return null; }
 })();
+const webgpu = Boolean(adapter);
 if (!webgpu) early?.abort.abort();
 const chosen = webgpu ? early : fetchBundle("jaclab_webgl");
 performance.mark("jaclab:bundle-chosen");
@@ -95,6 +96,51 @@ performance.mark("jaclab:bundle-chosen");
 // page compiles that module with the branch fixed to the side the web painter takes: the same
 // picture, the same pixels. The mark jaclab:egui-shader-specialised tells the tests it happened;
 // a later egui whose shader reads differently is left as it is (and web/tests/e2e.mjs fails).
+// One frame in flight where WebGPU draws on the CPU (the fallback adapter: SwiftShader). There
+// the browser lets the page submit two or three frames ahead of what the GPU process has drawn
+// (submitted work done 110-210 ms after the submit during a drag, frames 50-65 ms apart), so
+// every input waited behind the frames already queued before its own could be drawn. The app's
+// next frame (eframe asks for it by requestAnimationFrame as a frame ends) waits until the
+// frame before it is drawn (GPUQueue.onSubmittedWorkDone), then for the next animation frame.
+// The picture and the app are the same; only when frames start changes. On a GPU, where a
+// frame's work is done well within a display frame, nothing is changed. The page's other
+// requestAnimationFrame callbacks are paced the same way (the page has no others; a test's
+// measurement takes the browser's own function before this script runs).
+if (adapter?.info?.isFallbackAdapter === true) {
+  let drawing = null;
+  const submit = GPUQueue.prototype.submit;
+  GPUQueue.prototype.submit = function (buffers) {
+    const result = submit.call(this, buffers);
+    const done = this.onSubmittedWorkDone().catch(() => {});
+    drawing = done;
+    done.then(() => { if (drawing === done) drawing = null; });
+    return result;
+  };
+  const request = window.requestAnimationFrame.bind(window);
+  const cancel = window.cancelAnimationFrame.bind(window);
+  // Our id → the browser's (undefined while waiting for the GPU); ids count down from -1 so
+  // they never meet the browser's own.
+  const waiting = new Map();
+  let next = -1;
+  window.requestAnimationFrame = (callback) => {
+    if (drawing === null) return request(callback);
+    const id = next;
+    next -= 1;
+    waiting.set(id, undefined);
+    drawing.then(() => {
+      if (!waiting.has(id)) return;
+      waiting.set(id, request((time) => { waiting.delete(id); callback(time); }));
+    });
+    return id;
+  };
+  window.cancelAnimationFrame = (id) => {
+    if (id >= 0) return cancel(id);
+    const browsers = waiting.get(id);
+    waiting.delete(id);
+    if (browsers !== undefined) cancel(browsers);
+  };
+  performance.mark("jaclab:frames-paced");
+}
 if (typeof GPUDevice !== "undefined") {
   const create = GPUDevice.prototype.createShaderModule;
   const branch = "if r_locals.predictable_texture_filtering == 0 {";

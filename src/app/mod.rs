@@ -44,6 +44,7 @@ mod singularities_panel;
 pub mod theme;
 mod upload;
 mod url_state;
+mod view_frame;
 #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
 mod view_webgl;
 #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]

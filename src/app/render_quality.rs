@@ -68,6 +68,12 @@ pub const MOVING_PIXELS_PER_POINT: f32 = 0.75;
 /// between two moves of one gesture (nor in the frame that answers the pointer's release).
 pub const SETTLE_SECONDS: f64 = 0.3;
 
+/// Seconds a view stays still before its reduced picture is first drawn, unseen, into the
+/// target kept for it (`Viewport::warm`): the first drag then finds the target made and, in
+/// SwiftShader, the pipelines for one sample compiled, instead of paying for both in the frame
+/// that answers the press. Late enough not to add to start-up's first frames.
+pub const WARM_AFTER_SECONDS: f64 = 0.5;
+
 /// The view's quality state.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RenderQuality {
@@ -77,6 +83,8 @@ pub struct RenderQuality {
     pub software: bool,
     /// When the view last moved (egui's input time, seconds).
     last_moved: Option<f64>,
+    /// When the first frame was drawn (egui's input time, seconds).
+    first_frame: Option<f64>,
     /// The render scale of the last frame (1 = the screen's pixels).
     pub last_scale: f32,
 }
@@ -99,14 +107,23 @@ impl RenderQuality {
         if moving {
             self.last_moved = Some(now);
         }
+        self.first_frame.get_or_insert(now);
         let settling = self.last_moved.map(|t| now - t).filter(|&dt| (0.0..SETTLE_SECONDS).contains(&dt));
         let scale = match settling {
-            Some(_) if self.reduces() && !full => (MOVING_PIXELS_PER_POINT / pixels_per_point.max(0.01)).min(0.5),
+            Some(_) if !full => self.moving_scale(now, pixels_per_point).map_or(1.0, |(scale, _)| scale),
             _ => 1.0,
         };
         self.last_scale = scale;
         let refine = (scale < 1.0).then(|| SETTLE_SECONDS - settling.unwrap_or(0.0));
         (scale, refine)
+    }
+
+    /// The render scale a moving view gets on a screen of `pixels_per_point` and how long
+    /// (seconds) the view has been still at `now` (since the first frame when it never moved);
+    /// `None` where a moving view is not reduced.
+    pub fn moving_scale(&self, now: f64, pixels_per_point: f32) -> Option<(f32, f64)> {
+        let still = now - self.last_moved.or(self.first_frame).unwrap_or(now);
+        self.reduces().then(|| ((MOVING_PIXELS_PER_POINT / pixels_per_point.max(0.01)).min(0.5), still))
     }
 
     /// The link's part when the choice is not the default (`&quality=…`).
@@ -166,6 +183,19 @@ mod tests {
         assert_eq!(cpu.frame(true, 3.0, 1.0, false), (1.0, None));
         gpu.choice = QualityChoice::Fast;
         assert_eq!(gpu.frame(true, 3.0, 1.0, false).0, 0.5);
+    }
+
+    #[test]
+    fn a_reduced_views_stillness_is_counted_from_its_last_move_or_first_frame() {
+        let mut gpu = RenderQuality { software: false, ..Default::default() };
+        gpu.frame(false, 1.0, 1.0, false);
+        assert_eq!(gpu.moving_scale(2.0, 1.0), None, "a GPU's moving view is not reduced");
+        let mut cpu = RenderQuality { software: true, ..Default::default() };
+        assert_eq!(cpu.moving_scale(5.0, 1.0), Some((0.5, 0.0)), "before any frame: still for no time");
+        cpu.frame(false, 1.0, 1.0, false);
+        assert_eq!(cpu.moving_scale(1.25, 1.0), Some((0.5, 0.25)), "from the first frame");
+        cpu.frame(true, 2.0, 1.0, false);
+        assert_eq!(cpu.moving_scale(2.5, 3.0), Some((0.25, 0.5)), "from the last move");
     }
 
     #[test]

@@ -11,7 +11,7 @@ use eframe::egui;
 use wasm_bindgen::JsCast;
 use web_sys::WebGl2RenderingContext as Gl;
 
-use super::viewport::{LastPicture, UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use super::view_frame::{Held, LastPicture, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
 use crate::render::webgl::{Compositor, WebGlRenderer, WebGlTarget};
 
 /// What the paint callback draws: the context, the picture and the program that copies it.
@@ -44,18 +44,6 @@ fn is_software(gl: &Gl) -> bool {
     super::render_quality::names_software_renderer(&renderer)
 }
 
-/// A target and the picture it holds.
-struct Held {
-    target: Rc<WebGlTarget>,
-    picture: LastPicture,
-}
-
-impl Held {
-    fn fits(&self, width: u32, height: u32, samples: u32) -> bool {
-        self.target.width == width && self.target.height == height && self.target.asked_samples == samples
-    }
-}
-
 /// WebGL2 resources of the view.
 pub struct WebGlView {
     /// The context draws on the CPU (its target is then linear, see `render::webgl::WebGlTarget`).
@@ -63,12 +51,8 @@ pub struct WebGlView {
     gl: Gl,
     renderer: Result<(WebGlRenderer, Rc<Compositor>), String>,
     samples: u32,
-    /// The target shown, and what it holds.
-    shown: Option<Held>,
-    /// The other target kept (a still picture's while a reduced one is shown, and the other
-    /// way round: making one asks WebGL synchronous questions, each a wait for the GPU
-    /// process).
-    other: Option<Held>,
+    /// The target shown and the other size's, each with what it holds.
+    targets: Targets<Rc<WebGlTarget>>,
     /// A PNG of the next drawn frame was asked for.
     png_requested: bool,
     /// The PNG read back, until collected.
@@ -87,7 +71,7 @@ impl WebGlView {
             Ok((r, Rc::new(Compositor::new(&gl)?)))
         });
         let software = is_software(&gl);
-        Some(Self { software, gl, renderer, samples, shown: None, other: None, png_requested: false, png: None })
+        Some(Self { software, gl, renderer, samples, targets: Targets::default(), png_requested: false, png: None })
     }
 
     /// Drops the GPU buffers of freed library meshes.
@@ -114,43 +98,52 @@ impl WebGlView {
         self.png.take()
     }
 
-    /// Makes the shown target one of `width` × `height` at `samples` (the other target when
-    /// it is that, else a new one; the one shown before is kept as the other).
-    fn show_target(&mut self, width: u32, height: u32, samples: u32) -> Result<(), String> {
-        if self.shown.as_ref().is_some_and(|h| h.fits(width, height, samples)) {
-            return Ok(());
-        }
-        let before = self.shown.take();
-        self.shown = match self.other.take() {
-            Some(other) if other.fits(width, height, samples) => Some(other),
-            stale => {
-                if let Some(stale) = stale {
-                    stale.target.delete(&self.gl);
-                }
-                let target = Rc::new(WebGlTarget::new(&self.gl, width, height, samples, self.software)?);
-                Some(Held { target, picture: LastPicture::default() })
+    /// The target size for `view` (a reduced picture is drawn with one sample per pixel).
+    fn size(&self, view: &ViewFrame<'_>) -> (u32, u32, u32) {
+        (view.width, view.height, if view.reduced { 1 } else { self.samples })
+    }
+
+    /// Draws `view` into `held` unless it holds that picture already (and no mesh is still
+    /// arriving, and no PNG is asked for).
+    fn render(
+        gl: &Gl,
+        renderer: &mut WebGlRenderer,
+        held: &mut Held<Rc<WebGlTarget>>,
+        view: &ViewFrame<'_>,
+        png: bool,
+    ) -> Result<(), String> {
+        if png || renderer.uploading() || !held.picture.is(view) {
+            if let Err(e) = renderer.draw(gl, &held.target, view.scene, view.library, view.camera) {
+                held.picture = LastPicture::default();
+                return Err(e);
             }
-        };
-        self.other = before;
+            held.picture.set(view);
+        }
+        Ok(())
+    }
+
+    /// Draws `view` into the target that is not shown, and leaves it there: the first draw of
+    /// a size (a moving view's reduced picture) done before it is needed (`Viewport::warm`).
+    pub fn warm(&mut self, view: &ViewFrame<'_>) -> Result<(), String> {
+        let size = self.size(view);
+        let (gl, software) = (&self.gl, self.software);
+        let (renderer, _) = self.renderer.as_mut().map_err(|e| e.clone())?;
+        let make = || WebGlTarget::new(gl, size.0, size.1, size.2, software).map(Rc::new).map_err(|e| e.to_string());
+        if let Some(held) = self.targets.other(size, make, |stale| stale.delete(gl))? {
+            Self::render(gl, renderer, held, view, false)?;
+        }
         Ok(())
     }
 
     /// Draws `view` and has egui show it in its rectangle (a picture the target holds already
     /// is not drawn again).
     pub fn draw(&mut self, ui: &egui::Ui, view: &ViewFrame<'_>) -> Result<(), String> {
-        // A reduced picture of a moving view is drawn with one sample per pixel.
-        let samples = if view.reduced { 1 } else { self.samples };
-        self.show_target(view.width, view.height, samples)?;
+        let size = self.size(view);
+        let (gl, software) = (&self.gl, self.software);
         let (renderer, compositor) = self.renderer.as_mut().map_err(|e| e.clone())?;
-        let Some(shown) = self.shown.as_mut() else { return Ok(()) };
-        // Drawn unless the target holds this picture already (and no mesh is still arriving).
-        if self.png_requested || renderer.uploading() || !shown.picture.is(view) {
-            if let Err(e) = renderer.draw(&self.gl, &shown.target, view.scene, view.library, view.camera) {
-                shown.picture = LastPicture::default();
-                return Err(e);
-            }
-            shown.picture.set(view);
-        }
+        let make = || WebGlTarget::new(gl, size.0, size.1, size.2, software).map(Rc::new).map_err(|e| e.to_string());
+        let shown = self.targets.show(size, make, |stale| stale.delete(gl))?;
+        Self::render(gl, renderer, shown, view, self.png_requested)?;
         let target = Rc::clone(&shown.target);
         let (width, height) = (view.width, view.height);
         if renderer.uploading() {

@@ -7,7 +7,7 @@
 use eframe::egui;
 use eframe::egui_wgpu::{self, RenderState};
 
-use super::viewport::{LastPicture, UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use super::view_frame::{Held, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
 use crate::render::blit::Blit;
 use crate::render::renderer::SceneRenderer;
 use crate::render::target::{OffscreenTarget, PendingReadback};
@@ -18,17 +18,19 @@ pub struct WgpuView {
     renderer: SceneRenderer,
     format: wgpu::TextureFormat,
     samples: u32,
-    /// The target and what the paint callback copies from it.
-    target: Option<(OffscreenTarget, wgpu::BindGroup)>,
+    /// The targets (the shown one and the other size's), each with what the paint callback
+    /// copies from it.
+    targets: Targets<Bound>,
     /// The copy onto egui's pass (in eframe's output format).
     blit: Blit,
     /// A PNG of the next drawn frame was asked for.
     png_requested: bool,
     /// The copy of a drawn frame on its way back.
     readback: Option<PendingReadback>,
-    /// What the target holds.
-    last: LastPicture,
 }
+
+/// A target and the blit's binding of its picture.
+type Bound = (OffscreenTarget, wgpu::BindGroup);
 
 impl WgpuView {
     /// Pipelines on eframe's device, drawing with `samples` (1 or 4) per pixel; the backend's
@@ -53,16 +55,8 @@ impl WgpuView {
             other => format!("{other:?}").to_lowercase(),
         };
         let blit = Blit::new(&render_state.device, render_state.target_format);
-        let view = Self {
-            renderer,
-            format,
-            samples,
-            target: None,
-            blit,
-            png_requested: false,
-            readback: None,
-            last: LastPicture::default(),
-        };
+        let view =
+            Self { renderer, format, samples, targets: Targets::default(), blit, png_requested: false, readback: None };
         (view, backend, software)
     }
 
@@ -97,38 +91,56 @@ impl WgpuView {
         }))
     }
 
-    /// Draws `view` and shows it in its rectangle.
-    pub fn draw(&mut self, ui: &egui::Ui, render_state: &RenderState, view: &ViewFrame<'_>) -> Result<(), String> {
-        let (width, height) = (view.width, view.height);
-        let device = &render_state.device;
-        // A reduced picture of a moving view is drawn with one sample per pixel.
-        let samples = if view.reduced { 1 } else { self.samples };
-        let resize = self
-            .target
-            .as_ref()
-            .is_none_or(|(t, _)| t.width != width || t.height != height || t.sample_count != samples);
-        if resize {
-            let target =
-                OffscreenTarget::with_format(device, width, height, samples, self.format).map_err(|e| e.to_string())?;
-            let bound = self.blit.bind(device, &target.display_view);
-            self.target = Some((target, bound));
-        }
-        let Some((target, bound)) = &self.target else { return Ok(()) };
-        // Drawn unless the target holds this picture already (and no mesh is still arriving).
-        if resize || self.png_requested || self.renderer.uploading() || !self.last.is(view) {
-            self.last.set(view);
-            let aspect = f64::from(width) / f64::from(height);
-            let frame =
-                self.renderer.prepare(device, &render_state.queue, view.scene, view.library, view.camera, aspect);
+    /// The target size for `view` (a reduced picture is drawn with one sample per pixel).
+    fn size(&self, view: &ViewFrame<'_>) -> (u32, u32, u32) {
+        (view.width, view.height, if view.reduced { 1 } else { self.samples })
+    }
+
+    /// Draws `view` into `held` unless it holds that picture already (and no mesh is still
+    /// arriving, and no PNG is asked for).
+    fn render(
+        renderer: &mut SceneRenderer,
+        render_state: &RenderState,
+        held: &mut Held<Bound>,
+        view: &ViewFrame<'_>,
+        png: bool,
+    ) {
+        if png || renderer.uploading() || !held.picture.is(view) {
+            held.picture.set(view);
+            let aspect = f64::from(view.width) / f64::from(view.height);
+            let (device, queue) = (&render_state.device, &render_state.queue);
+            let frame = renderer.prepare(device, queue, view.scene, view.library, view.camera, aspect);
             let mut encoder =
                 device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
-            self.renderer.encode_pass(&mut encoder, target, &frame);
-            render_state.queue.submit([encoder.finish()]);
+            renderer.encode_pass(&mut encoder, &held.target.0, &frame);
+            queue.submit([encoder.finish()]);
         }
+    }
+
+    /// Draws `view` into the target that is not shown, and leaves it there: the first draw of
+    /// a size (a moving view's reduced picture) done before it is needed (`Viewport::warm`).
+    pub fn warm(&mut self, render_state: &RenderState, view: &ViewFrame<'_>) -> Result<(), String> {
+        let size = self.size(view);
+        let device = &render_state.device;
+        let make = || make_target(device, &self.blit, self.format, size);
+        if let Some(held) = self.targets.other(size, make, drop)? {
+            Self::render(&mut self.renderer, render_state, held, view, false);
+        }
+        Ok(())
+    }
+
+    /// Draws `view` and shows it in its rectangle.
+    pub fn draw(&mut self, ui: &egui::Ui, render_state: &RenderState, view: &ViewFrame<'_>) -> Result<(), String> {
+        let size = self.size(view);
+        let device = &render_state.device;
+        let make = || make_target(device, &self.blit, self.format, size);
+        let held = self.targets.show(size, make, drop)?;
+        Self::render(&mut self.renderer, render_state, held, view, self.png_requested);
         // A big mesh goes to the GPU a slice per frame (it is drawn once it is all there).
         if self.renderer.uploading() {
             ui.ctx().request_repaint();
         }
+        let (target, bound) = &held.target;
         // The PNG waits for every mesh to be on the GPU.
         if self.png_requested && !self.renderer.uploading() {
             self.png_requested = false;
@@ -141,6 +153,18 @@ impl WgpuView {
         ui.painter().add(egui_wgpu::Callback::new_paint_callback(view.rect, copy));
         Ok(())
     }
+}
+
+/// A new target of `size` (width, height, samples) and the blit's binding of its picture.
+fn make_target(
+    device: &wgpu::Device,
+    blit: &Blit,
+    format: wgpu::TextureFormat,
+    (width, height, samples): (u32, u32, u32),
+) -> Result<Bound, String> {
+    let target = OffscreenTarget::with_format(device, width, height, samples, format).map_err(|e| e.to_string())?;
+    let bound = blit.bind(device, &target.display_view);
+    Ok((target, bound))
 }
 
 /// The paint callback: the picture copied over the view's rectangle (egui has set the pass's

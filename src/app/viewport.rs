@@ -12,6 +12,8 @@ use eframe::egui;
 use nalgebra::Point3;
 
 use super::JaclabApp;
+use super::render_quality::WARM_AFTER_SECONDS;
+use super::view_frame::ViewFrame;
 #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
 use super::view_webgl::WebGlView;
 #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
@@ -41,9 +43,6 @@ impl Default for CameraControl {
     }
 }
 
-/// Mesh bytes sent to the GPU per frame: a 1 M-triangle mesh (84 MB) goes in six frames.
-pub const UPLOAD_BYTES_PER_FRAME: u64 = 16 << 20;
-
 /// The view: its GPU side and what the pointer is doing.
 pub struct Viewport {
     gpu: ViewGpu,
@@ -59,6 +58,12 @@ pub struct Viewport {
     /// Render pixels per screen pixel of the next frames (1, or less while a reduced view
     /// moves: `render_quality`).
     pub render_scale: f32,
+    /// The render scale a moving view would get and how long (seconds) the view has been
+    /// still, where a moving view is reduced (`RenderQuality::moving_scale`): a still view
+    /// draws its reduced picture once, unseen, before the first drag needs it.
+    pub warm: Option<(f32, f64)>,
+    /// The reduced picture's size last drawn that way.
+    warmed: Option<(u32, u32)>,
 }
 
 /// What draws the view: wgpu (native, the WebGPU page) or WebGL2 (the fallback page).
@@ -67,44 +72,6 @@ enum ViewGpu {
     Wgpu(WgpuView),
     #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
     WebGl(WebGlView),
-}
-
-/// What one frame of the view draws, for either GPU side.
-pub(super) struct ViewFrame<'a> {
-    /// The scene.
-    pub scene: &'a Scene,
-    /// Its file meshes.
-    pub library: &'a MeshLibrary,
-    /// The camera.
-    pub camera: &'a OrbitCamera,
-    /// Where in the UI (points).
-    pub rect: egui::Rect,
-    /// Size in pixels of the picture (the rectangle's on screen times the render scale).
-    pub width: u32,
-    /// Size in pixels of the picture.
-    pub height: u32,
-    /// The picture is a reduced one of a moving view (`render_quality`): drawn with one sample
-    /// per pixel where the backend can switch (WebGL2).
-    pub reduced: bool,
-}
-
-/// What a view's target holds: the scene and camera last drawn into it. A frame where neither
-/// changed (a hover, a panel's numbers, a lesson's text) shows that picture again instead of
-/// drawing it anew: the same pixels without the 3-D work, which is most of such a frame where
-/// the browser renders in software.
-#[derive(Debug, Default)]
-pub(super) struct LastPicture(Option<(Scene, OrbitCamera)>);
-
-impl LastPicture {
-    /// Whether this is `view`'s picture.
-    pub fn is(&self, view: &ViewFrame<'_>) -> bool {
-        self.0.as_ref().is_some_and(|(scene, camera)| scene == view.scene && camera == view.camera)
-    }
-
-    /// Takes `view`'s picture as the one drawn.
-    pub fn set(&mut self, view: &ViewFrame<'_>) {
-        self.0 = Some((view.scene.clone(), *view.camera));
-    }
 }
 
 /// How close (points) to the target ball a drag must start to grab it.
@@ -202,6 +169,7 @@ impl JaclabApp {
                 let (now, ppp) = (ui.input(|i| i.time), ui.ctx().pixels_per_point());
                 let (scale, refine) = self.quality.frame(moving, now, ppp, viewport.png_pending());
                 viewport.render_scale = scale;
+                viewport.warm = self.quality.moving_scale(now, ppp);
                 if let Some(after) = refine {
                     ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(after.max(0.0)));
                 }
@@ -282,8 +250,48 @@ impl Viewport {
             held_framing: None,
             software,
             render_scale: 1.0,
+            warm: None,
+            warmed: None,
         };
         Some((view, backend))
+    }
+
+    /// Draws the reduced picture of `shown` (a still, full one) into the target kept for a
+    /// moving view, once for each size, after the view has been still for
+    /// `render_quality::WARM_AFTER_SECONDS`; the picture shown is not changed.
+    fn warm(&mut self, ui: &egui::Ui, frame: &eframe::Frame, shown: &ViewFrame<'_>) {
+        let Some((scale, still)) = self.warm.filter(|_| self.render_scale >= 1.0 && !self.png_pending()) else {
+            return;
+        };
+        let density = ui.ctx().pixels_per_point() * scale;
+        let width = ((shown.rect.width() * density).round() as u32).max(1);
+        let height = ((shown.rect.height() * density).round() as u32).max(1);
+        if self.warmed == Some((width, height)) {
+            return;
+        }
+        if still < WARM_AFTER_SECONDS {
+            ui.ctx().request_repaint_after(std::time::Duration::from_secs_f64(WARM_AFTER_SECONDS - still));
+            return;
+        }
+        // (The camera's aspect is the shown picture's: the reduced one has the same rectangle.)
+        let view = ViewFrame { width, height, reduced: true, ..*shown };
+        let warmed: Result<(), String> = match &mut self.gpu {
+            #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+            ViewGpu::Wgpu(gpu) => match frame.wgpu_render_state() {
+                Some(render_state) => gpu.warm(render_state, &view),
+                None => Ok(()),
+            },
+            #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+            ViewGpu::WebGl(gpu) => gpu.warm(&view),
+        };
+        let _ = frame;
+        // (Tried once per size: a failure shows when the reduced picture is drawn for real.)
+        self.warmed = Some((width, height));
+        #[cfg(target_arch = "wasm32")]
+        if warmed.is_ok() {
+            super::web::mark("jaclab:moving-view-warmed");
+        }
+        let _ = warmed;
     }
 
     /// Whether a PNG of the view has been asked for and not yet drawn (it is drawn in full).
@@ -432,6 +440,7 @@ impl Viewport {
         };
         if drawn.is_ok() {
             paint_labels(ui, scene, &camera, aspect, rect);
+            self.warm(ui, frame, &view);
         }
         if let Err(e) = drawn {
             ui.painter().text(

@@ -55,6 +55,11 @@ async function run(mode, args, backend) {
     const specialised = await page.evaluate(() => performance.getEntriesByName("jaclab:egui-shader-specialised").length);
     check(specialised === (backend === "webgpu" ? 1 : 0),
       `${mode}: egui's shader compiled with its filtering branch fixed ${specialised} time(s) (${backend === "webgpu" ? "once" : "never: WebGL2"})`);
+    // A software WebGPU adapter (SwiftShader here) draws one frame at a time: web/main.js makes
+    // the app's next frame wait until the last one is drawn. WebGL2 is never paced.
+    const paced = await page.evaluate(() => performance.getEntriesByName("jaclab:frames-paced").length);
+    check(paced === (backend === "webgpu" ? 1 : 0),
+      `${mode}: frames paced to one in flight ${paced} time(s) (${backend === "webgpu" ? "once: SwiftShader's fallback adapter" : "never: WebGL2"})`);
     // One bundle fetched: WebGPU's where the browser has an adapter, the WebGL2 one elsewhere.
     // (Where the browser has navigator.gpu but no adapter, as Chromium here without the WebGPU
     // flags, the WebGPU one is requested while the adapter is asked for, then dropped.)
@@ -87,6 +92,17 @@ async function run(mode, args, backend) {
       timings.every((t) => t.ns_per_call > 0 && t.calls >= 256), `${mode}: jaclab.benchmark() timed every kernel (${ids})`);
     console.log(`     ${mode}: wasm kernels ${timings.map((t) => `${t.id} ${Math.round(t.ns_per_call)} ns`).join(", ")}`);
 
+    // Where a moving view is reduced (a software renderer, as here), a still view draws its
+    // reduced picture once, unseen, so the first drag finds its target made (app/viewport.rs).
+    const warmed = () => page.evaluate(() => performance.getEntriesByName("jaclab:moving-view-warmed").length);
+    if (state.display.quality.reduces_while_moving) {
+      await page.waitForFunction(() => performance.getEntriesByName("jaclab:moving-view-warmed").length > 0, null, { timeout: 10000 }).catch(() => {});
+    }
+    // (Once for each size of the view: the right panel settles its width after the first second.)
+    const warmedBefore = await warmed();
+    check(state.display.quality.reduces_while_moving ? warmedBefore >= 1 && warmedBefore <= 3 : warmedBefore === 0,
+      `${mode}: the still view drew its reduced picture unseen ${warmedBefore} time(s) (reduced while moving: ${state.display.quality.reduces_while_moving})`);
+
     // Drag the q1 slider (the first row under the joints panel's heading, found by layout()):
     // the pose and the picture change.
     const slider = firstSlider(await page.evaluate(() => window.jaclab.layout()));
@@ -98,6 +114,7 @@ async function run(mode, args, backend) {
     await page.waitForFunction((q1) => window.jaclab.state().q[0] !== q1, q[0], { timeout: 10000 }).catch(() => {});
     await page.waitForTimeout(200);
     const dragged = await page.evaluate(() => window.jaclab.state());
+    check(await warmed() === warmedBefore, `${mode}: the drag found the reduced target made (no second unseen picture)`);
     const after = await page.screenshot();
     check(dragged.q[0] !== q[0], `${mode}: slider drag moved q1 (${q[0]} -> ${dragged.q[0]})`);
     check(!before.equals(after), `${mode}: the picture changed`);

@@ -1,5 +1,5 @@
 // How the page answers a drag (a measurement, not a test; CI does not run it): a 3 s mouse drag
-// on the first joint slider of #robot=ur5, on each backend, at 1366×800 and on the phone layout
+// along the rail of the first joint slider of #robot=ur5 and back, on each backend, at 1366×800 and on the phone layout
 // (390×844, devicePixelRatio 3), beside the three.js page of web/tests/three-scene/ (a similar
 // scene drawn by a plain WebGL page, the reference of issue 34) in the same browser, same run.
 // Prints per case:
@@ -8,11 +8,12 @@
 // - the longest pointer event (Event Timing API: from the input to the next paint, ms);
 // - the longest task on the page's thread during the drag (Long Tasks API, ms);
 // - the three.js page's rAF interval median (its window.__frames) on the same screen.
+// With --events, every pointer event over 16 ms and every long task is listed with its time.
 // With --trace FILE, the first desktop drag of each backend is traced (CDP; Perfetto or
 // chrome://tracing opens it) and the busiest threads of every process are listed.
 // benches/README.md keeps what it found.
 //
-//   node web/tests/smooth.mjs [--rounds N=1] [--only desktop|phone] [--trace PREFIX] [--threads]   (serves web/dist: bash web/build.sh)
+//   node web/tests/smooth.mjs [--rounds N=1] [--only desktop|phone] [--trace PREFIX] [--threads] [--events] [--backend webgpu|webgl2]   (serves web/dist: bash web/build.sh)
 //
 // JACLAB_DIST=DIR measures another build; JACLAB_QUERY (e.g. "?backend=webgl2") and JACLAB_HASH
 // (e.g. "&quality=full") are added to the app's link.
@@ -27,6 +28,8 @@ const rounds = args.includes("--rounds") ? Number(args[args.indexOf("--rounds") 
 const tracePrefix = args.includes("--trace") ? args[args.indexOf("--trace") + 1] : null;
 const only = args.includes("--only") ? args[args.indexOf("--only") + 1] : null;
 const threads = args.includes("--threads");
+const showEvents = args.includes("--events");
+const onlyBackend = args.includes("--backend") ? args[args.indexOf("--backend") + 1] : null;
 const DRAG_MS = 3000;
 const allScreens = [
   ["1366×800", { viewport: { width: 1366, height: 800 }, deviceScaleFactor: 1 }],
@@ -48,12 +51,41 @@ const quantile = (xs, p) => (xs.length ? [...xs].sort((a, b) => a - b)[Math.min(
 const intervals = (ts) => ts.slice(1).map((t, i) => t - ts[i]);
 const f0 = (x) => (Number.isFinite(x) ? x.toFixed(0) : "-");
 
+/** Runs in the page before its script: keeps the browser's own requestAnimationFrame (the page
+ * paces its frames on a software WebGPU adapter), and on WebGPU records each frame the app
+ * draws (egui takes the canvas's texture once a frame: getCurrentTexture) with the time its
+ * work was done (the frame's last submit's onSubmittedWorkDone), and the time of every pointer
+ * and touch event, so that each input's wait until a frame that holds it is drawn is known. */
+function instrument() {
+  window.__browserRequestAnimationFrame = window.requestAnimationFrame.bind(window);
+  const r = { frames: [], inputs: [] };
+  window.__frames = r;
+  for (const type of ["pointerdown", "pointermove", "pointerup", "touchstart", "touchmove", "touchend"]) {
+    window.addEventListener(type, (e) => r.inputs.push(e.timeStamp), { capture: true, passive: true });
+  }
+  if (typeof GPUCanvasContext === "undefined") return;
+  const texture = GPUCanvasContext.prototype.getCurrentTexture;
+  GPUCanvasContext.prototype.getCurrentTexture = function () {
+    r.frames.push({ at: performance.now(), done: null });
+    return texture.call(this);
+  };
+  const submit = GPUQueue.prototype.submit;
+  GPUQueue.prototype.submit = function (buffers) {
+    const result = submit.call(this, buffers);
+    const frame = r.frames[r.frames.length - 1];
+    if (frame) this.onSubmittedWorkDone().then(() => { frame.done = performance.now(); });
+    return result;
+  };
+}
+
 /** Starts recording in the page: rAF times, event timings, long tasks. */
 const record = (page) => page.evaluate(() => {
   const r = { raf: [], events: [], long: [], frames0: window.jaclab?.state?.().frames ?? 0 };
   window.__smooth = r;
-  const tick = (t) => { if (window.__smooth === r) { r.raf.push(t); requestAnimationFrame(tick); } };
-  requestAnimationFrame(tick);
+  // (The browser's own requestAnimationFrame, taken before the page's script paces its frames.)
+  const raf = window.__browserRequestAnimationFrame ?? requestAnimationFrame;
+  const tick = (t) => { if (window.__smooth === r) { r.raf.push(t); raf(tick); } };
+  raf(tick);
   new PerformanceObserver((l) => { for (const e of l.getEntries()) r.events.push([e.name, e.duration, e.startTime]); })
     .observe({ type: "event", durationThreshold: 16 });
   new PerformanceObserver((l) => { for (const e of l.getEntries()) r.long.push([e.duration, e.startTime]); })
@@ -65,14 +97,31 @@ const collect = (page) => page.evaluate(async () => {
   await new Promise((resolve) => setTimeout(resolve, 300));
   const r = window.__smooth;
   window.__smooth = null;
-  return { ...r, frames: (window.jaclab?.state?.().frames ?? 0) - r.frames0 };
+  // The app's drawn frames (WebGPU) that began during the recording, and each input's wait
+  // from its event until the work of the first frame begun after it was done.
+  const f = window.__frames;
+  const t0 = r.raf[0] ?? Infinity;
+  const drawn = f ? f.frames.filter((x) => x.at >= t0 && x.done !== null) : [];
+  const timed = drawn.length ? f.inputs.filter((t) => t >= t0).map((t) => [t - t0, drawn.find((x) => x.at > t)?.done - t]).filter(([, w]) => Number.isFinite(w)) : [];
+  const marks = performance.getEntriesByType("mark").map((m) => m.name.replace("jaclab:", ""));
+  return { ...r, frames: (window.jaclab?.state?.().frames ?? 0) - r.frames0, drawn: drawn.map((x) => x.at - t0), gpu: drawn.map((x) => x.done - x.at), timed, marks };
 });
 
 /** A drag of DRAG_MS along the slider row (a move every 16 ms of wall time, as a hand moves;
  * the moves wait for the page as real input does). */
 async function drag(page, slider, touch) {
-  const x0 = slider.x + 22;
-  const x1 = slider.x + Math.min(slider.w - 30, 260);
+  // Along the slider's rail (its box in the accessibility mirror, which lies on the widget),
+  // from a tenth in to a tenth from its end and back: the joint moves all the time. (Until
+  // 12-24 the drag went 260 px right of the row's start, past the end of the desktop's 100 px
+  // rail: for half of the drag the joint stood at its limit and the view was not drawn.)
+  const rail = await page.evaluate(([x, y]) => {
+    const box = [...document.querySelectorAll("#jaclab_a11y [role=slider]")].map((e) => e.getBoundingClientRect())
+      .find((r) => r.left <= x && x <= r.right && r.top <= y && y <= r.bottom);
+    return box ? [box.left, box.right] : null;
+  }, [slider.x + 22, slider.y]);
+  if (!rail) throw new Error(`no slider in the accessibility mirror at (${slider.x + 22}, ${slider.y})`);
+  const x0 = rail[0] + 0.1 * (rail[1] - rail[0]);
+  const x1 = rail[1] - 0.1 * (rail[1] - rail[0]);
   const at = (s) => x0 + (x1 - x0) * (0.5 - 0.5 * Math.cos(2 * Math.PI * s));
   const cdp = touch ? await page.context().newCDPSession(page) : null;
   const touchAt = (type, x) => cdp.send("Input.dispatchTouchEvent", { type, touchPoints: type === "touchEnd" ? [] : [{ x, y: slider.y }] });
@@ -91,6 +140,7 @@ async function drag(page, slider, touch) {
 async function appDrag(context, page, options, trace) {
   const warnings = [];
   page.on("console", (m) => { if (m.type() === "error" || m.type() === "warning") warnings.push(m.text()); });
+  await page.addInitScript(instrument);
   await page.goto(`${base}${process.env.JACLAB_QUERY ?? ""}#robot=ur5${process.env.JACLAB_HASH ?? ""}`);
   await started(page);
   await page.waitForTimeout(1500);
@@ -104,9 +154,22 @@ async function appDrag(context, page, options, trace) {
   if (cpu0) printThreads(cpu0, threadTimes());
   if (tracer) await tracer.stop();
   const q1 = await page.evaluate(() => window.jaclab.state().q[0]);
-  const pointer = r.events.filter(([name]) => /^pointer|^mouse|^touch/.test(name)).map(([, d]) => d);
+  const pointerEvents = r.events.filter(([name]) => /^pointer|^mouse|^touch/.test(name));
+  const pointer = pointerEvents.map(([, d]) => d);
+  if (showEvents) {
+    const t0 = r.raf[0] ?? 0;
+    console.log(`  pointer events over 16 ms (name duration @start after the first rAF): ${pointerEvents.map(([n, d, s]) => `${n} ${f0(d)}@${f0(s - t0)}`).join(", ")}`);
+    console.log(`  long tasks (duration @start): ${r.long.map(([d, s]) => `${f0(d)}@${f0(s - t0)}`).join(", ")}`);
+    console.log(`  marks: ${r.marks.join(", ")}`);
+    if (r.timed.length) {
+      console.log(`  inputs waiting over 150 ms for their frame (wait@time): ${r.timed.filter(([, w]) => w > 150).map(([t, w]) => `${f0(w)}@${f0(t)}`).join(", ")}`);
+      console.log(`  frames begun at (ms), each one's wait until drawn: ${r.drawn.map((t, i) => `${f0(t)}+${f0(r.gpu[i])}`).join(" ")}`);
+    }
+  }
+  // On WebGPU the app's frames are the ones it drew (the browser's rAF runs on while a paced
+  // frame waits); on WebGL2 every rAF during the drag draws one.
   return {
-    raf: intervals(r.raf), frames: r.frames, moved: Math.abs(q1 - q0), pointer: Math.max(0, ...pointer),
+    raf: r.drawn.length > 1 ? intervals(r.drawn) : intervals(r.raf), frames: r.frames, waits: r.timed.map(([, w]) => w), moved: Math.abs(q1 - q0), pointer: Math.max(0, ...pointer),
     long: Math.max(0, ...r.long.map(([d]) => d)), warnings: [...new Set(warnings)],
   };
 }
@@ -185,7 +248,7 @@ function busiest(events, name) {
 }
 
 try {
-  for (const [backend, flags, id] of backends) {
+  for (const [backend, flags, id] of backends.filter(([, , id]) => !onlyBackend || id === onlyBackend)) {
     for (const [screen, options] of screens) {
       for (let round = 0; round < rounds; round += 1) {
         // (A browser of its own per case, with a fresh profile; a context per page, with the screen's scale and touch.)
@@ -201,8 +264,9 @@ try {
           await threeContext.close();
           const m = median(app.raf);
           const t = median(threeRaf);
-          console.log(`${backend} ${screen}: rAF interval during the drag median ${f0(m)} ms, p90 ${f0(quantile(app.raf, 0.9))} ms ` +
-            `(${app.raf.length} rAF, ${app.frames} app frames, q1 moved ${app.moved.toFixed(2)} rad); longest pointer event ${f0(app.pointer)} ms; ` +
+          console.log(`${backend} ${screen}: frame interval during the drag median ${f0(m)} ms, p90 ${f0(quantile(app.raf, 0.9))} ms ` +
+            `(${app.raf.length} intervals, ${app.frames} app frames, q1 moved ${app.moved.toFixed(2)} rad); longest pointer event ${f0(app.pointer)} ms; ` +
+            (app.waits.length ? `input to its frame drawn median ${f0(median(app.waits))} ms, p90 ${f0(quantile(app.waits, 0.9))} ms, longest ${f0(Math.max(...app.waits))} ms; ` : "") +
             `longest task ${f0(app.long)} ms; three.js page median ${f0(t)} ms (app/three.js ${(m / t).toFixed(2)}×)` +
             (app.warnings.length ? `; console: ${app.warnings.join(" | ")}` : ""));
         } finally {

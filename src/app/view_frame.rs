@@ -1,0 +1,175 @@
+//! What the 3-D view hands its GPU side each frame, and what both GPU sides (`view_wgpu`,
+//! `view_webgl`) keep between frames: the pictures their targets hold. `viewport` decides
+//! what to draw; the sides import this module, not `viewport`.
+
+use eframe::egui;
+
+use crate::render::camera::OrbitCamera;
+use crate::render::scene::{MeshLibrary, Scene};
+
+/// Mesh bytes sent to the GPU per frame: a 1 M-triangle mesh (84 MB) goes in six frames.
+pub const UPLOAD_BYTES_PER_FRAME: u64 = 16 << 20;
+
+/// What one frame of the view draws, for either GPU side.
+pub(super) struct ViewFrame<'a> {
+    /// The scene.
+    pub scene: &'a Scene,
+    /// Its file meshes.
+    pub library: &'a MeshLibrary,
+    /// The camera.
+    pub camera: &'a OrbitCamera,
+    /// Where in the UI (points).
+    pub rect: egui::Rect,
+    /// Size in pixels of the picture (the rectangle's on screen times the render scale).
+    pub width: u32,
+    /// Size in pixels of the picture.
+    pub height: u32,
+    /// The picture is a reduced one of a moving view (`render_quality`): drawn with one sample
+    /// per pixel.
+    pub reduced: bool,
+}
+
+/// What a view's target holds: the scene and camera last drawn into it. A frame where neither
+/// changed (a hover, a panel's numbers, a lesson's text) shows that picture again instead of
+/// drawing it anew: the same pixels without the 3-D work, which is most of such a frame where
+/// the browser renders in software.
+#[derive(Debug, Default)]
+pub(super) struct LastPicture(Option<(Scene, OrbitCamera)>);
+
+impl LastPicture {
+    /// Whether this is `view`'s picture.
+    pub fn is(&self, view: &ViewFrame<'_>) -> bool {
+        self.0.as_ref().is_some_and(|(scene, camera)| scene == view.scene && camera == view.camera)
+    }
+
+    /// Takes `view`'s picture as the one drawn.
+    pub fn set(&mut self, view: &ViewFrame<'_>) {
+        self.0 = Some((view.scene.clone(), *view.camera));
+    }
+}
+
+/// A target's size: width and height in pixels, samples per pixel.
+pub(super) type TargetSize = (u32, u32, u32);
+
+/// A target of a GPU side (`T`) and the picture it holds.
+#[derive(Debug)]
+pub(super) struct Held<T> {
+    /// The target.
+    pub target: T,
+    /// What it holds.
+    pub picture: LastPicture,
+    size: TargetSize,
+}
+
+/// The two targets a view keeps: the one shown, and the other size's (the still picture's
+/// while a reduced one is shown, and the other way round). Without the second, every start and
+/// end of a drag on a software renderer would make a target anew: on WebGL2 that asks
+/// synchronous questions (limits, the framebuffer's status), each a wait for the GPU process;
+/// on both, the first draw into a fresh target pays for it being cleared and, in SwiftShader,
+/// for compiling the pipelines for its sample count.
+#[derive(Debug)]
+pub(super) struct Targets<T> {
+    shown: Option<Held<T>>,
+    other: Option<Held<T>>,
+}
+
+impl<T> Default for Targets<T> {
+    fn default() -> Self {
+        Self { shown: None, other: None }
+    }
+}
+
+impl<T> Targets<T> {
+    /// The target shown, when there is one.
+    #[cfg(test)]
+    pub fn shown(&self) -> Option<&Held<T>> {
+        self.shown.as_ref()
+    }
+
+    /// Makes the shown target one of `size`: the shown one when it is that, else the other one
+    /// when it is, else a new one from `make` (the stale other one given to `free`). The one
+    /// shown before is kept as the other.
+    pub fn show(
+        &mut self,
+        size: TargetSize,
+        make: impl FnOnce() -> Result<T, String>,
+        free: impl FnOnce(T),
+    ) -> Result<&mut Held<T>, String> {
+        if self.shown.as_ref().is_none_or(|h| h.size != size) {
+            let other = match self.other.take() {
+                Some(other) if other.size == size => other,
+                stale => {
+                    if let Some(stale) = stale {
+                        free(stale.target);
+                    }
+                    Held { target: make()?, picture: LastPicture::default(), size }
+                }
+            };
+            self.other = self.shown.replace(other);
+        }
+        self.shown.as_mut().ok_or_else(|| "no target".to_owned())
+    }
+
+    /// The other target, made of `size` when it is not (a stale one given to `free`), leaving
+    /// the shown one as it is; `None` when the shown target is of `size` already.
+    pub fn other(
+        &mut self,
+        size: TargetSize,
+        make: impl FnOnce() -> Result<T, String>,
+        free: impl FnOnce(T),
+    ) -> Result<Option<&mut Held<T>>, String> {
+        if self.shown.as_ref().is_some_and(|h| h.size == size) {
+            return Ok(None);
+        }
+        if self.other.as_ref().is_none_or(|h| h.size != size) {
+            if let Some(stale) = self.other.take() {
+                free(stale.target);
+            }
+            self.other = Some(Held { target: make()?, picture: LastPicture::default(), size });
+        }
+        Ok(self.other.as_mut())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_two_sizes_of_a_drag_are_made_once_and_swapped_after() {
+        let mut targets: Targets<u32> = Targets::default();
+        let mut made = 0;
+        let mut freed = Vec::new();
+        let make = |made: &mut u32| {
+            *made += 1;
+            Ok::<u32, String>(*made)
+        };
+        let full = (800, 600, 4);
+        let reduced = (400, 300, 1);
+        assert_eq!(targets.show(full, || make(&mut made), |t| freed.push(t)).map(|h| h.target), Ok(1));
+        assert_eq!(targets.show(reduced, || make(&mut made), |t| freed.push(t)).map(|h| h.target), Ok(2));
+        // Back and forth: no new target.
+        for _ in 0..3 {
+            assert_eq!(targets.show(full, || make(&mut made), |t| freed.push(t)).map(|h| h.target), Ok(1));
+            assert_eq!(targets.show(reduced, || make(&mut made), |t| freed.push(t)).map(|h| h.target), Ok(2));
+        }
+        assert_eq!(made, 2);
+        // A new window size: the other (stale) target is freed, the shown one kept as the other.
+        assert_eq!(targets.show((1000, 600, 4), || make(&mut made), |t| freed.push(t)).map(|h| h.target), Ok(3));
+        assert_eq!(freed, vec![1]);
+        assert_eq!(targets.shown().map(|h| h.target), Some(3));
+        // The other target asked for beside the shown one.
+        assert!(targets.other((1000, 600, 4), || make(&mut made), |t| freed.push(t)).unwrap().is_none());
+        assert_eq!(
+            targets.other((500, 300, 1), || make(&mut made), |t| freed.push(t)).unwrap().map(|h| h.target),
+            Some(4)
+        );
+        assert_eq!(freed, vec![1, 2]);
+        assert_eq!(targets.show((500, 300, 1), || make(&mut made), |t| freed.push(t)).map(|h| h.target), Ok(4));
+        assert_eq!(made, 4);
+        // A failed make leaves nothing half made.
+        let failed = targets.show((1, 1, 1), || Err("too big".to_owned()), |t| freed.push(t)).map(|h| h.target);
+        assert_eq!(failed, Err("too big".to_owned()));
+        assert_eq!(targets.shown().map(|h| h.target), Some(4));
+    }
+}
