@@ -222,6 +222,8 @@ pub struct LayoutState {
     pub last: Layout,
     /// Being filled in this frame.
     pub(super) current: Layout,
+    /// The wide layout's side panels' widths in the last pass (points).
+    side_widths: [f32; 2],
 }
 
 impl Default for LayoutState {
@@ -232,6 +234,7 @@ impl Default for LayoutState {
             styled: None,
             last: Layout::default(),
             current: Layout::default(),
+            side_widths: [0.0; 2],
         }
     }
 }
@@ -408,16 +411,32 @@ impl JaclabApp {
     }
 
     fn wide(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        egui::Panel::left("robot").resizable(true).frame(self.panel_frame(ui, false)).show(ui, |ui| {
+        let left = egui::Panel::left("robot").resizable(true).frame(self.panel_frame(ui, false)).show(ui, |ui| {
             if self.lesson.is_some() {
                 self.column(ui, &[PanelName::Lesson, PanelName::Robot, PanelName::Joints]);
             } else {
                 self.column(ui, &[PanelName::Robot, PanelName::Joints]);
             }
         });
-        egui::Panel::right("jacobian").resizable(true).frame(self.panel_frame(ui, false)).show(ui, |ui| {
+        let right = egui::Panel::right("jacobian").resizable(true).frame(self.panel_frame(ui, false)).show(ui, |ui| {
             self.column(ui, &[PanelName::Jacobian, PanelName::Singularities, PanelName::Move]);
         });
+        // A side panel grows to its content a pass after the content is laid out (the first
+        // frames, a wider table, another robot): that pass is laid out again before it is
+        // shown, so the view and the panels do not jump a frame later (and the view is not
+        // drawn twice, at two sizes). Only in a frame without input beyond the pointer's moves:
+        // the second pass gets the same input, and a key or a click must act once (a resize by
+        // hand, the pointer held, changes the width every frame anyway).
+        let widths = [left.response.rect.width(), right.response.rect.width()];
+        let grew = widths.iter().zip(self.layout.side_widths).any(|(w, before)| (w - before).abs() > 0.5);
+        self.layout.side_widths = widths;
+        let no_input = ui.input(|i| {
+            !i.pointer.any_down()
+                && i.events.iter().all(|e| matches!(e, egui::Event::PointerMoved(_) | egui::Event::PointerGone))
+        });
+        if grew && no_input {
+            ui.ctx().request_discard("a side panel took its content's width");
+        }
         self.windows(ui.ctx());
         egui::CentralPanel::default().frame(self.panel_frame(ui, true)).show(ui, |ui| self.view(ui, frame));
     }

@@ -429,6 +429,11 @@ impl Viewport {
         self.target_on_screen = drawn_target.and_then(|t| project(&camera, aspect, rect, &t));
         let view = ViewFrame { scene, library, camera: &camera, rect, width, height, reduced: self.render_scale < 1.0 };
         let _ = (frame, &view);
+        // A pass that egui lays out again before showing it (a side panel took its content's
+        // width: `layout`) is not drawn: the next pass draws the view at its real size.
+        if ui.ctx().will_discard() {
+            return response;
+        }
         let drawn: Result<(), String> = match &mut self.gpu {
             #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
             ViewGpu::Wgpu(gpu) => match frame.wgpu_render_state() {
