@@ -513,25 +513,3 @@ fn a_square_jacobian_shows_its_determinant_equal_to_the_arm_and_wrist_product() 
     h.run();
     assert!(h.query_by_label_contains("det J (the 6 × 6").is_none());
 }
-
-#[test]
-fn the_first_frame_shows_the_side_panels_at_their_settled_widths() {
-    // A side panel takes its content's width a pass after the content is laid out; that pass
-    // is laid out again before it is shown (app/layout.rs), so the panels and the view do not
-    // jump a frame after the page shows them.
-    let puma = r#"{"robot": "puma560", "q": [0.1, 0.5, -0.3, 0.2, 0.4, 0.1], "kind": "geometric"}"#;
-    let panda = r#"{"robot": "panda", "q": [0, 0, 0, -1.5, 0, 1.571, 0.785]}"#;
-    for (width, height, set) in [(1400.0, 900.0, puma), (1366.0, 768.0, puma), (1920.0, 1080.0, panda)] {
-        let mut h = harness_sized(width, height);
-        h.state_mut().set_json(set).unwrap();
-        h.step();
-        let first = layout(&h);
-        h.run();
-        let settled = layout(&h);
-        for key in ["robot", "jacobian", "singularities"] {
-            assert_eq!(first["panels"][key], settled["panels"][key], "{key} at {width}×{height}");
-        }
-        let (a, b) = (rect(&first["view"]), rect(&settled["view"]));
-        assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() < 0.5), "the view at {width}×{height}: {a:?} then {b:?}");
-    }
-}

@@ -209,6 +209,28 @@ impl Layout {
     }
 }
 
+/// The first frames, in which a side panel that takes its content's width is laid out again
+/// before it is shown (`wide`).
+const SETTLING_FRAMES: u64 = 3;
+
+/// Passes egui may run in one of the first frames: a new grid's sizing pass (egui's own, the
+/// Jacobian table's) and then a side panel taking the grid's width (`wide`) each need one more
+/// than the one shown; egui's default (two) otherwise.
+const SETTLING_PASSES: usize = 3;
+
+/// Lets egui run [`SETTLING_PASSES`] in the frames before `SETTLING_FRAMES`, its default after:
+/// called when the app gets its context (before the first frame) and at every frame's start.
+pub(super) fn settle_passes(ctx: &egui::Context) {
+    let passes = if ctx.cumulative_frame_nr() < SETTLING_FRAMES {
+        std::num::NonZeroUsize::MIN.saturating_add(SETTLING_PASSES - 1)
+    } else {
+        egui::Options::default().max_passes
+    };
+    if ctx.options(|o| o.max_passes) != passes {
+        ctx.options_mut(|o| o.max_passes = passes);
+    }
+}
+
 /// What the layout remembers between frames.
 #[derive(Debug, Clone)]
 pub struct LayoutState {
@@ -421,12 +443,12 @@ impl JaclabApp {
         let right = egui::Panel::right("jacobian").resizable(true).frame(self.panel_frame(ui, false)).show(ui, |ui| {
             self.column(ui, &[PanelName::Jacobian, PanelName::Singularities, PanelName::Move]);
         });
-        // A side panel grows to its content a pass after the content is laid out (the first
-        // frames, a wider table, another robot): that pass is laid out again before it is
-        // shown, so the view and the panels do not jump a frame later (and the view is not
-        // drawn twice, at two sizes). Only in a frame without input beyond the pointer's moves:
-        // the second pass gets the same input, and a key or a click must act once (a resize by
-        // hand, the pointer held, changes the width every frame anyway).
+        // A side panel grows to its content a pass after the content is laid out. In the first
+        // frames that pass is laid out again before it is shown, so the page does not show the
+        // panels and the view at one size and a frame later at another (and the view is not
+        // drawn twice, at two sizes). Only then: a second pass repeats what a frame does once
+        // (the resolved-rate step, a played motion, a map's or a search's slice, the input), so
+        // a width that changes later (another robot, a wider table) still takes a frame.
         let widths = [left.response.rect.width(), right.response.rect.width()];
         let grew = widths.iter().zip(self.layout.side_widths).any(|(w, before)| (w - before).abs() > 0.5);
         self.layout.side_widths = widths;
@@ -434,7 +456,7 @@ impl JaclabApp {
             !i.pointer.any_down()
                 && i.events.iter().all(|e| matches!(e, egui::Event::PointerMoved(_) | egui::Event::PointerGone))
         });
-        if grew && no_input {
+        if grew && no_input && ui.ctx().cumulative_frame_nr() < SETTLING_FRAMES {
             ui.ctx().request_discard("a side panel took its content's width");
         }
         self.windows(ui.ctx());

@@ -252,7 +252,8 @@ impl JaclabApp {
         let animating = self.snap.as_ref().is_some_and(|r| r.heading != 0.0 || r.preview)
             || self.self_motion.as_ref().is_some_and(|p| p.playing);
         let Some(view) = &mut self.map else { return };
-        if view.update(&self.robot.chain, &self.state.q, rows, animating) {
+        // (A pass egui lays out again computes nothing: its slice would be computed twice.)
+        if !ctx.will_discard() && view.update(&self.robot.chain, &self.state.q, rows, animating) {
             ctx.request_repaint();
         }
         let names = self.robot.chain.dof_names();

@@ -211,6 +211,7 @@ impl JaclabApp {
         // The themes go in at the first frame (`display.apply`), as on every change.
         self.display.forget_applied();
         access::install(&cc.egui_ctx);
+        layout::settle_passes(&cc.egui_ctx);
         self.ctx = Some(cc.egui_ctx.clone());
         self.viewport = None;
         self.drawn = false;
@@ -435,6 +436,7 @@ impl eframe::App for JaclabApp {
             }
         }
         self.display.apply(ui.ctx());
+        layout::settle_passes(ui.ctx());
         self.poll_png(frame);
         #[cfg(not(target_arch = "wasm32"))]
         self.open_dropped(ui.ctx());

@@ -271,6 +271,24 @@ async function run(browser, mode) {
     const before = (await page.evaluate(() => window.jaclab.state())).q;
     // A joint's slider (its value text is "name value unit"; the robot's parameters come first).
     const slider = await tabTo(page, (h) => h.role === "slider" && / (rad|m)$/.test(h.valuetext) && h.valuetext.startsWith(`${h.label} `));
+    // The focused slider is in view (WCAG 2.4.11): egui scrolls its panel to a widget focused
+    // through the mirror when the widget lies out of the window (app/access/web_mirror.rs).
+    // Where its widget is: the offsets the mirror gives each element (a box the browser has
+    // scrolled to show a focused child moves that child's rectangle, not the widget).
+    const widget = () => {
+      const e = document.activeElement;
+      let top = 0;
+      for (let n = e; n && n.id !== "jaclab_a11y"; n = n.offsetParent) top += n.offsetTop;
+      return e ? [Math.round(top), Math.round(top + e.offsetHeight), window.innerHeight] : null;
+    };
+    let box = null;
+    for (let i = 0; i < 50; i += 1) {
+      box = await page.evaluate(widget);
+      if (box !== null && box[0] >= 0 && box[1] <= box[2]) break;
+      await settle(page, 100);
+    }
+    check(box !== null && box[0] >= 0 && box[1] <= box[2],
+      `${mode}: the focused slider "${slider?.label}" is in the window (top ${box?.[0]}, bottom ${box?.[1]} of ${box?.[2]} px)`);
     await page.keyboard.press("ArrowRight");
     const after = (await until(page, (q) => window.jaclab.state().q.some((x, i) => x !== q[i]), before)).q;
     const moved = after.findIndex((q, i) => q !== before[i]);

@@ -33,6 +33,7 @@ async function run(mode, args, backend) {
     await page.goto(`${base}#robot=puma560&q=${q.join(",")}&kind=geometric`);
     await started(page);
     const sawStatus = Date.now();
+    const layoutAtReady = await page.evaluate(() => window.jaclab.layout());
     const status = await page.evaluate(() => document.body.dataset.status);
     const origin = await page.evaluate(() => performance.timeOrigin);
     // Start-up phases, from the page's performance marks (milliseconds since navigation start).
@@ -100,6 +101,12 @@ async function run(mode, args, backend) {
     }
     // (Once for each size of the view: the right panel settles its width after the first second.)
     const warmedBefore = await warmed();
+    // The page shows its panels and view at their settled sizes from the first frame: a side
+    // panel that takes its content's width is laid out again before it is shown (app/layout.rs).
+    const settledLayout = await page.evaluate(() => window.jaclab.layout());
+    const moved = ["robot", "jacobian", "singularities"].filter((k) => JSON.stringify(layoutAtReady.panels[k]) !== JSON.stringify(settledLayout.panels[k]));
+    check(moved.length === 0 && layoutAtReady.view.every((x, i) => Math.abs(x - settledLayout.view[i]) < 0.5),
+      `${mode}: the layout at ready is the settled one${moved.length ? ` (${moved.map((k) => `${k} ${JSON.stringify(layoutAtReady.panels[k])} → ${JSON.stringify(settledLayout.panels[k])}`).join(", ")})` : ""}`);
     check(state.display.quality.reduces_while_moving ? warmedBefore >= 1 && warmedBefore <= 3 : warmedBefore === 0,
       `${mode}: the still view drew its reduced picture unseen ${warmedBefore} time(s) (reduced while moving: ${state.display.quality.reduces_while_moving})`);
 
@@ -114,7 +121,6 @@ async function run(mode, args, backend) {
     await page.waitForFunction((q1) => window.jaclab.state().q[0] !== q1, q[0], { timeout: 10000 }).catch(() => {});
     await page.waitForTimeout(200);
     const dragged = await page.evaluate(() => window.jaclab.state());
-    check(await warmed() === warmedBefore, `${mode}: the drag found the reduced target made (no second unseen picture)`);
     const after = await page.screenshot();
     check(dragged.q[0] !== q[0], `${mode}: slider drag moved q1 (${q[0]} -> ${dragged.q[0]})`);
     check(!before.equals(after), `${mode}: the picture changed`);

@@ -110,7 +110,17 @@ fn on_focus(event: web_sys::Event) {
         return;
     };
     if focused != Some(node) {
-        send([request(Action::Focus, node, None)]);
+        // A widget out of the window (scrolled out of its panel) is scrolled into view with
+        // the focus: egui does not follow a focus it is given (WCAG 2.4.11, focus not obscured).
+        let height = web_sys::window().and_then(|w| w.inner_height().ok()).and_then(|h| h.as_f64());
+        let hidden = element_of(node)
+            .zip(height)
+            .is_some_and(|(e, height)| e.bounds[1] < 0.0 || e.bounds[1] + e.bounds[3] > height);
+        if hidden {
+            send([request(Action::Focus, node, None), request(Action::ScrollIntoView, node, None)]);
+        } else {
+            send([request(Action::Focus, node, None)]);
+        }
         // A pass with nothing in it: egui lets a widget keep keys of its own (the view's
         // arrows) only from the pass after the one that focused it.
         send([]);
@@ -310,7 +320,10 @@ pub fn feed(input: &mut egui::RawInput) {
             // A focus that a later one replaces is dropped (Tab pressed many times while a slow
             // frame draws).
             let focus_only = |b: &Vec<egui::Event>| {
-                b.iter().all(|e| matches!(e, egui::Event::AccessKitActionRequest(r) if r.action == Action::Focus))
+                b.iter().all(|e| {
+                    matches!(e, egui::Event::AccessKitActionRequest(r)
+                        if matches!(r.action, Action::Focus | Action::ScrollIntoView))
+                })
             };
             let run = mirror.inbox.iter().take_while(|b| focus_only(b)).count();
             if run > 2
