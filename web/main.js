@@ -127,7 +127,9 @@ if (adapter?.info?.isFallbackAdapter === true) {
     const id = next;
     next -= 1;
     waiting.set(id, undefined);
-    drawing.then(() => {
+    // (Never more than a second: a device lost or a browser that never answers does not stop
+    // the app's frames, and the recovery's new device is not kept waiting on the old one.)
+    Promise.race([drawing, new Promise((resolve) => setTimeout(resolve, 1000))]).then(() => {
       if (!waiting.has(id)) return;
       waiting.set(id, request((time) => { waiting.delete(id); callback(time); }));
     });
