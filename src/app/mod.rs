@@ -415,6 +415,12 @@ impl JaclabApp {
 }
 
 impl eframe::App for JaclabApp {
+    /// Before egui starts a frame: how many passes it may run (`layout::settle_passes`; egui
+    /// reads the limit when the frame starts, so it is set here, not in the frame).
+    fn raw_input_hook(&mut self, ctx: &egui::Context, _raw_input: &mut egui::RawInput) {
+        layout::settle_passes(ctx);
+    }
+
     /// The panels' own colour (they leave their background to it: `clear_paints_panels`).
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         visuals.panel_fill.to_normalized_gamma_f32()
@@ -436,6 +442,7 @@ impl eframe::App for JaclabApp {
             }
         }
         self.display.apply(ui.ctx());
+        // (Also here: a harness that runs frames without eframe's hook.)
         layout::settle_passes(ui.ctx());
         self.poll_png(frame);
         #[cfg(not(target_arch = "wasm32"))]

@@ -118,6 +118,11 @@ impl WebGlView {
                 return Err(e);
             }
             held.picture.set(view);
+            // A picture drawn while a mesh is still arriving lacks it: not kept as the view's
+            // (the other target is not drawn again when the upload ends).
+            if renderer.uploading() {
+                held.picture = LastPicture::default();
+            }
         }
         Ok(())
     }

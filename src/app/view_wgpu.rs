@@ -7,7 +7,7 @@
 use eframe::egui;
 use eframe::egui_wgpu::{self, RenderState};
 
-use super::view_frame::{Held, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use super::view_frame::{Held, LastPicture, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
 use crate::render::blit::Blit;
 use crate::render::renderer::SceneRenderer;
 use crate::render::target::{OffscreenTarget, PendingReadback};
@@ -114,6 +114,11 @@ impl WgpuView {
                 device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
             renderer.encode_pass(&mut encoder, &held.target.0, &frame);
             queue.submit([encoder.finish()]);
+            // A picture drawn while a mesh is still arriving lacks it: not kept as the view's
+            // (the other target is not drawn again when the upload ends).
+            if renderer.uploading() {
+                held.picture = LastPicture::default();
+            }
         }
     }
 

@@ -64,6 +64,9 @@ pub struct Viewport {
     pub warm: Option<(f32, f64)>,
     /// The reduced picture's size last drawn that way.
     warmed: Option<(u32, u32)>,
+    /// The shown picture's size, and since when (egui's input time): a size that is still
+    /// changing (the window being resized) is not warmed for.
+    shown_size: ((u32, u32), f64),
 }
 
 /// What draws the view: wgpu (native, the WebGPU page) or WebGL2 (the fallback page).
@@ -252,6 +255,7 @@ impl Viewport {
             render_scale: 1.0,
             warm: None,
             warmed: None,
+            shown_size: ((0, 0), 0.0),
         };
         Some((view, backend))
     }
@@ -263,6 +267,11 @@ impl Viewport {
         let Some((scale, still)) = self.warm.filter(|_| self.render_scale >= 1.0 && !self.png_pending()) else {
             return;
         };
+        let now = ui.input(|i| i.time);
+        if self.shown_size.0 != (shown.width, shown.height) {
+            self.shown_size = ((shown.width, shown.height), now);
+        }
+        let still = still.min(now - self.shown_size.1);
         let density = ui.ctx().pixels_per_point() * scale;
         let width = ((shown.rect.width() * density).round() as u32).max(1);
         let height = ((shown.rect.height() * density).round() as u32).max(1);

@@ -58,9 +58,11 @@ async function run(mode, args, backend) {
       `${mode}: egui's shader compiled with its filtering branch fixed ${specialised} time(s) (${backend === "webgpu" ? "once" : "never: WebGL2"})`);
     // A software WebGPU adapter (SwiftShader here) draws one frame at a time: web/main.js makes
     // the app's next frame wait until the last one is drawn. WebGL2 is never paced.
+    // (On a GPU's adapter nothing is paced.)
+    const software = state.display.quality.software_renderer;
     const paced = await page.evaluate(() => performance.getEntriesByName("jaclab:frames-paced").length);
-    check(paced === (backend === "webgpu" ? 1 : 0),
-      `${mode}: frames paced to one in flight ${paced} time(s) (${backend === "webgpu" ? "once: SwiftShader's fallback adapter" : "never: WebGL2"})`);
+    check(paced === (backend === "webgpu" && software ? 1 : 0),
+      `${mode}: frames paced to one in flight ${paced} time(s) (${backend === "webgpu" ? (software ? "once: a fallback adapter" : "never: a GPU's adapter") : "never: WebGL2"})`);
     // One bundle fetched: WebGPU's where the browser has an adapter, the WebGL2 one elsewhere.
     // (Where the browser has navigator.gpu but no adapter, as Chromium here without the WebGPU
     // flags, the WebGPU one is requested while the adapter is asked for, then dropped.)
