@@ -179,8 +179,15 @@ fn exports_write_the_cli_text_and_the_view_png() {
     h.get_by_label("Jacobian CSV").click();
     h.run();
     h.get_by_label("view PNG").click();
+    // The PNG is read back from the GPU (lavapipe here) while frames go on: frames until it is
+    // written, however long a busy machine takes (at most a minute).
+    let started = std::time::Instant::now();
     for _ in 0..20 {
         h.step();
+    }
+    while !dir.join("jaclab-puma560.png").exists() && started.elapsed() < std::time::Duration::from_secs(60) {
+        h.step();
+        std::thread::sleep(std::time::Duration::from_millis(10));
     }
     let listing: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
     let csv = std::fs::read_to_string(dir.join("jaclab-puma560-geometric.csv"))
