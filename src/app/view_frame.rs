@@ -29,6 +29,20 @@ pub(super) struct ViewFrame<'a> {
     pub reduced: bool,
 }
 
+impl ViewFrame<'_> {
+    /// The target this picture is drawn into: its size, with `samples` per pixel for a full
+    /// picture and one for a reduced one.
+    pub fn target_size(&self, samples: u32) -> TargetSize {
+        (self.width, self.height, if self.reduced { 1 } else { samples })
+    }
+}
+
+/// The picture's size in pixels for a view of `rect` (points) at `density` render pixels per
+/// point (at least one pixel each way).
+pub(super) fn picture_size(rect: egui::Rect, density: f32) -> (u32, u32) {
+    (((rect.width() * density).round() as u32).max(1), ((rect.height() * density).round() as u32).max(1))
+}
+
 /// What a view's target holds: the scene and camera last drawn into it. A frame where neither
 /// changed (a hover, a panel's numbers, a lesson's text) shows that picture again instead of
 /// drawing it anew: the same pixels without the 3-D work, which is most of such a frame where

@@ -11,7 +11,7 @@ use eframe::egui;
 use wasm_bindgen::JsCast;
 use web_sys::WebGl2RenderingContext as Gl;
 
-use super::view_frame::{Held, LastPicture, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use super::view_frame::{Held, LastPicture, TargetSize, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
 use crate::render::webgl::{Compositor, WebGlRenderer, WebGlTarget};
 
 /// What the paint callback draws: the context, the picture and the program that copies it.
@@ -42,6 +42,11 @@ fn is_software(gl: &Gl) -> bool {
         .and_then(|v| v.as_string())
         .unwrap_or_default();
     super::render_quality::names_software_renderer(&renderer)
+}
+
+/// A new target of `size` (width, height, samples); `linear` on a software renderer.
+fn make_target(gl: &Gl, (width, height, samples): TargetSize, linear: bool) -> Result<Rc<WebGlTarget>, String> {
+    WebGlTarget::new(gl, width, height, samples, linear).map(Rc::new).map_err(|e| e.to_string())
 }
 
 /// WebGL2 resources of the view.
@@ -98,11 +103,6 @@ impl WebGlView {
         self.png.take()
     }
 
-    /// The target size for `view` (a reduced picture is drawn with one sample per pixel).
-    fn size(&self, view: &ViewFrame<'_>) -> (u32, u32, u32) {
-        (view.width, view.height, if view.reduced { 1 } else { self.samples })
-    }
-
     /// Draws `view` into `held` unless it holds that picture already (and no mesh is still
     /// arriving, and no PNG is asked for).
     fn render(
@@ -130,10 +130,10 @@ impl WebGlView {
     /// Draws `view` into the target that is not shown, and leaves it there: the first draw of
     /// a size (a moving view's reduced picture) done before it is needed (`Viewport::warm`).
     pub fn warm(&mut self, view: &ViewFrame<'_>) -> Result<(), String> {
-        let size = self.size(view);
+        let size = view.target_size(self.samples);
         let (gl, software) = (&self.gl, self.software);
         let (renderer, _) = self.renderer.as_mut().map_err(|e| e.clone())?;
-        let make = || WebGlTarget::new(gl, size.0, size.1, size.2, software).map(Rc::new).map_err(|e| e.to_string());
+        let make = || make_target(gl, size, software);
         if let Some(held) = self.targets.other(size, make, |stale| stale.delete(gl))? {
             Self::render(gl, renderer, held, view, false)?;
         }
@@ -143,10 +143,10 @@ impl WebGlView {
     /// Draws `view` and has egui show it in its rectangle (a picture the target holds already
     /// is not drawn again).
     pub fn draw(&mut self, ui: &egui::Ui, view: &ViewFrame<'_>) -> Result<(), String> {
-        let size = self.size(view);
+        let size = view.target_size(self.samples);
         let (gl, software) = (&self.gl, self.software);
         let (renderer, compositor) = self.renderer.as_mut().map_err(|e| e.clone())?;
-        let make = || WebGlTarget::new(gl, size.0, size.1, size.2, software).map(Rc::new).map_err(|e| e.to_string());
+        let make = || make_target(gl, size, software);
         let shown = self.targets.show(size, make, |stale| stale.delete(gl))?;
         Self::render(gl, renderer, shown, view, self.png_requested)?;
         let target = Rc::clone(&shown.target);

@@ -7,7 +7,7 @@
 use eframe::egui;
 use eframe::egui_wgpu::{self, RenderState};
 
-use super::view_frame::{Held, LastPicture, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use super::view_frame::{Held, LastPicture, TargetSize, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
 use crate::render::blit::Blit;
 use crate::render::renderer::SceneRenderer;
 use crate::render::target::{OffscreenTarget, PendingReadback};
@@ -91,11 +91,6 @@ impl WgpuView {
         }))
     }
 
-    /// The target size for `view` (a reduced picture is drawn with one sample per pixel).
-    fn size(&self, view: &ViewFrame<'_>) -> (u32, u32, u32) {
-        (view.width, view.height, if view.reduced { 1 } else { self.samples })
-    }
-
     /// Draws `view` into `held` unless it holds that picture already (and no mesh is still
     /// arriving, and no PNG is asked for).
     fn render(
@@ -125,7 +120,7 @@ impl WgpuView {
     /// Draws `view` into the target that is not shown, and leaves it there: the first draw of
     /// a size (a moving view's reduced picture) done before it is needed (`Viewport::warm`).
     pub fn warm(&mut self, render_state: &RenderState, view: &ViewFrame<'_>) -> Result<(), String> {
-        let size = self.size(view);
+        let size = view.target_size(self.samples);
         let device = &render_state.device;
         let make = || make_target(device, &self.blit, self.format, size);
         if let Some(held) = self.targets.other(size, make, drop)? {
@@ -136,7 +131,7 @@ impl WgpuView {
 
     /// Draws `view` and shows it in its rectangle.
     pub fn draw(&mut self, ui: &egui::Ui, render_state: &RenderState, view: &ViewFrame<'_>) -> Result<(), String> {
-        let size = self.size(view);
+        let size = view.target_size(self.samples);
         let device = &render_state.device;
         let make = || make_target(device, &self.blit, self.format, size);
         let held = self.targets.show(size, make, drop)?;
@@ -165,7 +160,7 @@ fn make_target(
     device: &wgpu::Device,
     blit: &Blit,
     format: wgpu::TextureFormat,
-    (width, height, samples): (u32, u32, u32),
+    (width, height, samples): TargetSize,
 ) -> Result<Bound, String> {
     let target = OffscreenTarget::with_format(device, width, height, samples, format).map_err(|e| e.to_string())?;
     let bound = blit.bind(device, &target.display_view);

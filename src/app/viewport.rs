@@ -13,7 +13,7 @@ use nalgebra::Point3;
 
 use super::JaclabApp;
 use super::render_quality::WARM_AFTER_SECONDS;
-use super::view_frame::ViewFrame;
+use super::view_frame::{ViewFrame, picture_size};
 #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
 use super::view_webgl::WebGlView;
 #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
@@ -272,9 +272,7 @@ impl Viewport {
             self.shown_size = ((shown.width, shown.height), now);
         }
         let still = still.min(now - self.shown_size.1);
-        let density = ui.ctx().pixels_per_point() * scale;
-        let width = ((shown.rect.width() * density).round() as u32).max(1);
-        let height = ((shown.rect.height() * density).round() as u32).max(1);
+        let (width, height) = picture_size(shown.rect, ui.ctx().pixels_per_point() * scale);
         if self.warmed == Some((width, height)) {
             return;
         }
@@ -430,9 +428,7 @@ impl Viewport {
             self.held_framing = None;
         }
         let ppp = ui.ctx().pixels_per_point();
-        let density = ppp * self.render_scale;
-        let width = ((rect.width() * density).round() as u32).max(1);
-        let height = ((rect.height() * density).round() as u32).max(1);
+        let (width, height) = picture_size(rect, ppp * self.render_scale);
         let aspect = f64::from(width) / f64::from(height);
         let camera = camera_for(scene, control, aspect, self.held_framing);
         self.target_on_screen = drawn_target.and_then(|t| project(&camera, aspect, rect, &t));
