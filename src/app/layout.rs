@@ -321,7 +321,12 @@ impl JaclabApp {
         if self.layout.styled != Some(class) {
             ui.ctx().all_styles_mut(|style| style_class(style, class));
             self.layout.styled = Some(class);
-            // The new sizes apply from the next frame on.
+            // The new sizes apply from the next pass on: in the first frames that pass is laid
+            // out again before it is shown (the first frame's title bar was 11 points taller,
+            // and the view was drawn at two sizes), later in the next frame.
+            if ui.ctx().cumulative_frame_nr() < SETTLING_FRAMES {
+                ui.ctx().request_discard("the width class's style");
+            }
             ui.ctx().request_repaint();
         }
         self.layout.current = Layout { width: screen.width(), height: screen.height(), class, ..Layout::default() };
