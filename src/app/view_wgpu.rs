@@ -87,7 +87,7 @@ impl WgpuView {
         self.readback = None;
         Some(result.map_err(|e| e.to_string()).and_then(|rgba| {
             let image = crate::render::RenderedImage { width, height, rgba, missing_meshes: Vec::new() };
-            image.png().map_err(|e| e.to_string())
+            image.png_quick().map_err(|e| e.to_string())
         }))
     }
 

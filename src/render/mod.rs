@@ -289,11 +289,24 @@ impl HeadlessRenderer {
 impl RenderedImage {
     /// The image as PNG bytes (deterministic for the same pixels).
     pub fn png(&self) -> Result<Vec<u8>, RenderError> {
+        self.png_compressed(png::Compression::Balanced)
+    }
+
+    /// The image as PNG bytes compressed the quickest way (deterministic for the same pixels):
+    /// the app's PNG of its view, encoded on the page's thread in the browser, where the
+    /// default compression of a 733 × 747 view took 50–80 ms of one task. The same pixels in a
+    /// file about twice as big (benches/README.md).
+    pub fn png_quick(&self) -> Result<Vec<u8>, RenderError> {
+        self.png_compressed(png::Compression::Fast)
+    }
+
+    fn png_compressed(&self, compression: png::Compression) -> Result<Vec<u8>, RenderError> {
         let mut bytes = Vec::new();
         {
             let mut encoder = png::Encoder::new(&mut bytes, self.width, self.height);
             encoder.set_color(png::ColorType::Rgba);
             encoder.set_depth(png::BitDepth::Eight);
+            encoder.set_compression(compression);
             let mut writer = encoder.write_header()?;
             writer.write_image_data(&self.rgba)?;
         }
