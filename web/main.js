@@ -96,26 +96,18 @@ performance.mark("jaclab:bundle-chosen");
 // page compiles that module with the branch fixed to the side the web painter takes: the same
 // picture, the same pixels. The mark jaclab:egui-shader-specialised tells the tests it happened;
 // a later egui whose shader reads differently is left as it is (and web/tests/e2e.mjs fails).
-// One frame in flight where WebGPU draws on the CPU (the fallback adapter: SwiftShader). There
-// the browser lets the page submit two or three frames ahead of what the GPU process has drawn
-// (submitted work done 110-210 ms after the submit during a drag, frames 50-65 ms apart), so
-// every input waited behind the frames already queued before its own could be drawn. The app's
-// next frame (eframe asks for it by requestAnimationFrame as a frame ends) waits until the
-// frame before it is drawn (GPUQueue.onSubmittedWorkDone), then for the next animation frame.
-// The picture and the app are the same; only when frames start changes. On a GPU, where a
-// frame's work is done well within a display frame, nothing is changed. The page's other
-// requestAnimationFrame callbacks are paced the same way (the page has no others; a test's
-// measurement takes the browser's own function before this script runs).
-if (adapter?.info?.isFallbackAdapter === true) {
-  let drawing = null;
-  const submit = GPUQueue.prototype.submit;
-  GPUQueue.prototype.submit = function (buffers) {
-    const result = submit.call(this, buffers);
-    const done = this.onSubmittedWorkDone().catch(() => {});
-    drawing = done;
-    done.then(() => { if (drawing === done) drawing = null; });
-    return result;
-  };
+// One frame in flight where the browser draws on the CPU. The app's next frame (eframe asks
+// for it by requestAnimationFrame as a frame ends) waits until the GPU process has done the
+// work it is given (`drawing`, a promise; at most a second), then for the next animation
+// frame. The picture and the app are the same; only when frames start changes. The page's
+// other requestAnimationFrame callbacks are paced the same way (the page has no others; a
+// test's measurement takes the browser's own function before this script runs).
+let drawing = null;
+const gpuWork = (promise) => {
+  drawing = promise;
+  promise.then(() => { if (drawing === promise) drawing = null; });
+};
+const paceFrames = () => {
   const request = window.requestAnimationFrame.bind(window);
   const cancel = window.cancelAnimationFrame.bind(window);
   // Our id → the browser's (undefined while waiting for the GPU); ids count down from -1 so
@@ -141,7 +133,33 @@ if (adapter?.info?.isFallbackAdapter === true) {
     waiting.delete(id);
     if (browsers !== undefined) cancel(browsers);
   };
+};
+// WebGPU on the fallback adapter (SwiftShader): the browser lets the page submit two or three
+// frames ahead of what the GPU process has drawn (submitted work done 110-210 ms after the
+// submit during a drag, frames 50-65 ms apart), so every input waited behind the frames
+// already queued before its own could be drawn. Each frame waits for the last submit's
+// GPUQueue.onSubmittedWorkDone. On a GPU, where a frame's work is done well within a display
+// frame, nothing is changed.
+if (adapter?.info?.isFallbackAdapter === true) {
+  const submit = GPUQueue.prototype.submit;
+  GPUQueue.prototype.submit = function (buffers) {
+    const result = submit.call(this, buffers);
+    gpuWork(this.onSubmittedWorkDone().catch(() => {}));
+    return result;
+  };
+  paceFrames();
   performance.mark("jaclab:frames-paced");
+}
+// WebGL2 on a software renderer: the app draws a changed full picture between frames, into a
+// target of its own (src/app/view_webgl.rs, `Between`), and announces the promise of that work
+// (sent, then its fence passed) with the window's jaclab-gpu-work event. The next frame waits
+// for it, so that its task does not wait for the GPU process when Chromium copies the canvas
+// back to the CPU (a task of 100-200 ms otherwise). On a GPU the app sends no such event.
+if (!webgpu) {
+  window.addEventListener("jaclab-gpu-work", (event) => {
+    if (event.detail instanceof Promise) gpuWork(event.detail.catch(() => {}));
+  });
+  paceFrames();
 }
 if (typeof GPUDevice !== "undefined") {
   const create = GPUDevice.prototype.createShaderModule;

@@ -47,6 +47,8 @@ mod url_state;
 mod view_frame;
 #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
 mod view_webgl;
+#[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+mod view_webgl_between;
 #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
 mod view_wgpu;
 mod viewport;

@@ -27,6 +27,11 @@ pub(super) struct ViewFrame<'a> {
     /// The picture is a reduced one of a moving view (`render_quality`): drawn with one sample
     /// per pixel.
     pub reduced: bool,
+    /// Where a moving view is reduced, the size of its reduced picture: a GPU side that draws
+    /// a changed full picture between frames (`view_webgl` on a software renderer) shows this
+    /// one meanwhile.
+    #[cfg_attr(not(all(target_arch = "wasm32", feature = "webgl")), allow(dead_code))]
+    pub interim: Option<(u32, u32)>,
 }
 
 impl ViewFrame<'_> {
@@ -47,7 +52,7 @@ pub(super) fn picture_size(rect: egui::Rect, density: f32) -> (u32, u32) {
 /// changed (a hover, a panel's numbers, a lesson's text) shows that picture again instead of
 /// drawing it anew: the same pixels without the 3-D work, which is most of such a frame where
 /// the browser renders in software.
-#[derive(Debug, Default)]
+#[derive(Debug, Clone, Default)]
 pub(super) struct LastPicture(Option<(Scene, OrbitCamera)>);
 
 impl LastPicture {
@@ -95,9 +100,21 @@ impl<T> Default for Targets<T> {
 
 impl<T> Targets<T> {
     /// The target shown, when there is one.
-    #[cfg(test)]
+    #[cfg(any(test, all(target_arch = "wasm32", feature = "webgl")))]
     pub fn shown(&self) -> Option<&Held<T>> {
         self.shown.as_ref()
+    }
+
+    /// Whether a target of `size` holds `view`'s picture.
+    #[cfg(any(test, all(target_arch = "wasm32", feature = "webgl")))]
+    pub fn holds(&self, size: TargetSize, view: &ViewFrame<'_>) -> bool {
+        [&self.shown, &self.other].into_iter().flatten().any(|h| h.size == size && h.picture.is(view))
+    }
+
+    /// The target for which `pick` is true (shown or not).
+    #[cfg(any(test, all(target_arch = "wasm32", feature = "webgl")))]
+    pub fn find(&mut self, pick: impl Fn(&T) -> bool) -> Option<&mut Held<T>> {
+        [&mut self.shown, &mut self.other].into_iter().flatten().find(|h| pick(&h.target))
     }
 
     /// Makes the shown target one of `size`: the shown one when it is that, else the other one
@@ -185,5 +202,36 @@ mod tests {
         let failed = targets.show((1, 1, 1), || Err("too big".to_owned()), |t| freed.push(t)).map(|h| h.target);
         assert_eq!(failed, Err("too big".to_owned()));
         assert_eq!(targets.shown().map(|h| h.target), Some(4));
+    }
+
+    #[test]
+    fn a_picture_is_found_in_the_target_of_its_size_that_holds_it() {
+        use crate::render::camera::OrbitCamera;
+        use crate::render::scene::{MeshLibrary, Scene};
+        let (scene, library) = (Scene::default(), MeshLibrary::default());
+        let camera = OrbitCamera::framing(&[-1.0; 3].into(), &[1.0; 3].into(), 1.0, 0.3, 0.4);
+        let rect = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(800.0, 600.0));
+        let view = ViewFrame {
+            scene: &scene,
+            library: &library,
+            camera: &camera,
+            rect,
+            width: 800,
+            height: 600,
+            reduced: false,
+            interim: Some((400, 300)),
+        };
+        let moved = OrbitCamera { yaw: 1.0, ..camera };
+        let other_view = ViewFrame { camera: &moved, ..view };
+        let (full, reduced) = ((800, 600, 4), (400, 300, 1));
+        let mut targets: Targets<u32> = Targets::default();
+        targets.show(full, || Ok(1), |_| {}).unwrap();
+        targets.show(reduced, || Ok(2), |_| {}).unwrap();
+        assert!(!targets.holds(full, &view), "nothing drawn yet");
+        targets.find(|t| *t == 1).unwrap().picture.set(&view);
+        assert!(targets.holds(full, &view), "the full target, not shown, holds it");
+        assert!(!targets.holds(reduced, &view), "the reduced one does not");
+        assert!(!targets.holds(full, &other_view), "another camera's picture is another");
+        assert!(targets.find(|t| *t == 3).is_none());
     }
 }

@@ -12,6 +12,7 @@ use wasm_bindgen::JsCast;
 use web_sys::WebGl2RenderingContext as Gl;
 
 use super::view_frame::{Held, LastPicture, TargetSize, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
+use super::view_webgl_between::Between;
 use crate::render::webgl::{Compositor, WebGlRenderer, WebGlTarget};
 
 /// What the paint callback draws: the context, the picture and the program that copies it.
@@ -54,10 +55,14 @@ pub struct WebGlView {
     /// The context draws on the CPU (its target is then linear, see `render::webgl::WebGlTarget`).
     pub software: bool,
     gl: Gl,
-    renderer: Result<(WebGlRenderer, Rc<Compositor>), String>,
+    renderer: Result<(Rc<RefCell<WebGlRenderer>>, Rc<Compositor>), String>,
     samples: u32,
     /// The target shown and the other size's, each with what it holds.
     targets: Targets<Rc<WebGlTarget>>,
+    /// The picture being drawn (or read back) between frames, on a software renderer.
+    between: Option<Between>,
+    /// Targets to free once the picture between frames is over (it draws into one of them).
+    doomed: Vec<Rc<WebGlTarget>>,
     /// A PNG of the next drawn frame was asked for.
     png_requested: bool,
     /// The PNG read back, until collected.
@@ -73,22 +78,33 @@ impl WebGlView {
         SHOWN.with(|s| s.borrow_mut().take());
         let renderer = WebGlRenderer::new(&gl).and_then(|mut r| {
             r.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
-            Ok((r, Rc::new(Compositor::new(&gl)?)))
+            Ok((Rc::new(RefCell::new(r)), Rc::new(Compositor::new(&gl)?)))
         });
         let software = is_software(&gl);
-        Some(Self { software, gl, renderer, samples, targets: Targets::default(), png_requested: false, png: None })
+        let targets = Targets::default();
+        Some(Self {
+            software,
+            gl,
+            renderer,
+            samples,
+            targets,
+            between: None,
+            doomed: Vec::new(),
+            png_requested: false,
+            png: None,
+        })
     }
 
     /// Drops the GPU buffers of freed library meshes.
     pub fn forget_meshes(&mut self, indices: &[usize]) {
-        if let Ok((renderer, _)) = &mut self.renderer {
-            renderer.forget(&self.gl, indices);
+        if let Ok((renderer, _)) = &self.renderer {
+            renderer.borrow_mut().forget(&self.gl, indices);
         }
     }
 
-    /// A PNG has been asked for and not yet drawn.
+    /// A PNG has been asked for and not yet drawn (or read back).
     pub fn png_pending(&self) -> bool {
-        self.png_requested
+        self.png_requested || self.between.as_ref().is_some_and(Between::reads)
     }
 
     /// Asks for a PNG of the next frame drawn.
@@ -129,28 +145,183 @@ impl WebGlView {
 
     /// Draws `view` into the target that is not shown, and leaves it there: the first draw of
     /// a size (a moving view's reduced picture) done before it is needed (`Viewport::warm`).
-    pub fn warm(&mut self, view: &ViewFrame<'_>) -> Result<(), String> {
+    /// On a software renderer the picture is drawn between frames (`view_webgl_between`), as
+    /// its first draw pays for SwiftShader's pipelines; `false` while something else is drawn
+    /// there (ask again later).
+    pub fn warm(&mut self, view: &ViewFrame<'_>) -> Result<bool, String> {
+        if self.between.is_some() {
+            return Ok(false);
+        }
         let size = view.target_size(self.samples);
         let (gl, software) = (&self.gl, self.software);
-        let (renderer, _) = self.renderer.as_mut().map_err(|e| e.clone())?;
+        let (renderer, _) = self.renderer.as_ref().map_err(|e| e.clone())?;
         let make = || make_target(gl, size, software);
-        if let Some(held) = self.targets.other(size, make, |stale| stale.delete(gl))? {
-            Self::render(gl, renderer, held, view, false)?;
+        let Some(held) = self.targets.other(size, make, |stale| stale.delete(gl))? else {
+            return Ok(true);
+        };
+        if !software {
+            Self::render(gl, &mut renderer.borrow_mut(), held, view, false)?;
+            return Ok(true);
         }
+        if !held.picture.is(view) {
+            held.picture = LastPicture::default();
+            let list = renderer
+                .borrow_mut()
+                .prepare(gl, &held.target, view.scene, view.library, view.camera)
+                .map_err(|e| e.to_string())?;
+            let mut picture = LastPicture::default();
+            picture.set(view);
+            self.between = Some(Between::draw(gl, renderer, Rc::clone(&held.target), picture, list, false));
+        }
+        Ok(true)
+    }
+
+    /// Takes in the picture drawn between frames once its draws are sent (the target then
+    /// holds it: whatever is drawn after them waits for them), and its PNG once it is over.
+    fn take_in_between(&mut self) {
+        let Some(between) = &self.between else { return };
+        if between.sent()
+            && let Some(held) = self.targets.find(|t| Rc::ptr_eq(t, &between.target))
+        {
+            held.picture.clone_from(&between.picture);
+        }
+        if between.over() {
+            match between.take_png() {
+                Some(png) => self.png = Some(png),
+                // (Called off by its task: asked for again.)
+                None if between.asked_to_read() => self.png_requested = true,
+                None => {}
+            }
+            self.between = None;
+            for target in self.doomed.drain(..) {
+                target.delete(&self.gl);
+            }
+        }
+    }
+
+    /// Calls off the picture between frames unless it has begun; `false` when it has (the
+    /// view then waits for it before starting another).
+    fn call_off_between(&mut self) -> bool {
+        let Some(between) = &self.between else { return true };
+        if !between.call_off() {
+            return false;
+        }
+        if between.reads() {
+            // (Asked for again, of the picture drawn next.)
+            self.png_requested = true;
+        }
+        self.between = None;
+        true
+    }
+
+    /// The size of the reduced picture to show while `view`'s full one is drawn between
+    /// frames; `None` when the full picture is drawn in this frame (on a GPU, the first picture,
+    /// a reduced or unchanged picture, a choice of *always full*, meshes still arriving).
+    fn interim_size(&self, view: &ViewFrame<'_>, full: TargetSize) -> Option<TargetSize> {
+        let (width, height) = view.interim?;
+        let uploading = self.renderer.as_ref().is_ok_and(|(r, _)| r.borrow().uploading());
+        let defer = self.software
+            && !view.reduced
+            && !uploading
+            && self.targets.shown().is_some()
+            && (width, height) != (full.0, full.1)
+            && !self.targets.holds(full, view);
+        defer.then_some((width, height, 1))
+    }
+
+    /// Has `view`'s full picture (of `full` size) drawn between frames into the target not
+    /// shown, and read back when a PNG is asked for, unless that is under way already.
+    fn draw_between(&mut self, view: &ViewFrame<'_>, full: TargetSize) -> Result<(), String> {
+        if let Some(between) = &self.between
+            && between.picture.is(view)
+            && (between.target.width, between.target.height) == (full.0, full.1)
+        {
+            if self.png_requested && between.read_too() {
+                self.png_requested = false;
+            }
+            return Ok(());
+        }
+        if !self.call_off_between() {
+            return Ok(());
+        }
+        let (gl, software) = (&self.gl, self.software);
+        let (renderer, _) = self.renderer.as_ref().map_err(|e| e.clone())?;
+        let make = || make_target(gl, full, software);
+        let Some(held) = self.targets.other(full, make, |stale| stale.delete(gl))? else {
+            return Ok(());
+        };
+        // (What it held is drawn over.)
+        held.picture = LastPicture::default();
+        let list = renderer
+            .borrow_mut()
+            .prepare(gl, &held.target, view.scene, view.library, view.camera)
+            .map_err(|e| e.to_string())?;
+        let mut picture = LastPicture::default();
+        picture.set(view);
+        let read = std::mem::take(&mut self.png_requested);
+        self.between = Some(Between::draw(gl, renderer, Rc::clone(&held.target), picture, list, read));
+        Ok(())
+    }
+
+    /// Has the picture of `view` that `target` holds read back as a PNG between frames
+    /// (unless something else is under way between frames: then later).
+    fn read_between(&mut self, view: &ViewFrame<'_>, target: &Rc<WebGlTarget>) -> Result<(), String> {
+        if self.between.is_some() {
+            return Ok(());
+        }
+        let (renderer, _) = self.renderer.as_ref().map_err(|e| e.clone())?;
+        let mut picture = LastPicture::default();
+        picture.set(view);
+        self.png_requested = false;
+        self.between = Some(Between::read(&self.gl, renderer, Rc::clone(target), picture));
         Ok(())
     }
 
     /// Draws `view` and has egui show it in its rectangle (a picture the target holds already
     /// is not drawn again).
     pub fn draw(&mut self, ui: &egui::Ui, view: &ViewFrame<'_>) -> Result<(), String> {
-        let size = view.target_size(self.samples);
+        let full = view.target_size(self.samples);
+        self.take_in_between();
+        // (A picture between frames of another size, the view's size changing, is not needed.)
+        let sizes = [Some((full.0, full.1)), view.interim];
+        if self.between.as_ref().is_some_and(|b| !sizes.contains(&Some((b.target.width, b.target.height)))) {
+            self.call_off_between();
+        }
+        let interim = self.interim_size(view, full);
+        if interim.is_none() && self.between.as_ref().is_some_and(|b| !b.picture.is(view)) {
+            self.call_off_between();
+        }
+        let size = interim.unwrap_or(full);
+        let shown_view = match interim {
+            Some((width, height, _)) => ViewFrame { width, height, reduced: true, ..*view },
+            None => ViewFrame { ..*view },
+        };
         let (gl, software) = (&self.gl, self.software);
-        let (renderer, compositor) = self.renderer.as_mut().map_err(|e| e.clone())?;
+        let (renderer, compositor) = self.renderer.as_ref().map_err(|e| e.clone())?;
+        let (renderer, compositor) = (Rc::clone(renderer), Rc::clone(compositor));
         let make = || make_target(gl, size, software);
-        let shown = self.targets.show(size, make, |stale| stale.delete(gl))?;
-        Self::render(gl, renderer, shown, view, self.png_requested)?;
+        let (between, doomed) = (&self.between, &mut self.doomed);
+        // A target drawn into or read between frames is freed once that is over (its draws
+        // would go to a freed target).
+        let free = |stale: Rc<WebGlTarget>| match between {
+            Some(b) if Rc::ptr_eq(&b.target, &stale) => doomed.push(stale),
+            _ => stale.delete(gl),
+        };
+        let shown = self.targets.show(size, make, free)?;
+        // (On a software renderer a PNG is read back between frames, of what the target holds.)
+        let png_now = self.png_requested && !software;
+        Self::render(gl, &mut renderer.borrow_mut(), shown, &shown_view, png_now)?;
         let target = Rc::clone(&shown.target);
-        let (width, height) = (view.width, view.height);
+        if interim.is_some() {
+            self.draw_between(view, full)?;
+        } else if self.png_requested && software && !renderer.borrow().uploading() {
+            self.read_between(view, &target)?;
+        }
+        if self.between.is_some() {
+            ui.ctx().request_repaint();
+        }
+        let (width, height) = (shown_view.width, shown_view.height);
+        let renderer = renderer.borrow();
         if renderer.uploading() {
             ui.ctx().request_repaint();
         }
@@ -166,16 +337,16 @@ impl WebGlView {
                 ui.visuals().error_fg_color,
             );
         }
-        if self.png_requested && !renderer.uploading() {
+        if png_now && !renderer.uploading() {
             self.png_requested = false;
             let png = target.read_rgba(&self.gl).and_then(|rgba| {
                 let image = crate::render::RenderedImage { width, height, rgba, missing_meshes: Vec::new() };
-                image.png().map_err(|e| e.to_string())
+                image.png_quick().map_err(|e| e.to_string())
             });
             self.png = Some(png);
             ui.ctx().request_repaint();
         }
-        SHOWN.with(|s| *s.borrow_mut() = Some((self.gl.clone(), Rc::clone(&target), Rc::clone(compositor))));
+        SHOWN.with(|s| *s.borrow_mut() = Some((self.gl.clone(), Rc::clone(&target), Rc::clone(&compositor))));
         // The picture goes pixel for pixel where egui put the view (egui_glow's own viewport
         // is clamped to the canvas, which would squash it), under egui's clip (the scissor).
         let callback = eframe::egui_glow::CallbackFn::new(|info, _painter| {

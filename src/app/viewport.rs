@@ -282,16 +282,21 @@ impl Viewport {
         }
         // (The camera's aspect is the shown picture's: the reduced one has the same rectangle.)
         let view = ViewFrame { width, height, reduced: true, ..*shown };
-        let warmed: Result<(), String> = match &mut self.gpu {
+        let warmed: Result<bool, String> = match &mut self.gpu {
             #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
             ViewGpu::Wgpu(gpu) => match frame.wgpu_render_state() {
-                Some(render_state) => gpu.warm(render_state, &view),
-                None => Ok(()),
+                Some(render_state) => gpu.warm(render_state, &view).map(|()| true),
+                None => Ok(true),
             },
             #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
             ViewGpu::WebGl(gpu) => gpu.warm(&view),
         };
         let _ = frame;
+        // (Its GPU side is busy with another picture: asked again in a later frame.)
+        if warmed == Ok(false) {
+            ui.ctx().request_repaint_after(std::time::Duration::from_millis(100));
+            return;
+        }
         // (Tried once per size: a failure shows when the reduced picture is drawn for real.)
         self.warmed = Some((width, height));
         #[cfg(target_arch = "wasm32")]
@@ -432,7 +437,9 @@ impl Viewport {
         let aspect = f64::from(width) / f64::from(height);
         let camera = camera_for(scene, control, aspect, self.held_framing);
         self.target_on_screen = drawn_target.and_then(|t| project(&camera, aspect, rect, &t));
-        let view = ViewFrame { scene, library, camera: &camera, rect, width, height, reduced: self.render_scale < 1.0 };
+        let interim = self.warm.map(|(scale, _)| picture_size(rect, ppp * scale));
+        let reduced = self.render_scale < 1.0;
+        let view = ViewFrame { scene, library, camera: &camera, rect, width, height, reduced, interim };
         let _ = (frame, &view);
         // A pass that egui lays out again before showing it (a side panel took its content's
         // width: `layout`) is not drawn: the next pass draws the view at its real size.

@@ -166,6 +166,29 @@ impl GlMesh {
     }
 }
 
+/// A picture being copied into a buffer of the GPU's ([`WebGlTarget::start_read`]).
+pub struct PendingRead {
+    buffer: WebGlBuffer,
+    width: usize,
+    height: usize,
+}
+
+impl PendingRead {
+    /// The picture as RGBA8 rows (sRGB-encoded), top row first; frees the buffer. Read after a
+    /// fence sent after [`WebGlTarget::start_read`] has passed, it does not wait for the GPU.
+    pub fn finish(self, gl: &Gl) -> Result<Vec<u8>, WebGlError> {
+        let mut bottom_up = vec![0u8; self.width * self.height * 4];
+        gl.bind_buffer(Gl::PIXEL_PACK_BUFFER, Some(&self.buffer));
+        gl.get_buffer_sub_data_with_i32_and_u8_array(Gl::PIXEL_PACK_BUFFER, 0, &mut bottom_up);
+        gl.bind_buffer(Gl::PIXEL_PACK_BUFFER, None);
+        gl.delete_buffer(Some(&self.buffer));
+        if gl.is_context_lost() {
+            return Err("the WebGL2 context was lost while the picture was read".into());
+        }
+        Ok(bottom_up.chunks_exact(self.width * 4).rev().flatten().copied().collect())
+    }
+}
+
 /// The offscreen picture: a multisampled sRGB framebuffer (when `samples` > 1) resolved into a
 /// single-sample SRGB8_ALPHA8 texture of the same size. sRGB, as the WebGPU page's target is:
 /// the shaders write linear colour, blending happens in linear light, and the stored bytes are
@@ -307,6 +330,25 @@ impl WebGlTarget {
     /// Frees the target's GL objects.
     pub fn delete(&self, gl: &Gl) {
         Self::free(gl, &self.picture, &self.framebuffers, &self.renderbuffers);
+    }
+
+    /// Starts copying the resolved picture into a buffer of the GPU's, to be read with
+    /// [`PendingRead::finish`] once the GPU has done it (a fence passed): unlike
+    /// [`WebGlTarget::read_rgba`], nothing waits for the GPU.
+    pub fn start_read(&self, gl: &Gl) -> Result<PendingRead, WebGlError> {
+        let bytes = self.width as i32 * self.height as i32 * 4;
+        let buffer = gl.create_buffer().ok_or("WebGL2 could not create a buffer (context lost?)")?;
+        gl.bind_buffer(Gl::PIXEL_PACK_BUFFER, Some(&buffer));
+        gl.buffer_data_with_i32(Gl::PIXEL_PACK_BUFFER, bytes, Gl::STREAM_READ);
+        gl.bind_framebuffer(Gl::FRAMEBUFFER, Some(&self.resolved));
+        let read = gl.read_pixels_with_i32(0, 0, self.width as i32, self.height as i32, Gl::RGBA, Gl::UNSIGNED_BYTE, 0);
+        gl.bind_framebuffer(Gl::FRAMEBUFFER, None);
+        gl.bind_buffer(Gl::PIXEL_PACK_BUFFER, None);
+        if let Err(e) = read {
+            gl.delete_buffer(Some(&buffer));
+            return Err(format!("WebGL2 readPixels failed: {e:?}"));
+        }
+        Ok(PendingRead { buffer, width: self.width as usize, height: self.height as usize })
     }
 
     /// The resolved picture as RGBA8 rows (sRGB-encoded), top row first.
@@ -459,11 +501,30 @@ impl WebGlRenderer {
         library: &MeshLibrary,
         camera: &OrbitCamera,
     ) -> Result<(), WebGlError> {
+        let list = self.prepare(gl, target, scene, library, camera)?;
+        self.draw_list(gl, target, &list);
+        Ok(())
+    }
+
+    /// Uploads what `scene` needs (within the budget) and returns its draws into `target`, for
+    /// [`WebGlRenderer::draw_list`] now or later (a file mesh forgotten in between is left out).
+    pub fn prepare(
+        &mut self,
+        gl: &Gl,
+        target: &WebGlTarget,
+        scene: &Scene,
+        library: &MeshLibrary,
+        camera: &OrbitCamera,
+    ) -> Result<DrawList, WebGlError> {
         self.upload_meshes(gl, scene, library)?;
         let aspect = f64::from(target.width) / f64::from(target.height);
         // An sRGB target: the shaders write linear colour; a linear one: they encode it.
-        let list = DrawList::new(scene, camera, aspect, target.linear);
+        Ok(DrawList::new(scene, camera, aspect, target.linear))
+    }
 
+    /// Draws `list` (from [`WebGlRenderer::prepare`] for `target`) into `target`, cleared to
+    /// [`BACKGROUND`]; leaves the canvas's framebuffer bound and no program or vertex array.
+    pub fn draw_list(&self, gl: &Gl, target: &WebGlTarget, list: &DrawList) {
         gl.bind_framebuffer(Gl::FRAMEBUFFER, Some(&target.draw));
         gl.viewport(0, 0, target.width as i32, target.height as i32);
         gl.disable(Gl::SCISSOR_TEST);
@@ -478,7 +539,7 @@ impl WebGlRenderer {
         gl.depth_func(Gl::LEQUAL);
 
         if !list.lines.is_empty() {
-            self.line_program.use_with(gl, &list);
+            self.line_program.use_with(gl, list);
             gl.bind_vertex_array(Some(&self.line_vao));
             gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&self.lines));
             gl.buffer_data_with_u8_array(Gl::ARRAY_BUFFER, bytemuck::cast_slice(&list.lines), Gl::STREAM_DRAW);
@@ -491,7 +552,7 @@ impl WebGlRenderer {
             gl.draw_arrays(Gl::LINES, 0, list.lines.len() as i32);
         }
         if !list.instances.is_empty() {
-            self.mesh_program.use_with(gl, &list);
+            self.mesh_program.use_with(gl, list);
             gl.bind_vertex_array(Some(&self.mesh_vao));
             gl.bind_buffer(Gl::ARRAY_BUFFER, Some(&self.instances));
             gl.buffer_data_with_u8_array(Gl::ARRAY_BUFFER, bytemuck::cast_slice(&list.instances), Gl::STREAM_DRAW);
@@ -520,7 +581,6 @@ impl WebGlRenderer {
             gl.blit_framebuffer(0, 0, w, h, 0, 0, w, h, Gl::COLOR_BUFFER_BIT, Gl::NEAREST);
         }
         gl.bind_framebuffer(Gl::FRAMEBUFFER, None);
-        Ok(())
     }
 
     /// Instance attributes from the batch's first instance (WebGL2 has no base instance),

@@ -126,6 +126,18 @@ async function run(mode, args, backend) {
     const after = await page.screenshot();
     check(dragged.q[0] !== q[0], `${mode}: slider drag moved q1 (${q[0]} -> ${dragged.q[0]})`);
     check(!before.equals(after), `${mode}: the picture changed`);
+    // On WebGL2 with a software renderer the full picture after the drag is drawn between two
+    // frames (app/view_webgl_between.rs), so that no frame's task waits for it; elsewhere in
+    // its frame.
+    const between = backend === "webgl2" && software;
+    if (between) {
+      await page.waitForFunction(() => performance.getEntriesByName("jaclab:picture-between-frames").length > 0, null, { timeout: 10000 }).catch(() => {});
+    } else {
+      await page.waitForTimeout(600);
+    }
+    const drawnBetween = await page.evaluate(() => performance.getEntriesByName("jaclab:picture-between-frames").length);
+    check(drawnBetween === (between ? 1 : 0),
+      `${mode}: the settled picture was drawn between frames ${drawnBetween ? "(marked)" : "never"} (${between ? "WebGL2 on a software renderer" : backend === "webgl2" ? "WebGL2 on a GPU" : "WebGPU"})`);
 
     // window.jaclab.set, then a reload keeps the pose (it lives in the URL fragment).
     await page.evaluate(() => window.jaclab.set({ q: [0.3, 0.2, -0.1, 0.4, 0.5, 0.6] }));

@@ -54,6 +54,8 @@ async function probeLongTasks(context, mode) {
     if (found) {
       if (!longTasks.has(mode)) longTasks.set(mode, []);
       longTasks.get(mode).push([Number(found[1]), m.page()?.url() ?? m.location().url ?? ""]);
+      // (JACLAB_LONGTASKS=1: each one as it happens, among the checks, to see what made it.)
+      if (process.env.JACLAB_LONGTASKS) console.log(`  long task ${found[1]} ms, ${mode} (${m.page()?.url() ?? ""})`);
     }
   });
   return context;

@@ -1,0 +1,220 @@
+//! Pictures drawn between frames, on the WebGL2 side of a software renderer (`view_webgl`).
+//!
+//! Where Chromium composites in software, a frame that changed the WebGL canvas copies it back
+//! to the CPU on the page's thread, so that frame's task waits until the GPU process has drawn
+//! everything sent before it: a full picture that SwiftShader takes 100–200 ms to draw made
+//! its frame a task that long, and a PNG read back with `readPixels` waited the same way
+//! (benches/README.md). Drawing into a target of our own leaves the canvas unchanged, so such a
+//! picture's draws are sent from a task of their own after the frame (a zero timeout), followed
+//! by a fence; a PNG is copied into a buffer of the GPU's and read once the fence has passed.
+//! The frames meanwhile show the reduced picture. `web/main.js` holds the app's next frame
+//! until the work is done (the promise of the window's `jaclab-gpu-work` event), so no frame's
+//! task waits for it either; that frame shows the picture.
+
+use std::cell::{Cell, RefCell};
+use std::rc::Rc;
+
+use wasm_bindgen::JsValue;
+use web_sys::WebGl2RenderingContext as Gl;
+
+use super::view_frame::LastPicture;
+use crate::render::draw_list::DrawList;
+use crate::render::webgl::{WebGlRenderer, WebGlTarget};
+
+/// Milliseconds between two looks at a fence.
+const FENCE_POLL_MS: i32 = 4;
+
+/// Looks at a fence before giving up on it (about two seconds: a lost context, a browser that
+/// never answers).
+const FENCE_POLLS: u32 = 500;
+
+/// What the task of a [`Between`] shares with the view.
+#[derive(Default)]
+struct Work {
+    /// The draws, until the task takes them; none for a read alone.
+    draws: RefCell<Option<DrawList>>,
+    /// Called off before the task began.
+    called_off: Cell<bool>,
+    /// The task has sent the draws (the target holds the picture for whatever is drawn after).
+    sent: Cell<bool>,
+    /// Read the picture back as a PNG after the draws.
+    read: Cell<bool>,
+    /// The PNG, once read and encoded.
+    png: RefCell<Option<Result<Vec<u8>, String>>>,
+    /// The task is over.
+    done: Cell<bool>,
+}
+
+/// A picture drawn into a target between two frames (or one read back from it).
+pub(super) struct Between {
+    /// The target (the one of `Targets` not shown, while it is drawn into).
+    pub target: Rc<WebGlTarget>,
+    /// The picture it holds once the draws are sent.
+    pub picture: LastPicture,
+    work: Rc<Work>,
+}
+
+impl Between {
+    /// Draws `list` into `target` (to hold `picture`) between frames, and reads it back as a
+    /// PNG after when `read`.
+    pub fn draw(
+        gl: &Gl,
+        renderer: &Rc<RefCell<WebGlRenderer>>,
+        target: Rc<WebGlTarget>,
+        picture: LastPicture,
+        list: DrawList,
+        read: bool,
+    ) -> Self {
+        let work = Rc::new(Work { draws: RefCell::new(Some(list)), ..Work::default() });
+        work.read.set(read);
+        Self::start(gl, renderer, &target, &work);
+        Self { target, picture, work }
+    }
+
+    /// Reads back the picture `target` holds as a PNG, between frames.
+    pub fn read(gl: &Gl, renderer: &Rc<RefCell<WebGlRenderer>>, target: Rc<WebGlTarget>, picture: LastPicture) -> Self {
+        let work = Rc::new(Work::default());
+        work.read.set(true);
+        Self::start(gl, renderer, &target, &work);
+        Self { target, picture, work }
+    }
+
+    /// Whether its draws are sent.
+    pub fn sent(&self) -> bool {
+        self.work.sent.get()
+    }
+
+    /// Whether it is over (done, or called off before it began).
+    pub fn over(&self) -> bool {
+        self.work.done.get()
+    }
+
+    /// Whether a PNG is read after it (and not yet handed over).
+    pub fn reads(&self) -> bool {
+        self.work.read.get() && !self.work.done.get()
+    }
+
+    /// Whether a PNG was asked of it.
+    pub fn asked_to_read(&self) -> bool {
+        self.work.read.get()
+    }
+
+    /// Asks for a PNG after the draws; `false` when they are sent already (too late).
+    pub fn read_too(&self) -> bool {
+        if self.sent() {
+            return false;
+        }
+        self.work.read.set(true);
+        true
+    }
+
+    /// Calls it off unless its task has begun; `false` when it has (it then runs to its end).
+    pub fn call_off(&self) -> bool {
+        if self.sent() {
+            return false;
+        }
+        self.work.called_off.set(true);
+        self.work.draws.borrow_mut().take();
+        true
+    }
+
+    /// The PNG read, once the task is over.
+    pub fn take_png(&self) -> Option<Result<Vec<u8>, String>> {
+        self.work.png.borrow_mut().take()
+    }
+
+    /// Starts the task: in a task of its own (after the frame that asks, and its commit), sends
+    /// the draws and the read, then waits for them on a fence and encodes the PNG; the window's
+    /// `jaclab-gpu-work` event carries the promise of it all to `web/main.js`.
+    fn start(gl: &Gl, renderer: &Rc<RefCell<WebGlRenderer>>, target: &Rc<WebGlTarget>, work: &Rc<Work>) {
+        let (gl, renderer, target, work) = (gl.clone(), Rc::clone(renderer), Rc::clone(target), Rc::clone(work));
+        let promise = wasm_bindgen_futures::future_to_promise(async move {
+            next_task(0).await;
+            run(&gl, &renderer, &target, &work).await;
+            if work.read.get() && !work.called_off.get() && work.png.borrow().is_none() {
+                let lost = "the picture could not be read back: the WebGL2 context was lost".to_owned();
+                *work.png.borrow_mut() = Some(Err(lost));
+            }
+            work.done.set(true);
+            Ok(JsValue::UNDEFINED)
+        });
+        if let Some(window) = web_sys::window() {
+            let init = web_sys::CustomEventInit::new();
+            init.set_detail(&promise);
+            if let Ok(event) = web_sys::CustomEvent::new_with_event_init_dict("jaclab-gpu-work", &init) {
+                let _ = window.dispatch_event(&event);
+            }
+        }
+    }
+}
+
+/// The task's body (see [`Between::start`]).
+async fn run(gl: &Gl, renderer: &RefCell<WebGlRenderer>, target: &WebGlTarget, work: &Work) {
+    if work.called_off.get() || gl.is_context_lost() {
+        return;
+    }
+    let list = work.draws.borrow_mut().take();
+    if let Some(list) = list {
+        // (The view never holds the renderer across tasks; a borrow that fails calls it off.)
+        let Ok(renderer) = renderer.try_borrow() else {
+            work.called_off.set(true);
+            return;
+        };
+        renderer.draw_list(gl, target, &list);
+    }
+    work.sent.set(true);
+    let read = work.read.get().then(|| target.start_read(gl));
+    wait_for_gpu(gl).await;
+    if let Some(read) = read {
+        let png = read.and_then(|pending| pending.finish(gl)).and_then(|rgba| {
+            let image = crate::render::RenderedImage {
+                width: target.width,
+                height: target.height,
+                rgba,
+                missing_meshes: Vec::new(),
+            };
+            image.png_quick().map_err(|e| e.to_string())
+        });
+        *work.png.borrow_mut() = Some(png);
+    }
+    mark_once();
+}
+
+/// Waits (in later tasks) until the GPU has done what was sent before (a fence; at most
+/// [`FENCE_POLLS`] looks).
+async fn wait_for_gpu(gl: &Gl) {
+    let Some(fence) = gl.fence_sync(Gl::SYNC_GPU_COMMANDS_COMPLETE, 0) else { return };
+    gl.flush();
+    // (The page's copy of a fence's state changes only between tasks.)
+    for _ in 0..FENCE_POLLS {
+        let status = gl.get_sync_parameter(&fence, Gl::SYNC_STATUS).as_f64();
+        if status == Some(f64::from(Gl::SIGNALED)) || gl.is_context_lost() {
+            break;
+        }
+        next_task(FENCE_POLL_MS).await;
+    }
+    gl.delete_sync(Some(&fence));
+}
+
+/// A future that ends in a task of its own, `ms` milliseconds or more from now.
+async fn next_task(ms: i32) {
+    let timeout = js_sys::Promise::new(&mut |resolve, _| {
+        if let Some(window) = web_sys::window() {
+            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
+        }
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(timeout).await;
+}
+
+/// Marks `jaclab:picture-between-frames` on the page's timeline, the first time only (tests
+/// read it).
+fn mark_once() {
+    thread_local! {
+        static MARKED: Cell<bool> = const { Cell::new(false) };
+    }
+    if !MARKED.with(|m| m.replace(true))
+        && let Some(performance) = web_sys::window().and_then(|w| w.performance())
+    {
+        let _ = performance.mark("jaclab:picture-between-frames");
+    }
+}
