@@ -53,6 +53,18 @@ fn render(c: &mut Criterion) {
     c.bench_function("render/png_640x480/msaa4", |b| {
         b.iter(|| renderer.render_scene(&scene, &request).and_then(|image| image.png()).map(|png| png.len()))
     });
+    // The encoding alone, of a picture the size of the app's view on a 1366 × 800 page: the
+    // CLI's default compression and the app's quickest one (RenderedImage::png_quick).
+    let request = ImageRequest { width: 733, height: 747, camera: None, sample_count: 4 };
+    let image = match renderer.render_scene(&scene, &request) {
+        Ok(image) => image,
+        Err(e) => panic!("{e}"),
+    };
+    c.bench_function("render/png_encode_733x747/default", |b| b.iter(|| image.png().map(|png| png.len())));
+    c.bench_function("render/png_encode_733x747/quick", |b| b.iter(|| image.png_quick().map(|png| png.len())));
+    for (name, png) in [("default", image.png()), ("quick", image.png_quick())] {
+        println!("render/png_encode_733x747/{name}: {} bytes", png.map_or(0, |p| p.len()));
+    }
 }
 
 criterion_group! {
