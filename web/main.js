@@ -98,8 +98,8 @@ performance.mark("jaclab:bundle-chosen");
 // a later egui whose shader reads differently is left as it is (and web/tests/e2e.mjs fails).
 // One frame in flight where the browser draws on the CPU. The app's next frame (eframe asks
 // for it by requestAnimationFrame as a frame ends) waits until the GPU process has done the
-// work it is given (`drawing`, a promise; at most a second), then for the next animation
-// frame. The picture and the app are the same; only when frames start changes. The page's
+// work it is given (`drawing`, a promise; a frame waits at most a second for it, and then no
+// later frame waits for it), then for the next animation frame. The picture and the app are the same; only when frames start changes. The page's
 // other requestAnimationFrame callbacks are paced the same way (the page has no others; a
 // test's measurement takes the browser's own function before this script runs).
 let drawing = null;
@@ -107,23 +107,31 @@ const gpuWork = (promise) => {
   drawing = promise;
   promise.then(() => { if (drawing === promise) drawing = null; });
 };
+const request = window.requestAnimationFrame.bind(window);
+// Whether an animation frame's callback is running (for work that must start after its commit).
+let inFrame = false;
+const framed = (callback) => (time) => {
+  inFrame = true;
+  try { callback(time); } finally { inFrame = false; }
+};
 const paceFrames = () => {
-  const request = window.requestAnimationFrame.bind(window);
   const cancel = window.cancelAnimationFrame.bind(window);
   // Our id → the browser's (undefined while waiting for the GPU); ids count down from -1 so
   // they never meet the browser's own.
   const waiting = new Map();
   let next = -1;
   window.requestAnimationFrame = (callback) => {
-    if (drawing === null) return request(callback);
+    if (drawing === null) return request(framed(callback));
     const id = next;
     next -= 1;
     waiting.set(id, undefined);
     // (Never more than a second: a device lost or a browser that never answers does not stop
     // the app's frames, and the recovery's new device is not kept waiting on the old one.)
-    Promise.race([drawing, new Promise((resolve) => setTimeout(resolve, 1000))]).then(() => {
+    const awaited = drawing;
+    Promise.race([awaited, new Promise((resolve) => setTimeout(resolve, 1000))]).then(() => {
+      if (drawing === awaited) drawing = null;
       if (!waiting.has(id)) return;
-      waiting.set(id, request((time) => { waiting.delete(id); callback(time); }));
+      waiting.set(id, request(framed((time) => { waiting.delete(id); callback(time); })));
     });
     return id;
   };
@@ -151,13 +159,21 @@ if (adapter?.info?.isFallbackAdapter === true) {
   performance.mark("jaclab:frames-paced");
 }
 // WebGL2 on a software renderer: the app draws a changed full picture between frames, into a
-// target of its own (src/app/view_webgl.rs, `Between`), and announces the promise of that work
-// (sent, then its fence passed) with the window's jaclab-gpu-work event. The next frame waits
-// for it, so that its task does not wait for the GPU process when Chromium copies the canvas
-// back to the CPU (a task of 100-200 ms otherwise). On a GPU the app sends no such event.
+// target of its own (src/app/view_webgl_between.rs), and announces it with the window's
+// jaclab-gpu-work event: {work, start}, the promise of that work (sent, then its fence passed)
+// and the function that begins it. It begins in a task after the commit of the animation frame
+// that asked for it (when an input event's handler asked, after the next frame's), so that no
+// frame's task waits for the GPU process when Chromium copies the canvas back to the CPU (a task
+// of 100-200 ms otherwise); the app's next frame waits for the work. On a GPU the app sends no
+// such event.
 if (!webgpu) {
   window.addEventListener("jaclab-gpu-work", (event) => {
-    if (event.detail instanceof Promise) gpuWork(event.detail.catch(() => {}));
+    const { work, start } = event.detail ?? {};
+    if (!(work instanceof Promise) || typeof start !== "function") return;
+    event.preventDefault();
+    gpuWork(work.catch(() => {}));
+    if (inFrame) setTimeout(start, 0);
+    else request(() => setTimeout(start, 0));
   });
   paceFrames();
 }

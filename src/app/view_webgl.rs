@@ -1,5 +1,6 @@
 //! The view's WebGL2 side (the fallback page, `wasm32` with the `webgl` feature): the scene is
-//! drawn by `render::webgl::WebGlRenderer` into its own offscreen target in update, and an egui
+//! drawn by `render::webgl::WebGlRenderer` into its own offscreen target in update (on a
+//! software renderer a changed full picture between frames: `view_webgl_between`), and an egui
 //! paint callback draws that picture onto the canvas where egui paints the view, under egui's
 //! clip (`render::webgl::Compositor`). The canvas's WebGL2 context is the one eframe paints
 //! egui with.
@@ -63,6 +64,11 @@ pub struct WebGlView {
     between: Option<Between>,
     /// Targets to free once the picture between frames is over (it draws into one of them).
     doomed: Vec<Rc<WebGlTarget>>,
+    /// The last full picture drawn between frames has not been shown yet (the view changed
+    /// again first): the next one waits until the view holds still for a frame, so that a view
+    /// that changes every frame without counting as moving (an arrow key held on the view)
+    /// shows reduced pictures without a wasted full one behind each.
+    unseen_full: bool,
     /// A PNG of the next drawn frame was asked for.
     png_requested: bool,
     /// The PNG read back, until collected.
@@ -90,6 +96,7 @@ impl WebGlView {
             targets,
             between: None,
             doomed: Vec::new(),
+            unseen_full: false,
             png_requested: false,
             png: None,
         })
@@ -179,11 +186,12 @@ impl WebGlView {
     /// Takes in the picture drawn between frames once its draws are sent (the target then
     /// holds it: whatever is drawn after them waits for them), and its PNG once it is over.
     fn take_in_between(&mut self) {
-        let Some(between) = &self.between else { return };
-        if between.sent()
-            && let Some(held) = self.targets.find(|t| Rc::ptr_eq(t, &between.target))
-        {
-            held.picture.clone_from(&between.picture);
+        let Some(between) = &mut self.between else { return };
+        if between.sent() && !between.taken_in {
+            between.taken_in = true;
+            if let Some(held) = self.targets.find(|t| Rc::ptr_eq(t, &between.target)) {
+                held.picture.clone_from(&between.picture);
+            }
         }
         if between.over() {
             match between.take_png() {
@@ -211,6 +219,9 @@ impl WebGlView {
             self.png_requested = true;
         }
         self.between = None;
+        for target in self.doomed.drain(..) {
+            target.delete(&self.gl);
+        }
         true
     }
 
@@ -230,8 +241,10 @@ impl WebGlView {
     }
 
     /// Has `view`'s full picture (of `full` size) drawn between frames into the target not
-    /// shown, and read back when a PNG is asked for, unless that is under way already.
-    fn draw_between(&mut self, view: &ViewFrame<'_>, full: TargetSize) -> Result<(), String> {
+    /// shown, and read back when a PNG is asked for, unless that is under way already; `steady`
+    /// when the shown reduced picture held `view` before this frame (see `unseen_full`).
+    /// `false` when it waits for a steady view.
+    fn draw_between(&mut self, view: &ViewFrame<'_>, full: TargetSize, steady: bool) -> Result<bool, String> {
         if let Some(between) = &self.between
             && between.picture.is(view)
             && (between.target.width, between.target.height) == (full.0, full.1)
@@ -239,16 +252,19 @@ impl WebGlView {
             if self.png_requested && between.read_too() {
                 self.png_requested = false;
             }
-            return Ok(());
+            return Ok(true);
+        }
+        if self.unseen_full && !steady {
+            return Ok(false);
         }
         if !self.call_off_between() {
-            return Ok(());
+            return Ok(true);
         }
         let (gl, software) = (&self.gl, self.software);
         let (renderer, _) = self.renderer.as_ref().map_err(|e| e.clone())?;
         let make = || make_target(gl, full, software);
         let Some(held) = self.targets.other(full, make, |stale| stale.delete(gl))? else {
-            return Ok(());
+            return Ok(true);
         };
         // (What it held is drawn over.)
         held.picture = LastPicture::default();
@@ -260,7 +276,8 @@ impl WebGlView {
         picture.set(view);
         let read = std::mem::take(&mut self.png_requested);
         self.between = Some(Between::draw(gl, renderer, Rc::clone(&held.target), picture, list, read));
-        Ok(())
+        self.unseen_full = true;
+        Ok(true)
     }
 
     /// Has the picture of `view` that `target` holds read back as a PNG between frames
@@ -308,14 +325,27 @@ impl WebGlView {
             _ => stale.delete(gl),
         };
         let shown = self.targets.show(size, make, free)?;
+        let steady = shown.picture.is(&shown_view);
         // (On a software renderer a PNG is read back between frames, of what the target holds.)
         let png_now = self.png_requested && !software;
         Self::render(gl, &mut renderer.borrow_mut(), shown, &shown_view, png_now)?;
+        let kept = shown.picture.is(&shown_view);
         let target = Rc::clone(&shown.target);
-        if interim.is_some() {
-            self.draw_between(view, full)?;
-        } else if self.png_requested && software && !renderer.borrow().uploading() {
-            self.read_between(view, &target)?;
+        // (Meshes that began to arrive in this frame's draw: the full picture waits for them.)
+        let uploading = renderer.borrow().uploading();
+        if interim.is_some() && !uploading {
+            if !self.draw_between(view, full, steady)? && kept {
+                // (Asked again next frame, when the view may hold still.)
+                ui.ctx().request_repaint();
+            }
+        } else if interim.is_none() {
+            if !view.reduced {
+                // The full picture is shown.
+                self.unseen_full = false;
+            }
+            if self.png_requested && software && !uploading {
+                self.read_between(view, &target)?;
+            }
         }
         if self.between.is_some() {
             ui.ctx().request_repaint();

@@ -7,9 +7,12 @@
 //! (benches/README.md). Drawing into a target of our own leaves the canvas unchanged, so such a
 //! picture's draws are sent from a task of their own after the frame (a zero timeout), followed
 //! by a fence; a PNG is copied into a buffer of the GPU's and read once the fence has passed.
-//! The frames meanwhile show the reduced picture. `web/main.js` holds the app's next frame
-//! until the work is done (the promise of the window's `jaclab-gpu-work` event), so no frame's
-//! task waits for it either; that frame shows the picture.
+//! The frames meanwhile show the reduced picture. The window's `jaclab-gpu-work` event hands
+//! `web/main.js` the promise of the work and the function that starts it: the page starts it
+//! after the commit of the animation frame it was asked in (or, asked in an input event, of the
+//! next one), and holds the app's next frame until the work is done, so no frame's task waits
+//! for it either; that frame shows the picture. Without the page's script the work starts after
+//! a zero timeout.
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
@@ -33,7 +36,7 @@ const FENCE_POLLS: u32 = 500;
 struct Work {
     /// The draws, until the task takes them; none for a read alone.
     draws: RefCell<Option<DrawList>>,
-    /// Called off before the task began.
+    /// Called off before the task began (or by the task, when the renderer was busy).
     called_off: Cell<bool>,
     /// The task has sent the draws (the target holds the picture for whatever is drawn after).
     sent: Cell<bool>,
@@ -51,6 +54,8 @@ pub(super) struct Between {
     pub target: Rc<WebGlTarget>,
     /// The picture it holds once the draws are sent.
     pub picture: LastPicture,
+    /// The view has taken the picture in (marked its target as holding it), once.
+    pub taken_in: bool,
     work: Rc<Work>,
 }
 
@@ -68,7 +73,7 @@ impl Between {
         let work = Rc::new(Work { draws: RefCell::new(Some(list)), ..Work::default() });
         work.read.set(read);
         Self::start(gl, renderer, &target, &work);
-        Self { target, picture, work }
+        Self { target, picture, taken_in: false, work }
     }
 
     /// Reads back the picture `target` holds as a PNG, between frames.
@@ -76,7 +81,7 @@ impl Between {
         let work = Rc::new(Work::default());
         work.read.set(true);
         Self::start(gl, renderer, &target, &work);
-        Self { target, picture, work }
+        Self { target, picture, taken_in: false, work }
     }
 
     /// Whether its draws are sent.
@@ -84,7 +89,7 @@ impl Between {
         self.work.sent.get()
     }
 
-    /// Whether it is over (done, or called off before it began).
+    /// Whether its task is over (done, or ended at once: called off, or the context lost).
     pub fn over(&self) -> bool {
         self.work.done.get()
     }
@@ -124,12 +129,16 @@ impl Between {
     }
 
     /// Starts the task: in a task of its own (after the frame that asks, and its commit), sends
-    /// the draws and the read, then waits for them on a fence and encodes the PNG; the window's
-    /// `jaclab-gpu-work` event carries the promise of it all to `web/main.js`.
+    /// the draws and the read, then waits for them on a fence and encodes the PNG. The window's
+    /// `jaclab-gpu-work` event carries `{work, start}` to `web/main.js`: the promise of it all,
+    /// and the function that lets it begin (the page calls it when the frame's commit is past,
+    /// and cancels the event to say it will).
     fn start(gl: &Gl, renderer: &Rc<RefCell<WebGlRenderer>>, target: &Rc<WebGlTarget>, work: &Rc<Work>) {
         let (gl, renderer, target, work) = (gl.clone(), Rc::clone(renderer), Rc::clone(target), Rc::clone(work));
+        let mut start = None;
+        let go = js_sys::Promise::new(&mut |resolve, _| start = Some(resolve));
         let promise = wasm_bindgen_futures::future_to_promise(async move {
-            next_task(0).await;
+            let _ = wasm_bindgen_futures::JsFuture::from(go).await;
             run(&gl, &renderer, &target, &work).await;
             if work.read.get() && !work.called_off.get() && work.png.borrow().is_none() {
                 let lost = "the picture could not be read back: the WebGL2 context was lost".to_owned();
@@ -138,12 +147,20 @@ impl Between {
             work.done.set(true);
             Ok(JsValue::UNDEFINED)
         });
-        if let Some(window) = web_sys::window() {
-            let init = web_sys::CustomEventInit::new();
-            init.set_detail(&promise);
-            if let Ok(event) = web_sys::CustomEvent::new_with_event_init_dict("jaclab-gpu-work", &init) {
-                let _ = window.dispatch_event(&event);
-            }
+        let Some(start) = start else { return };
+        let detail = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&detail, &"work".into(), &promise);
+        let _ = js_sys::Reflect::set(&detail, &"start".into(), &start);
+        let init = web_sys::CustomEventInit::new();
+        init.set_detail(&detail);
+        init.set_cancelable(true);
+        let taken = web_sys::window().is_some_and(|window| {
+            web_sys::CustomEvent::new_with_event_init_dict("jaclab-gpu-work", &init)
+                .is_ok_and(|event| window.dispatch_event(&event).is_ok_and(|not_cancelled| !not_cancelled))
+        });
+        // (No page script took it: after a zero timeout, a task after this one.)
+        if !taken && let Some(window) = web_sys::window() {
+            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&start, 0);
         }
     }
 }
