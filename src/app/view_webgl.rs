@@ -171,16 +171,29 @@ impl WebGlView {
             return Ok(true);
         }
         if !held.picture.is(view) {
-            held.picture = LastPicture::default();
-            let list = renderer
-                .borrow_mut()
-                .prepare(gl, &held.target, view.scene, view.library, view.camera)
-                .map_err(|e| e.to_string())?;
-            let mut picture = LastPicture::default();
-            picture.set(view);
-            self.between = Some(Between::draw(gl, renderer, Rc::clone(&held.target), picture, list, false));
+            self.between = Some(Self::draw_later(gl, renderer, held, view, false)?);
         }
         Ok(true)
+    }
+
+    /// Has `view` drawn into `held` between frames (and read back as a PNG when `read`);
+    /// `held` is taken in as holding it once the draws are sent (`take_in_between`).
+    fn draw_later(
+        gl: &Gl,
+        renderer: &Rc<RefCell<WebGlRenderer>>,
+        held: &mut Held<Rc<WebGlTarget>>,
+        view: &ViewFrame<'_>,
+        read: bool,
+    ) -> Result<Between, String> {
+        // (What it held is drawn over.)
+        held.picture = LastPicture::default();
+        let list = renderer
+            .borrow_mut()
+            .prepare(gl, &held.target, view.scene, view.library, view.camera)
+            .map_err(|e| e.to_string())?;
+        let mut picture = LastPicture::default();
+        picture.set(view);
+        Ok(Between::draw(gl, renderer, Rc::clone(&held.target), picture, list, read))
     }
 
     /// Takes in the picture drawn between frames once its draws are sent (the target then
@@ -266,16 +279,8 @@ impl WebGlView {
         let Some(held) = self.targets.other(full, make, |stale| stale.delete(gl))? else {
             return Ok(true);
         };
-        // (What it held is drawn over.)
-        held.picture = LastPicture::default();
-        let list = renderer
-            .borrow_mut()
-            .prepare(gl, &held.target, view.scene, view.library, view.camera)
-            .map_err(|e| e.to_string())?;
-        let mut picture = LastPicture::default();
-        picture.set(view);
-        let read = std::mem::take(&mut self.png_requested);
-        self.between = Some(Between::draw(gl, renderer, Rc::clone(&held.target), picture, list, read));
+        self.between = Some(Self::draw_later(gl, renderer, held, view, self.png_requested)?);
+        self.png_requested = false;
         self.unseen_full = true;
         Ok(true)
     }
