@@ -11,6 +11,7 @@ use crate::render::scene::{MeshLibrary, Scene};
 pub const UPLOAD_BYTES_PER_FRAME: u64 = 16 << 20;
 
 /// What one frame of the view draws, for either GPU side.
+#[derive(Clone, Copy)]
 pub(super) struct ViewFrame<'a> {
     /// The scene.
     pub scene: &'a Scene,
@@ -29,8 +30,7 @@ pub(super) struct ViewFrame<'a> {
     pub reduced: bool,
     /// Where a moving view is reduced, the size of its reduced picture: a GPU side that draws
     /// a changed full picture between frames (`view_webgl` on a software renderer) shows this
-    /// one meanwhile.
-    #[cfg_attr(not(all(target_arch = "wasm32", feature = "webgl")), allow(dead_code))]
+    /// one meanwhile, and a still view warms its target (`Viewport::warm`).
     pub interim: Option<(u32, u32)>,
 }
 
@@ -56,6 +56,11 @@ pub(super) fn picture_size(rect: egui::Rect, density: f32) -> (u32, u32) {
 pub(super) struct LastPicture(Option<(Scene, OrbitCamera)>);
 
 impl LastPicture {
+    /// `view`'s picture.
+    pub fn of(view: &ViewFrame<'_>) -> Self {
+        Self(Some((view.scene.clone(), *view.camera)))
+    }
+
     /// Whether this is `view`'s picture.
     pub fn is(&self, view: &ViewFrame<'_>) -> bool {
         self.0.as_ref().is_some_and(|(scene, camera)| scene == view.scene && camera == view.camera)
@@ -63,7 +68,7 @@ impl LastPicture {
 
     /// Takes `view`'s picture as the one drawn.
     pub fn set(&mut self, view: &ViewFrame<'_>) {
-        self.0 = Some((view.scene.clone(), *view.camera));
+        *self = Self::of(view);
     }
 }
 

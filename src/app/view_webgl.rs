@@ -191,9 +191,7 @@ impl WebGlView {
             .borrow_mut()
             .prepare(gl, &held.target, view.scene, view.library, view.camera)
             .map_err(|e| e.to_string())?;
-        let mut picture = LastPicture::default();
-        picture.set(view);
-        Ok(Between::draw(gl, renderer, Rc::clone(&held.target), picture, list, read))
+        Ok(Between::draw(gl, renderer, Rc::clone(&held.target), LastPicture::of(view), list, read))
     }
 
     /// Takes in the picture drawn between frames once its draws are sent (the target then
@@ -213,10 +211,16 @@ impl WebGlView {
                 None if between.asked_to_read() => self.png_requested = true,
                 None => {}
             }
-            self.between = None;
-            for target in self.doomed.drain(..) {
-                target.delete(&self.gl);
-            }
+            self.end_between();
+        }
+    }
+
+    /// Forgets the picture between frames (over or called off) and frees the targets that
+    /// waited for it.
+    fn end_between(&mut self) {
+        self.between = None;
+        for target in self.doomed.drain(..) {
+            target.delete(&self.gl);
         }
     }
 
@@ -231,10 +235,7 @@ impl WebGlView {
             // (Asked for again, of the picture drawn next.)
             self.png_requested = true;
         }
-        self.between = None;
-        for target in self.doomed.drain(..) {
-            target.delete(&self.gl);
-        }
+        self.end_between();
         true
     }
 
@@ -292,10 +293,8 @@ impl WebGlView {
             return Ok(());
         }
         let (renderer, _) = self.renderer.as_ref().map_err(|e| e.clone())?;
-        let mut picture = LastPicture::default();
-        picture.set(view);
         self.png_requested = false;
-        self.between = Some(Between::read(&self.gl, renderer, Rc::clone(target), picture));
+        self.between = Some(Between::read(&self.gl, renderer, Rc::clone(target), LastPicture::of(view)));
         Ok(())
     }
 
@@ -316,7 +315,7 @@ impl WebGlView {
         let size = interim.unwrap_or(full);
         let shown_view = match interim {
             Some((width, height, _)) => ViewFrame { width, height, reduced: true, ..*view },
-            None => ViewFrame { ..*view },
+            None => *view,
         };
         let (gl, software) = (&self.gl, self.software);
         let (renderer, compositor) = self.renderer.as_ref().map_err(|e| e.clone())?;

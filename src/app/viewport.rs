@@ -264,7 +264,11 @@ impl Viewport {
     /// moving view, once for each size, after the view has been still for
     /// `render_quality::WARM_AFTER_SECONDS`; the picture shown is not changed.
     fn warm(&mut self, ui: &egui::Ui, frame: &eframe::Frame, shown: &ViewFrame<'_>) {
-        let Some((scale, still)) = self.warm.filter(|_| self.render_scale >= 1.0 && !self.png_pending()) else {
+        // (`shown.interim` is the reduced picture's size where `self.warm` says a moving view is
+        // reduced.)
+        let Some(((_, still), (width, height))) =
+            self.warm.zip(shown.interim).filter(|_| self.render_scale >= 1.0 && !self.png_pending())
+        else {
             return;
         };
         let now = ui.input(|i| i.time);
@@ -272,7 +276,6 @@ impl Viewport {
             self.shown_size = ((shown.width, shown.height), now);
         }
         let still = still.min(now - self.shown_size.1);
-        let (width, height) = picture_size(shown.rect, ui.ctx().pixels_per_point() * scale);
         if self.warmed == Some((width, height)) {
             return;
         }
