@@ -46,9 +46,11 @@ fn is_software(gl: &Gl) -> bool {
     super::render_quality::names_software_renderer(&renderer)
 }
 
-/// A new target of `size` (width, height, samples); `linear` on a software renderer.
-fn make_target(gl: &Gl, (width, height, samples): TargetSize, linear: bool) -> Result<Rc<WebGlTarget>, String> {
-    WebGlTarget::new(gl, width, height, samples, linear).map(Rc::new).map_err(|e| e.to_string())
+/// A new target of `size` (width, height, samples), linear and unchecked on a `software` renderer.
+fn make_target(gl: &Gl, (width, height, samples): TargetSize, software: bool) -> Result<Rc<WebGlTarget>, String> {
+    // (A software renderer's target is linear, and its framebuffers are not asked about: see
+    // WebGlTarget::new.)
+    WebGlTarget::new(gl, width, height, samples, software, !software).map(Rc::new).map_err(|e| e.to_string())
 }
 
 /// WebGL2 resources of the view.
@@ -136,7 +138,7 @@ impl WebGlView {
         png: bool,
     ) -> Result<(), String> {
         if png || renderer.uploading() || !held.picture.is(view) {
-            if let Err(e) = renderer.draw(gl, &held.target, view.scene, view.library, view.camera) {
+            if let Err(e) = renderer.draw(gl, &held.target, &view.drawn_scene(), view.library, view.camera) {
                 held.picture = LastPicture::default();
                 return Err(e);
             }
@@ -189,7 +191,7 @@ impl WebGlView {
         held.picture = LastPicture::default();
         let list = renderer
             .borrow_mut()
-            .prepare(gl, &held.target, view.scene, view.library, view.camera)
+            .prepare(gl, &held.target, &view.drawn_scene(), view.library, view.camera)
             .map_err(|e| e.to_string())?;
         Ok(Between::draw(gl, renderer, Rc::clone(&held.target), LastPicture::of(view), list, read))
     }

@@ -216,15 +216,30 @@ pub struct WebGlTarget {
 impl WebGlTarget {
     /// A target of `width` × `height` with `samples` per pixel (1, or up to the device's
     /// `MAX_SAMPLES`; one sample where the multisampled framebuffer is refused), `linear` or sRGB.
-    pub fn new(gl: &Gl, width: u32, height: u32, samples: u32, linear: bool) -> Result<Self, WebGlError> {
-        let made = match Self::with_samples(gl, width, height, samples, linear) {
-            Err(_) if samples > 1 => Self::with_samples(gl, width, height, 1, linear),
+    ///
+    /// `check`: ask WebGL whether each framebuffer is complete. The question waits for the GPU
+    /// process to finish everything sent before it, which on a software renderer is the frames
+    /// still being drawn on the CPU: four such waits were 66 ms of a 100 ms frame after a window
+    /// resize (`web/tests/longtasks.mjs`). WebGL2 guarantees these attachments complete (RGBA8,
+    /// SRGB8_ALPHA8 and DEPTH_COMPONENT24 are required renderable formats, at most `MAX_SAMPLES`
+    /// samples, the size inside the limits checked here), so the view skips the question where
+    /// the renderer is software and asks it on a GPU, where it costs nothing.
+    pub fn new(gl: &Gl, width: u32, height: u32, samples: u32, linear: bool, check: bool) -> Result<Self, WebGlError> {
+        let made = match Self::with_samples(gl, width, height, samples, linear, check) {
+            Err(_) if samples > 1 => Self::with_samples(gl, width, height, 1, linear, check),
             made => made,
         };
         made.map(|target| Self { asked_samples: samples, ..target })
     }
 
-    fn with_samples(gl: &Gl, width: u32, height: u32, samples: u32, linear: bool) -> Result<Self, WebGlError> {
+    fn with_samples(
+        gl: &Gl,
+        width: u32,
+        height: u32,
+        samples: u32,
+        linear: bool,
+        check: bool,
+    ) -> Result<Self, WebGlError> {
         let format = if linear { Gl::RGBA8 } else { Gl::SRGB8_ALPHA8 };
         let limit = |name| gl.get_parameter(name).ok().and_then(|v| v.as_f64()).unwrap_or(0.0);
         let max_size = limit(Gl::MAX_RENDERBUFFER_SIZE).min(limit(Gl::MAX_TEXTURE_SIZE));
@@ -281,7 +296,8 @@ impl WebGlTarget {
                 if let Some(depth) = depth {
                     gl.framebuffer_renderbuffer(Gl::FRAMEBUFFER, Gl::DEPTH_ATTACHMENT, Gl::RENDERBUFFER, Some(depth));
                 }
-                let status = gl.check_framebuffer_status(Gl::FRAMEBUFFER);
+                let status =
+                    if check { gl.check_framebuffer_status(Gl::FRAMEBUFFER) } else { Gl::FRAMEBUFFER_COMPLETE };
                 gl.bind_framebuffer(Gl::FRAMEBUFFER, None);
                 if status == Gl::FRAMEBUFFER_COMPLETE {
                     Ok(fb)
