@@ -44,18 +44,24 @@ async function probeLongTasks(context, mode) {
         const theTests = (e) => (busy != null && e.startTime + e.duration >= busy) ||
           tests.some(([from, to]) => e.startTime < to && e.startTime + e.duration > from);
         for (const e of list.getEntries()) {
-          if (e.startTime >= ready && e.duration > 100 && !theTests(e)) console.debug(`jaclab:longtask ${Math.round(e.duration)}`);
+          if (e.startTime >= ready && e.duration > 100 && !theTests(e)) {
+            // What the app marked during the task (JACLAB_LONGTASKS=1 prints it).
+            const marks = performance.getEntriesByType("mark")
+              .filter((m) => m.startTime >= e.startTime && m.startTime <= e.startTime + e.duration)
+              .map((m) => m.name.replace(/^jaclab:/, ""));
+            console.debug(`jaclab:longtask ${Math.round(e.duration)} ${Math.round(e.startTime - ready)} ${marks.join(",")}`);
+          }
         }
       }).observe({ type: "longtask" });
     } catch { /* no Long Tasks API */ }
   });
   context.on("console", (m) => {
-    const found = m.type() === "debug" && /^jaclab:longtask (\d+)$/.exec(m.text());
+    const found = m.type() === "debug" && /^jaclab:longtask (\d+) (-?\d+) ?(.*)$/.exec(m.text());
     if (found) {
       if (!longTasks.has(mode)) longTasks.set(mode, []);
       longTasks.get(mode).push([Number(found[1]), m.page()?.url() ?? m.location().url ?? ""]);
       // (JACLAB_LONGTASKS=1: each one as it happens, among the checks, to see what made it.)
-      if (process.env.JACLAB_LONGTASKS) console.log(`  long task ${found[1]} ms, ${mode} (${m.page()?.url() ?? ""})`);
+      if (process.env.JACLAB_LONGTASKS) console.log(`  long task ${found[1]} ms at ${found[2]} ms after ready${found[3] ? ` (marks ${found[3]})` : ""}, ${mode} (${m.page()?.url() ?? ""})`);
     }
   });
   return context;
