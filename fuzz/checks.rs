@@ -118,6 +118,16 @@ pub fn mesh(data: &[u8]) {
             (sliced, whole) => panic!("sliced {sliced:?}, whole {whole:?}"),
         }
     }
+    // A COLLADA file read a few numbers a step (as the app reads big ones) gives the same
+    // triangles, or the same refusal, as read whole.
+    if path == "m.dae" {
+        let max = jaclab::render::mesh::MAX_MESH_TRIANGLES;
+        let sliced = jaclab::render::collada::ColladaReader::start(bytes, max).and_then(|mut reader| {
+            while !reader.step(7)? {}
+            reader.finish()
+        });
+        assert_eq!(sliced, jaclab::render::collada::read(bytes, max), "sliced and whole reads differ");
+    }
     if let Ok(mesh) = whole {
         assert_eq!(mesh.indices.len() % 3, 0);
         assert!(mesh.indices.len() / 3 <= jaclab::render::mesh::MAX_MESH_TRIANGLES);

@@ -151,3 +151,29 @@ fn same_triangles_as_mesh_loader_on_real_files() {
         files.len()
     );
 }
+
+/// Read in slices of a few hundred numbers (the app reads [`collada::SLICE_NUMBERS`] a frame),
+/// every real file gives the same triangles as read whole, bit for bit.
+#[test]
+fn read_in_slices_equals_read_whole_on_real_files() {
+    let files = all_files();
+    assert!(!files.is_empty(), "no .dae files found");
+    for path in &files {
+        let bytes = std::fs::read(path).unwrap();
+        let whole = collada::read(&bytes, usize::MAX).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let mut reader = collada::ColladaReader::start(&bytes, usize::MAX).unwrap();
+        let mut steps = 0;
+        let mut fractions = vec![reader.fraction()];
+        while !reader.step(777).unwrap() {
+            steps += 1;
+            fractions.push(reader.fraction());
+        }
+        fractions.push(reader.fraction());
+        assert!(fractions.windows(2).all(|w| w[0] <= w[1]), "{}: the fraction goes back", path.display());
+        assert_eq!(*fractions.last().unwrap(), 1.0, "{}", path.display());
+        if bytes.len() > 100_000 {
+            assert!(steps > 10, "{}: {} bytes in {steps} steps", path.display(), bytes.len());
+        }
+        assert_eq!(reader.finish().unwrap(), whole, "{}", path.display());
+    }
+}

@@ -10,10 +10,11 @@ use super::JaclabApp;
 use crate::robots::files::FileSetBuilder;
 
 /// Bytes of zip entries unpacked a frame (always at least one entry). Universal Robots'
-/// description as a zip (7.9 MB packed, 25 MB unpacked) opens in the web page in about 1.3 s
-/// with its frames' tasks at 50–140 ms under SwiftShader, mostly drawing
-/// (`web/tests/upload.mjs`, benches/README.md); unpacked at once it was one task of 350–400 ms.
-pub const UNZIP_BYTES_PER_FRAME: u64 = 2 << 20;
+/// description as a zip (7.9 MB packed, 25 MB unpacked) was one task of 350–400 ms unpacked at
+/// once; 2 MB a frame gave frames of 105–140 ms on the WebGL2 page under SwiftShader, whose
+/// frame costs 60–70 ms before any unpacking (egui's pass and the canvas read back for the
+/// compositor), so a frame unpacks 1 MB (`web/tests/upload.mjs`, benches/README.md).
+pub const UNZIP_BYTES_PER_FRAME: u64 = 1 << 20;
 
 impl JaclabApp {
     /// Starts taking in `files` (an upload still being taken in is dropped for it).

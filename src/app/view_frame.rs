@@ -2,6 +2,8 @@
 //! `view_webgl`) keep between frames: the pictures their targets hold. `viewport` decides
 //! what to draw; the sides import this module, not `viewport`.
 
+use std::borrow::Cow;
+
 use eframe::egui;
 
 use crate::render::camera::OrbitCamera;
@@ -34,11 +36,21 @@ pub(super) struct ViewFrame<'a> {
     pub interim: Option<(u32, u32)>,
 }
 
-impl ViewFrame<'_> {
+impl<'a> ViewFrame<'a> {
     /// The target this picture is drawn into: its size, with `samples` per pixel for a full
     /// picture and one for a reduced one.
     pub fn target_size(&self, samples: u32) -> TargetSize {
         (self.width, self.height, if self.reduced { 1 } else { samples })
+    }
+
+    /// The scene the GPU side draws: a reduced picture draws big meshes' stand-ins of fewer
+    /// triangles (`render::simplify`: on a software renderer the vertices cost as much as the
+    /// pixels). What the target holds is still told by [`ViewFrame::scene`].
+    pub fn drawn_scene(&self) -> Cow<'a, Scene> {
+        match self.reduced.then(|| self.scene.simplified(self.library)).flatten() {
+            Some(scene) => Cow::Owned(scene),
+            None => Cow::Borrowed(self.scene),
+        }
     }
 }
 

@@ -104,7 +104,7 @@ impl WgpuView {
             held.picture.set(view);
             let aspect = f64::from(view.width) / f64::from(view.height);
             let (device, queue) = (&render_state.device, &render_state.queue);
-            let frame = renderer.prepare(device, queue, view.scene, view.library, view.camera, aspect);
+            let frame = renderer.prepare(device, queue, &view.drawn_scene(), view.library, view.camera, aspect);
             let mut encoder =
                 device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("jaclab view") });
             renderer.encode_pass(&mut encoder, &held.target.0, &frame);

@@ -135,16 +135,21 @@ impl JaclabApp {
             cloud,
             ..Default::default()
         };
-        // A big STL is read a slice per frame (render::stl_slices), so the page stays responsive.
-        self.library.advance();
+        // A big STL or COLLADA file is read a slice per frame (render::mesh_library), so the page
+        // stays responsive, and a big mesh's stand-in for moving views is made in a frame of its
+        // own.
+        if self.library.advance() {
+            ui.ctx().request_repaint();
+        }
         let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);
         let waiting = self.library.waiting();
         let reading = self
             .library
             .reading()
             .first()
-            .map(|(path, fraction, triangles)| {
-                format!("reading {}: {:.0} % of {triangles} triangles", path.display(), fraction * 100.0)
+            .map(|(path, fraction, triangles)| match triangles {
+                Some(n) => format!("reading {}: {:.0} % of {n} triangles", path.display(), fraction * 100.0),
+                None => format!("reading {}: {:.0} %", path.display(), fraction * 100.0),
             })
             .or_else(|| (waiting > 0).then(|| format!("reading mesh files: {waiting} to go")))
             .or_else(|| self.upload_progress());

@@ -16,7 +16,7 @@
 //! such files; see `fuzz/README.md`.)
 
 use std::collections::HashMap;
-use std::rc::Rc;
+use std::sync::Arc;
 
 use nalgebra::{Matrix3, Matrix4, Vector3};
 use roxmltree::{Document, Node};
@@ -68,165 +68,412 @@ pub enum ColladaError {
 /// ends `instance_node` cycles.
 pub const MAX_NODE_DEPTH: usize = 256;
 
-/// Reads the triangles of a COLLADA file, at most `max_triangles` of them.
+/// Numbers (coordinates and indices) that the app reads per [`ColladaReader::step`], a frame's
+/// share: about 0.7 MB of a file's text, 2–4 ms natively and about four times that in the
+/// browser's wasm (benches/README.md). The XML itself is parsed in [`ColladaReader::start`].
+pub const SLICE_NUMBERS: usize = 100_000;
+
+/// Reads the triangles of a COLLADA file, at most `max_triangles` of them: a
+/// [`ColladaReader`] run to its end, so a file read whole and one read a slice per frame give
+/// the same triangles or the same error.
 pub fn read(bytes: &[u8], max_triangles: usize) -> Result<Triangles, ColladaError> {
-    let text = decode(bytes)?;
-    // The XML parser recurses per nesting level: a hostile depth must not reach the stack's end.
-    if let Some(message) = refuse_before_parsing(&text) {
-        return Err(ColladaError::Xml(message));
+    ColladaReader::start(bytes, max_triangles)?.finish()
+}
+
+/// A COLLADA file being read in steps, so that the page's thread is never held for the whole
+/// of a big file (Universal Robots' meshes are 2 MB of numbers each): [`ColladaReader::start`]
+/// parses the XML and checks its structure (every reference, input, accessor and count that
+/// needs no numbers), each [`ColladaReader::step`] then parses a share of the numbers and, once
+/// they are in, places a geometry instance at a time.
+#[derive(Debug)]
+pub struct ColladaReader {
+    /// The number lists to parse, in file order.
+    texts: Vec<NumberText>,
+    /// The `<source>`s read by the primitives.
+    sources: Vec<SourcePlan>,
+    /// The instanced geometries.
+    geometries: Vec<Vec<PrimitivePlan>>,
+    /// Geometry (an index of `geometries`) and its node transform, in scene order.
+    instances: Vec<(usize, Matrix4<f64>)>,
+    max_triangles: usize,
+    /// The first text not yet parsed whole.
+    next_text: usize,
+    /// The first instance not yet placed.
+    next_instance: usize,
+    /// Each source's vectors once made; each geometry's triangles once made.
+    vectors: Vec<Option<Arc<Vec<Vector3<f64>>>>>,
+    soups: Vec<Option<Soup>>,
+    out: Triangles,
+    /// Bytes of all texts, and of those parsed.
+    text_bytes: usize,
+    parsed_bytes: usize,
+}
+
+/// The whitespace-separated numbers of one element's text, parsed a share at a time.
+#[derive(Debug)]
+struct NumberText {
+    text: String,
+    /// The element, for errors (`float_array id="…"`).
+    element: String,
+    /// Counts (indices) or coordinates.
+    counts: bool,
+    /// Bytes of `text` parsed so far (always at a token's boundary).
+    at: usize,
+    floats: Vec<f64>,
+    integers: Vec<usize>,
+}
+
+impl NumberText {
+    fn new(node: Node, counts: bool) -> Self {
+        let text = node.text().unwrap_or("").to_owned();
+        Self { text, element: element_name(node), counts, at: 0, floats: Vec::new(), integers: Vec::new() }
     }
-    let options = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: MAX_XML_NODES };
-    let doc = Document::parse_with_options(&text, options).map_err(|e| ColladaError::Xml(e.to_string()))?;
-    let root = doc.root_element();
-    if root.tag_name().name() != "COLLADA" {
-        return Err(ColladaError::NotCollada(root.tag_name().name().to_owned()));
+
+    fn done(&self) -> bool {
+        self.at >= self.text.len()
     }
-    let reader = Reader::new(&doc);
-    let unit = reader.unit(root)?;
-    let scale = Matrix4::new_scaling(unit);
-    let mut instances = reader.instances(root, scale)?;
-    if instances.is_empty() {
-        instances = reader.by_id.values().filter(|n| n.has_tag_name("geometry")).map(|n| (*n, scale)).collect();
-        instances.sort_by_key(|(n, _)| n.range().start);
+
+    /// Parses up to `budget` more numbers; returns how many it parsed.
+    fn parse(&mut self, budget: usize) -> Result<usize, ColladaError> {
+        let bytes = self.text.as_bytes();
+        let mut parsed = 0;
+        while parsed < budget {
+            let Some(start) = bytes[self.at..].iter().position(|b| !b.is_ascii_whitespace()).map(|p| self.at + p)
+            else {
+                self.at = bytes.len();
+                break;
+            };
+            let end = bytes[start..].iter().position(u8::is_ascii_whitespace).map_or(bytes.len(), |p| start + p);
+            // (Whitespace is ASCII, so both ends lie on character boundaries.)
+            let token = &self.text[start..end];
+            let bad = || ColladaError::Malformed {
+                element: self.element.clone(),
+                problem: format!("'{}' is not a number", shorten(token)),
+            };
+            if self.counts {
+                self.integers.push(token.parse().map_err(|_| bad())?);
+            } else {
+                self.floats.push(token.parse().map_err(|_| bad())?);
+            }
+            self.at = end;
+            parsed += 1;
+        }
+        Ok(parsed)
     }
-    let mut out = Triangles::default();
-    let mut cache: HashMap<usize, Soup> = HashMap::new();
-    for (geometry, world) in instances {
-        let key = geometry.range().start;
-        let soup = match cache.entry(key) {
-            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
-            std::collections::hash_map::Entry::Vacant(e) => e.insert(reader.geometry(geometry, max_triangles)?),
+}
+
+/// A `<source>` as its accessor reads its `<float_array>` (an index of the reader's texts).
+#[derive(Debug)]
+struct SourcePlan {
+    array: usize,
+    count: usize,
+    stride: usize,
+    offset: usize,
+    components: [usize; 3],
+    /// The accessor, for errors.
+    accessor: String,
+}
+
+/// How a primitive's index lists make triangles.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Shape {
+    /// `<triangles>`: three corners each.
+    Triangles,
+    /// `<polylist>`: polygons of `<vcount>` corners, fanned.
+    Polylist,
+    /// `<polygons>`, `<trifans>`: one fan per list.
+    Fans,
+    /// `<tristrips>`: one strip per list.
+    Strips,
+}
+
+/// One primitive: its inputs resolved, its index lists waiting in the reader's texts.
+#[derive(Debug)]
+struct PrimitivePlan {
+    shape: Shape,
+    /// The primitive, for errors.
+    element: String,
+    /// Indices per corner.
+    stride: usize,
+    vertex_offset: usize,
+    position: usize,
+    /// The normals' source and their index's offset in a corner.
+    normal: Option<(usize, usize)>,
+    /// The `<p>` lists (texts).
+    lists: Vec<usize>,
+    /// `<polylist>`'s `<vcount>` (a text).
+    vcount: Option<usize>,
+}
+
+impl ColladaReader {
+    /// Parses the XML of `bytes` and checks everything that needs no numbers; the numbers are
+    /// read by [`ColladaReader::step`]. At most `max_triangles` triangles are read.
+    pub fn start(bytes: &[u8], max_triangles: usize) -> Result<Self, ColladaError> {
+        let text = decode(bytes)?;
+        // The XML parser recurses per nesting level: a hostile depth must not reach the stack's end.
+        if let Some(message) = refuse_before_parsing(&text) {
+            return Err(ColladaError::Xml(message));
+        }
+        let options = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: MAX_XML_NODES };
+        let doc = Document::parse_with_options(&text, options).map_err(|e| ColladaError::Xml(e.to_string()))?;
+        let root = doc.root_element();
+        if root.tag_name().name() != "COLLADA" {
+            return Err(ColladaError::NotCollada(root.tag_name().name().to_owned()));
+        }
+        let mut planner = Planner::new(&doc);
+        let unit = planner.unit(root)?;
+        let scale = Matrix4::new_scaling(unit);
+        let mut found = planner.instances(root, scale)?;
+        if found.is_empty() {
+            found = planner.by_id.values().filter(|n| n.has_tag_name("geometry")).map(|n| (*n, scale)).collect();
+            found.sort_by_key(|(n, _)| n.range().start);
+        }
+        let mut geometries: HashMap<usize, usize> = HashMap::new();
+        let mut reader = Self {
+            texts: Vec::new(),
+            sources: Vec::new(),
+            geometries: Vec::new(),
+            instances: Vec::new(),
+            max_triangles,
+            next_text: 0,
+            next_instance: 0,
+            vectors: Vec::new(),
+            soups: Vec::new(),
+            out: Triangles::default(),
+            text_bytes: 0,
+            parsed_bytes: 0,
         };
-        if out.positions.len() / 3 + soup.positions.len() / 3 > max_triangles {
-            return Err(ColladaError::TooManyTriangles { limit: max_triangles });
-        }
-        soup.place(&world, &mut out);
-    }
-    Ok(out)
-}
-
-/// The text of the file: UTF-8 (a byte-order mark is dropped) or UTF-16 with its mark.
-fn decode(bytes: &[u8]) -> Result<String, ColladaError> {
-    let utf16 = |big: bool| {
-        let units: Vec<u16> = bytes[2..]
-            .chunks_exact(2)
-            .map(|c| if big { u16::from_be_bytes([c[0], c[1]]) } else { u16::from_le_bytes([c[0], c[1]]) })
-            .collect();
-        String::from_utf16(&units).map_err(|_| ColladaError::Encoding)
-    };
-    match bytes {
-        [0xEF, 0xBB, 0xBF, rest @ ..] => {
-            std::str::from_utf8(rest).map(str::to_owned).map_err(|_| ColladaError::Encoding)
-        }
-        [0xFF, 0xFE, ..] => utf16(false),
-        [0xFE, 0xFF, ..] => utf16(true),
-        _ => std::str::from_utf8(bytes).map(str::to_owned).map_err(|_| ColladaError::Encoding),
-    }
-}
-
-fn malformed(node: Node, problem: impl Into<String>) -> ColladaError {
-    let element = match node.attribute("id") {
-        Some(id) => format!("{} id=\"{id}\"", node.tag_name().name()),
-        None => node.tag_name().name().to_owned(),
-    };
-    ColladaError::Malformed { element, problem: problem.into() }
-}
-
-fn children<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> impl Iterator<Item = Node<'a, 'i>> + 'a {
-    node.children().filter(move |c| c.has_tag_name(tag))
-}
-
-fn child<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> Option<Node<'a, 'i>> {
-    children(node, tag).next()
-}
-
-/// The numbers of an element's text.
-fn numbers<T: std::str::FromStr>(node: Node) -> Result<Vec<T>, ColladaError> {
-    node.text()
-        .unwrap_or("")
-        .split_ascii_whitespace()
-        .map(|t| t.parse::<T>().map_err(|_| malformed(node, format!("'{}' is not a number", shorten(t)))))
-        .collect()
-}
-
-/// Exactly `N` numbers.
-fn fixed<const N: usize>(node: Node) -> Result<[f64; N], ColladaError> {
-    let values: Vec<f64> = numbers(node)?;
-    values.try_into().map_err(|v: Vec<f64>| malformed(node, format!("has {} numbers, not {N}", v.len())))
-}
-
-fn shorten(token: &str) -> String {
-    token.chars().take(24).collect()
-}
-
-/// An unsigned attribute, `default` when absent.
-fn count_attribute(node: Node, name: &str, default: usize) -> Result<usize, ColladaError> {
-    match node.attribute(name) {
-        None => Ok(default),
-        Some(v) => v.trim().parse().map_err(|_| malformed(node, format!("{name}=\"{}\" is not a count", shorten(v)))),
-    }
-}
-
-/// A geometry's triangles in its own frame: one position per corner and a normal per corner
-/// (NaN where the file gives none: flat normals are made after placing).
-struct Soup {
-    positions: Vec<Vector3<f64>>,
-    normals: Vec<Vector3<f64>>,
-}
-
-impl Soup {
-    /// Appends the triangles moved by `world` (an affine transform).
-    fn place(&self, world: &Matrix4<f64>, out: &mut Triangles) {
-        let linear: Matrix3<f64> = world.fixed_view::<3, 3>(0, 0).into_owned();
-        let translation: Vector3<f64> = world.fixed_view::<3, 1>(0, 3).into_owned();
-        // Normals move by the inverse transpose; a singular transform flattens the mesh, where
-        // the file's normals mean nothing and flat ones are used.
-        let normal_map = linear.try_inverse().map(|m| m.transpose());
-        let mirrored = linear.determinant() < 0.0;
-        for (corners, normals) in self.positions.chunks_exact(3).zip(self.normals.chunks_exact(3)) {
-            let p: [Vector3<f64>; 3] = [0, 1, 2].map(|k| linear * corners[k] + translation);
-            let flat = flat_normal(&p);
-            let n: [Vector3<f64>; 3] = [0, 1, 2].map(|k| match &normal_map {
-                Some(m) if normals[k].iter().all(|x| x.is_finite()) => {
-                    let n = m * normals[k];
-                    let len = n.norm();
-                    if len > 0.0 && len.is_finite() { n / len } else { flat }
+        for (geometry, world) in found {
+            let index = match geometries.get(&geometry.range().start) {
+                Some(&i) => i,
+                None => {
+                    let primitives = planner.geometry(geometry, &mut reader)?;
+                    reader.geometries.push(primitives);
+                    geometries.insert(geometry.range().start, reader.geometries.len() - 1);
+                    reader.geometries.len() - 1
                 }
-                _ => flat,
-            });
-            let order = if mirrored { [0, 2, 1] } else { [0, 1, 2] };
-            for k in order {
-                out.positions.push([p[k].x as f32, p[k].y as f32, p[k].z as f32]);
-                out.normals.push([n[k].x as f32, n[k].y as f32, n[k].z as f32]);
+            };
+            reader.instances.push((index, world));
+        }
+        reader.vectors = vec![None; reader.sources.len()];
+        reader.soups = (0..reader.geometries.len()).map(|_| None).collect();
+        reader.text_bytes = reader.texts.iter().map(|t| t.text.len()).sum();
+        Ok(reader)
+    }
+
+    /// Parses up to `numbers` more numbers, or, once every number is in, places the next
+    /// geometry instance (its corners count against `numbers`); `Ok(true)` once the file is
+    /// read.
+    pub fn step(&mut self, numbers: usize) -> Result<bool, ColladaError> {
+        let mut budget = numbers.max(1);
+        while budget > 0 {
+            if let Some(text) = self.texts.get_mut(self.next_text) {
+                let before = text.at;
+                budget -= text.parse(budget)?.min(budget);
+                self.parsed_bytes += text.at - before;
+                if text.done() {
+                    // (Its numbers are what is kept.)
+                    text.text = String::new();
+                    text.at = 0;
+                    self.next_text += 1;
+                }
+                continue;
+            }
+            let Some(&(geometry, world)) = self.instances.get(self.next_instance) else { return Ok(true) };
+            let soup = match self.soups[geometry].take() {
+                Some(soup) => soup,
+                None => self.soup(geometry)?,
+            };
+            if self.out.positions.len() / 3 + soup.positions.len() / 3 > self.max_triangles {
+                return Err(ColladaError::TooManyTriangles { limit: self.max_triangles });
+            }
+            soup.place(&world, &mut self.out);
+            self.next_instance += 1;
+            budget = budget.saturating_sub(soup.positions.len().max(1));
+            self.soups[geometry] = Some(soup);
+        }
+        Ok(self.next_text >= self.texts.len() && self.next_instance >= self.instances.len())
+    }
+
+    /// How much is read, 0 to 1 (parsing the numbers is most of it).
+    pub fn fraction(&self) -> f32 {
+        let parsed = self.parsed_bytes as f32 / self.text_bytes.max(1) as f32;
+        let placed = self.next_instance as f32 / self.instances.len().max(1) as f32;
+        0.8 * parsed + 0.2 * placed
+    }
+
+    /// The triangles, reading what is left first.
+    pub fn finish(mut self) -> Result<Triangles, ColladaError> {
+        while !self.step(usize::MAX)? {}
+        Ok(self.out)
+    }
+
+    /// A source's vectors (its accessor's first three parameters, each element checked to lie
+    /// inside the array), made once.
+    fn vectors(&mut self, source: usize) -> Result<Arc<Vec<Vector3<f64>>>, ColladaError> {
+        if let Some(Some(v)) = self.vectors.get(source) {
+            return Ok(Arc::clone(v));
+        }
+        let plan = &self.sources[source];
+        let data = &self.texts[plan.array].floats;
+        let (count, stride, offset, c) = (plan.count, plan.stride, plan.offset, plan.components);
+        let vectors = if count == 0 {
+            Vec::new()
+        } else {
+            let last =
+                (count - 1).checked_mul(stride).and_then(|x| x.checked_add(offset)).and_then(|x| x.checked_add(c[2]));
+            if last.is_none_or(|last| last >= data.len()) {
+                return Err(ColladaError::Malformed {
+                    element: plan.accessor.clone(),
+                    problem: format!(
+                        "{count} elements of stride {stride} from {offset} run past the {} numbers of its array",
+                        data.len()
+                    ),
+                });
+            }
+            (0..count)
+                .map(|i| {
+                    let base = offset + i * stride;
+                    Vector3::new(data[base + c[0]], data[base + c[1]], data[base + c[2]])
+                })
+                .collect()
+        };
+        let vectors = Arc::new(vectors);
+        self.vectors[source] = Some(Arc::clone(&vectors));
+        Ok(vectors)
+    }
+
+    /// The triangles of one geometry in its own frame.
+    fn soup(&mut self, geometry: usize) -> Result<Soup, ColladaError> {
+        let mut soup = Soup { positions: Vec::new(), normals: Vec::new() };
+        for k in 0..self.geometries[geometry].len() {
+            let (position, normal) = {
+                let p = &self.geometries[geometry][k];
+                (p.position, p.normal)
+            };
+            let positions = self.vectors(position)?;
+            let normals = match normal {
+                Some((source, offset)) => Some((self.vectors(source)?, offset)),
+                None => None,
+            };
+            let primitive = &self.geometries[geometry][k];
+            primitive.triangles(&self.texts, &positions, normals.as_ref(), self.max_triangles, &mut soup)?;
+        }
+        Ok(soup)
+    }
+}
+
+/// A triangle corner: its position and normal (NaN where the file gives none).
+type Corner = (Vector3<f64>, Vector3<f64>);
+
+impl PrimitivePlan {
+    /// Appends the primitive's triangles to `soup`, every index checked.
+    fn triangles(
+        &self,
+        texts: &[NumberText],
+        positions: &[Vector3<f64>],
+        normals: Option<&(Arc<Vec<Vector3<f64>>>, usize)>,
+        max_triangles: usize,
+        soup: &mut Soup,
+    ) -> Result<(), ColladaError> {
+        let bad = |problem: String| ColladaError::Malformed { element: self.element.clone(), problem };
+        let stride = self.stride;
+        let corner = |indices: &[usize], k: usize| -> Result<Corner, ColladaError> {
+            let at = |offset: usize| {
+                k.checked_mul(stride).and_then(|b| b.checked_add(offset)).and_then(|i| indices.get(i)).copied()
+            };
+            let i = at(self.vertex_offset).ok_or_else(|| bad("its index list ends inside a corner".into()))?;
+            let p = *positions
+                .get(i)
+                .ok_or_else(|| bad(format!("position index {i} is past the {} positions", positions.len())))?;
+            let n = match normals {
+                None => Vector3::repeat(f64::NAN),
+                Some((normals, offset)) => {
+                    let j = at(*offset).ok_or_else(|| bad("its index list ends inside a corner".into()))?;
+                    *normals
+                        .get(j)
+                        .ok_or_else(|| bad(format!("normal index {j} is past the {} normals", normals.len())))?
+                }
+            };
+            Ok((p, n))
+        };
+        let push = |soup: &mut Soup, a: Corner, b: Corner, c: Corner| {
+            if soup.positions.len() / 3 >= max_triangles {
+                return Err(ColladaError::TooManyTriangles { limit: max_triangles });
+            }
+            for (p, n) in [a, b, c] {
+                soup.positions.push(p);
+                soup.normals.push(n);
+            }
+            Ok(())
+        };
+        // A fan over the corners `first..first + n` of an index list.
+        let fan = |soup: &mut Soup, indices: &[usize], first: usize, n: usize| -> Result<(), ColladaError> {
+            if n < 3 {
+                return Ok(());
+            }
+            let a = corner(indices, first)?;
+            let mut b = corner(indices, first + 1)?;
+            for k in first + 2..first + n {
+                let c = corner(indices, k)?;
+                push(soup, a, b, c)?;
+                b = c;
+            }
+            Ok(())
+        };
+        for &list in &self.lists {
+            let indices = &texts[list].integers;
+            let corners = indices.len() / stride;
+            match self.shape {
+                Shape::Triangles => {
+                    for t in 0..corners / 3 {
+                        fan(soup, indices, 3 * t, 3)?;
+                    }
+                }
+                Shape::Polylist => {
+                    let counts = self.vcount.map_or(&[][..], |v| &texts[v].integers[..]);
+                    let mut first = 0usize;
+                    for &n in counts {
+                        let end = first
+                            .checked_add(n)
+                            .filter(|&e| e <= corners)
+                            .ok_or_else(|| bad("its <vcount> needs more indices than <p> has".into()))?;
+                        fan(soup, indices, first, n)?;
+                        first = end;
+                    }
+                }
+                Shape::Fans => fan(soup, indices, 0, corners)?,
+                Shape::Strips => {
+                    // Triangle k is corners k, k+1, k+2, every other one turned round.
+                    for k in 0..corners.saturating_sub(2) {
+                        let (a, b, c) = (corner(indices, k)?, corner(indices, k + 1)?, corner(indices, k + 2)?);
+                        if k % 2 == 0 { push(soup, a, b, c)? } else { push(soup, b, a, c)? }
+                    }
+                }
             }
         }
+        Ok(())
     }
 }
 
-/// The unit normal of a triangle (counter-clockwise), `+z` for a degenerate one. (For a
-/// mirroring transform the corners are swapped afterwards, which turns this the right way.)
-fn flat_normal(p: &[Vector3<f64>; 3]) -> Vector3<f64> {
-    let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
-    let len = n.norm();
-    if len > 0.0 && len.is_finite() { n / len } else { Vector3::z() }
-}
-
-struct Reader<'a, 'i> {
-    /// Every element with an `id` (the first one where ids repeat).
-    by_id: HashMap<&'a str, Node<'a, 'i>>,
-}
-
-/// The vectors of the `<source>`s read, by their position in the file.
-type Sources = HashMap<usize, Rc<Vec<Vector3<f64>>>>;
-
-/// One input of a primitive: what it reads and where its index sits in each corner's group.
+/// What a primitive's `<input>` reads and where its index sits in each corner's group.
 struct Input<'a, 'i> {
     semantic: &'a str,
     source: Node<'a, 'i>,
     offset: usize,
 }
 
-impl<'a, 'i> Reader<'a, 'i> {
+/// The structure pass of [`ColladaReader::start`]: resolves references over the parsed XML and
+/// lists the number texts to parse.
+struct Planner<'a, 'i> {
+    /// Every element with an `id` (the first one where ids repeat).
+    by_id: HashMap<&'a str, Node<'a, 'i>>,
+    /// Sources and texts planned so far, by their element's position in the file.
+    sources: HashMap<usize, usize>,
+    texts: HashMap<usize, usize>,
+}
+
+impl<'a, 'i> Planner<'a, 'i> {
     fn new(doc: &'a Document<'i>) -> Self {
         let mut by_id = HashMap::new();
         for node in doc.descendants().filter(Node::is_element) {
@@ -234,7 +481,7 @@ impl<'a, 'i> Reader<'a, 'i> {
                 by_id.entry(id).or_insert(node);
             }
         }
-        Self { by_id }
+        Self { by_id, sources: HashMap::new(), texts: HashMap::new() }
     }
 
     fn resolve(&self, url: &str) -> Result<Node<'a, 'i>, ColladaError> {
@@ -252,7 +499,6 @@ impl<'a, 'i> Reader<'a, 'i> {
             _ => Err(malformed(unit, format!("meter=\"{}\" is not a positive number", shorten(meter)))),
         }
     }
-
     /// The geometries the scene instances, each with its node's transform (times `base`).
     fn instances(
         &self,
@@ -304,21 +550,25 @@ impl<'a, 'i> Reader<'a, 'i> {
         Ok(found)
     }
 
-    /// The triangles of one `<geometry>` in its own frame.
-    fn geometry(&self, geometry: Node<'a, 'i>, max_triangles: usize) -> Result<Soup, ColladaError> {
-        let mut soup = Soup { positions: Vec::new(), normals: Vec::new() };
-        let Some(mesh) = child(geometry, "mesh") else { return Ok(soup) };
-        // Sources read so far (by position in the file): a geometry's primitives (one per
-        // material) usually share one position and one normal source.
-        let mut sources = HashMap::new();
+    /// The primitives of one `<geometry>`, their sources and texts added to `reader`.
+    fn geometry(
+        &mut self,
+        geometry: Node<'a, 'i>,
+        reader: &mut ColladaReader,
+    ) -> Result<Vec<PrimitivePlan>, ColladaError> {
+        let Some(mesh) = child(geometry, "mesh") else { return Ok(Vec::new()) };
+        let mut primitives = Vec::new();
         for primitive in mesh.children().filter(Node::is_element) {
-            let name = primitive.tag_name().name();
-            if !matches!(name, "triangles" | "polylist" | "polygons" | "trifans" | "tristrips") {
-                continue;
-            }
-            self.primitive(primitive, &mut sources, &mut soup, max_triangles)?;
+            let shape = match primitive.tag_name().name() {
+                "triangles" => Shape::Triangles,
+                "polylist" => Shape::Polylist,
+                "polygons" | "trifans" => Shape::Fans,
+                "tristrips" => Shape::Strips,
+                _ => continue,
+            };
+            primitives.push(self.primitive(primitive, shape, reader)?);
         }
-        Ok(soup)
+        Ok(primitives)
     }
 
     fn inputs(&self, primitive: Node<'a, 'i>) -> Result<Vec<Input<'a, 'i>>, ColladaError> {
@@ -333,24 +583,12 @@ impl<'a, 'i> Reader<'a, 'i> {
             .collect()
     }
 
-    /// [`Reader::vectors`] of `source`, read once per geometry.
-    fn cached(&self, sources: &mut Sources, source: Node<'a, 'i>) -> Result<Rc<Vec<Vector3<f64>>>, ColladaError> {
-        let key = source.range().start;
-        if let Some(vectors) = sources.get(&key) {
-            return Ok(Rc::clone(vectors));
-        }
-        let vectors = Rc::new(self.vectors(source)?);
-        sources.insert(key, Rc::clone(&vectors));
-        Ok(vectors)
-    }
-
     fn primitive(
-        &self,
+        &mut self,
         primitive: Node<'a, 'i>,
-        sources: &mut Sources,
-        soup: &mut Soup,
-        max_triangles: usize,
-    ) -> Result<(), ColladaError> {
+        shape: Shape,
+        reader: &mut ColladaReader,
+    ) -> Result<PrimitivePlan, ColladaError> {
         let inputs = self.inputs(primitive)?;
         let Some(vertex) = inputs.iter().find(|i| i.semantic == "VERTEX") else {
             return Err(malformed(primitive, "has no VERTEX input"));
@@ -362,14 +600,14 @@ impl<'a, 'i> Reader<'a, 'i> {
         let Some(position) = vertex_inputs.iter().find(|i| i.semantic == "POSITION") else {
             return Err(malformed(vertex.source, "has no POSITION input"));
         };
-        let positions = self.cached(sources, position.source)?;
+        let position = self.source(position.source, reader)?;
         // Normals: the primitive's own NORMAL input, else one inside <vertices> (indexed like
         // the positions).
-        let (normals, normal_offset) = match inputs.iter().find(|i| i.semantic == "NORMAL") {
-            Some(n) => (Some(self.cached(sources, n.source)?), n.offset),
+        let normal = match inputs.iter().find(|i| i.semantic == "NORMAL") {
+            Some(n) => Some((self.source(n.source, reader)?, n.offset)),
             None => match vertex_inputs.iter().find(|i| i.semantic == "NORMAL") {
-                Some(n) => (Some(self.cached(sources, n.source)?), vertex.offset),
-                None => (None, 0),
+                Some(n) => Some((self.source(n.source, reader)?, vertex.offset)),
+                None => None,
             },
         };
         let stride = inputs
@@ -379,106 +617,54 @@ impl<'a, 'i> Reader<'a, 'i> {
             .unwrap_or(0)
             .checked_add(1)
             .ok_or_else(|| malformed(primitive, "offset too large"))?;
-        let corner = |indices: &[usize], k: usize| -> Result<(Vector3<f64>, Vector3<f64>), ColladaError> {
-            let at = |offset: usize| {
-                k.checked_mul(stride).and_then(|b| b.checked_add(offset)).and_then(|i| indices.get(i)).copied()
-            };
-            let i = at(vertex.offset).ok_or_else(|| malformed(primitive, "its index list ends inside a corner"))?;
-            let p = *positions.get(i).ok_or_else(|| {
-                malformed(primitive, format!("position index {i} is past the {} positions", positions.len()))
-            })?;
-            let n = match &normals {
-                None => Vector3::repeat(f64::NAN),
-                Some(normals) => {
-                    let j =
-                        at(normal_offset).ok_or_else(|| malformed(primitive, "its index list ends inside a corner"))?;
-                    *normals.get(j).ok_or_else(|| {
-                        malformed(primitive, format!("normal index {j} is past the {} normals", normals.len()))
-                    })?
-                }
-            };
-            Ok((p, n))
-        };
-        let mut push =
-            |a: (Vector3<f64>, Vector3<f64>), b: (Vector3<f64>, Vector3<f64>), c: (Vector3<f64>, Vector3<f64>)| {
-                if soup.positions.len() / 3 >= max_triangles {
-                    return Err(ColladaError::TooManyTriangles { limit: max_triangles });
-                }
-                for (p, n) in [a, b, c] {
-                    soup.positions.push(p);
-                    soup.normals.push(n);
-                }
-                Ok(())
-            };
-        // A fan over the corners `first..first + n` of an index list.
-        let mut fan = |indices: &[usize], first: usize, n: usize| -> Result<(), ColladaError> {
-            if n < 3 {
-                return Ok(());
-            }
-            let a = corner(indices, first)?;
-            let mut b = corner(indices, first + 1)?;
-            for k in first + 2..first + n {
-                let c = corner(indices, k)?;
-                push(a, b, c)?;
-                b = c;
-            }
-            Ok(())
-        };
-        let name = primitive.tag_name().name();
-        match name {
-            "triangles" | "polylist" => {
-                let Some(p) = child(primitive, "p") else { return Ok(()) };
-                let indices: Vec<usize> = numbers(p)?;
-                let corners = indices.len() / stride;
-                if name == "triangles" {
-                    for t in 0..corners / 3 {
-                        fan(&indices, 3 * t, 3)?;
-                    }
-                } else {
-                    let counts: Vec<usize> = match child(primitive, "vcount") {
-                        Some(v) => numbers(v)?,
-                        None => return Err(malformed(primitive, "has no <vcount>")),
+        let (lists, vcount) = match shape {
+            Shape::Triangles | Shape::Polylist => match child(primitive, "p") {
+                None => (Vec::new(), None),
+                Some(p) => {
+                    let vcount = match (shape, child(primitive, "vcount")) {
+                        (Shape::Polylist, None) => return Err(malformed(primitive, "has no <vcount>")),
+                        (Shape::Polylist, Some(v)) => Some(self.text(v, true, reader)),
+                        _ => None,
                     };
-                    let mut first = 0usize;
-                    for n in counts {
-                        let end = first
-                            .checked_add(n)
-                            .filter(|&e| e <= corners)
-                            .ok_or_else(|| malformed(primitive, "its <vcount> needs more indices than <p> has"))?;
-                        fan(&indices, first, n)?;
-                        first = end;
-                    }
+                    (vec![self.text(p, true, reader)], vcount)
                 }
-            }
-            "polygons" | "trifans" => {
-                // One polygon per <p>; a <ph>'s outer loop is its <p> (holes are not cut).
+            },
+            // One polygon per <p>; a <ph>'s outer loop is its <p> (holes are not cut).
+            Shape::Fans => {
                 let loops = primitive
                     .children()
                     .filter(|c| c.has_tag_name("p"))
                     .chain(children(primitive, "ph").filter_map(|ph| child(ph, "p")));
-                for p in loops {
-                    let indices: Vec<usize> = numbers(p)?;
-                    fan(&indices, 0, indices.len() / stride)?;
-                }
+                (loops.map(|p| self.text(p, true, reader)).collect(), None)
             }
-            _ => {
-                // tristrips: triangle k is corners k, k+1, k+2, every other one turned round.
-                for p in children(primitive, "p") {
-                    let indices: Vec<usize> = numbers(p)?;
-                    let corners = indices.len() / stride;
-                    for k in 0..corners.saturating_sub(2) {
-                        let (a, b, c) = (corner(&indices, k)?, corner(&indices, k + 1)?, corner(&indices, k + 2)?);
-                        if k % 2 == 0 { push(a, b, c)? } else { push(b, a, c)? }
-                    }
-                }
-            }
-        }
-        Ok(())
+            Shape::Strips => (children(primitive, "p").map(|p| self.text(p, true, reader)).collect(), None),
+        };
+        Ok(PrimitivePlan {
+            shape,
+            element: element_name(primitive),
+            stride,
+            vertex_offset: vertex.offset,
+            position,
+            normal,
+            lists,
+            vcount,
+        })
     }
 
-    /// The 3-vectors of a `<source>`: its accessor's first three parameters, each element
-    /// checked to lie inside the array.
-    fn vectors(&self, source: Node<'a, 'i>) -> Result<Vec<Vector3<f64>>, ColladaError> {
+    /// The index in `reader` of an element's number text, added the first time.
+    fn text(&mut self, node: Node<'a, 'i>, counts: bool, reader: &mut ColladaReader) -> usize {
+        *self.texts.entry(node.range().start).or_insert_with(|| {
+            reader.texts.push(NumberText::new(node, counts));
+            reader.texts.len() - 1
+        })
+    }
+
+    /// The index in `reader` of a `<source>`, checked as far as it can be without its numbers
+    /// and added the first time.
+    fn source(&mut self, source: Node<'a, 'i>, reader: &mut ColladaReader) -> Result<usize, ColladaError> {
+        if let Some(&i) = self.sources.get(&source.range().start) {
+            return Ok(i);
+        }
         if !source.has_tag_name("source") {
             return Err(malformed(source, "is used as a <source>"));
         }
@@ -492,7 +678,6 @@ impl<'a, 'i> Reader<'a, 'i> {
         if !array.has_tag_name("float_array") {
             return Err(malformed(accessor, "does not read a <float_array>"));
         }
-        let data: Vec<f64> = numbers(array)?;
         let count = count_attribute(accessor, "count", 0)?;
         let stride = count_attribute(accessor, "stride", 1)?;
         let offset = count_attribute(accessor, "offset", 0)?;
@@ -500,39 +685,132 @@ impl<'a, 'i> Reader<'a, 'i> {
         let params: Vec<Node> = children(accessor, "param").collect();
         let named: Vec<usize> =
             params.iter().enumerate().filter(|(_, p)| p.attribute("name").is_some()).map(|(k, _)| k).collect();
-        let components: Vec<usize> = if named.len() >= 3 {
-            named[..3].to_vec()
+        let components = if named.len() >= 3 {
+            [named[0], named[1], named[2]]
         } else if params.len() >= 3 || params.is_empty() {
-            vec![0, 1, 2]
+            [0, 1, 2]
         } else {
             return Err(malformed(accessor, format!("has {} parameters; a position or normal needs 3", params.len())));
         };
         if stride < components[2] + 1 {
             return Err(malformed(accessor, format!("stride {stride} is shorter than its 3 components")));
         }
-        if count == 0 {
-            return Ok(Vec::new());
-        }
-        let last = (count - 1)
-            .checked_mul(stride)
-            .and_then(|x| x.checked_add(offset))
-            .and_then(|x| x.checked_add(components[2]));
-        if last.is_none_or(|last| last >= data.len()) {
-            return Err(malformed(
-                accessor,
-                format!(
-                    "{count} elements of stride {stride} from {offset} run past the {} numbers of its array",
-                    data.len()
-                ),
-            ));
-        }
-        Ok((0..count)
-            .map(|i| {
-                let base = offset + i * stride;
-                Vector3::new(data[base + components[0]], data[base + components[1]], data[base + components[2]])
-            })
-            .collect())
+        let array = self.text(array, false, reader);
+        reader.sources.push(SourcePlan { array, count, stride, offset, components, accessor: element_name(accessor) });
+        self.sources.insert(source.range().start, reader.sources.len() - 1);
+        Ok(reader.sources.len() - 1)
     }
+}
+
+/// The text of the file: UTF-8 (a byte-order mark is dropped) or UTF-16 with its mark.
+fn decode(bytes: &[u8]) -> Result<String, ColladaError> {
+    let utf16 = |big: bool| {
+        let units: Vec<u16> = bytes[2..]
+            .chunks_exact(2)
+            .map(|c| if big { u16::from_be_bytes([c[0], c[1]]) } else { u16::from_le_bytes([c[0], c[1]]) })
+            .collect();
+        String::from_utf16(&units).map_err(|_| ColladaError::Encoding)
+    };
+    match bytes {
+        [0xEF, 0xBB, 0xBF, rest @ ..] => {
+            std::str::from_utf8(rest).map(str::to_owned).map_err(|_| ColladaError::Encoding)
+        }
+        [0xFF, 0xFE, ..] => utf16(false),
+        [0xFE, 0xFF, ..] => utf16(true),
+        _ => std::str::from_utf8(bytes).map(str::to_owned).map_err(|_| ColladaError::Encoding),
+    }
+}
+
+fn malformed(node: Node, problem: impl Into<String>) -> ColladaError {
+    ColladaError::Malformed { element: element_name(node), problem: problem.into() }
+}
+
+/// An element as errors name it: its tag, and its id where it has one.
+fn element_name(node: Node) -> String {
+    match node.attribute("id") {
+        Some(id) => format!("{} id=\"{id}\"", node.tag_name().name()),
+        None => node.tag_name().name().to_owned(),
+    }
+}
+
+fn children<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> impl Iterator<Item = Node<'a, 'i>> + 'a {
+    node.children().filter(move |c| c.has_tag_name(tag))
+}
+
+fn child<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> Option<Node<'a, 'i>> {
+    children(node, tag).next()
+}
+
+/// The numbers of an element's text.
+fn numbers<T: std::str::FromStr>(node: Node) -> Result<Vec<T>, ColladaError> {
+    node.text()
+        .unwrap_or("")
+        .split_ascii_whitespace()
+        .map(|t| t.parse::<T>().map_err(|_| malformed(node, format!("'{}' is not a number", shorten(t)))))
+        .collect()
+}
+
+/// Exactly `N` numbers.
+fn fixed<const N: usize>(node: Node) -> Result<[f64; N], ColladaError> {
+    let values: Vec<f64> = numbers(node)?;
+    values.try_into().map_err(|v: Vec<f64>| malformed(node, format!("has {} numbers, not {N}", v.len())))
+}
+
+fn shorten(token: &str) -> String {
+    token.chars().take(24).collect()
+}
+
+/// An unsigned attribute, `default` when absent.
+fn count_attribute(node: Node, name: &str, default: usize) -> Result<usize, ColladaError> {
+    match node.attribute(name) {
+        None => Ok(default),
+        Some(v) => v.trim().parse().map_err(|_| malformed(node, format!("{name}=\"{}\" is not a count", shorten(v)))),
+    }
+}
+
+/// A geometry's triangles in its own frame: one position per corner and a normal per corner
+/// (NaN where the file gives none: flat normals are made after placing).
+#[derive(Debug)]
+struct Soup {
+    positions: Vec<Vector3<f64>>,
+    normals: Vec<Vector3<f64>>,
+}
+
+impl Soup {
+    /// Appends the triangles moved by `world` (an affine transform).
+    fn place(&self, world: &Matrix4<f64>, out: &mut Triangles) {
+        let linear: Matrix3<f64> = world.fixed_view::<3, 3>(0, 0).into_owned();
+        let translation: Vector3<f64> = world.fixed_view::<3, 1>(0, 3).into_owned();
+        // Normals move by the inverse transpose; a singular transform flattens the mesh, where
+        // the file's normals mean nothing and flat ones are used.
+        let normal_map = linear.try_inverse().map(|m| m.transpose());
+        let mirrored = linear.determinant() < 0.0;
+        for (corners, normals) in self.positions.chunks_exact(3).zip(self.normals.chunks_exact(3)) {
+            let p: [Vector3<f64>; 3] = [0, 1, 2].map(|k| linear * corners[k] + translation);
+            let flat = flat_normal(&p);
+            let n: [Vector3<f64>; 3] = [0, 1, 2].map(|k| match &normal_map {
+                Some(m) if normals[k].iter().all(|x| x.is_finite()) => {
+                    let n = m * normals[k];
+                    let len = n.norm();
+                    if len > 0.0 && len.is_finite() { n / len } else { flat }
+                }
+                _ => flat,
+            });
+            let order = if mirrored { [0, 2, 1] } else { [0, 1, 2] };
+            for k in order {
+                out.positions.push([p[k].x as f32, p[k].y as f32, p[k].z as f32]);
+                out.normals.push([n[k].x as f32, n[k].y as f32, n[k].z as f32]);
+            }
+        }
+    }
+}
+
+/// The unit normal of a triangle (counter-clockwise), `+z` for a degenerate one. (For a
+/// mirroring transform the corners are swapped afterwards, which turns this the right way.)
+fn flat_normal(p: &[Vector3<f64>; 3]) -> Vector3<f64> {
+    let n = (p[1] - p[0]).cross(&(p[2] - p[0]));
+    let len = n.norm();
+    if len > 0.0 && len.is_finite() { n / len } else { Vector3::z() }
 }
 
 /// A node's own transform: its transform elements multiplied in document order.
@@ -615,6 +893,40 @@ mod tests {
         ))
     }
 
+    /// `text` read a number (or an instance) per step: the same triangles, or the same error, as
+    /// read whole.
+    fn read_a_number_a_step(text: &[u8], max_triangles: usize) -> Result<Triangles, ColladaError> {
+        let mut reader = ColladaReader::start(text, max_triangles)?;
+        while !reader.step(1)? {}
+        reader.finish()
+    }
+
+    #[test]
+    fn read_in_steps_is_read_whole() {
+        let files = [
+            square(r##"<node><instance_geometry url="#g"/></node>"##, "1"),
+            square(
+                r##"<node id="a"><instance_geometry url="#g"/></node>
+                <node><translate>0 0 5</translate><instance_node url="#a"/></node>"##,
+                "0.01",
+            ),
+            square("", "1"),
+        ];
+        for text in &files {
+            let whole = read(text.as_bytes(), 100).unwrap();
+            assert!(!whole.positions.is_empty());
+            assert_eq!(read_a_number_a_step(text.as_bytes(), 100).unwrap(), whole);
+        }
+        // Numbers are parsed a budget at a time: the quad's 12 + 3 coordinates, its 1 count and
+        // 8 indices take 24 one-number steps, and placing its one instance another.
+        let mut reader = ColladaReader::start(files[0].as_bytes(), 100).unwrap();
+        let mut steps = 1;
+        while !reader.step(1).unwrap() {
+            steps += 1;
+        }
+        assert_eq!(steps, 25);
+    }
+
     #[test]
     fn a_quad_becomes_two_triangles_with_its_normals() {
         let t = read(square(r##"<node><instance_geometry url="#g"/></node>"##, "1").as_bytes(), 100).unwrap();
@@ -679,8 +991,9 @@ mod tests {
             (ok[..ok.len() / 2].to_owned(), "not XML"),
         ];
         for (text, expect) in cases {
-            let err = read(text.as_bytes(), 100).unwrap_err().to_string();
-            assert!(err.contains(expect), "{expect}: {err}");
+            let err = read(text.as_bytes(), 100).unwrap_err();
+            assert!(err.to_string().contains(expect), "{expect}: {err}");
+            assert_eq!(read_a_number_a_step(text.as_bytes(), 100).unwrap_err(), err);
         }
         assert!(matches!(read(ok.as_bytes(), 1), Err(ColladaError::TooManyTriangles { limit: 1 })));
         assert!(matches!(read(&[0xFF, 0x00, 0xD8], 10), Err(ColladaError::Encoding)));

@@ -174,7 +174,14 @@ impl MeshData {
         if !matches!(ext.as_str(), "stl" | "dae" | "obj") {
             return Err(RenderError::MeshFormat { path: path.to_owned() });
         }
-        let mut out = if ext == "dae" { Self::from_collada(source)? } else { Self::from_mesh_loader(source)? };
+        let out = if ext == "dae" { Self::from_collada(source)? } else { Self::from_mesh_loader(source)? };
+        out.checked(path)
+    }
+
+    /// The checks every loaded mesh passes: triangles there, indices inside the vertices, finite
+    /// positions (an error otherwise); normals that are not finite become +z.
+    pub(super) fn checked(mut self, path: &Path) -> Result<Self, RenderError> {
+        let out = &mut self;
         if out.indices.is_empty() {
             return Err(RenderError::EmptyMesh { path: path.to_owned() });
         }
@@ -191,7 +198,7 @@ impl MeshData {
                 v.normal = [0.0, 0.0, 1.0];
             }
         }
-        Ok(out)
+        Ok(self)
     }
 
     /// A COLLADA file through [`super::collada`].
@@ -207,6 +214,11 @@ impl MeshData {
         };
         let triangles = super::collada::read(&bytes, MAX_MESH_TRIANGLES)
             .map_err(|source| RenderError::Collada { path: path.to_owned(), source })?;
+        Ok(Self::from_triangles(&triangles))
+    }
+
+    /// The mesh of a COLLADA reader's triangles (each corner its own vertex).
+    pub(super) fn from_triangles(triangles: &super::collada::Triangles) -> Self {
         let vertices: Vec<MeshVertex> = triangles
             .positions
             .iter()
@@ -214,7 +226,7 @@ impl MeshData {
             .map(|(p, n)| MeshVertex { position: *p, normal: *n })
             .collect();
         let indices = (0..vertices.len() as u32).collect();
-        Ok(Self { vertices, indices })
+        Self { vertices, indices }
     }
 
     /// An STL or OBJ file through `mesh-loader`.

@@ -1,21 +1,29 @@
-//! Mesh files loaded once and shared by every frame, big binary STL files a slice per frame
-//! ([`super::stl_slices`]) where the library is made [`MeshLibrary::sliced`] (the app); there
-//! the files read whole (COLLADA, OBJ, small STL) are read a few per frame too, up to
+//! Mesh files loaded once and shared by every frame. Where the library is made
+//! [`MeshLibrary::sliced`] (the app), big binary STL files are read a slice per frame
+//! ([`super::stl_slices`]) and big COLLADA files a share of their numbers per frame after the
+//! frame that parses their XML ([`super::collada::ColladaReader`]); the files read whole (OBJ,
+//! small STL and COLLADA) and the XML of big COLLADA files are read a few per frame, up to
 //! [`WHOLE_BYTES_PER_FRAME`] of them, so a description of many big meshes does not hold the
 //! page's thread for the length of all of them.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-use super::mesh::MeshData;
+use super::collada::{self, ColladaReader};
+use super::mesh::{MAX_MESH_TRIANGLES, MeshData};
+use super::simplify;
 use super::stl_slices::{self, StlReader};
 use crate::robots::visual::MeshSource;
 
-/// Bytes of files read whole that a sliced library reads in one frame (between two
-/// [`MeshLibrary::advance`] calls); a bigger file is read alone in its frame. With it,
-/// Universal Robots' description (42 mesh files, the biggest 2.4 MB of COLLADA) opens in the
-/// WebGPU page from its folder with no task over 100 ms (`web/tests/upload.mjs`, benches/README.md).
-pub const WHOLE_BYTES_PER_FRAME: u64 = 1 << 20;
+/// Bytes of files read whole (or, for a big COLLADA file, parsed as XML) that a sliced library
+/// reads in one frame (between two [`MeshLibrary::advance`] calls); a bigger file is read alone
+/// in its frame. Half a megabyte: a WebGL2 frame under SwiftShader costs 60–70 ms before any
+/// reading (`web/tests/upload.mjs`, benches/README.md).
+pub const WHOLE_BYTES_PER_FRAME: u64 = 512 << 10;
+
+/// A COLLADA file up to this size is read whole in its frame (a sliced library); a bigger one
+/// has its XML parsed in its frame and its numbers read over the following ones.
+pub const WHOLE_COLLADA_BYTES: u64 = 256 << 10;
 
 /// Which mesh file: the upload's id (0 for files on disk) and the path.
 type Key = (u64, PathBuf);
@@ -39,14 +47,18 @@ pub enum MeshMiss {
 pub struct MeshLibrary {
     meshes: Vec<MeshData>,
     index: HashMap<Key, Result<usize, String>>,
-    /// Big binary STL files being read, oldest first.
-    reading: Vec<(Key, StlReader)>,
+    /// Big binary STL and COLLADA files being read, oldest first.
+    reading: Vec<(Key, Reading)>,
     /// Triangles per slice; `None`: every mesh is read at once (the CLI, snapshots).
     slice: Option<usize>,
     /// Bytes of files read whole since the last [`MeshLibrary::advance`] (sliced library).
     whole_bytes: u64,
     /// Files asked for since the last advance that wait for a later frame (sliced library).
     waiting: Vec<Key>,
+    /// The stand-in of each big mesh, by index (a sliced library: [`MeshLibrary::simplified`]).
+    simplified: HashMap<usize, usize>,
+    /// Big meshes whose stand-in is still to be made (one a frame), oldest first.
+    unsimplified: Vec<usize>,
 }
 
 impl MeshLibrary {
@@ -69,12 +81,14 @@ impl MeshLibrary {
         if self.reading.iter().any(|(k, _)| *k == key) {
             return Err(MeshMiss::Reading);
         }
+        let extension =
+            |e: &str| source.path().extension().and_then(|x| x.to_str()).is_some_and(|x| x.eq_ignore_ascii_case(e));
         if let Some(slice) = self.slice
-            && source.path().extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("stl"))
+            && extension("stl")
         {
             match start_reading(source, slice) {
                 Ok(Some(reader)) => {
-                    self.reading.push((key, reader));
+                    self.reading.push((key, Reading::Stl(reader)));
                     return Err(MeshMiss::Reading);
                 }
                 Ok(None) => {}
@@ -94,13 +108,42 @@ impl MeshLibrary {
                 return Err(MeshMiss::Reading);
             }
             self.whole_bytes = self.whole_bytes.saturating_add(size.max(1));
+            if extension("dae") && size > WHOLE_COLLADA_BYTES {
+                match start_collada(source) {
+                    Ok(reader) => {
+                        let path = source.path().to_owned();
+                        self.reading.push((key, Reading::Collada { path, reader }));
+                        return Err(MeshMiss::Reading);
+                    }
+                    Err(e) => {
+                        self.index.insert(key, Err(e.clone()));
+                        return Err(MeshMiss::Failed(e));
+                    }
+                }
+            }
         }
-        let entry = MeshData::load_source(source).map_err(|e| e.to_string()).map(|mesh| {
-            self.meshes.push(mesh);
-            self.meshes.len() - 1
-        });
+        let entry = MeshData::load_source(source).map_err(|e| e.to_string()).map(|mesh| self.add(mesh));
         self.index.insert(key, entry.clone());
         entry.map_err(MeshMiss::Failed)
+    }
+
+    /// Adds a loaded mesh, its index; in a sliced library a big one's stand-in for moving views
+    /// is made in a later frame ([`MeshLibrary::advance`]).
+    fn add(&mut self, mesh: MeshData) -> usize {
+        let big = mesh.indices.len() / 3 > 2 * simplify::SIMPLIFIED_TRIANGLES;
+        self.meshes.push(mesh);
+        let index = self.meshes.len() - 1;
+        if self.slice.is_some() && big {
+            self.unsimplified.push(index);
+        }
+        index
+    }
+
+    /// The index of mesh `index`'s stand-in with fewer triangles, drawn in a moving view's
+    /// reduced picture ([`super::simplify`]; a sliced library makes one, in the frame after the
+    /// mesh is read, for each mesh of more than twice [`simplify::SIMPLIFIED_TRIANGLES`]).
+    pub fn simplified(&self, index: usize) -> Option<usize> {
+        self.simplified.get(&index).copied()
     }
 
     /// Files asked for since the last [`MeshLibrary::advance`] that wait for a later frame to
@@ -109,26 +152,41 @@ impl MeshLibrary {
         self.waiting.len()
     }
 
-    /// Starts a frame: reads the next slice of the oldest STL being read, and lets files wait
-    /// no longer for their turn to be read whole; `true` while any STL is left to read.
+    /// Starts a frame: makes the stand-in of the oldest mesh waiting for one or else reads the
+    /// next slice of the oldest file being read (an STL's triangles or a COLLADA file's numbers),
+    /// and lets files wait no longer for their turn to be read whole; `true` while any file is
+    /// left to read or stand-in to make.
     pub fn advance(&mut self) -> bool {
         let Some(slice) = self.slice else { return false };
         self.whole_bytes = 0;
         self.waiting.clear();
+        if !self.unsimplified.is_empty() {
+            let index = self.unsimplified.remove(0);
+            let stand_in = self.meshes.get(index).and_then(|m| simplify::simplified(m, simplify::SIMPLIFIED_TRIANGLES));
+            if let Some(stand_in) = stand_in {
+                self.meshes.push(stand_in);
+                self.simplified.insert(index, self.meshes.len() - 1);
+            }
+            return true;
+        }
         let Some((_, reader)) = self.reading.first_mut() else { return false };
-        if reader.step(slice) {
+        let done = match reader {
+            Reading::Stl(stl) => Ok(stl.step(slice)),
+            Reading::Collada { path, reader } => reader
+                .step(collada::SLICE_NUMBERS)
+                .map_err(|source| super::RenderError::Collada { path: path.clone(), source }.to_string()),
+        };
+        if !matches!(done, Ok(false)) {
             let (key, reader) = self.reading.remove(0);
-            let entry = reader.finish().map_err(|e| e.to_string()).map(|mesh| {
-                self.meshes.push(mesh);
-                self.meshes.len() - 1
-            });
+            let entry = done.and_then(|_| reader.finish()).map(|mesh| self.add(mesh));
             self.index.insert(key, entry);
         }
-        !self.reading.is_empty()
+        !self.reading.is_empty() || !self.unsimplified.is_empty()
     }
 
-    /// The STL files being read: path, fraction read (0 to 1) and triangles.
-    pub fn reading(&self) -> Vec<(&Path, f32, usize)> {
+    /// The files being read: path, fraction read (0 to 1) and triangles (an STL's; a COLLADA
+    /// file's are known once it is read).
+    pub fn reading(&self) -> Vec<(&Path, f32, Option<usize>)> {
         self.reading.iter().map(|(_, r)| (r.path(), r.fraction(), r.triangles())).collect()
     }
 
@@ -154,6 +212,10 @@ impl MeshLibrary {
             }
             kept
         });
+        // (A freed mesh's stand-in goes with it.)
+        self.unsimplified.retain(|i| !freed.contains(i));
+        let stand_ins: Vec<usize> = freed.iter().filter_map(|i| self.simplified.remove(i)).collect();
+        freed.extend(stand_ins);
         for &i in &freed {
             if let Some(mesh) = self.meshes.get_mut(i) {
                 *mesh = MeshData::default();
@@ -161,6 +223,62 @@ impl MeshLibrary {
         }
         freed
     }
+}
+
+/// A big file being read a slice per frame.
+#[derive(Debug)]
+enum Reading {
+    Stl(StlReader),
+    Collada { path: PathBuf, reader: ColladaReader },
+}
+
+impl Reading {
+    fn path(&self) -> &Path {
+        match self {
+            Self::Stl(r) => r.path(),
+            Self::Collada { path, .. } => path,
+        }
+    }
+
+    fn fraction(&self) -> f32 {
+        match self {
+            Self::Stl(r) => r.fraction(),
+            Self::Collada { reader, .. } => reader.fraction(),
+        }
+    }
+
+    fn triangles(&self) -> Option<usize> {
+        match self {
+            Self::Stl(r) => Some(r.triangles()),
+            Self::Collada { .. } => None,
+        }
+    }
+
+    /// The mesh, checked as [`MeshData::load_source`] checks it (what is left read first), or
+    /// the error that reading the file whole gives.
+    fn finish(self) -> Result<MeshData, String> {
+        match self {
+            Self::Stl(r) => r.finish().map_err(|e| e.to_string()),
+            Self::Collada { path, reader } => reader
+                .finish()
+                .map_err(|source| super::RenderError::Collada { path: path.clone(), source })
+                .and_then(|triangles| MeshData::from_triangles(&triangles).checked(&path))
+                .map_err(|e| e.to_string()),
+        }
+    }
+}
+
+/// A reader of the COLLADA file at `source`, its XML parsed (the error of reading it whole
+/// where it cannot be).
+fn start_collada(source: &MeshSource) -> Result<ColladaReader, String> {
+    let path = source.path();
+    let bytes = match source {
+        MeshSource::File(p) => std::fs::read(p),
+        MeshSource::Memory { files, .. } => super::mesh::in_upload(files, path),
+    }
+    .map_err(|source| super::RenderError::MeshLoad { path: path.to_owned(), source }.to_string())?;
+    ColladaReader::start(&bytes, MAX_MESH_TRIANGLES)
+        .map_err(|source| super::RenderError::Collada { path: path.to_owned(), source }.to_string())
 }
 
 /// A reader of the STL at `source` when it is a big binary one (`Ok(None)`: read it at once).
@@ -224,7 +342,7 @@ mod tests {
         assert_eq!(library.get(&big), Err(MeshMiss::Reading));
         assert_eq!(library.get(&big), Err(MeshMiss::Reading), "asked again: still one reading");
         let small_index = library.get(&small).expect("a small STL is read at once");
-        assert_eq!(library.reading(), vec![(Path::new("big.stl"), 0.0, 250)]);
+        assert_eq!(library.reading(), vec![(Path::new("big.stl"), 0.0, Some(250))]);
         assert!(library.advance());
         assert_eq!(library.reading()[0].1, 0.4);
         assert!(library.advance());
@@ -236,12 +354,77 @@ mod tests {
         assert!(!library.advance());
     }
 
+    /// A COLLADA file of `n` triangles in a row (about 45 bytes each), one of whose numbers is
+    /// `bad` when given.
+    fn dae(n: usize, bad: Option<&str>) -> Vec<u8> {
+        let mut positions = String::new();
+        let mut indices = String::new();
+        for i in 0..n {
+            let x = i as f32;
+            positions += &format!("{x} 0 0 {} 0 0 {x} 1 0.5\n", x + 1.0);
+            indices += &format!("{} {} {} ", 3 * i, 3 * i + 1, 3 * i + 2);
+        }
+        if let Some(bad) = bad {
+            positions = positions.replacen("0.5", bad, 1);
+        }
+        format!(
+            r##"<?xml version="1.0"?><COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+            <library_geometries><geometry id="g"><mesh>
+              <source id="pos"><float_array id="pa" count="{}">{positions}</float_array>
+                <technique_common><accessor source="#pa" count="{}" stride="3">
+                  <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+                </accessor></technique_common></source>
+              <vertices id="v"><input semantic="POSITION" source="#pos"/></vertices>
+              <triangles count="{n}"><input semantic="VERTEX" source="#v" offset="0"/><p>{indices}</p></triangles>
+            </mesh></geometry></library_geometries></COLLADA>"##,
+            9 * n,
+            3 * n
+        )
+        .into_bytes()
+    }
+
+    #[test]
+    fn a_big_collada_file_is_read_over_frames_and_equals_one_read_at_once() {
+        let mut files = FileSet::new("up");
+        files.add("big.dae", dae(12_000, None)).unwrap();
+        files.add("bad.dae", dae(12_000, Some("x"))).unwrap();
+        files.add("small.dae", dae(100, None)).unwrap();
+        let files = Arc::new(files);
+        let source = |path: &str| MeshSource::Memory { files: files.clone(), path: path.to_owned() };
+        assert!(source_size(&source("big.dae")).unwrap() > WHOLE_COLLADA_BYTES);
+        let mut whole = MeshLibrary::default();
+        let at_once = whole.get(&source("big.dae")).unwrap();
+        let expected = whole.mesh(at_once).unwrap().clone();
+        assert_eq!(expected.indices.len(), 3 * 12_000);
+        let Err(MeshMiss::Failed(refused)) = whole.get(&source("bad.dae")) else { panic!("bad.dae is read") };
+        assert!(refused.contains("'x' is not a number"), "{refused}");
+
+        let mut library = MeshLibrary::sliced(100);
+        library.get(&source("small.dae")).expect("a small COLLADA file is read in its frame");
+        assert!(!library.advance(), "a new frame, nothing being read");
+        assert_eq!(library.get(&source("big.dae")), Err(MeshMiss::Reading), "its XML is parsed");
+        assert_eq!(library.get(&source("bad.dae")), Err(MeshMiss::Reading), "the next frame's file");
+        assert_eq!(library.waiting(), 1);
+        assert_eq!(library.reading(), vec![(Path::new("big.dae"), 0.0, None)]);
+        // 144 000 numbers and one instance: two frames' shares.
+        assert!(library.advance());
+        assert_eq!(library.get(&source("big.dae")), Err(MeshMiss::Reading));
+        assert!(library.advance(), "read in two frames; its stand-in is left to make");
+        assert!(library.get(&source("big.dae")).is_ok());
+        assert_eq!(library.get(&source("bad.dae")), Err(MeshMiss::Reading), "its XML is parsed");
+        assert!(library.advance(), "the stand-in's frame");
+        assert!(!library.advance(), "the bad file's error comes with its numbers");
+        assert_eq!(library.get(&source("bad.dae")), Err(MeshMiss::Failed(refused)));
+        let index = library.get(&source("big.dae")).unwrap();
+        assert_eq!(library.mesh(index), Some(&expected));
+    }
+
     #[test]
     fn a_sliced_library_reads_files_whole_up_to_a_frames_bytes_and_the_rest_in_later_frames() {
-        // 12 000 triangles: 600 084 bytes each, two of them more than a frame's bytes.
+        // 8 000 triangles: 400 084 bytes each, two of them more than a frame's bytes.
         let mut files = FileSet::new("up");
         for name in ["a.stl", "b.stl", "c.stl"] {
-            files.add(name, stl(12_000)).unwrap();
+            files.add(name, stl(8_000)).unwrap();
         }
         files.add("small.stl", stl(40)).unwrap();
         let files = Arc::new(files);
@@ -262,13 +445,79 @@ mod tests {
         library.advance();
         let c = library.get(&source("c.stl")).unwrap();
         assert_eq!(library.mesh(b), library.mesh(c), "the same bytes, the same mesh");
-        assert_eq!(library.mesh(a).map(|m| m.indices.len()), Some(36_000));
+        assert_eq!(library.mesh(a).map(|m| m.indices.len()), Some(24_000));
         // Without slicing (the CLI, snapshots) everything is read at once.
         let mut whole = MeshLibrary::default();
         for name in ["a.stl", "b.stl", "c.stl"] {
             assert!(whole.get(&source(name)).is_ok());
         }
         assert_eq!(whole.waiting(), 0);
+    }
+
+    /// A binary STL of a unit sphere in `rings` × `segments` quads.
+    fn sphere_stl(rings: u32, segments: u32) -> Vec<u8> {
+        let point = |r: u32, s: u32| {
+            let (theta, phi) =
+                (std::f32::consts::PI * r as f32 / rings as f32, std::f32::consts::TAU * s as f32 / segments as f32);
+            [theta.sin() * phi.cos(), theta.sin() * phi.sin(), theta.cos()]
+        };
+        let mut facets = Vec::new();
+        for r in 0..rings {
+            for s in 0..segments {
+                let (a, b, c, d) = (point(r, s), point(r, s + 1), point(r + 1, s + 1), point(r + 1, s));
+                facets.extend([[a, d, c], [a, c, b]]);
+            }
+        }
+        let mut bytes = vec![0u8; 80];
+        bytes.extend((facets.len() as u32).to_le_bytes());
+        for corners in facets {
+            let normal = corners[0];
+            for v in [normal, corners[0], corners[1], corners[2]] {
+                bytes.extend(v.iter().flat_map(|x| x.to_le_bytes()));
+            }
+            bytes.extend([0, 0]);
+        }
+        bytes
+    }
+
+    #[test]
+    fn a_sliced_library_makes_stand_ins_for_big_meshes_and_frees_them_with_their_upload() {
+        let mut files = FileSet::new("up");
+        files.add("big.stl", sphere_stl(100, 100)).unwrap();
+        files.add("small.stl", sphere_stl(20, 20)).unwrap();
+        let files = Arc::new(files);
+        let source = |path: &str| MeshSource::Memory { files: files.clone(), path: path.to_owned() };
+        let mut library = MeshLibrary::sliced(1_000_000);
+        let big = library.get(&source("big.stl")).unwrap();
+        assert_eq!(library.simplified(big), None, "made in the next frame");
+        assert!(library.advance(), "the stand-in is made");
+        assert!(!library.advance());
+        let small = library.get(&source("small.stl")).unwrap();
+        let stand_in = library.simplified(big).expect("a stand-in for 20 000 triangles");
+        assert!(![big, small].contains(&stand_in));
+        let kept = library.mesh(stand_in).map_or(0, |m| m.indices.len() / 3);
+        assert!((500..=simplify::SIMPLIFIED_TRIANGLES).contains(&kept), "{kept} triangles");
+        assert_eq!(library.simplified(stand_in), None);
+        assert_eq!(library.simplified(small), None, "800 triangles");
+        // A scene drawing the big mesh: its reduced picture draws the stand-in.
+        let item = |i| super::super::scene::DrawItem {
+            mesh: super::super::scene::MeshKey::File(i),
+            world_from_model: nalgebra::Matrix4::identity(),
+            color: [1.0; 4],
+            glow: [0.0; 3],
+        };
+        let scene = super::super::scene::Scene { opaque: vec![item(big), item(small)], ..Default::default() };
+        let reduced = scene.simplified(&library).expect("one mesh has a stand-in");
+        assert_eq!(reduced.opaque, vec![item(stand_in), item(small)]);
+        let only_small = super::super::scene::Scene { opaque: vec![item(small)], ..Default::default() };
+        assert_eq!(only_small.simplified(&library), None);
+        // Without slicing (the CLI, snapshots) there are none.
+        let mut whole = MeshLibrary::default();
+        let i = whole.get(&source("big.stl")).unwrap();
+        assert_eq!(whole.simplified(i), None);
+        // Releasing the upload frees the stand-in too.
+        let freed = library.release_uploads_except(None);
+        assert!(freed.contains(&stand_in) && library.simplified(big).is_none(), "{freed:?}");
     }
 
     #[test]

@@ -25,6 +25,7 @@ pub mod mesh_library;
 pub mod renderer;
 pub mod scene;
 pub mod show;
+pub mod simplify;
 pub mod stl_slices;
 pub mod target;
 pub mod teaching;

@@ -114,6 +114,28 @@ pub struct Scene {
     pub labels: Vec<SceneLabel>,
 }
 
+impl Scene {
+    /// This scene with each big file mesh's stand-in of fewer triangles in its place
+    /// ([`MeshLibrary::simplified`]), for a moving view's reduced picture; `None` when no mesh
+    /// drawn has one.
+    pub fn simplified(&self, library: &MeshLibrary) -> Option<Scene> {
+        let stand_in = |item: &DrawItem| match item.mesh {
+            MeshKey::File(i) => library.simplified(i),
+            _ => None,
+        };
+        if !self.opaque.iter().chain(&self.translucent).any(|item| stand_in(item).is_some()) {
+            return None;
+        }
+        let mut scene = self.clone();
+        for item in scene.opaque.iter_mut().chain(scene.translucent.iter_mut()) {
+            if let Some(i) = stand_in(item) {
+                item.mesh = MeshKey::File(i);
+            }
+        }
+        Some(scene)
+    }
+}
+
 /// What a [`SceneLabel`] names.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LabelKind {

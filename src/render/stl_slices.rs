@@ -5,8 +5,9 @@
 //! ([`MeshData::load_source`], through mesh-loader): the facet normal on each of the three
 //! vertices of its triangle, the triangles in file order.
 //!
-//! Only binary STL is sliced: it is what CAD programs export, and its size says its triangle
-//! count. ASCII STL, OBJ and COLLADA files are read at once.
+//! Binary STL is sliced here: it is what CAD programs export, and its size says its triangle
+//! count. Big COLLADA files are read in steps by [`super::collada::ColladaReader`]; ASCII STL
+//! and OBJ files are read at once.
 
 use std::path::{Path, PathBuf};
 
