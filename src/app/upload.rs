@@ -13,7 +13,9 @@ use crate::robots::files::FileSetBuilder;
 /// description as a zip (7.9 MB packed, 25 MB unpacked) was one task of 350–400 ms unpacked at
 /// once; 2 MB a frame gave frames of 105–140 ms on the WebGL2 page under SwiftShader, whose
 /// frame costs 60–70 ms before any unpacking (egui's pass and the canvas read back for the
-/// compositor), so a frame unpacks 1 MB (`web/tests/upload.mjs`, benches/README.md).
+/// compositor), so a frame unpacks 1 MB (`web/tests/upload.mjs`, benches/README.md). (A time
+/// budget of 15 ms a frame, in steps of 256 KiB, measured worse: an entry is unpacked whole, so
+/// the last step of a frame overran it.)
 pub const UNZIP_BYTES_PER_FRAME: u64 = 1 << 20;
 
 impl JaclabApp {

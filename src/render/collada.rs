@@ -69,9 +69,9 @@ pub enum ColladaError {
 pub const MAX_NODE_DEPTH: usize = 256;
 
 /// Numbers (coordinates and indices) that the app reads per [`ColladaReader::step`], a frame's
-/// share: about 0.7 MB of a file's text, 2–4 ms natively and about four times that in the
+/// share: about 1.5 MB of a file's text, 4–7 ms natively and about four times that in the
 /// browser's wasm (benches/README.md). The XML itself is parsed in [`ColladaReader::start`].
-pub const SLICE_NUMBERS: usize = 100_000;
+pub const SLICE_NUMBERS: usize = 200_000;
 
 /// Reads the triangles of a COLLADA file, at most `max_triangles` of them: a
 /// [`ColladaReader`] run to its end, so a file read whole and one read a slice per frame give

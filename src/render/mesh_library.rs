@@ -406,10 +406,8 @@ mod tests {
         assert_eq!(library.get(&source("bad.dae")), Err(MeshMiss::Reading), "the next frame's file");
         assert_eq!(library.waiting(), 1);
         assert_eq!(library.reading(), vec![(Path::new("big.dae"), 0.0, None)]);
-        // 144 000 numbers and one instance: two frames' shares.
-        assert!(library.advance());
-        assert_eq!(library.get(&source("big.dae")), Err(MeshMiss::Reading));
-        assert!(library.advance(), "read in two frames; its stand-in is left to make");
+        // 144 000 numbers and one instance: a frame's share.
+        assert!(library.advance(), "read in a frame; its stand-in is left to make");
         assert!(library.get(&source("big.dae")).is_ok());
         assert_eq!(library.get(&source("bad.dae")), Err(MeshMiss::Reading), "its XML is parsed");
         assert!(library.advance(), "the stand-in's frame");
