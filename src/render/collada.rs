@@ -741,19 +741,11 @@ fn child<'a, 'i>(node: Node<'a, 'i>, tag: &'a str) -> Option<Node<'a, 'i>> {
     children(node, tag).next()
 }
 
-/// The numbers of an element's text.
-fn numbers<T: std::str::FromStr>(node: Node) -> Result<Vec<T>, ColladaError> {
-    node.text()
-        .unwrap_or("")
-        .split_ascii_whitespace()
-        .map(|t| t.parse::<T>().map_err(|_| malformed(node, format!("'{}' is not a number", shorten(t)))))
-        .collect()
-}
-
-/// Exactly `N` numbers.
+/// Exactly `N` numbers (a node transform's).
 fn fixed<const N: usize>(node: Node) -> Result<[f64; N], ColladaError> {
-    let values: Vec<f64> = numbers(node)?;
-    values.try_into().map_err(|v: Vec<f64>| malformed(node, format!("has {} numbers, not {N}", v.len())))
+    let mut text = NumberText::new(node, false);
+    text.parse(usize::MAX)?;
+    text.floats.try_into().map_err(|v: Vec<f64>| malformed(node, format!("has {} numbers, not {N}", v.len())))
 }
 
 fn shorten(token: &str) -> String {

@@ -181,19 +181,18 @@ impl MeshData {
     /// The checks every loaded mesh passes: triangles there, indices inside the vertices, finite
     /// positions (an error otherwise); normals that are not finite become +z.
     pub(super) fn checked(mut self, path: &Path) -> Result<Self, RenderError> {
-        let out = &mut self;
-        if out.indices.is_empty() {
+        if self.indices.is_empty() {
             return Err(RenderError::EmptyMesh { path: path.to_owned() });
         }
-        if out.indices.iter().any(|&i| i as usize >= out.vertices.len()) {
+        if self.indices.iter().any(|&i| i as usize >= self.vertices.len()) {
             return Err(RenderError::EmptyMesh { path: path.to_owned() });
         }
         // Found by fuzzing: STL floats can be NaN or infinite, and would poison the bounds and
         // the camera. Normals that overflow (huge but finite triangles) are only shading.
-        if !out.vertices.iter().all(|v| v.position.iter().all(|x| x.is_finite())) {
+        if !self.vertices.iter().all(|v| v.position.iter().all(|x| x.is_finite())) {
             return Err(RenderError::NonFiniteMesh { path: path.to_owned() });
         }
-        for v in &mut out.vertices {
+        for v in &mut self.vertices {
             if !v.normal.iter().all(|x| x.is_finite()) {
                 v.normal = [0.0, 0.0, 1.0];
             }
@@ -203,17 +202,9 @@ impl MeshData {
 
     /// A COLLADA file through [`super::collada`].
     fn from_collada(source: &MeshSource) -> Result<Self, RenderError> {
-        let path = source.path();
-        let bytes = match source {
-            MeshSource::File(p) => {
-                std::fs::read(p).map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?
-            }
-            MeshSource::Memory { files, .. } => {
-                in_upload(files, path).map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })?
-            }
-        };
+        let bytes = source_bytes(source)?;
         let triangles = super::collada::read(&bytes, MAX_MESH_TRIANGLES)
-            .map_err(|source| RenderError::Collada { path: path.to_owned(), source })?;
+            .map_err(|error| RenderError::Collada { path: source.path().to_owned(), source: error })?;
         Ok(Self::from_triangles(&triangles))
     }
 
@@ -274,7 +265,17 @@ impl MeshData {
 }
 
 /// The bytes of the file at `path` in an upload (for mesh-loader also an OBJ's `.mtl`).
-pub(super) fn in_upload(files: &crate::robots::files::FileSet, path: &Path) -> std::io::Result<Vec<u8>> {
+/// The bytes of the file at `source`, on disk or in an upload.
+pub(super) fn source_bytes(source: &MeshSource) -> Result<Vec<u8>, RenderError> {
+    let path = source.path();
+    match source {
+        MeshSource::File(p) => std::fs::read(p),
+        MeshSource::Memory { files, .. } => in_upload(files, path),
+    }
+    .map_err(|source| RenderError::MeshLoad { path: path.to_owned(), source })
+}
+
+fn in_upload(files: &crate::robots::files::FileSet, path: &Path) -> std::io::Result<Vec<u8>> {
     files.get(&path.to_string_lossy()).map(<[u8]>::to_vec).ok_or_else(|| std::io::ErrorKind::NotFound.into())
 }
 

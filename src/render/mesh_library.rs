@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::collada::{self, ColladaReader};
-use super::mesh::{MAX_MESH_TRIANGLES, MeshData};
+use super::mesh::{MAX_MESH_TRIANGLES, MeshData, source_bytes};
 use super::simplify;
 use super::stl_slices::{self, StlReader};
 use crate::robots::visual::MeshSource;
@@ -172,9 +172,9 @@ impl MeshLibrary {
         let Some((_, reader)) = self.reading.first_mut() else { return false };
         let done = match reader {
             Reading::Stl(stl) => Ok(stl.step(slice)),
-            Reading::Collada { path, reader } => reader
-                .step(collada::SLICE_NUMBERS)
-                .map_err(|source| super::RenderError::Collada { path: path.clone(), source }.to_string()),
+            Reading::Collada { path, reader } => {
+                reader.step(collada::SLICE_NUMBERS).map_err(|error| collada_error(path, error))
+            }
         };
         if !matches!(done, Ok(false)) {
             let (key, reader) = self.reading.remove(0);
@@ -259,11 +259,10 @@ impl Reading {
     fn finish(self) -> Result<MeshData, String> {
         match self {
             Self::Stl(r) => r.finish().map_err(|e| e.to_string()),
-            Self::Collada { path, reader } => reader
-                .finish()
-                .map_err(|source| super::RenderError::Collada { path: path.clone(), source })
-                .and_then(|triangles| MeshData::from_triangles(&triangles).checked(&path))
-                .map_err(|e| e.to_string()),
+            Self::Collada { path, reader } => {
+                let triangles = reader.finish().map_err(|error| collada_error(&path, error))?;
+                MeshData::from_triangles(&triangles).checked(&path).map_err(|e| e.to_string())
+            }
         }
     }
 }
@@ -271,14 +270,13 @@ impl Reading {
 /// A reader of the COLLADA file at `source`, its XML parsed (the error of reading it whole
 /// where it cannot be).
 fn start_collada(source: &MeshSource) -> Result<ColladaReader, String> {
-    let path = source.path();
-    let bytes = match source {
-        MeshSource::File(p) => std::fs::read(p),
-        MeshSource::Memory { files, .. } => super::mesh::in_upload(files, path),
-    }
-    .map_err(|source| super::RenderError::MeshLoad { path: path.to_owned(), source }.to_string())?;
-    ColladaReader::start(&bytes, MAX_MESH_TRIANGLES)
-        .map_err(|source| super::RenderError::Collada { path: path.to_owned(), source }.to_string())
+    let bytes = source_bytes(source).map_err(|e| e.to_string())?;
+    ColladaReader::start(&bytes, MAX_MESH_TRIANGLES).map_err(|error| collada_error(source.path(), error))
+}
+
+/// The message of a COLLADA file's error, as reading it whole gives it.
+fn collada_error(path: &Path, source: collada::ColladaError) -> String {
+    super::RenderError::Collada { path: path.to_owned(), source }.to_string()
 }
 
 /// A reader of the STL at `source` when it is a big binary one (`Ok(None)`: read it at once).
@@ -290,11 +288,7 @@ fn start_reading(source: &MeshSource, slice: usize) -> Result<Option<StlReader>,
     if size.is_none_or(|n| n < stl_slices::smallest_sliced(slice)) {
         return Ok(None);
     }
-    let bytes = match source {
-        MeshSource::File(p) => std::fs::read(p),
-        MeshSource::Memory { files, .. } => super::mesh::in_upload(files, path),
-    }
-    .map_err(|source| super::RenderError::MeshLoad { path: path.to_owned(), source }.to_string())?;
+    let bytes = source_bytes(source).map_err(|e| e.to_string())?;
     StlReader::start(path, bytes, slice).map_err(|e| e.to_string())
 }
 
