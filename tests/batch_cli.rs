@@ -6,6 +6,7 @@
 
 use std::io::Write;
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde_json::Value;
 
@@ -14,8 +15,12 @@ mod common;
 use common::Rng;
 use common::cli::{BIN, json, run};
 
+/// Writes `text` to a file of its own: tests run in parallel threads of one process, and two
+/// of them once wrote `panda.csv` in the same folder, so each call gets a numbered folder.
 fn write_file(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("jaclab-batch-{}", std::process::id()));
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    let call = NEXT.fetch_add(1, Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("jaclab-batch-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
