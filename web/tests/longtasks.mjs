@@ -5,6 +5,7 @@
 //   node web/tests/longtasks.mjs [--backend webgpu|webgl2] [--size 1366x800|phone] [--hash '#robot=ur5'] [--seconds 3]
 //     [--resize WxH,WxH…: the window resized to each, a second apart]
 //     [--upload PATH: a folder or .zip given to the page's file inputs, then 4 s] [--trace FILE]
+//     [--eval JS: run in the page after ready, before the seconds of waiting]
 import { writeFileSync } from "node:fs";
 import { chromium } from "playwright-core";
 import { backends, common, serveDist, started, startTrace } from "./harness.mjs";
@@ -17,6 +18,7 @@ const hash = arg("--hash", "#robot=ur5");
 const seconds = Number(arg("--seconds", "3"));
 const traceFile = arg("--trace", null);
 const upload = arg("--upload", null);
+const script = arg("--eval", null);
 const resizes = (arg("--resize", "") || "").split(",").filter(Boolean).map((s) => s.split("x").map(Number));
 const [, flags] = backends.find(([, , name]) => name === backend) ?? backends[1];
 const phone = size === "phone";
@@ -31,6 +33,7 @@ try {
     "gpu", "cc", "blink", "blink.user_timing", "ipc", "mojom", "v8", "benchmark", "viz"]);
   await page.goto(`${base}${hash}`);
   await started(page);
+  if (script) await page.evaluate(script);
   await page.waitForTimeout(seconds * 1000);
   if (upload) {
     await page.setInputFiles(upload.endsWith(".zip") ? "#jaclab_files" : "#jaclab_folder", upload);
@@ -52,6 +55,11 @@ try {
   const all = onMain.filter((e) => /RunTask$/.test(e.name) && e.dur > 100_000 && e.ts >= ready);
   const tasks = all.filter((t) => !all.some((o) => o !== t && o.ts <= t.ts && o.ts + o.dur >= t.ts + t.dur && o.dur > t.dur));
   console.log(`${backend} ${size} ${hash}: ${tasks.length} tasks over 100 ms on the page's thread after ready`);
+  // Every wait of the page's thread for the GPU process after ready, with the frames drawn.
+  const waited = onMain.filter((e) => e.name === "ImplementationBase::WaitForCmd" && e.ts >= ready);
+  const total = waited.reduce((n, e) => n + e.dur, 0) / 1000;
+  const fired = frames.filter((e) => e.ts >= ready).length;
+  console.log(`  ${fired} animation frames; the page's thread waited for the GPU process ${waited.length} times, ${Math.round(total)} ms in all`);
   for (const task of tasks) {
     const inside = onMain.filter((e) => e !== task && e.ts >= task.ts && e.ts + e.dur <= task.ts + task.dur && e.dur > 3000
       && !/RunTask$/.test(e.name));
