@@ -104,8 +104,10 @@ performance.mark("jaclab:bundle-chosen");
 // test's measurement takes the browser's own function before this script runs).
 let drawing = null;
 const gpuWork = (promise) => {
-  drawing = promise;
-  promise.then(() => { if (drawing === promise) drawing = null; });
+  // (Work announced while other work is pending adds to it: the frame waits for both.)
+  const all = drawing === null ? promise : Promise.all([drawing, promise]);
+  drawing = all;
+  all.then(() => { if (drawing === all) drawing = null; });
 };
 const request = window.requestAnimationFrame.bind(window);
 // Whether an animation frame's callback is running (for work that must start after its commit).
@@ -159,7 +161,8 @@ if (adapter?.info?.isFallbackAdapter === true) {
   performance.mark("jaclab:frames-paced");
 }
 // WebGL2 on a software renderer: the app draws a changed full picture between frames, into a
-// target of its own (src/app/view_webgl_between.rs), and announces it with the window's
+// target of its own (src/app/view_webgl_between.rs), and takes its loading steps there too (an
+// upload unpacked, mesh files read: src/app/loading.rs); it announces each with the window's
 // jaclab-gpu-work event: {work, start}, the promise of that work (sent, then its fence passed)
 // and the function that begins it. It begins in a task after the commit of the animation frame
 // that asked for it (when an input event's handler asked, after the next frame's), so that no

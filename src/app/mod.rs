@@ -32,6 +32,7 @@ pub mod lesson_editor;
 mod lesson_panel;
 mod lesson_record;
 mod lesson_robot;
+mod loading;
 mod map_panel;
 mod open;
 mod rate;
@@ -219,6 +220,9 @@ impl JaclabApp {
         self.drawn = false;
         if let Some((viewport, backend)) = Viewport::new(cc, samples) {
             self.quality.software = viewport.software;
+            if viewport.loads_between_frames() {
+                self.library.defer_reads();
+            }
             self.viewport = Some(viewport);
             self.backend = backend;
         }
@@ -450,7 +454,7 @@ impl eframe::App for JaclabApp {
         #[cfg(not(target_arch = "wasm32"))]
         self.open_dropped(ui.ctx());
         self.exchange_fetches(ui.ctx());
-        self.continue_upload(ui.ctx());
+        self.load_in_frame(ui.ctx());
         if self.rate_active() {
             let dt = f64::from(ui.input(|i| i.stable_dt)).min(rate::MAX_STEP);
             if let Err(e) = self.rate_step(dt) {

@@ -128,40 +128,50 @@ impl Between {
         self.work.png.borrow_mut().take()
     }
 
-    /// Starts the task: in a task of its own (after the frame that asks, and its commit), sends
-    /// the draws and the read, then waits for them on a fence and encodes the PNG. The window's
-    /// `jaclab-gpu-work` event carries `{work, start}` to `web/main.js`: the promise of it all,
-    /// and the function that lets it begin (the page calls it when the frame's commit is past,
-    /// and cancels the event to say it will).
+    /// Starts the task: in a task of its own (after the frame that asks, and its commit:
+    /// [`after_commit`]), sends the draws and the read, then waits for them on a fence and
+    /// encodes the PNG.
     fn start(gl: &Gl, renderer: &Rc<RefCell<WebGlRenderer>>, target: &Rc<WebGlTarget>, work: &Rc<Work>) {
         let (gl, renderer, target, work) = (gl.clone(), Rc::clone(renderer), Rc::clone(target), Rc::clone(work));
-        let mut start = None;
-        let go = js_sys::Promise::new(&mut |resolve, _| start = Some(resolve));
-        let promise = wasm_bindgen_futures::future_to_promise(async move {
-            let _ = wasm_bindgen_futures::JsFuture::from(go).await;
+        after_commit(async move {
             run(&gl, &renderer, &target, &work).await;
             if work.read.get() && !work.called_off.get() && work.png.borrow().is_none() {
                 let lost = "the picture could not be read back: the WebGL2 context was lost".to_owned();
                 *work.png.borrow_mut() = Some(Err(lost));
             }
             work.done.set(true);
-            Ok(JsValue::UNDEFINED)
         });
-        let Some(start) = start else { return };
-        let detail = js_sys::Object::new();
-        let _ = js_sys::Reflect::set(&detail, &"work".into(), &promise);
-        let _ = js_sys::Reflect::set(&detail, &"start".into(), &start);
-        let init = web_sys::CustomEventInit::new();
-        init.set_detail(&detail);
-        init.set_cancelable(true);
-        let taken = web_sys::window().is_some_and(|window| {
-            web_sys::CustomEvent::new_with_event_init_dict("jaclab-gpu-work", &init)
-                .is_ok_and(|event| window.dispatch_event(&event).is_ok_and(|not_cancelled| !not_cancelled))
-        });
-        // (No page script took it: after a zero timeout, a task after this one.)
-        if !taken && let Some(window) = web_sys::window() {
-            let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&start, 0);
-        }
+    }
+}
+
+/// Runs `task` in a task of its own after the commit of the frame that asks (the pictures here,
+/// and `app::loading`'s steps). The window's `jaclab-gpu-work` event carries `{work, start}` to
+/// `web/main.js`: the promise of the task, and the function that lets it begin (the page calls
+/// it when the frame's commit is past, cancels the event to say it will, and holds the app's
+/// next frame until the promise has settled). Without the page's script it begins after a zero
+/// timeout.
+pub(super) fn after_commit(task: impl std::future::Future<Output = ()> + 'static) {
+    let mut start = None;
+    let go = js_sys::Promise::new(&mut |resolve, _| start = Some(resolve));
+    let promise = wasm_bindgen_futures::future_to_promise(async move {
+        let _ = wasm_bindgen_futures::JsFuture::from(go).await;
+        task.await;
+        Ok(JsValue::UNDEFINED)
+    });
+    let Some(start) = start else { return };
+    let detail = js_sys::Object::new();
+    let _ = js_sys::Reflect::set(&detail, &"work".into(), &promise);
+    let _ = js_sys::Reflect::set(&detail, &"start".into(), &start);
+    let init = web_sys::CustomEventInit::new();
+    init.set_detail(&detail);
+    init.set_cancelable(true);
+    let taken = web_sys::window().is_some_and(|window| {
+        web_sys::CustomEvent::new_with_event_init_dict("jaclab-gpu-work", &init)
+            .is_ok_and(|event| window.dispatch_event(&event).is_ok_and(|not_cancelled| !not_cancelled))
+    });
+    // (No page script took it: after a zero timeout, a task after this one.)
+    if !taken && let Some(window) = web_sys::window() {
+        let _ = window.set_timeout_with_callback_and_timeout_and_arguments_0(&start, 0);
     }
 }
 

@@ -137,8 +137,8 @@ impl JaclabApp {
         };
         // A big STL or COLLADA file is read a slice per frame (render::mesh_library), so the page
         // stays responsive, and a big mesh's stand-in for moving views is made in a frame of its
-        // own.
-        if self.library.advance() {
+        // own (or, where loading runs between frames, in a task after this frame: `loading`).
+        if !self.loads_between_frames() && self.library.advance() {
             ui.ctx().request_repaint();
         }
         let scene = build_scene(&self.robot, &self.state.q, &options, &mut self.library);
@@ -312,6 +312,18 @@ impl Viewport {
             super::web::mark("jaclab:moving-view-warmed");
         }
         let _ = warmed;
+    }
+
+    /// Whether work that can wait for the next frame runs between frames instead of in them
+    /// (`app::loading`): the WebGL2 view on a software renderer, whose frame Chromium copies
+    /// back on the page's thread (60–70 ms of every frame under SwiftShader before any work).
+    pub fn loads_between_frames(&self) -> bool {
+        match &self.gpu {
+            #[cfg(any(not(target_arch = "wasm32"), feature = "webgpu"))]
+            ViewGpu::Wgpu(_) => false,
+            #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
+            ViewGpu::WebGl(_) => self.software,
+        }
     }
 
     /// Whether a PNG of the view has been asked for and not yet drawn (it is drawn in full).

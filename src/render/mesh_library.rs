@@ -4,7 +4,10 @@
 //! frame that parses their XML ([`super::collada::ColladaReader`]); the files read whole (OBJ,
 //! small STL and COLLADA) and the XML of big COLLADA files are read a few per frame, up to
 //! [`WHOLE_BYTES_PER_FRAME`] of them, so a description of many big meshes does not hold the
-//! page's thread for the length of all of them.
+//! page's thread for the length of all of them. A library that [`MeshLibrary::defer_reads`]
+//! reads nothing when a frame asks for a mesh: the files asked for are read by
+//! [`MeshLibrary::advance`], which its owner may call outside the frame (the WebGL2 page on a
+//! software renderer calls it in a task between two frames: `app::loading`).
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -59,6 +62,10 @@ pub struct MeshLibrary {
     simplified: HashMap<usize, usize>,
     /// Big meshes whose stand-in is still to be made (one a frame), oldest first.
     unsimplified: Vec<usize>,
+    /// Reads are left to [`MeshLibrary::advance`] ([`MeshLibrary::defer_reads`]).
+    deferred: bool,
+    /// Files asked for and not read yet, oldest first (a deferring library).
+    queued: Vec<(Key, MeshSource)>,
 }
 
 impl MeshLibrary {
@@ -68,8 +75,16 @@ impl MeshLibrary {
         Self { slice: Some(triangles.max(1)), ..Self::default() }
     }
 
+    /// From now on a sliced library reads nothing in [`MeshLibrary::get`]: every file asked
+    /// for is queued (a miss, [`MeshMiss::Reading`]) and read by the next
+    /// [`MeshLibrary::advance`] calls, within the same budgets (a frame's whole reads, a slice,
+    /// a stand-in) as a frame that reads. The meshes and errors are the same.
+    pub fn defer_reads(&mut self) {
+        self.deferred = true;
+    }
+
     /// The mesh at `source`, loading it the first time (or starting to read it, for a big STL
-    /// in a sliced library).
+    /// in a sliced library; or queueing it, in a library that defers its reads).
     pub fn get(&mut self, source: &MeshSource) -> Result<usize, MeshMiss> {
         let key = match source {
             MeshSource::File(path) => (0, path.clone()),
@@ -81,6 +96,27 @@ impl MeshLibrary {
         if self.reading.iter().any(|(k, _)| *k == key) {
             return Err(MeshMiss::Reading);
         }
+        if self.deferred && self.slice.is_some() {
+            if !self.queued.iter().any(|(k, _)| *k == key) {
+                self.queued.push((key, source.clone()));
+            }
+            return Err(MeshMiss::Reading);
+        }
+        match self.take_in(key.clone(), source) {
+            Some(entry) => entry,
+            None => {
+                if !self.waiting.contains(&key) {
+                    self.waiting.push(key);
+                }
+                Err(MeshMiss::Reading)
+            }
+        }
+    }
+
+    /// Reads the file at `source` (not in the library yet) or starts reading it (a big STL or
+    /// COLLADA file in a sliced library); `None` where a sliced library's whole reads since the
+    /// last [`MeshLibrary::advance`] leave no room for it (it waits for the next).
+    fn take_in(&mut self, key: Key, source: &MeshSource) -> Option<Result<usize, MeshMiss>> {
         let extension =
             |e: &str| source.path().extension().and_then(|x| x.to_str()).is_some_and(|x| x.eq_ignore_ascii_case(e));
         if let Some(slice) = self.slice
@@ -89,12 +125,12 @@ impl MeshLibrary {
             match start_reading(source, slice) {
                 Ok(Some(reader)) => {
                     self.reading.push((key, Reading::Stl(reader)));
-                    return Err(MeshMiss::Reading);
+                    return Some(Err(MeshMiss::Reading));
                 }
                 Ok(None) => {}
                 Err(e) => {
                     self.index.insert(key, Err(e.clone()));
-                    return Err(MeshMiss::Failed(e));
+                    return Some(Err(MeshMiss::Failed(e)));
                 }
             }
         }
@@ -102,10 +138,7 @@ impl MeshLibrary {
             // A file's turn: the first of a frame, or while the frame's bytes allow it.
             let size = source_size(source).unwrap_or(0);
             if self.whole_bytes > 0 && self.whole_bytes.saturating_add(size) > WHOLE_BYTES_PER_FRAME {
-                if !self.waiting.contains(&key) {
-                    self.waiting.push(key);
-                }
-                return Err(MeshMiss::Reading);
+                return None;
             }
             self.whole_bytes = self.whole_bytes.saturating_add(size.max(1));
             if extension("dae") && size > WHOLE_COLLADA_BYTES {
@@ -113,18 +146,18 @@ impl MeshLibrary {
                     Ok(reader) => {
                         let path = source.path().to_owned();
                         self.reading.push((key, Reading::Collada { path, reader }));
-                        return Err(MeshMiss::Reading);
+                        return Some(Err(MeshMiss::Reading));
                     }
                     Err(e) => {
                         self.index.insert(key, Err(e.clone()));
-                        return Err(MeshMiss::Failed(e));
+                        return Some(Err(MeshMiss::Failed(e)));
                     }
                 }
             }
         }
         let entry = MeshData::load_source(source).map_err(|e| e.to_string()).map(|mesh| self.add(mesh));
         self.index.insert(key, entry.clone());
-        entry.map_err(MeshMiss::Failed)
+        Some(entry.map_err(MeshMiss::Failed))
     }
 
     /// Adds a loaded mesh, its index; in a sliced library a big one's stand-in for moving views
@@ -147,19 +180,37 @@ impl MeshLibrary {
     }
 
     /// Files asked for since the last [`MeshLibrary::advance`] that wait for a later frame to
-    /// be read whole (a sliced library reads at most [`WHOLE_BYTES_PER_FRAME`] a frame).
+    /// be read whole (a sliced library reads at most [`WHOLE_BYTES_PER_FRAME`] a frame), or,
+    /// in a library that defers its reads, files asked for and not read yet.
     pub fn waiting(&self) -> usize {
-        self.waiting.len()
+        self.waiting.len() + self.queued.len()
+    }
+
+    /// Whether a file is left to read or a stand-in to make: what [`MeshLibrary::advance`]
+    /// would return, without doing the work.
+    pub fn pending(&self) -> bool {
+        !self.queued.is_empty() || !self.reading.is_empty() || !self.unsimplified.is_empty()
     }
 
     /// Starts a frame: makes the stand-in of the oldest mesh waiting for one or else reads the
     /// next slice of the oldest file being read (an STL's triangles or a COLLADA file's numbers),
     /// and lets files wait no longer for their turn to be read whole; `true` while any file is
-    /// left to read or stand-in to make.
+    /// left to read or stand-in to make. A library that defers its reads reads the files
+    /// queued since, up to [`WHOLE_BYTES_PER_FRAME`] (or one bigger file), before anything else.
     pub fn advance(&mut self) -> bool {
         let Some(slice) = self.slice else { return false };
         self.whole_bytes = 0;
         self.waiting.clear();
+        if !self.queued.is_empty() {
+            while let Some((key, source)) = self.queued.first().cloned() {
+                let known = self.index.contains_key(&key) || self.reading.iter().any(|(k, _)| *k == key);
+                if !known && self.take_in(key, &source).is_none() {
+                    break;
+                }
+                self.queued.remove(0);
+            }
+            return self.pending();
+        }
         if !self.unsimplified.is_empty() {
             let index = self.unsimplified.remove(0);
             let stand_in = self.meshes.get(index).and_then(|m| simplify::simplified(m, simplify::SIMPLIFIED_TRIANGLES));
@@ -181,7 +232,7 @@ impl MeshLibrary {
             let entry = done.and_then(|_| reader.finish()).map(|mesh| self.add(mesh));
             self.index.insert(key, entry);
         }
-        !self.reading.is_empty() || !self.unsimplified.is_empty()
+        self.pending()
     }
 
     /// The files being read: path, fraction read (0 to 1) and triangles (an STL's; a COLLADA
@@ -204,6 +255,7 @@ impl MeshLibrary {
         let stays = |upload: u64| upload == 0 || Some(upload) == keep;
         self.reading.retain(|((upload, _), _)| stays(*upload));
         self.waiting.retain(|(upload, _)| stays(*upload));
+        self.queued.retain(|((upload, _), _)| stays(*upload));
         let mut freed = Vec::new();
         self.index.retain(|(upload, _), entry| {
             let kept = stays(*upload);
@@ -444,6 +496,63 @@ mod tests {
             assert!(whole.get(&source(name)).is_ok());
         }
         assert_eq!(whole.waiting(), 0);
+    }
+
+    #[test]
+    fn a_deferring_library_reads_in_advance_only_and_gives_the_same_meshes_and_errors() {
+        // Three files read whole (8 000 triangles, 400 084 bytes each: one a step), a big STL
+        // read in slices of 10 000 triangles, a big COLLADA file and a bad one.
+        let mut files = FileSet::new("up");
+        for name in ["a.stl", "b.stl", "c.stl"] {
+            files.add(name, stl(8_000)).unwrap();
+        }
+        files.add("sliced.stl", stl(25_000)).unwrap();
+        files.add("big.dae", dae(12_000, None)).unwrap();
+        files.add("bad.dae", dae(100, Some("x"))).unwrap();
+        let files = Arc::new(files);
+        let source = |path: &str| MeshSource::Memory { files: files.clone(), path: path.to_owned() };
+        let names = ["a.stl", "b.stl", "c.stl", "sliced.stl", "big.dae", "bad.dae"];
+        let mut whole = MeshLibrary::default();
+        let expected: Vec<Result<MeshData, MeshMiss>> =
+            names.iter().map(|n| whole.get(&source(n)).map(|i| whole.mesh(i).unwrap().clone())).collect();
+        assert!(matches!(&expected[5], Err(MeshMiss::Failed(e)) if e.contains("'x' is not a number")));
+
+        let mut library = MeshLibrary::sliced(10_000);
+        library.defer_reads();
+        assert!(!library.pending());
+        for name in names {
+            assert_eq!(library.get(&source(name)), Err(MeshMiss::Reading), "{name}: queued, not read");
+        }
+        assert_eq!(library.get(&source("a.stl")), Err(MeshMiss::Reading), "asked again: queued once");
+        assert_eq!(library.waiting(), 6);
+        assert!(library.pending());
+        assert!(library.meshes.is_empty(), "a frame's get reads nothing");
+        // The first step reads a.stl whole (the next file does not fit its bytes).
+        assert!(library.advance());
+        assert_eq!(library.waiting(), 5);
+        assert!(library.get(&source("a.stl")).is_ok());
+        let mut steps = 1;
+        while library.advance() {
+            steps += 1;
+            assert!(steps < 100, "the reading ends");
+        }
+        assert!(!library.pending());
+        assert_eq!(library.waiting(), 0);
+        // b; c with sliced.stl's start; big.dae's XML; bad.dae; the STL's three slices and
+        // big.dae's numbers (and the stand-ins of those meshes that get one).
+        assert!(steps >= 7, "{steps} steps");
+        for (name, expected) in names.iter().zip(&expected) {
+            let got = library.get(&source(name)).map(|i| library.mesh(i).unwrap().clone());
+            assert_eq!(&got, expected, "{name}");
+        }
+        // An upload released while its files are queued: nothing of it is read.
+        let mut library = MeshLibrary::sliced(100);
+        library.defer_reads();
+        assert_eq!(library.get(&source("a.stl")), Err(MeshMiss::Reading));
+        assert!(library.release_uploads_except(None).is_empty());
+        assert!(!library.pending());
+        assert!(!library.advance());
+        assert!(library.meshes.is_empty());
     }
 
     /// A binary STL of a unit sphere in `rings` × `segments` quads.
