@@ -6,7 +6,7 @@ import { chromium } from "playwright-core";
 import { execFileSync } from "node:child_process";
 import { existsSync, readFileSync, statSync } from "node:fs";
 import path from "node:path";
-import { backends, check, finish, firstSlider, root, serveDist, started, withFreshProfile } from "./harness.mjs";
+import { backends, check, dist, finish, firstSlider, root, serveDist, started, withFreshProfile } from "./harness.mjs";
 
 const cli = process.env.JACLAB_BIN ?? path.join(root, "target", "debug", "jaclab");
 const { base, stop } = await serveDist();
@@ -76,7 +76,7 @@ async function run(mode, args, backend) {
         .filter(([name]) => name.endsWith(".wasm"));
     });
     const bundle = backend === "webgpu" ? "jaclab_bg.wasm" : "jaclab_webgl_bg.wasm";
-    const size = (name) => statSync(path.join(root, "web", "dist", name)).size;
+    const size = (name) => statSync(path.join(dist, name)).size;
     const whole = wasm.filter(([name, bytes, late]) => bytes === size(name) && (name === bundle || late)).map(([name]) => name);
     check(whole.length === 1 && whole[0] === bundle,
       `${mode}: fetched all of ${bundle} and of no other wasm after the adapter's answer (${wasm.map(([name, bytes, late]) => `${name} ${bytes} bytes${late ? "" : ", all in before the answer"}`).join(", ")})`);

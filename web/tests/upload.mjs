@@ -3,7 +3,7 @@
 // until the robot is shown with every mesh (`state().loading` 0), the page's long tasks
 // meanwhile ([start after the upload, duration] in ms, Long Tasks API) and the longest gap
 // between animation frames. Prints numbers (issue 34; figures in benches/README.md); run by
-// hand after bash web/build.sh: node web/tests/upload.mjs
+// hand after bash web/build.sh: node web/tests/upload.mjs [--backend webgpu|webgl2]
 import { chromium } from "playwright-core";
 import { existsSync } from "node:fs";
 import path from "node:path";
@@ -15,9 +15,10 @@ if (!existsSync(folder)) {
   console.log(`the real robot descriptions are not in ${descriptions}: run bash tests/fetch-descriptions.sh`);
   process.exit(1);
 }
+const only = process.argv.includes("--backend") ? process.argv[process.argv.indexOf("--backend") + 1] : null;
 const { base, stop } = await serveDist();
 try {
-  for (const [mode, args] of backends) {
+  for (const [mode, args] of backends.filter(([, , name]) => !only || name === only)) {
     const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
     const page = await browser.newPage({ viewport: { width: 1366, height: 800 } });
     await page.goto(`${base}#robot=ur5`);
