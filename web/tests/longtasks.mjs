@@ -5,7 +5,7 @@
 //   node web/tests/longtasks.mjs [--backend webgpu|webgl2] [--size 1366x800|phone] [--hash '#robot=ur5'] [--seconds 3]
 //     [--resize WxH,WxH…: the window resized to each, a second apart]
 //     [--upload PATH: a folder or .zip given to the page's file inputs, then 4 s] [--trace FILE]
-//     [--eval JS: run in the page after ready, before the seconds of waiting]
+//     [--eval JS: run in the page after ready, before the seconds of waiting] [--dpr N: the phone's devicePixelRatio, 3]
 import { writeFileSync } from "node:fs";
 import { chromium } from "playwright-core";
 import { backends, common, serveDist, started, startTrace } from "./harness.mjs";
@@ -27,7 +27,7 @@ const [width, height] = phone ? [390, 844] : size.split("x").map(Number);
 const { base, stop } = await serveDist();
 const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...flags] });
 try {
-  const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: phone ? 3 : 1, isMobile: phone, hasTouch: phone });
+  const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: phone ? Number(arg("--dpr", "3")) : 1, isMobile: phone, hasTouch: phone });
   const page = await context.newPage();
   const trace = await startTrace(context, page, ["toplevel", "devtools.timeline", "disabled-by-default-devtools.timeline",
     "gpu", "cc", "blink", "blink.user_timing", "ipc", "mojom", "v8", "benchmark", "viz"]);
