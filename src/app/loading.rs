@@ -33,13 +33,12 @@ impl JaclabApp {
         }
     }
 
-    /// A step between frames: the upload's and the mesh library's; another frame is asked for
-    /// to show it.
+    /// A step between frames: the upload's and the mesh library's (the task that takes it asks
+    /// for the frame that shows it).
     #[cfg(all(target_arch = "wasm32", feature = "webgl"))]
     fn load_step(&mut self, ctx: &egui::Context) {
         self.continue_upload(ctx);
         self.library.advance();
-        ctx.request_repaint();
     }
 }
 
@@ -65,6 +64,7 @@ mod between {
             // (An app busy in a frame — never between frames — takes the step in a later task.)
             super::super::web::with_running_app(|app| app.load_step(&ctx));
             ASKED.with(|a| a.set(false));
+            // The frame that shows the step (or, where the app was busy, asks for it again).
             ctx.request_repaint();
         });
     }

@@ -473,19 +473,18 @@ pub fn jaclab_open_lesson(name: &str, text: &str) -> Result<(), JsValue> {
     })
 }
 
-/// Runs `f` on the running app (`Err` when it is not running or is busy drawing).
 /// Runs `f` on the running app, outside eframe's frames (a task of the page's own); `false`
 /// where there is none or it is busy.
 #[cfg(feature = "webgl")]
 pub(super) fn with_running_app(f: impl FnOnce(&mut JaclabApp)) -> bool {
-    RUNNER.with(|r| {
-        let borrowed = r.borrow();
-        let Some(mut app) = borrowed.as_ref().and_then(|runner| runner.app_mut::<JaclabApp>()) else { return false };
-        f(&mut app);
-        true
+    with_app(|app| {
+        f(app);
+        Ok(())
     })
+    .is_ok()
 }
 
+/// Runs `f` on the running app (`Err` when it is not running or is busy drawing).
 fn with_app<T>(f: impl FnOnce(&mut JaclabApp) -> Result<T, String>) -> Result<T, JsValue> {
     RUNNER.with(|r| {
         let borrowed = r.borrow();
