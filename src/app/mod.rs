@@ -438,13 +438,16 @@ impl eframe::App for JaclabApp {
             if web_recovery::take_test_panic() {
                 panic!("a deliberate test panic (in a frame)");
             }
-            if !self.drawn {
-                web::mark("jaclab:first-ui");
-            }
             // The canvas goes wrong only when it is sized: at the start and on a resize.
             let size = ui.max_rect().size();
-            if !self.drawn || size != egui::vec2(self.layout().width, self.layout().height) {
-                web::keep_canvas_at_device_pixels(ui.ctx());
+            // A frame laid out for a canvas that was the wrong size draws nothing: the next
+            // one, at once, has the right size.
+            let sized = !self.drawn || size != egui::vec2(self.layout().width, self.layout().height);
+            if sized && web::keep_canvas_at_device_pixels(ui.ctx()) {
+                return;
+            }
+            if !self.drawn {
+                web::mark("jaclab:first-ui");
             }
         }
         self.display.apply(ui.ctx());

@@ -345,27 +345,41 @@ fn read_app(read: impl FnOnce(&JaclabApp) -> String) -> String {
     })
 }
 
+thread_local! {
+    /// Whether the last call of [`keep_canvas_at_device_pixels`] resized the canvas.
+    static RESIZED_CANVAS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 /// Keeps the canvas at devicePixelRatio pixels per CSS pixel, so that egui lays out for the
 /// window's CSS size and text stays sharp. Some browsers (seen: Chromium's device emulation)
 /// report the canvas's devicePixelContentBoxSize in CSS pixels; eframe then sizes the canvas
 /// one pixel per CSS pixel and lays out for a window 1/dpr as wide. Where the canvas is that
 /// far off (more than a pixel of rounding), this puts it right and asks for another frame.
-pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) {
-    let Some(window) = web_sys::window() else { return };
+///
+/// Returns whether the frame that called it was laid out for the wrong size, and so had better
+/// draw nothing (on an emulated phone at 3×, the whole app in the top-left ninth of the screen,
+/// and a view picture made only to be thrown away: benches/README.md). Never twice in a row: a
+/// canvas that kept refusing its size would otherwise never be drawn.
+pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) -> bool {
+    let Some(window) = web_sys::window() else { return false };
     let canvas = window
         .document()
         .and_then(|d| d.get_element_by_id("jaclab_canvas"))
         .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
-    let Some(canvas) = canvas else { return };
+    let Some(canvas) = canvas else { return false };
     let dpr = window.device_pixel_ratio();
     let want = |css: i32| (f64::from(css) * dpr).round();
     let (width, height) = (want(canvas.client_width()), want(canvas.client_height()));
     let off = |have: u32, want: f64| (f64::from(have) - want).abs() > dpr + 1.0;
-    if width >= 1.0 && height >= 1.0 && (off(canvas.width(), width) || off(canvas.height(), height)) {
+    let resize = width >= 1.0 && height >= 1.0 && (off(canvas.width(), width) || off(canvas.height(), height));
+    if resize {
         canvas.set_width(width as u32);
         canvas.set_height(height as u32);
         ctx.request_repaint();
+        mark("jaclab:canvas-resized");
     }
+    let resized_before = RESIZED_CANVAS.with(|r| r.replace(resize));
+    resize && !resized_before
 }
 
 /// `window.jaclab.benchmark()`: times the kinematics kernels of `benches/kinematics.rs` in

@@ -79,6 +79,13 @@ async function phone(browser, mode) {
     });
     check(canvas.dpr === 3 && canvas.width === canvas.css * 3,
       `${mode} phone: drawn at the device's pixel ratio (${canvas.width} px for ${canvas.css} CSS px, dpr ${canvas.dpr})`);
+    // Chromium's emulation sizes the canvas at one pixel per CSS pixel first (the app puts it
+    // right: jaclab:canvas-resized); no frame is laid out for that size (a ninth of the screen).
+    const marks = await page.evaluate(() => performance.getEntriesByType("mark").map((m) => [m.name, m.startTime]));
+    const resized = marks.filter(([n]) => n === "jaclab:canvas-resized").map(([, t]) => t);
+    const laidOut = marks.filter(([n]) => n === "jaclab:first-ui" || n === "jaclab:ready").map(([, t]) => t);
+    check(laidOut.length >= 2 && laidOut.every((t) => resized.every((r) => t > r)),
+      `${mode} phone: no frame laid out before the canvas had its size (canvas resized at ${resized.map(Math.round)} ms, first UI and ready at ${laidOut.map(Math.round)} ms)`);
     const tabs = Object.entries(layout.tabs);
     check(tabs.length === 5 && tabs.every(([, [, , w, h]]) => w >= 32 && h >= 32),
       `${mode} phone: five tabs, each at least 32 px (${tabs.map(([n, r]) => `${n} ${Math.round(r[2])}×${Math.round(r[3])}`).join(", ")})`);
