@@ -158,6 +158,22 @@ impl<T> Targets<T> {
         self.shown.as_mut().ok_or_else(|| "no target".to_owned())
     }
 
+    /// Whether the shown target or the other one is of `size`.
+    #[cfg(any(test, all(target_arch = "wasm32", feature = "webgl")))]
+    pub fn has(&self, size: TargetSize) -> bool {
+        [&self.shown, &self.other].into_iter().flatten().any(|h| h.size == size)
+    }
+
+    /// Takes `target`, of `size` and made elsewhere (between frames), as the other target, the
+    /// stale other one given to `free`; the shown one stays.
+    #[cfg(any(test, all(target_arch = "wasm32", feature = "webgl")))]
+    pub fn put_other(&mut self, size: TargetSize, target: T, free: impl FnOnce(T)) {
+        if let Some(stale) = self.other.take() {
+            free(stale.target);
+        }
+        self.other = Some(Held { target, picture: LastPicture::default(), size });
+    }
+
     /// The other target, made of `size` when it is not (a stale one given to `free`), leaving
     /// the shown one as it is; `None` when the shown target is of `size` already.
     pub fn other(
@@ -219,6 +235,26 @@ mod tests {
         let failed = targets.show((1, 1, 1), || Err("too big".to_owned()), |t| freed.push(t)).map(|h| h.target);
         assert_eq!(failed, Err("too big".to_owned()));
         assert_eq!(targets.shown().map(|h| h.target), Some(4));
+    }
+
+    #[test]
+    fn a_target_made_elsewhere_becomes_the_other_one_and_frees_the_stale_one() {
+        let mut targets: Targets<u32> = Targets::default();
+        let mut freed = Vec::new();
+        let (full, reduced, bigger) = ((800, 600, 4), (400, 300, 1), (1000, 700, 4));
+        assert_eq!(targets.show(full, || Ok(1), |t| freed.push(t)).map(|h| h.target), Ok(1));
+        assert_eq!(targets.show(reduced, || Ok(2), |t| freed.push(t)).map(|h| h.target), Ok(2));
+        assert!(targets.has(full) && targets.has(reduced) && !targets.has(bigger));
+        // The window grew: the full picture's target of the new size, made between frames.
+        targets.put_other(bigger, 3, |t| freed.push(t));
+        assert_eq!(freed, vec![1]);
+        assert!(targets.has(bigger) && targets.has(reduced) && !targets.has(full));
+        assert_eq!(targets.shown().map(|h| h.target), Some(2));
+        // It is the other one now: asked for, it is not made again; shown, it swaps in.
+        let other = targets.other(bigger, || Ok(99), |t| freed.push(t)).unwrap().map(|h| h.target);
+        assert_eq!(other, Some(3));
+        assert_eq!(targets.show(bigger, || Ok(99), |t| freed.push(t)).map(|h| h.target), Ok(3));
+        assert_eq!(freed, vec![1]);
     }
 
     #[test]

@@ -13,7 +13,7 @@ use wasm_bindgen::JsCast;
 use web_sys::WebGl2RenderingContext as Gl;
 
 use super::view_frame::{Held, LastPicture, TargetSize, Targets, UPLOAD_BYTES_PER_FRAME, ViewFrame};
-use super::view_webgl_between::Between;
+use super::view_webgl_between::{Between, MadeLater};
 use crate::render::webgl::{Compositor, WebGlRenderer, WebGlTarget};
 
 /// What the paint callback draws: the context, the picture and the program that copies it.
@@ -71,6 +71,8 @@ pub struct WebGlView {
     /// that changes every frame without counting as moving (an arrow key held on the view)
     /// shows reduced pictures without a wasted full one behind each.
     unseen_full: bool,
+    /// The other target, of a new size, being made between frames (software renderer).
+    making: Option<MadeLater>,
     /// A PNG of the next drawn frame was asked for.
     png_requested: bool,
     /// The PNG read back, until collected.
@@ -99,6 +101,7 @@ impl WebGlView {
             between: None,
             doomed: Vec::new(),
             unseen_full: false,
+            making: None,
             png_requested: false,
             png: None,
         })
@@ -158,10 +161,13 @@ impl WebGlView {
     /// its first draw pays for SwiftShader's pipelines; `false` while something else is drawn
     /// there (ask again later).
     pub fn warm(&mut self, view: &ViewFrame<'_>) -> Result<bool, String> {
-        if self.between.is_some() {
+        if self.between.is_some() || self.making.as_ref().is_some_and(|m| m.size != view.target_size(self.samples)) {
             return Ok(false);
         }
         let size = view.target_size(self.samples);
+        if !self.other_ready(size)? {
+            return Ok(false);
+        }
         let (gl, software) = (&self.gl, self.software);
         let (renderer, _) = self.renderer.as_ref().map_err(|e| e.clone())?;
         let make = || make_target(gl, size, software);
@@ -276,6 +282,10 @@ impl WebGlView {
         if !self.call_off_between() {
             return Ok(true);
         }
+        // (A target of a new size is made between frames first: the next frame asks again.)
+        if !self.other_ready(full)? {
+            return Ok(true);
+        }
         let (gl, software) = (&self.gl, self.software);
         let (renderer, _) = self.renderer.as_ref().map_err(|e| e.clone())?;
         let make = || make_target(gl, full, software);
@@ -286,6 +296,35 @@ impl WebGlView {
         self.png_requested = false;
         self.unseen_full = true;
         Ok(true)
+    }
+
+    /// Whether the target not shown can be had at `size` in this frame: on a software renderer
+    /// a target of a new size is made between frames ([`MadeLater`]), and until it is, `false`
+    /// (the view asks again in a later frame); once made, it is the other target (a stale one
+    /// freed, after the picture being drawn into it between frames is over).
+    fn other_ready(&mut self, size: TargetSize) -> Result<bool, String> {
+        if !self.software || self.targets.has(size) {
+            return Ok(true);
+        }
+        let (gl, software) = (&self.gl, self.software);
+        match self.making.as_ref().filter(|m| m.size == size).map(MadeLater::take) {
+            Some(Some(made)) => {
+                self.making = None;
+                let (between, doomed) = (&self.between, &mut self.doomed);
+                let free = |stale: Rc<WebGlTarget>| match between {
+                    Some(b) if Rc::ptr_eq(&b.target, &stale) => doomed.push(stale),
+                    _ => stale.delete(gl),
+                };
+                self.targets.put_other(size, made?, free);
+                Ok(true)
+            }
+            Some(None) => Ok(false),
+            None => {
+                let task_gl = gl.clone();
+                self.making = Some(MadeLater::start(gl, size, move || make_target(&task_gl, size, software)));
+                Ok(false)
+            }
+        }
     }
 
     /// Has the picture of `view` that `target` holds read back as a PNG between frames
@@ -309,6 +348,15 @@ impl WebGlView {
         let sizes = [Some((full.0, full.1)), view.interim];
         if self.between.as_ref().is_some_and(|b| !sizes.contains(&Some((b.target.width, b.target.height)))) {
             self.call_off_between();
+        }
+        // (Nor a target being made between frames that is of neither size, or that a frame has
+        // made meanwhile.)
+        if self
+            .making
+            .as_ref()
+            .is_some_and(|m| !sizes.contains(&Some((m.size.0, m.size.1))) || self.targets.has(m.size))
+        {
+            self.making = None;
         }
         let interim = self.interim_size(view, full);
         if interim.is_none() && self.between.as_ref().is_some_and(|b| !b.picture.is(view)) {
@@ -353,7 +401,7 @@ impl WebGlView {
                 self.read_between(view, &target)?;
             }
         }
-        if self.between.is_some() {
+        if self.between.is_some() || self.making.is_some() {
             ui.ctx().request_repaint();
         }
         let (width, height) = (shown_view.width, shown_view.height);

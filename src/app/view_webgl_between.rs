@@ -12,7 +12,8 @@
 //! after the commit of the animation frame it was asked in (or, asked in an input event, of the
 //! next one), and holds the app's next frame until the work is done, so no frame's task waits
 //! for it either; that frame shows the picture. Without the page's script the work starts after
-//! a zero timeout.
+//! a zero timeout. The target of a new size that such a picture is drawn into is made between
+//! frames too ([`MadeLater`]).
 
 use std::cell::{Cell, RefCell};
 use std::rc::Rc;
@@ -20,7 +21,7 @@ use std::rc::Rc;
 use wasm_bindgen::JsValue;
 use web_sys::WebGl2RenderingContext as Gl;
 
-use super::view_frame::LastPicture;
+use super::view_frame::{LastPicture, TargetSize};
 use crate::render::draw_list::DrawList;
 use crate::render::webgl::{WebGlRenderer, WebGlTarget};
 
@@ -141,6 +142,67 @@ impl Between {
             }
             work.done.set(true);
         });
+    }
+}
+
+/// A target made between frames. Its storage (a multisampled colour and depth buffer the size
+/// of the view) costs SwiftShader 20–40 ms of the GPU process's time in the frame that makes
+/// it, which after a window resize pushed that frame over 100 ms (benches/README.md): the
+/// view's full picture for a new size is drawn between frames anyway, so its target is made
+/// there too, in a task of its own (after the frame's commit, the next frame waiting for it).
+pub(super) struct MadeLater {
+    /// The target's size.
+    pub size: TargetSize,
+    gl: Gl,
+    state: Rc<Making>,
+}
+
+/// What the task of a [`MadeLater`] shares with the view.
+#[derive(Default)]
+struct Making {
+    /// The target, once made and the GPU past its making (or why it could not be made).
+    made: RefCell<Option<Result<Rc<WebGlTarget>, String>>>,
+    /// Not wanted any more: the task makes nothing, or frees what it made.
+    called_off: Cell<bool>,
+}
+
+impl MadeLater {
+    /// Has `make` (a target of `size`) run between frames.
+    pub fn start(gl: &Gl, size: TargetSize, make: impl FnOnce() -> Result<Rc<WebGlTarget>, String> + 'static) -> Self {
+        let state = Rc::new(Making::default());
+        let (task_gl, task_state) = (gl.clone(), Rc::clone(&state));
+        after_commit(async move {
+            if task_state.called_off.get() {
+                return;
+            }
+            if task_gl.is_context_lost() {
+                *task_state.made.borrow_mut() = Some(Err("the WebGL2 context was lost".to_owned()));
+                return;
+            }
+            let made = make();
+            wait_for_gpu(&task_gl).await;
+            match made {
+                Ok(target) if task_state.called_off.get() => target.delete(&task_gl),
+                made => *task_state.made.borrow_mut() = Some(made),
+            }
+        });
+        Self { size, gl: gl.clone(), state }
+    }
+
+    /// The target (or the error), once made.
+    pub fn take(&self) -> Option<Result<Rc<WebGlTarget>, String>> {
+        self.state.made.borrow_mut().take()
+    }
+}
+
+impl Drop for MadeLater {
+    /// A target no longer wanted (the view's size changed again, the view went) is not made,
+    /// or freed once made.
+    fn drop(&mut self) {
+        self.state.called_off.set(true);
+        if let Some(Ok(target)) = self.state.made.borrow_mut().take() {
+            target.delete(&self.gl);
+        }
     }
 }
 
