@@ -6,6 +6,8 @@
 //     [--resize WxH,WxH…: the window resized to each, a second apart]
 //     [--upload PATH: a folder or .zip given to the page's file inputs, then 4 s] [--trace FILE]
 //     [--eval JS: run in the page after ready, before the seconds of waiting] [--dpr N: the phone's devicePixelRatio, 3]
+//     [--marks: the page's performance marks, in ms from ready] [--categories a,b: more trace categories,
+//      e.g. disabled-by-default-gpu.decoder,gpu.angle for what the GPU process did]
 import { writeFileSync } from "node:fs";
 import { chromium } from "playwright-core";
 import { backends, common, serveDist, started, startTrace } from "./harness.mjs";
@@ -30,7 +32,8 @@ try {
   const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: phone ? Number(arg("--dpr", "3")) : 1, isMobile: phone, hasTouch: phone });
   const page = await context.newPage();
   const trace = await startTrace(context, page, ["toplevel", "devtools.timeline", "disabled-by-default-devtools.timeline",
-    "gpu", "cc", "blink", "blink.user_timing", "ipc", "mojom", "v8", "benchmark", "viz"]);
+    "gpu", "cc", "blink", "blink.user_timing", "ipc", "mojom", "v8", "benchmark", "viz",
+    ...(arg("--categories", "") || "").split(",").filter(Boolean)]);
   await page.goto(`${base}${hash}`);
   await started(page);
   if (script) await page.evaluate(script);
@@ -42,6 +45,13 @@ try {
   for (const [w, h] of resizes) {
     await page.setViewportSize({ width: w, height: h });
     await page.waitForTimeout(1000);
+  }
+  if (args.includes("--marks")) {
+    const marks = await page.evaluate(() => {
+      const ready = performance.getEntriesByName("jaclab:ready")[0]?.startTime ?? 0;
+      return performance.getEntriesByType("mark").map((m) => `${Math.round(m.startTime - ready)} ms ${m.name}`);
+    });
+    console.log(`marks (ms from ready):\n  ${marks.join("\n  ")}`);
   }
   const events = await trace.stop();
   if (traceFile) writeFileSync(traceFile, JSON.stringify({ traceEvents: events }));
