@@ -433,6 +433,8 @@ impl eframe::App for JaclabApp {
     }
 
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        // (The theme first: even a frame that draws nothing is cleared in its colour.)
+        self.display.apply(ui.ctx());
         #[cfg(target_arch = "wasm32")]
         {
             if web_recovery::take_test_panic() {
@@ -450,7 +452,6 @@ impl eframe::App for JaclabApp {
                 web::mark("jaclab:first-ui");
             }
         }
-        self.display.apply(ui.ctx());
         // (Also here: a harness that runs frames without eframe's hook.)
         layout::settle_passes(ui.ctx());
         self.poll_png(frame);

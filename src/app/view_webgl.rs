@@ -158,8 +158,9 @@ impl WebGlView {
     /// Draws `view` into the target that is not shown, and leaves it there: the first draw of
     /// a size (a moving view's reduced picture) done before it is needed (`Viewport::warm`).
     /// On a software renderer the picture is drawn between frames (`view_webgl_between`), as
-    /// its first draw pays for SwiftShader's pipelines; `false` while something else is drawn
-    /// there (ask again later).
+    /// its first draw pays for SwiftShader's pipelines, into a target made between frames too;
+    /// `false` while something else is drawn there or a target is still being made (ask again
+    /// later).
     pub fn warm(&mut self, view: &ViewFrame<'_>) -> Result<bool, String> {
         if self.between.is_some() || self.making.as_ref().is_some_and(|m| m.size != view.target_size(self.samples)) {
             return Ok(false);
@@ -301,8 +302,10 @@ impl WebGlView {
     /// Whether the target not shown can be had at `size` in this frame: on a software renderer
     /// a target of a new size is made between frames ([`MadeLater`]), and until it is, `false`
     /// (the view asks again in a later frame); once made, it is the other target (a stale one
-    /// freed, after the picture being drawn into it between frames is over).
+    /// freed). Asked only while nothing is drawn between frames (so no picture is drawn into the
+    /// stale one).
     fn other_ready(&mut self, size: TargetSize) -> Result<bool, String> {
+        debug_assert!(self.between.is_none(), "a target is swapped only while nothing is drawn between frames");
         if !self.software || self.targets.has(size) {
             return Ok(true);
         }
@@ -310,12 +313,7 @@ impl WebGlView {
         match self.making.as_ref().filter(|m| m.size == size).map(MadeLater::take) {
             Some(Some(made)) => {
                 self.making = None;
-                let (between, doomed) = (&self.between, &mut self.doomed);
-                let free = |stale: Rc<WebGlTarget>| match between {
-                    Some(b) if Rc::ptr_eq(&b.target, &stale) => doomed.push(stale),
-                    _ => stale.delete(gl),
-                };
-                self.targets.put_other(size, made?, free);
+                self.targets.put_other(size, made?, |stale| stale.delete(gl));
                 Ok(true)
             }
             Some(None) => Ok(false),

@@ -149,7 +149,9 @@ impl Between {
 /// of the view) costs SwiftShader 20–40 ms of the GPU process's time in the frame that makes
 /// it, which after a window resize pushed that frame over 100 ms (benches/README.md): the
 /// view's full picture for a new size is drawn between frames anyway, so its target is made
-/// there too, in a task of its own (after the frame's commit, the next frame waiting for it).
+/// there too, in a task of its own (after the frame's commit, the next frame waiting for it);
+/// so is the target of a still view's unseen reduced picture (the warm-up). The target a frame
+/// shows is made in that frame, as it must be.
 pub(super) struct MadeLater {
     /// The target's size.
     pub size: TargetSize,

@@ -300,7 +300,8 @@ impl Viewport {
             ViewGpu::WebGl(gpu) => gpu.warm(&view),
         };
         let _ = frame;
-        // (Its GPU side is busy with another picture: asked again in a later frame.)
+        // (Its GPU side is busy with another picture, or still making the target: asked again
+        // in a later frame.)
         if warmed == Ok(false) {
             ui.ctx().request_repaint_after(std::time::Duration::from_millis(100));
             return;

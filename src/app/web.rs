@@ -346,8 +346,8 @@ fn read_app(read: impl FnOnce(&JaclabApp) -> String) -> String {
 }
 
 thread_local! {
-    /// Whether the last call of [`keep_canvas_at_device_pixels`] resized the canvas.
-    static RESIZED_CANVAS: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    /// The frame in which [`keep_canvas_at_device_pixels`] last resized the canvas.
+    static RESIZED_IN_FRAME: std::cell::Cell<Option<u64>> = const { std::cell::Cell::new(None) };
 }
 
 /// Keeps the canvas at devicePixelRatio pixels per CSS pixel, so that egui lays out for the
@@ -358,8 +358,8 @@ thread_local! {
 ///
 /// Returns whether the frame that called it was laid out for the wrong size, and so had better
 /// draw nothing (on an emulated phone at 3×, the whole app in the top-left ninth of the screen,
-/// and a view picture made only to be thrown away: benches/README.md). Never twice in a row: a
-/// canvas that kept refusing its size would otherwise never be drawn.
+/// and a view picture made only to be thrown away: benches/README.md). Never in two frames in
+/// a row: a canvas that kept refusing its size would otherwise never be drawn.
 pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) -> bool {
     let Some(window) = web_sys::window() else { return false };
     let canvas = window
@@ -378,8 +378,12 @@ pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) -> bool {
         ctx.request_repaint();
         mark("jaclab:canvas-resized");
     }
-    let resized_before = RESIZED_CANVAS.with(|r| r.replace(resize));
-    resize && !resized_before
+    if !resize {
+        return false;
+    }
+    let frame = ctx.cumulative_frame_nr();
+    let before = RESIZED_IN_FRAME.with(|r| r.replace(Some(frame)));
+    before.is_none_or(|before| before.saturating_add(1) != frame)
 }
 
 /// `window.jaclab.benchmark()`: times the kinematics kernels of `benches/kinematics.rs` in

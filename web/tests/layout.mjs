@@ -85,7 +85,7 @@ async function phone(browser, mode) {
     const resized = marks.filter(([n]) => n === "jaclab:canvas-resized").map(([, t]) => t);
     const laidOut = marks.filter(([n]) => n === "jaclab:first-ui" || n === "jaclab:ready").map(([, t]) => t);
     check(laidOut.length >= 2 && laidOut.every((t) => resized.every((r) => t > r)),
-      `${mode} phone: no frame laid out before the canvas had its size (canvas resized at ${resized.map(Math.round)} ms, first UI and ready at ${laidOut.map(Math.round)} ms)`);
+      `${mode} phone: no frame laid out before the canvas had its size (canvas resized ${resized.length} time(s), at ${resized.map(Math.round)} ms; first UI and ready at ${laidOut.map(Math.round)} ms)`);
     const tabs = Object.entries(layout.tabs);
     check(tabs.length === 5 && tabs.every(([, [, , w, h]]) => w >= 32 && h >= 32),
       `${mode} phone: five tabs, each at least 32 px (${tabs.map(([n, r]) => `${n} ${Math.round(r[2])}×${Math.round(r[3])}`).join(", ")})`);
