@@ -355,3 +355,25 @@ fn deleting_a_step_from_the_list_keeps_the_editor_running() {
     assert!(h.state_mut().lesson_editor().draft.steps.is_empty());
     assert_eq!(h.state_mut().lesson_editor().selected, None);
 }
+
+#[test]
+fn a_lesson_set_by_the_page_is_drawn_without_waiting_for_an_input() {
+    // (A course page's set({lesson}) changed the lesson but asked for no frame: the page kept
+    // showing the old one until the pointer moved.)
+    let mut h = harness_sized(1400.0, 900.0);
+    h.state_mut().set_json(r#"{"robot": "planar2r", "q": [0.3, 1.1]}"#).unwrap();
+    h.run();
+    assert!(!h.ctx.has_requested_repaint(), "the harness ran until nothing more was asked");
+    let lesson = r#"{"lesson": {"version": 1, "title": "A new lesson", "steps": [
+        {"title": "Step 1", "text": "Look at the arm.", "robot": "planar2r", "q": [0.3, 1.1]},
+        {"title": "A second step", "text": "Two joints.", "q": [0.5, 0.2],
+         "question": {"kind": "numeric", "prompt": "How many joints?", "compute": "dof"}}]}, "step": 2}"#;
+    h.state_mut().set_json(lesson).unwrap();
+    assert!(h.ctx.has_requested_repaint(), "set({{lesson}}) asks for the frame that shows it");
+    h.run();
+    assert_eq!(h.state().lesson_run().map(|r| (r.step, r.lesson.len())), Some((2, 2)));
+    assert_eq!(h.state().state().q, vec![0.5, 0.2]);
+    // The same lesson again, at its first step: only the step moves, and that is drawn too.
+    h.state_mut().set_json(&lesson.replace(r#""step": 2}"#, r#""step": 1}"#)).unwrap();
+    assert!(h.ctx.has_requested_repaint(), "a step of the open lesson asks for its frame");
+}

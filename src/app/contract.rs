@@ -203,9 +203,14 @@ impl JaclabApp {
                         .to_owned(),
                 );
             }
-            return self
-                .open_lesson_text("the lesson set by the page", &lesson.to_string(), step.unwrap_or(1))
-                .map_err(|e| format!("set(): {e}"));
+            self.open_lesson_text("the lesson set by the page", &lesson.to_string(), step.unwrap_or(1))
+                .map_err(|e| format!("set(): {e}"))?;
+            // (Nothing else asks for the frame that shows it: without this the page kept the
+            // old lesson until an input came.)
+            if let Some(ctx) = &self.ctx {
+                ctx.request_repaint();
+            }
+            return Ok(());
         }
         let build_step = match object.get("build_step") {
             None => None,
