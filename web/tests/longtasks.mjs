@@ -8,6 +8,8 @@
 //     [--eval JS: run in the page after ready, before the seconds of waiting] [--dpr N: the phone's devicePixelRatio, 3]
 //     [--marks: the page's performance marks, in ms from ready] [--categories a,b: more trace categories,
 //      e.g. disabled-by-default-gpu.decoder,gpu.angle for what the GPU process did]
+//     [--gl: the page's WebGL2 calls that make or fill GPU memory (textures, renderbuffers, buffers,
+//      clears, read-backs) and its draws, each with its time from ready and its numeric arguments]
 import { writeFileSync } from "node:fs";
 import { chromium } from "playwright-core";
 import { backends, common, serveDist, started, startTrace } from "./harness.mjs";
@@ -30,6 +32,25 @@ const { base, stop } = await serveDist();
 const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...flags] });
 try {
   const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: phone ? Number(arg("--dpr", "3")) : 1, isMobile: phone, hasTouch: phone });
+  if (args.includes("--gl")) {
+    await context.addInitScript(() => {
+      const log = [];
+      window.__jaclabGlCalls = log;
+      const calls = ["texImage2D", "texSubImage2D", "texStorage2D", "renderbufferStorage", "renderbufferStorageMultisample",
+        "bufferData", "bufferSubData", "clear", "blitFramebuffer", "readPixels", "fenceSync", "drawElements", "drawArrays",
+        "deleteTexture", "deleteRenderbuffer", "viewport"];
+      for (const name of calls) {
+        const original = WebGL2RenderingContext.prototype[name];
+        WebGL2RenderingContext.prototype[name] = function (...a) {
+          const start = performance.now();
+          const result = original.apply(this, a);
+          const numbers = a.map((x) => (typeof x === "number" ? x : x?.byteLength)).filter((x) => x !== undefined);
+          log.push([start, name, numbers.join(","), performance.now() - start]);
+          return result;
+        };
+      }
+    });
+  }
   const page = await context.newPage();
   const trace = await startTrace(context, page, ["toplevel", "devtools.timeline", "disabled-by-default-devtools.timeline",
     "gpu", "cc", "blink", "blink.user_timing", "ipc", "mojom", "v8", "benchmark", "viz",
@@ -52,6 +73,13 @@ try {
       return performance.getEntriesByType("mark").map((m) => `${Math.round(m.startTime - ready)} ms ${m.name}`);
     });
     console.log(`marks (ms from ready):\n  ${marks.join("\n  ")}`);
+  }
+  if (args.includes("--gl")) {
+    const calls = await page.evaluate(() => {
+      const ready = performance.getEntriesByName("jaclab:ready")[0]?.startTime ?? 0;
+      return (window.__jaclabGlCalls ?? []).map(([t, name, numbers, ms]) => `${Math.round(t - ready)} ms ${name}(${numbers}) ${ms.toFixed(1)} ms`);
+    });
+    console.log(`WebGL2 calls (ms from ready):\n  ${calls.join("\n  ")}`);
   }
   const events = await trace.stop();
   if (traceFile) writeFileSync(traceFile, JSON.stringify({ traceEvents: events }));
