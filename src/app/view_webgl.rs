@@ -162,10 +162,10 @@ impl WebGlView {
     /// `false` while something else is drawn there or a target is still being made (ask again
     /// later).
     pub fn warm(&mut self, view: &ViewFrame<'_>) -> Result<bool, String> {
-        if self.between.is_some() || self.making.as_ref().is_some_and(|m| m.size != view.target_size(self.samples)) {
+        let size = view.target_size(self.samples);
+        if self.between.is_some() || self.making.as_ref().is_some_and(|m| m.size != size) {
             return Ok(false);
         }
-        let size = view.target_size(self.samples);
         if !self.other_ready(size)? {
             return Ok(false);
         }

@@ -371,16 +371,13 @@ pub fn keep_canvas_at_device_pixels(ctx: &eframe::egui::Context) -> bool {
     let want = |css: i32| (f64::from(css) * dpr).round();
     let (width, height) = (want(canvas.client_width()), want(canvas.client_height()));
     let off = |have: u32, want: f64| (f64::from(have) - want).abs() > dpr + 1.0;
-    let resize = width >= 1.0 && height >= 1.0 && (off(canvas.width(), width) || off(canvas.height(), height));
-    if resize {
-        canvas.set_width(width as u32);
-        canvas.set_height(height as u32);
-        ctx.request_repaint();
-        mark("jaclab:canvas-resized");
-    }
-    if !resize {
+    if width < 1.0 || height < 1.0 || !(off(canvas.width(), width) || off(canvas.height(), height)) {
         return false;
     }
+    canvas.set_width(width as u32);
+    canvas.set_height(height as u32);
+    ctx.request_repaint();
+    mark("jaclab:canvas-resized");
     let frame = ctx.cumulative_frame_nr();
     let before = RESIZED_IN_FRAME.with(|r| r.replace(Some(frame)));
     before.is_none_or(|before| before.saturating_add(1) != frame)
