@@ -46,10 +46,12 @@ const withProgress = async (url, signal) => {
 // Two bundles of the same app (web/build.sh): jaclab.js draws through wgpu on the browser's
 // WebGPU, jaclab_webgl.js through WebGL2 itself (egui by glow, the view by render::webgl).
 // The WebGL2 one is loaded where WebGPU gives no adapter (the test eframe's start-up made
-// when one bundle held both backends), or on ?backend=webgl2. Where the browser
+// when one bundle held both backends), where WebGPU's adapter draws on the CPU and WebGL2 is
+// there (below), or on ?backend=webgl2; ?backend=webgpu takes the WebGPU one wherever an adapter
+// comes, and ?backend=auto (or none) lets the page choose. Where the browser
 // has WebGPU at all, its bundle is fetched and compiled while the adapter is asked for (the
 // first request can take half a second while the browser starts its GPU process), and dropped
-// if none comes. The wasm is compiled while it streams in.
+// if none comes or it is not chosen. The wasm is compiled while it streams in.
 const fetchBundle = (name) => {
   const abort = new AbortController();
   const compiled = WebAssembly.compileStreaming(withProgress(new URL(`./${name}_bg.wasm`, import.meta.url), abort.signal));
@@ -59,14 +61,31 @@ const fetchBundle = (name) => {
   module.catch(() => {});
   return { compiled, module, abort };
 };
-const forced = new URLSearchParams(location.search).get("backend") === "webgl2";
-const early = !forced && navigator.gpu ? fetchBundle("jaclab") : null;
+const asked = new URLSearchParams(location.search).get("backend");
+const early = asked !== "webgl2" && navigator.gpu ? fetchBundle("jaclab") : null;
 const adapter = early === null ? null : await (async () => {
   // (An adapter request that hangs counts as none after 3 s.)
   const timeout = new Promise((resolve) => setTimeout(() => resolve(null), 3000));
   try { return await Promise.race([navigator.gpu.requestAdapter(), timeout]); } catch { return null; }
 })();
-const webgpu = Boolean(adapter);
+// A WebGPU adapter that draws on the CPU: the browser's fallback adapter (SwiftShader in
+// Chromium, where a GPU is missing or blocklisted), or one that names a software rasteriser.
+const softwareAdapter = adapter !== null && (adapter.info?.isFallbackAdapter === true ||
+  /swiftshader|llvmpipe|lavapipe|softpipe/i.test(`${adapter.info?.vendor} ${adapter.info?.architecture} ${adapter.info?.device} ${adapter.info?.description}`));
+// There the WebGL2 bundle is taken unless the address asks for WebGPU: measured on SwiftShader
+// (web/tests/smooth.mjs, benches/README.md) a slider drag's frames come every 72-83 ms through
+// the WebGPU bundle and every 50 ms through the WebGL2 one in the same browser, and where
+// WebGPU is blocklisted the browser's WebGL2 may still run on the GPU. (Only if a WebGL2
+// context can be had at all: a throwaway one is asked for and given back.)
+const webgl2Works = () => {
+  try {
+    const gl = document.createElement("canvas").getContext("webgl2");
+    gl?.getExtension("WEBGL_lose_context")?.loseContext();
+    return gl !== null;
+  } catch { return false; }
+};
+const webgpu = Boolean(adapter) && !(softwareAdapter && asked !== "webgpu" && webgl2Works());
+if (adapter && !webgpu) performance.mark("jaclab:webgl2-for-software-webgpu");
 if (!webgpu) early?.abort.abort();
 const chosen = webgpu ? early : fetchBundle("jaclab_webgl");
 performance.mark("jaclab:bundle-chosen");
@@ -150,7 +169,7 @@ const paceFrames = () => {
 // already queued before its own could be drawn. Each frame waits for the last submit's
 // GPUQueue.onSubmittedWorkDone. On a GPU, where a frame's work is done well within a display
 // frame, nothing is changed.
-if (adapter?.info?.isFallbackAdapter === true) {
+if (webgpu && softwareAdapter) {
   const submit = GPUQueue.prototype.submit;
   GPUQueue.prototype.submit = function (buffers) {
     const result = submit.call(this, buffers);

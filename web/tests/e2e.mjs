@@ -61,6 +61,10 @@ async function run(mode, args, backend) {
     // (On a GPU's adapter nothing is paced.)
     const software = state.display.quality.software_renderer;
     const paced = await page.evaluate(() => performance.getEntriesByName("jaclab:frames-paced").length);
+    // (The page's own choice of WebGL2 on a software WebGPU adapter is not made here: the
+    // WebGPU browser's tests ask for WebGPU, the WebGL2 browser has no adapter.)
+    const instead = await page.evaluate(() => performance.getEntriesByName("jaclab:webgl2-for-software-webgpu").length);
+    check(instead === 0, `${mode}: the page kept the backend asked for (webgl2-for-software-webgpu marked ${instead} times)`);
     check(paced === (backend === "webgpu" && software ? 1 : 0),
       `${mode}: frames paced to one in flight ${paced} time(s) (${backend === "webgpu" ? (software ? "once: a fallback adapter" : "never: a GPU's adapter") : "never: WebGL2"})`);
     // One bundle fetched: WebGPU's where the browser has an adapter, the WebGL2 one elsewhere.
@@ -308,6 +312,36 @@ async function forcedWebgl2() {
   });
 }
 
+// With no backend asked for (?backend=auto, as a student's link), a browser whose WebGPU adapter
+// is the software fallback (SwiftShader here) gets the WebGL2 bundle: its drag measured 50 ms a
+// frame against 72-83 ms through the WebGPU bundle on the same renderer (benches/README.md).
+// The other tests ask for ?backend=webgpu in this browser (harness.mjs, askForBundle).
+async function softwareWebgpuTakesWebgl2() {
+  await withFreshProfile(chromium, backends[0][1], { width: 1000, height: 700 }, async (context, page) => {
+    await page.goto(`${base}?backend=auto#robot=planar2r`);
+    await started(page);
+    const status = await page.evaluate(() => document.body.dataset.status);
+    const state = status === "ready" ? await page.evaluate(() => window.jaclab.state()) : {};
+    const marked = await page.evaluate(() => ["webgl2-for-software-webgpu", "frames-paced", "egui-shader-specialised"]
+      .map((m) => performance.getEntriesByName(`jaclab:${m}`).length));
+    const wasm = await page.evaluate(() => {
+      const chosen = performance.getEntriesByName("jaclab:bundle-chosen")[0]?.startTime ?? Infinity;
+      return performance.getEntriesByType("resource")
+        .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize, e.responseEnd > chosen])
+        .filter(([name]) => name.endsWith(".wasm"));
+    });
+    const whole = (name) => wasm.some(([n, bytes]) => n === name && bytes === statSync(path.join(dist, n)).size);
+    // (The WebGPU bundle, fetched while the adapter was asked for, is dropped once the adapter
+    // is known to be software; from a local server it has sometimes all arrived by then.)
+    const droppedLate = wasm.some(([n, bytes, late]) => n === "jaclab_bg.wasm" && bytes === statSync(path.join(dist, n)).size && late);
+    check(status === "ready" && state.backend === "webgl2" && state.robot === "planar2r" && state.display.quality.software_renderer &&
+        JSON.stringify(marked) === "[1,0,0]" && whole("jaclab_webgl_bg.wasm") && !droppedLate,
+      `a software WebGPU adapter and no backend asked for: the WebGL2 bundle (${status}, backend ${state.backend}, ` +
+      `software ${state.display?.quality?.software_renderer}, marks webgl2-for-software-webgpu/frames-paced/egui-shader-specialised ${marked.join("/")}, ` +
+      `wasm ${wasm.map(([n, b]) => `${n} ${b}`).join(", ")})`);
+  });
+}
+
 // The two renderers (wgpu on WebGPU, and render::webgl on WebGL2) draw the same picture: the
 // view's PNG of one state from each bundle, in one browser, compared pixel by pixel in the
 // page (the rasterisers differ at edges only). A different pose is far outside the tolerance.
@@ -374,6 +408,7 @@ async function samePictureOnBothBackends() {
 await finish(async () => {
   for (const [mode, args, backend] of backends) await run(mode, args, backend);
   await forcedWebgl2();
+  await softwareWebgpuTakesWebgl2();
   await samePictureOnBothBackends();
   await throttled();
 }, stop);

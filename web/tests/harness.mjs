@@ -68,10 +68,27 @@ async function probeLongTasks(context, mode) {
 }
 /** The backend a set of Chromium flags gives. */
 const modeOf = (args) => (args.includes("--enable-unsafe-webgpu") ? "WebGPU" : "WebGL2");
-/** `browser` whose new contexts (and pages made without one) watch their long tasks. */
+/** In the WebGPU browser, every page of `context` whose address names no backend asks for the
+ * WebGPU bundle (`?backend=webgpu`, added before the page's scripts run): the page itself takes
+ * the WebGL2 bundle on a software WebGPU adapter (SwiftShader here, web/main.js), and the tests
+ * keep testing both bundles. `?backend=auto` leaves the choice to the page (e2e.mjs checks it). */
+export async function askForBundle(context, args) {
+  if (modeOf(args) !== "WebGPU") return context;
+  await context.addInitScript(() => {
+    try {
+      const url = new URL(location.href);
+      if (!url.protocol.startsWith("http") || url.searchParams.has("backend")) return;
+      url.searchParams.set("backend", "webgpu");
+      history.replaceState(history.state, "", url);
+    } catch { /* a frame whose address cannot change */ }
+  });
+  return context;
+}
+/** `browser` whose new contexts (and pages made without one) watch their long tasks, and ask
+ * for the WebGPU bundle in the WebGPU browser (`askForBundle`). */
 export function watchLongTasks(browser, args) {
   const newContext = browser.newContext.bind(browser);
-  browser.newContext = async (options) => probeLongTasks(await newContext(options), modeOf(args));
+  browser.newContext = async (options) => askForBundle(await probeLongTasks(await newContext(options), modeOf(args)), args);
   browser.newPage = async (options) => (await browser.newContext(options)).newPage();
   return browser;
 }
@@ -170,6 +187,7 @@ export async function withFreshProfile(chromium, args, viewport, body) {
     executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args], viewport,
   });
   await probeLongTasks(context, modeOf(args));
+  await askForBundle(context, args);
   try {
     return await body(context, context.pages()[0] ?? await context.newPage());
   } finally {

@@ -15,7 +15,8 @@
 //
 //   node web/tests/smooth.mjs [--rounds N=1] [--only desktop|phone] [--trace PREFIX] [--threads] [--events] [--backend webgpu|webgl2]   (serves web/dist: bash web/build.sh)
 //
-// JACLAB_DIST=DIR measures another build; JACLAB_QUERY (e.g. "?backend=webgl2") and JACLAB_HASH
+// JACLAB_DIST=DIR measures another build; JACLAB_QUERY (e.g. "?backend=webgpu": the WebGPU browser
+// here has a software adapter, where the page itself takes the WebGL2 bundle) and JACLAB_HASH
 // (e.g. "&quality=full") are added to the app's link.
 import { chromium } from "playwright-core";
 import { copyFileSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSync } from "node:fs";
@@ -154,6 +155,8 @@ async function appDrag(context, page, options, trace) {
   if (cpu0) printThreads(cpu0, threadTimes());
   if (tracer) await tracer.stop();
   const q1 = await page.evaluate(() => window.jaclab.state().q[0]);
+  // The bundle the page chose (a software WebGPU adapter takes the WebGL2 one unless ?backend=webgpu).
+  const bundle = await page.evaluate(() => window.jaclab.state().backend);
   const pointerEvents = r.events.filter(([name]) => /^pointer|^mouse|^touch/.test(name));
   const pointer = pointerEvents.map(([, d]) => d);
   if (showEvents) {
@@ -170,7 +173,7 @@ async function appDrag(context, page, options, trace) {
   // frame waits); on WebGL2 every rAF during the drag draws one.
   return {
     raf: r.drawn.length > 1 ? intervals(r.drawn) : intervals(r.raf), frames: r.frames, waits: r.timed.map(([, w]) => w), moved: Math.abs(q1 - q0), pointer: Math.max(0, ...pointer),
-    long: Math.max(0, ...r.long.map(([d]) => d)), warnings: [...new Set(warnings)],
+    long: Math.max(0, ...r.long.map(([d]) => d)), warnings: [...new Set(warnings)], bundle,
   };
 }
 
@@ -264,7 +267,7 @@ try {
           await threeContext.close();
           const m = median(app.raf);
           const t = median(threeRaf);
-          console.log(`${backend} ${screen}: frame interval during the drag median ${f0(m)} ms, p90 ${f0(quantile(app.raf, 0.9))} ms ` +
+          console.log(`${backend} browser, ${app.bundle} bundle, ${screen}: frame interval during the drag median ${f0(m)} ms, p90 ${f0(quantile(app.raf, 0.9))} ms ` +
             `(${app.raf.length} intervals, ${app.frames} app frames, q1 moved ${app.moved.toFixed(2)} rad); longest pointer event ${f0(app.pointer)} ms; ` +
             (app.waits.length ? `input to its frame drawn median ${f0(median(app.waits))} ms, p90 ${f0(quantile(app.waits, 0.9))} ms, longest ${f0(Math.max(...app.waits))} ms; ` : "") +
             `longest task ${f0(app.long)} ms; three.js page median ${f0(t)} ms (app/three.js ${(m / t).toFixed(2)}×)` +

@@ -17,6 +17,10 @@
 // (the panels drawn, the 3-D scene built) / ready, and the median of ready.
 //
 //   node web/tests/startup.mjs [N=5]        (serves web/dist; build it with bash web/build.sh)
+//
+// The WebGPU browser's pages ask for the WebGPU bundle (harness.mjs, askForBundle);
+// JACLAB_QUERY=?backend=auto measures the page's own choice there (the WebGL2 bundle on this
+// software adapter).
 import { chromium } from "playwright-core";
 import { backends, serveDist, started as ready, withFreshProfile } from "./harness.mjs";
 
@@ -26,6 +30,7 @@ const loads = Number(process.argv[2] ?? 5);
 const BROWSER_RUNNING_MS = 2000;
 const idle = () => new Promise((resolve) => setTimeout(resolve, BROWSER_RUNNING_MS));
 const { base, stop } = await serveDist();
+const query = process.env.JACLAB_QUERY ?? "";
 const marks = (page) => page.evaluate(() => Object.fromEntries(performance.getEntriesByType("mark")
   .map((m) => [m.name.replace("jaclab:", ""), Math.round(m.startTime)])));
 const phases = (m) => ["bundle-chosen", "wasm-started", "gpu-ready", "first-ui", "scene-built", "ready"].map((k) => m[k]).join("/");
@@ -47,18 +52,18 @@ try {
     for (let i = 0; i < loads; i += 1) {
       await withFreshProfile(chromium, args, viewport, async (context, page) => {
         await idle();
-        await page.goto(base);
+        await page.goto(base + query);
         await ready(page);
         cold.push(await marks(page));
         await page.close();
         await idle();
         const again = await context.newPage();
-        await again.goto(base);
+        await again.goto(base + query);
         await ready(again);
         warm.push(await marks(again));
       });
       await withFreshProfile(chromium, args, viewport, async (_context, page) => {
-        await page.goto(base);
+        await page.goto(base + query);
         await ready(page);
         launched.push(await marks(page));
       });
