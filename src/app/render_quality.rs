@@ -20,6 +20,22 @@ pub fn names_software_renderer(renderer: &str) -> bool {
     ["swiftshader", "llvmpipe", "lavapipe", "softpipe", "software", "basic render driver"].iter().any(|n| r.contains(n))
 }
 
+/// Whether a WebGL2 context draws on the CPU: its unmasked renderer (WEBGL_debug_renderer_info)
+/// names a software rasteriser ([`names_software_renderer`]). A browser that hides the
+/// renderer counts as a GPU.
+#[cfg(all(target_arch = "wasm32", not(feature = "webgpu")))]
+pub fn webgl2_is_software(gl: &web_sys::WebGl2RenderingContext) -> bool {
+    const UNMASKED_RENDERER_WEBGL: u32 = 0x9246;
+    let renderer = gl
+        .get_extension("WEBGL_debug_renderer_info")
+        .ok()
+        .flatten()
+        .and_then(|_| gl.get_parameter(UNMASKED_RENDERER_WEBGL).ok())
+        .and_then(|v| v.as_string())
+        .unwrap_or_default();
+    names_software_renderer(&renderer)
+}
+
 /// The choice of the user (or the link).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum QualityChoice {

@@ -32,20 +32,6 @@ fn context() -> Option<Gl> {
     canvas.get_context("webgl2").ok()??.dyn_into().ok()
 }
 
-/// Whether `gl` draws on the CPU: its renderer (WEBGL_debug_renderer_info) is SwiftShader,
-/// llvmpipe or another software rasteriser.
-fn is_software(gl: &Gl) -> bool {
-    const UNMASKED_RENDERER_WEBGL: u32 = 0x9246;
-    let renderer = gl
-        .get_extension("WEBGL_debug_renderer_info")
-        .ok()
-        .flatten()
-        .and_then(|_| gl.get_parameter(UNMASKED_RENDERER_WEBGL).ok())
-        .and_then(|v| v.as_string())
-        .unwrap_or_default();
-    super::render_quality::names_software_renderer(&renderer)
-}
-
 /// A new target of `size` (width, height, samples), linear and unchecked on a `software` renderer.
 fn make_target(gl: &Gl, (width, height, samples): TargetSize, software: bool) -> Result<Rc<WebGlTarget>, String> {
     // (A software renderer's target is linear, and its framebuffers are not asked about: see
@@ -90,7 +76,7 @@ impl WebGlView {
             r.set_upload_budget(Some(UPLOAD_BYTES_PER_FRAME));
             Ok((Rc::new(RefCell::new(r)), Rc::new(Compositor::new(&gl)?)))
         });
-        let software = is_software(&gl);
+        let software = super::render_quality::webgl2_is_software(&gl);
         let targets = Targets::default();
         Some(Self {
             software,

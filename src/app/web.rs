@@ -283,13 +283,50 @@ fn web_options() -> eframe::WebOptions {
 /// smooths its shapes itself, and the 3-D view has its own multisampled target), and opaque.
 /// The browser's default (antialias: true) multisampled every egui triangle and resolved the
 /// whole canvas each frame, a cost a software renderer feels (benches/README.md).
+///
+/// Where the browser's WebGL2 draws on the CPU (SwiftShader: a throwaway context is asked
+/// first), the canvas is also `desynchronized`: Chromium then no longer holds the page's
+/// thread while it copies each frame back for its software compositor in the same way (the
+/// longest pointer event of a drag 56–72 ms against 112–152 ms, benches/README.md). On a GPU
+/// the canvas stays synchronized with the page's other content (a desynchronized canvas may be
+/// drawn straight to the screen there, and tear).
 #[cfg(not(feature = "webgpu"))]
 fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) {
+    let desynchronized = software_webgl2();
     let options = js_sys::Object::new();
-    for (key, value) in [("antialias", false), ("depth", false), ("stencil", false), ("alpha", false)] {
+    for (key, value) in
+        [("antialias", false), ("depth", false), ("stencil", false), ("alpha", false), ("desynchronized", desynchronized)]
+    {
+        // (Setting a key on a fresh plain object cannot fail.)
         let _ = js_sys::Reflect::set(&options, &key.into(), &value.into());
     }
+    // (No context here is no failure: eframe asks again and reports it.)
     let _ = canvas.get_context_with_context_options("webgl2", &options);
+    if desynchronized {
+        mark("jaclab:canvas-desynchronized");
+    }
+}
+
+/// Whether the browser's WebGL2 draws on the CPU, asked of a throwaway canvas's context (given
+/// back at once): the page's canvas takes its attributes from its first context.
+#[cfg(not(feature = "webgpu"))]
+fn software_webgl2() -> bool {
+    let Some(document) = web_sys::window().and_then(|w| w.document()) else { return false };
+    let Some(canvas) =
+        document.create_element("canvas").ok().and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+    else {
+        return false;
+    };
+    let Some(gl) =
+        canvas.get_context("webgl2").ok().flatten().and_then(|c| c.dyn_into::<web_sys::WebGl2RenderingContext>().ok())
+    else {
+        return false;
+    };
+    let software = super::render_quality::webgl2_is_software(&gl);
+    if let Ok(Some(lose)) = gl.get_extension("WEBGL_lose_context") {
+        lose.unchecked_into::<web_sys::WebglLoseContext>().lose_context();
+    }
+    software
 }
 
 /// Starts a renderer on `canvas` with the app `carried` (a new one, or the one that ran

@@ -143,6 +143,12 @@ async function run(mode, args, backend) {
     check(drawnBetween === (between ? 1 : 0),
       `${mode}: the settled picture was drawn between frames ${drawnBetween ? "(marked)" : "never"} (${between ? "WebGL2 on a software renderer" : backend === "webgl2" ? "WebGL2 on a GPU" : "WebGPU"})`);
 
+    // A software WebGL2 canvas is desynchronized (app/web.rs, make_webgl2_context): Chromium
+    // then does not hold the page's thread to copy each frame back. A GPU's stays synchronized.
+    const desynchronized = await page.evaluate(() => performance.getEntriesByName("jaclab:canvas-desynchronized").length);
+    check(desynchronized === (between ? 1 : 0),
+      `${mode}: the canvas desynchronized ${desynchronized} time(s) (${between ? "once: WebGL2 on a software renderer" : backend === "webgl2" ? "never: WebGL2 on a GPU" : "never: WebGPU"})`);
+
     // window.jaclab.set, then a reload keeps the pose (it lives in the URL fragment).
     await page.evaluate(() => window.jaclab.set({ q: [0.3, 0.2, -0.1, 0.4, 0.5, 0.6] }));
     await page.waitForFunction(() => window.location.hash.includes("q=0.3,0.2,-0.1,0.4,0.5,0.6"), null, { timeout: 10000 })

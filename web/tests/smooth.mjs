@@ -170,7 +170,9 @@ async function appDrag(context, page, options, trace) {
     }
   }
   // On WebGPU the app's frames are the ones it drew (the browser's rAF runs on while a paced
-  // frame waits); on WebGL2 every rAF during the drag draws one.
+  // frame waits); on WebGL2 the browser's rAF intervals (a desynchronized canvas, as on a
+  // software renderer, lets rAF run on without a frame of the app: the line also gives the
+  // app's frames over the drag).
   return {
     raf: r.drawn.length > 1 ? intervals(r.drawn) : intervals(r.raf), frames: r.frames, waits: r.timed.map(([, w]) => w), moved: Math.abs(q1 - q0), pointer: Math.max(0, ...pointer),
     long: Math.max(0, ...r.long.map(([d]) => d)), warnings: [...new Set(warnings)], bundle,
@@ -268,7 +270,7 @@ try {
           const m = median(app.raf);
           const t = median(threeRaf);
           console.log(`${backend} browser, ${app.bundle} bundle, ${screen}: frame interval during the drag median ${f0(m)} ms, p90 ${f0(quantile(app.raf, 0.9))} ms ` +
-            `(${app.raf.length} intervals, ${app.frames} app frames, q1 moved ${app.moved.toFixed(2)} rad); longest pointer event ${f0(app.pointer)} ms; ` +
+            `(${app.raf.length} intervals, ${app.frames} app frames: one every ${f0(DRAG_MS / app.frames)} ms on average, q1 moved ${app.moved.toFixed(2)} rad); longest pointer event ${f0(app.pointer)} ms; ` +
             (app.waits.length ? `input to its frame drawn median ${f0(median(app.waits))} ms, p90 ${f0(quantile(app.waits, 0.9))} ms, longest ${f0(Math.max(...app.waits))} ms; ` : "") +
             `longest task ${f0(app.long)} ms; three.js page median ${f0(t)} ms (app/three.js ${(m / t).toFixed(2)}×)` +
             (app.warnings.length ? `; console: ${app.warnings.join(" | ")}` : ""));
