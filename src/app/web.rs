@@ -294,9 +294,13 @@ fn web_options() -> eframe::WebOptions {
 fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) {
     let desynchronized = software_webgl2();
     let options = js_sys::Object::new();
-    for (key, value) in
-        [("antialias", false), ("depth", false), ("stencil", false), ("alpha", false), ("desynchronized", desynchronized)]
-    {
+    for (key, value) in [
+        ("antialias", false),
+        ("depth", false),
+        ("stencil", false),
+        ("alpha", false),
+        ("desynchronized", desynchronized),
+    ] {
         // (Setting a key on a fresh plain object cannot fail.)
         let _ = js_sys::Reflect::set(&options, &key.into(), &value.into());
     }
