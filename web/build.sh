@@ -23,8 +23,8 @@ fi
 # Two bundles of the same app: jaclab.js + jaclab_bg.wasm draw through wgpu on the browser's
 # WebGPU, jaclab_webgl.js + jaclab_webgl_bg.wasm (`--no-default-features --features webgl`)
 # through WebGL2 itself (egui by glow, the view by src/render/webgl.rs; wgpu's own GL path would
-# bring wgpu-core and naga, 0.65 MB gzipped) for browsers where WebGPU has no adapter.
-# index.html asks for an adapter and loads one of them.
+# bring wgpu-core and naga, 0.65 MB gzipped) for browsers where WebGPU has no adapter or only a
+# software one. main.js asks for an adapter and loads one of them.
 rm -rf web/dist
 mkdir -p web/dist
 cargo build --locked --lib --profile web --target wasm32-unknown-unknown

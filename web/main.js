@@ -61,7 +61,7 @@ const fetchBundle = (name) => {
   module.catch(() => {});
   return { compiled, module, abort };
 };
-const asked = new URLSearchParams(location.search).get("backend");
+const asked = new URLSearchParams(location.search).get("backend")?.toLowerCase() ?? null;
 const early = asked !== "webgl2" && navigator.gpu ? fetchBundle("jaclab") : null;
 const adapter = early === null ? null : await (async () => {
   // (An adapter request that hangs counts as none after 3 s.)
@@ -69,12 +69,13 @@ const adapter = early === null ? null : await (async () => {
   try { return await Promise.race([navigator.gpu.requestAdapter(), timeout]); } catch { return null; }
 })();
 // A WebGPU adapter that draws on the CPU: the browser's fallback adapter (SwiftShader in
-// Chromium, where a GPU is missing or blocklisted), or one that names a software rasteriser.
+// Chromium, where a GPU is missing or blocklisted), or one that names a software rasteriser
+// (the names of src/app/render_quality.rs, names_software_renderer).
 const softwareAdapter = adapter !== null && (adapter.info?.isFallbackAdapter === true ||
-  /swiftshader|llvmpipe|lavapipe|softpipe/i.test(`${adapter.info?.vendor} ${adapter.info?.architecture} ${adapter.info?.device} ${adapter.info?.description}`));
+  /swiftshader|llvmpipe|lavapipe|softpipe|software|basic render driver/i.test(`${adapter.info?.vendor} ${adapter.info?.architecture} ${adapter.info?.device} ${adapter.info?.description}`));
 // There the WebGL2 bundle is taken unless the address asks for WebGPU: measured on SwiftShader
 // (web/tests/smooth.mjs, benches/README.md) a slider drag's frames come every 72-83 ms through
-// the WebGPU bundle and every 50 ms through the WebGL2 one in the same browser, and where
+// the WebGPU bundle and every 50-67 ms through the WebGL2 one in the same browser, and where
 // WebGPU is blocklisted the browser's WebGL2 may still run on the GPU. (Only if a WebGL2
 // context can be had at all: a throwaway one is asked for and given back.)
 const webgl2Works = () => {
@@ -163,7 +164,8 @@ const paceFrames = () => {
     if (browsers !== undefined) cancel(browsers);
   };
 };
-// WebGPU on the fallback adapter (SwiftShader): the browser lets the page submit two or three
+// WebGPU on a software adapter (SwiftShader's fallback adapter, asked for by ?backend=webgpu or
+// where WebGL2 is missing): the browser lets the page submit two or three
 // frames ahead of what the GPU process has drawn (submitted work done 110-210 ms after the
 // submit during a drag, frames 50-65 ms apart), so every input waited behind the frames
 // already queued before its own could be drawn. Each frame waits for the last submit's

@@ -14,7 +14,8 @@
 
 /// Whether a GPU's renderer string (WebGL's unmasked renderer, an adapter's name) names a
 /// software rasteriser: SwiftShader, llvmpipe/lavapipe/softpipe, Microsoft's Basic Render Driver
-/// (WARP), or a renderer that says "software".
+/// (WARP), or a renderer that says "software". (web/main.js tests a WebGPU adapter's names for
+/// the same words.)
 pub fn names_software_renderer(renderer: &str) -> bool {
     let r = renderer.to_lowercase();
     ["swiftshader", "llvmpipe", "lavapipe", "softpipe", "software", "basic render driver"].iter().any(|n| r.contains(n))
@@ -23,7 +24,7 @@ pub fn names_software_renderer(renderer: &str) -> bool {
 /// Whether a WebGL2 context draws on the CPU: its unmasked renderer (WEBGL_debug_renderer_info)
 /// names a software rasteriser ([`names_software_renderer`]). A browser that hides the
 /// renderer counts as a GPU.
-#[cfg(all(target_arch = "wasm32", not(feature = "webgpu")))]
+#[cfg(all(target_arch = "wasm32", feature = "webgl"))]
 pub fn webgl2_is_software(gl: &web_sys::WebGl2RenderingContext) -> bool {
     const UNMASKED_RENDERER_WEBGL: u32 = 0x9246;
     let renderer = gl

@@ -263,8 +263,8 @@ pub fn start() {
 }
 
 /// The renderer's options. The WebGPU bundle (the `webgpu` feature) paints through wgpu on the
-/// browser's WebGPU; the WebGL2 one (the `webgl` feature alone, which index.html loads where
-/// WebGPU gives no adapter, or on `?backend=webgl2`) paints egui with glow and the view through
+/// browser's WebGPU; the WebGL2 one (the `webgl` feature alone, which web/main.js loads where
+/// WebGPU gives no adapter or only a software one, or on `?backend=webgl2`) paints egui with glow and the view through
 /// WebGL2 itself (`render::webgl`).
 fn web_options() -> eframe::WebOptions {
     #[cfg(not(feature = "webgpu"))]
@@ -285,9 +285,9 @@ fn web_options() -> eframe::WebOptions {
 /// whole canvas each frame, a cost a software renderer feels (benches/README.md).
 ///
 /// Where the browser's WebGL2 draws on the CPU (SwiftShader: a throwaway context is asked
-/// first), the canvas is also `desynchronized`: Chromium then no longer holds the page's
-/// thread while it copies each frame back for its software compositor in the same way (the
-/// longest pointer event of a drag 56–72 ms against 112–152 ms, benches/README.md). On a GPU
+/// first), the canvas is also `desynchronized`: measured in Chromium there, the longest
+/// pointer event of a slider drag was 64–80 ms against 112–144 ms, with about as many frames
+/// (benches/README.md). (Made again after a GPU loss, on the new canvas.) On a GPU
 /// the canvas stays synchronized with the page's other content (a desynchronized canvas may be
 /// drawn straight to the screen there, and tear).
 #[cfg(not(feature = "webgpu"))]

@@ -3,14 +3,15 @@
 // and is first drawn, the median frame before (`baseFrames`), when state().loading reached 0
 // (`read`). Prints numbers; run by hand: node web/tests/bigmesh.mjs [triangles]
 import { chromium } from "playwright-core";
-import { common, backends, serveDist } from "./harness.mjs";
+import { askForBundle, common, backends, serveDist } from "./harness.mjs";
 
 const triangles = Number(process.argv[2] ?? 1000000);
 const { base, stop } = await serveDist();
 try {
   for (const [mode, args] of backends) {
     const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
-    const page = await browser.newPage({ viewport: { width: 1400, height: 1000 } });
+    // (The WebGPU browser's page asks for the WebGPU bundle, as the tests' do.)
+    const page = await (await askForBundle(await browser.newContext({ viewport: { width: 1400, height: 1000 } }), args)).newPage();
     page.on("console", (m) => { if (m.text().startsWith("SLICE")) console.log(mode, m.text()); });
     await page.goto(base);
     await page.waitForFunction(() => document.body.dataset.status === "ready", null, { timeout: 60000 });

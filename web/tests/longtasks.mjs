@@ -12,7 +12,7 @@
 //      clears, read-backs) and its draws, each with its time from ready and its numeric arguments]
 import { writeFileSync } from "node:fs";
 import { chromium } from "playwright-core";
-import { backends, common, serveDist, started, startTrace } from "./harness.mjs";
+import { askForBundle, backends, common, serveDist, started, startTrace } from "./harness.mjs";
 
 const args = process.argv.slice(2);
 const arg = (name, fallback) => (args.includes(name) ? args[args.indexOf(name) + 1] : fallback);
@@ -31,7 +31,8 @@ const [width, height] = phone ? [390, 844] : size.split("x").map(Number);
 const { base, stop } = await serveDist();
 const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...flags] });
 try {
-  const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: phone ? Number(arg("--dpr", "3")) : 1, isMobile: phone, hasTouch: phone });
+  // (With --backend webgpu the page asks for the WebGPU bundle, as the tests' pages do.)
+  const context = await askForBundle(await browser.newContext({ viewport: { width, height }, deviceScaleFactor: phone ? Number(arg("--dpr", "3")) : 1, isMobile: phone, hasTouch: phone }), flags);
   if (args.includes("--gl")) {
     await context.addInitScript(() => {
       const log = [];

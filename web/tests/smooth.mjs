@@ -81,7 +81,7 @@ function instrument() {
 
 /** Starts recording in the page: rAF times, event timings, long tasks. */
 const record = (page) => page.evaluate(() => {
-  const r = { raf: [], events: [], long: [], frames0: window.jaclab?.state?.().frames ?? 0 };
+  const r = { raf: [], events: [], long: [], frames0: window.jaclab?.state?.().frames ?? 0, start: performance.now() };
   window.__smooth = r;
   // (The browser's own requestAnimationFrame, taken before the page's script paces its frames.)
   const raf = window.__browserRequestAnimationFrame ?? requestAnimationFrame;
@@ -105,7 +105,7 @@ const collect = (page) => page.evaluate(async () => {
   const drawn = f ? f.frames.filter((x) => x.at >= t0 && x.done !== null) : [];
   const timed = drawn.length ? f.inputs.filter((t) => t >= t0).map((t) => [t - t0, drawn.find((x) => x.at > t)?.done - t]).filter(([, w]) => Number.isFinite(w)) : [];
   const marks = performance.getEntriesByType("mark").map((m) => m.name.replace("jaclab:", ""));
-  return { ...r, frames: (window.jaclab?.state?.().frames ?? 0) - r.frames0, drawn: drawn.map((x) => x.at - t0), gpu: drawn.map((x) => x.done - x.at), timed, marks };
+  return { ...r, frames: (window.jaclab?.state?.().frames ?? 0) - r.frames0, dragFrames: r.framesEnd - r.frames0, dragMs: r.end - r.start, drawn: drawn.map((x) => x.at - t0), gpu: drawn.map((x) => x.done - x.at), timed, marks };
 });
 
 /** A drag of DRAG_MS along the slider row (a move every 16 ms of wall time, as a hand moves;
@@ -151,6 +151,8 @@ async function appDrag(context, page, options, trace) {
   const cpu0 = threads ? threadTimes() : null;
   await record(page);
   await drag(page, slider, options.hasTouch);
+  // (The app's frames while the pointer was held: what the mean frame interval is taken from.)
+  await page.evaluate(() => { window.__smooth.framesEnd = window.jaclab.state().frames; window.__smooth.end = performance.now(); });
   const r = await collect(page);
   if (cpu0) printThreads(cpu0, threadTimes());
   if (tracer) await tracer.stop();
@@ -174,7 +176,7 @@ async function appDrag(context, page, options, trace) {
   // software renderer, lets rAF run on without a frame of the app: the line also gives the
   // app's frames over the drag).
   return {
-    raf: r.drawn.length > 1 ? intervals(r.drawn) : intervals(r.raf), frames: r.frames, waits: r.timed.map(([, w]) => w), moved: Math.abs(q1 - q0), pointer: Math.max(0, ...pointer),
+    raf: r.drawn.length > 1 ? intervals(r.drawn) : intervals(r.raf), frames: r.frames, meanFrame: r.dragMs / r.dragFrames, waits: r.timed.map(([, w]) => w), moved: Math.abs(q1 - q0), pointer: Math.max(0, ...pointer),
     long: Math.max(0, ...r.long.map(([d]) => d)), warnings: [...new Set(warnings)], bundle,
   };
 }
@@ -270,7 +272,7 @@ try {
           const m = median(app.raf);
           const t = median(threeRaf);
           console.log(`${backend} browser, ${app.bundle} bundle, ${screen}: frame interval during the drag median ${f0(m)} ms, p90 ${f0(quantile(app.raf, 0.9))} ms ` +
-            `(${app.raf.length} intervals, ${app.frames} app frames: one every ${f0(DRAG_MS / app.frames)} ms on average, q1 moved ${app.moved.toFixed(2)} rad); longest pointer event ${f0(app.pointer)} ms; ` +
+            `(${app.raf.length} intervals, ${app.frames} app frames: one every ${f0(app.meanFrame)} ms on average while the pointer was held, q1 moved ${app.moved.toFixed(2)} rad); longest pointer event ${f0(app.pointer)} ms; ` +
             (app.waits.length ? `input to its frame drawn median ${f0(median(app.waits))} ms, p90 ${f0(quantile(app.waits, 0.9))} ms, longest ${f0(Math.max(...app.waits))} ms; ` : "") +
             `longest task ${f0(app.long)} ms; three.js page median ${f0(t)} ms (app/three.js ${(m / t).toFixed(2)}×)` +
             (app.warnings.length ? `; console: ${app.warnings.join(" | ")}` : ""));

@@ -7,7 +7,7 @@
 import { chromium } from "playwright-core";
 import { existsSync } from "node:fs";
 import path from "node:path";
-import { backends, common, root, serveDist, started } from "./harness.mjs";
+import { askForBundle, backends, common, root, serveDist, started } from "./harness.mjs";
 
 const descriptions = path.join(root, "target", "robot-descriptions");
 const folder = path.join(descriptions, "robots", "ur_description");
@@ -20,7 +20,8 @@ const { base, stop } = await serveDist();
 try {
   for (const [mode, args] of backends.filter(([, , name]) => !only || name === only)) {
     const browser = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true, args: [...common, ...args] });
-    const page = await browser.newPage({ viewport: { width: 1366, height: 800 } });
+    // (The WebGPU browser's page asks for the WebGPU bundle, as the tests' do.)
+    const page = await (await askForBundle(await browser.newContext({ viewport: { width: 1366, height: 800 } }), args)).newPage();
     await page.goto(`${base}#robot=ur5`);
     await started(page);
     await page.waitForTimeout(1000);
