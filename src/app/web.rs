@@ -285,9 +285,9 @@ fn web_options() -> eframe::WebOptions {
 /// whole canvas each frame, a cost a software renderer feels (benches/README.md).
 ///
 /// Where the browser's WebGL2 draws on the CPU (SwiftShader: a throwaway context is asked
-/// first), the canvas is also `desynchronized`: measured in Chromium there, the longest
-/// pointer event of a slider drag was 64–80 ms against 112–144 ms, with about as many frames
-/// (benches/README.md). (Made again after a GPU loss, on the new canvas.) On a GPU
+/// first), the canvas is also `desynchronized`: measured in Chromium there, the browser tests'
+/// tasks over 100 ms fell (12 to 1 in layout.mjs) and the longest pointer event of a slider
+/// drag was 64–80 ms against 112–144 ms, with about as many frames (benches/README.md). (Made again after a GPU loss, on the new canvas.) On a GPU
 /// the canvas stays synchronized with the page's other content (a desynchronized canvas may be
 /// drawn straight to the screen there, and tear).
 #[cfg(not(feature = "webgpu"))]
