@@ -49,19 +49,21 @@ async function probeLongTasks(context, mode) {
             const marks = performance.getEntriesByType("mark")
               .filter((m) => m.startTime >= e.startTime && m.startTime <= e.startTime + e.duration)
               .map((m) => m.name.replace(/^jaclab:/, ""));
-            console.debug(`jaclab:longtask ${Math.round(e.duration)} ${Math.round(e.startTime - ready)} ${marks.join(",")}`);
+            // (The frame's own address: an app in an iframe of a page made by setContent would
+            // otherwise be reported as that page's about:blank.)
+            console.debug(`jaclab:longtask ${Math.round(e.duration)} ${Math.round(e.startTime - ready)} ${marks.join(",")} @${location.href}`);
           }
         }
       }).observe({ type: "longtask" });
     } catch { /* no Long Tasks API */ }
   });
   context.on("console", (m) => {
-    const found = m.type() === "debug" && /^jaclab:longtask (\d+) (-?\d+) ?(.*)$/.exec(m.text());
+    const found = m.type() === "debug" && /^jaclab:longtask (\d+) (-?\d+) ?(.*?) @(.*)$/.exec(m.text());
     if (found) {
       if (!longTasks.has(mode)) longTasks.set(mode, []);
-      longTasks.get(mode).push([Number(found[1]), m.page()?.url() ?? m.location().url ?? ""]);
+      longTasks.get(mode).push([Number(found[1]), found[4]]);
       // (JACLAB_LONGTASKS=1: each one as it happens, among the checks, to see what made it.)
-      if (process.env.JACLAB_LONGTASKS) console.log(`  long task ${found[1]} ms at ${found[2]} ms after ready${found[3] ? ` (marks ${found[3]})` : ""}, ${mode} (${m.page()?.url() ?? ""})`);
+      if (process.env.JACLAB_LONGTASKS) console.log(`  long task ${found[1]} ms at ${found[2]} ms after ready${found[3] ? ` (marks ${found[3]})` : ""}, ${mode} (${found[4]})`);
     }
   });
   return context;
