@@ -264,8 +264,8 @@ pub fn start() {
 
 /// The renderer's options. The WebGPU bundle (the `webgpu` feature) paints through wgpu on the
 /// browser's WebGPU; the WebGL2 one (the `webgl` feature alone, which web/main.js loads where
-/// WebGPU gives no adapter or only a software one, or on `?backend=webgl2`) paints egui with glow and the view through
-/// WebGL2 itself (`render::webgl`).
+/// WebGPU gives no adapter or only a software one, or on `?backend=webgl2`) paints egui with
+/// glow and the view through WebGL2 itself (`render::webgl`).
 fn web_options() -> eframe::WebOptions {
     #[cfg(not(feature = "webgpu"))]
     let options = eframe::WebOptions {
@@ -287,9 +287,10 @@ fn web_options() -> eframe::WebOptions {
 /// Where the browser's WebGL2 draws on the CPU (SwiftShader: a throwaway context is asked
 /// first), the canvas is also `desynchronized`: measured in Chromium there, the browser tests'
 /// tasks over 100 ms fell (12 to 1 in layout.mjs) and the longest pointer event of a slider
-/// drag was 64–80 ms against 112–144 ms, with about as many frames (benches/README.md). (Made again after a GPU loss, on the new canvas.) On a GPU
-/// the canvas stays synchronized with the page's other content (a desynchronized canvas may be
-/// drawn straight to the screen there, and tear).
+/// drag was 64–80 ms against 112–144 ms, with about as many frames (benches/README.md). After a
+/// GPU loss it is made again, on the new canvas. On a GPU the canvas stays synchronized with
+/// the page's other content (a desynchronized canvas may be drawn straight to the screen
+/// there, and tear).
 #[cfg(not(feature = "webgpu"))]
 fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) {
     let desynchronized = software_webgl2();

@@ -20,6 +20,23 @@ if (!existsSync(path.join(descriptions, "robots", "ur_description", "urdf", "ur5
 const cliNumbers = (args) => JSON.parse(execFileSync(cli, [...args, "--format", "json"], { stdio: ["ignore", "pipe", "ignore"] }).toString());
 const maxDiff = (a, b) => a.reduce((m, row, r) => row.reduce((n, x, c) => Math.max(n, Math.abs(x - b[r][c])), m), 0);
 
+/** How many times the page set the performance mark `jaclab:${name}`. */
+const markCount = (page, name) => page.evaluate((n) => performance.getEntriesByName(`jaclab:${n}`).length, name);
+/** The wasm files the page fetched: [file name, bytes, whether the download ended after the
+ * adapter's answer (the bundle-chosen mark)]. */
+const wasmFetched = (page) => page.evaluate(() => {
+  const chosen = performance.getEntriesByName("jaclab:bundle-chosen")[0]?.startTime ?? Infinity;
+  return performance.getEntriesByType("resource")
+    .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize, e.responseEnd > chosen])
+    .filter(([name]) => name.endsWith(".wasm"));
+});
+/** The wasm files of `wasm` (wasmFetched) fetched whole that count: the chosen `bundle`, and any
+ * other one that arrived after the adapter's answer, when its download could have been aborted
+ * (from a local server a dropped bundle has sometimes all arrived before). Only `bundle` is right. */
+const fetchedWhole = (wasm, bundle) => wasm
+  .filter(([name, bytes, late]) => bytes === statSync(path.join(dist, name)).size && (name === bundle || late))
+  .map(([name]) => name);
+
 const q = [0.1, 0.5, -0.3, 0.2, 0.4, 0.1];
 const expected = JSON.parse(execFileSync(cli, ["jacobian", "--robot", "puma560", "--q", q.join(","),
   "--kind", "geometric", "--format", "json"]).toString());
@@ -53,17 +70,17 @@ async function run(mode, args, backend) {
     check(state.backend === backend, `${mode}: backend ${state.backend} (expected ${backend})`);
     // web/main.js compiles egui-wgpu's shader with its filtering branch fixed (issue 34): a
     // WebGPU page does it once; a later egui whose shader reads differently fails here.
-    const specialised = await page.evaluate(() => performance.getEntriesByName("jaclab:egui-shader-specialised").length);
+    const specialised = await markCount(page, "egui-shader-specialised");
     check(specialised === (backend === "webgpu" ? 1 : 0),
       `${mode}: egui's shader compiled with its filtering branch fixed ${specialised} time(s) (${backend === "webgpu" ? "once" : "never: WebGL2"})`);
     // A software WebGPU adapter (SwiftShader here) draws one frame at a time: web/main.js makes
     // the app's next frame wait until the last one is drawn. WebGL2 is never paced.
     // (On a GPU's adapter nothing is paced.)
     const software = state.display.quality.software_renderer;
-    const paced = await page.evaluate(() => performance.getEntriesByName("jaclab:frames-paced").length);
+    const paced = await markCount(page, "frames-paced");
     // (The page's own choice of WebGL2 on a software WebGPU adapter is not made here: the
     // WebGPU browser's tests ask for WebGPU, the WebGL2 browser has no adapter.)
-    const instead = await page.evaluate(() => performance.getEntriesByName("jaclab:webgl2-for-software-webgpu").length);
+    const instead = await markCount(page, "webgl2-for-software-webgpu");
     check(instead === 0, `${mode}: the page kept the backend asked for (webgl2-for-software-webgpu marked ${instead} times)`);
     check(paced === (backend === "webgpu" && software ? 1 : 0),
       `${mode}: frames paced to one in flight ${paced} time(s) (${backend === "webgpu" ? (software ? "once: a fallback adapter" : "never: a GPU's adapter") : "never: WebGL2"})`);
@@ -73,15 +90,9 @@ async function run(mode, args, backend) {
     // A dropped bundle counts only if its download could still be aborted: it had not all
     // arrived when the adapter's answer came (the bundle-chosen mark); from a local server it
     // sometimes has.
-    const wasm = await page.evaluate(() => {
-      const chosen = performance.getEntriesByName("jaclab:bundle-chosen")[0]?.startTime ?? Infinity;
-      return performance.getEntriesByType("resource")
-        .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize, e.responseEnd > chosen])
-        .filter(([name]) => name.endsWith(".wasm"));
-    });
+    const wasm = await wasmFetched(page);
     const bundle = backend === "webgpu" ? "jaclab_bg.wasm" : "jaclab_webgl_bg.wasm";
-    const size = (name) => statSync(path.join(dist, name)).size;
-    const whole = wasm.filter(([name, bytes, late]) => bytes === size(name) && (name === bundle || late)).map(([name]) => name);
+    const whole = fetchedWhole(wasm, bundle);
     check(whole.length === 1 && whole[0] === bundle,
       `${mode}: fetched all of ${bundle} and of no other wasm after the adapter's answer (${wasm.map(([name, bytes, late]) => `${name} ${bytes} bytes${late ? "" : ", all in before the answer"}`).join(", ")})`);
     check(state.robot === "puma560" && JSON.stringify(state.q) === JSON.stringify(q), `${mode}: URL fragment applied`);
@@ -101,7 +112,7 @@ async function run(mode, args, backend) {
 
     // Where a moving view is reduced (a software renderer, as here), a still view draws its
     // reduced picture once, unseen, so the first drag finds its target made (app/viewport.rs).
-    const warmed = () => page.evaluate(() => performance.getEntriesByName("jaclab:moving-view-warmed").length);
+    const warmed = () => markCount(page, "moving-view-warmed");
     if (state.display.quality.reduces_while_moving) {
       await page.waitForFunction(() => performance.getEntriesByName("jaclab:moving-view-warmed").length > 0, null, { timeout: 10000 }).catch(() => {});
     }
@@ -139,13 +150,13 @@ async function run(mode, args, backend) {
     } else {
       await page.waitForTimeout(600);
     }
-    const drawnBetween = await page.evaluate(() => performance.getEntriesByName("jaclab:picture-between-frames").length);
+    const drawnBetween = await markCount(page, "picture-between-frames");
     check(drawnBetween === (between ? 1 : 0),
       `${mode}: the settled picture was drawn between frames ${drawnBetween ? "(marked)" : "never"} (${between ? "WebGL2 on a software renderer" : backend === "webgl2" ? "WebGL2 on a GPU" : "WebGPU"})`);
 
     // A software WebGL2 canvas is desynchronized (app/web.rs, make_webgl2_context): Chromium
     // then does not hold the page's thread to copy each frame back. A GPU's stays synchronized.
-    const desynchronized = await page.evaluate(() => performance.getEntriesByName("jaclab:canvas-desynchronized").length);
+    const desynchronized = await markCount(page, "canvas-desynchronized");
     check(desynchronized === (between ? 1 : 0),
       `${mode}: the canvas desynchronized ${desynchronized} time(s) (${between ? "once: WebGL2 on a software renderer" : backend === "webgl2" ? "never: WebGL2 on a GPU" : "never: WebGPU"})`);
 
@@ -328,20 +339,14 @@ async function softwareWebgpuTakesWebgl2() {
     await started(page);
     const status = await page.evaluate(() => document.body.dataset.status);
     const state = status === "ready" ? await page.evaluate(() => window.jaclab.state()) : {};
-    const marked = await page.evaluate(() => ["webgl2-for-software-webgpu", "frames-paced", "egui-shader-specialised"]
-      .map((m) => performance.getEntriesByName(`jaclab:${m}`).length));
-    const wasm = await page.evaluate(() => {
-      const chosen = performance.getEntriesByName("jaclab:bundle-chosen")[0]?.startTime ?? Infinity;
-      return performance.getEntriesByType("resource")
-        .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize, e.responseEnd > chosen])
-        .filter(([name]) => name.endsWith(".wasm"));
-    });
-    const whole = (name) => wasm.some(([n, bytes]) => n === name && bytes === statSync(path.join(dist, n)).size);
+    const marked = [];
+    for (const m of ["webgl2-for-software-webgpu", "frames-paced", "egui-shader-specialised"]) marked.push(await markCount(page, m));
     // (The WebGPU bundle, fetched while the adapter was asked for, is dropped once the adapter
-    // is known to be software; from a local server it has sometimes all arrived by then.)
-    const droppedLate = wasm.some(([n, bytes, late]) => n === "jaclab_bg.wasm" && bytes === statSync(path.join(dist, n)).size && late);
+    // is known to be software.)
+    const wasm = await wasmFetched(page);
+    const whole = fetchedWhole(wasm, "jaclab_webgl_bg.wasm");
     check(status === "ready" && state.backend === "webgl2" && state.robot === "planar2r" && state.display.quality.software_renderer &&
-        JSON.stringify(marked) === "[1,0,0]" && whole("jaclab_webgl_bg.wasm") && !droppedLate,
+        JSON.stringify(marked) === "[1,0,0]" && whole.length === 1 && whole[0] === "jaclab_webgl_bg.wasm",
       `a software WebGPU adapter and no backend asked for: the WebGL2 bundle (${status}, backend ${state.backend}, ` +
       `software ${state.display?.quality?.software_renderer}, marks webgl2-for-software-webgpu/frames-paced/egui-shader-specialised ${marked.join("/")}, ` +
       `wasm ${wasm.map(([n, b]) => `${n} ${b}`).join(", ")})`);
