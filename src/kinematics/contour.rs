@@ -69,15 +69,36 @@ pub fn interpolate(roots: &[EdgeRoot]) -> Vec<[f64; 2]> {
 /// (so numerical noise in a region where the function vanishes identically draws nothing).
 /// `locate` turns the crossings into points, in order (all at once, so it may share the work
 /// out; [`interpolate`] keeps the straight-line estimate, [`EdgeRoot::refined`] finds the
-/// root). Saddle cells are split by the sign of the cell's mean.
+/// root). Saddle cells are split by the sign of the cell's mean. The same as [`crossings`],
+/// then [`Crossings::contours`] with the located points (which a caller may locate a few at a
+/// time in between).
 pub fn zero_contours(
     grid: Grid<'_>,
     threshold: f64,
     locate: &mut dyn FnMut(&[EdgeRoot]) -> Vec<[f64; 2]>,
 ) -> Vec<Vec<[f64; 2]>> {
+    let found = crossings(grid, threshold);
+    let located = locate(&found.roots);
+    found.contours(grid, &located)
+}
+
+/// The sign changes of a sampled function on its grid's edges ([`crossings`]), in the order
+/// [`Crossings::contours`] takes their points.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Crossings {
+    /// The edge of each root.
+    edges: Vec<Edge>,
+    /// The sign changes, edge by edge.
+    pub roots: Vec<EdgeRoot>,
+}
+
+/// The grid edges where the sampled function changes sign and one end is larger than
+/// `threshold` in magnitude (see [`zero_contours`]); none where the grid is not
+/// `xs.len() × ys.len()` samples of at least 2 × 2.
+pub fn crossings(grid: Grid<'_>, threshold: f64) -> Crossings {
     let (nx, ny) = (grid.xs.len(), grid.ys.len());
     if nx < 2 || ny < 2 || grid.values.len() != nx * ny {
-        return Vec::new();
+        return Crossings::default();
     }
     let at = |ix: usize, iy: usize| grid.values[iy * nx + ix];
     let root = |edge: Edge| -> Option<EdgeRoot> {
@@ -90,50 +111,77 @@ pub fn zero_contours(
             f0.is_finite() && f1.is_finite() && (f0 >= 0.0) != (f1 >= 0.0) && f0.abs().max(f1.abs()) > threshold;
         crosses.then(|| EdgeRoot { from: [grid.xs[a.0], grid.ys[a.1]], to: [grid.xs[b.0], grid.ys[b.1]], f0, f1 })
     };
-    let mut edges = Vec::new();
-    let mut roots = Vec::new();
+    let mut found = Crossings::default();
     for iy in 0..ny {
         for ix in 0..nx {
             let candidates =
                 [(ix + 1 < nx).then_some(Edge::Horizontal(ix, iy)), (iy + 1 < ny).then_some(Edge::Vertical(ix, iy))];
             for edge in candidates.into_iter().flatten() {
                 if let Some(r) = root(edge) {
-                    edges.push(edge);
-                    roots.push(r);
+                    found.edges.push(edge);
+                    found.roots.push(r);
                 }
             }
         }
     }
-    let located = locate(&roots);
-    let points: HashMap<Edge, [f64; 2]> = edges.into_iter().zip(located).collect();
-    // Segments between edges, cell by cell.
-    let mut segments: Vec<(Edge, Edge)> = Vec::new();
-    for iy in 0..ny - 1 {
-        for ix in 0..nx - 1 {
-            let bottom = Edge::Horizontal(ix, iy);
-            let top = Edge::Horizontal(ix, iy + 1);
-            let left = Edge::Vertical(ix, iy);
-            let right = Edge::Vertical(ix + 1, iy);
-            let crossed: Vec<Edge> =
-                [bottom, right, top, left].into_iter().filter(|e| points.contains_key(e)).collect();
-            match crossed.len() {
-                2 => segments.push((crossed[0], crossed[1])),
-                4 => {
-                    let mean = (at(ix, iy) + at(ix + 1, iy) + at(ix + 1, iy + 1) + at(ix, iy + 1)) / 4.0;
-                    if (mean >= 0.0) == (at(ix, iy) >= 0.0) {
-                        // The bottom-left and top-right corners are joined through the centre.
-                        segments.push((bottom, right));
-                        segments.push((left, top));
-                    } else {
-                        segments.push((bottom, left));
-                        segments.push((right, top));
+    found
+}
+
+impl Crossings {
+    /// The polylines through `located`, the point found for each of [`Crossings::roots`] in
+    /// order, on `grid` (the one they were found on). A root without a point (`located` too
+    /// short) is left out with the segments through it.
+    pub fn contours(&self, grid: Grid<'_>, located: &[[f64; 2]]) -> Vec<Vec<[f64; 2]>> {
+        let (nx, ny) = (grid.xs.len(), grid.ys.len());
+        if nx < 2 || ny < 2 || grid.values.len() != nx * ny {
+            return Vec::new();
+        }
+        let at = |ix: usize, iy: usize| grid.values[iy * nx + ix];
+        let points: HashMap<Edge, [f64; 2]> = self.edges.iter().copied().zip(located.iter().copied()).collect();
+        // (Which edges are crossed, by index: a lookup per edge of every cell, without hashing.)
+        let index = |edge: Edge| match edge {
+            Edge::Horizontal(ix, iy) => 2 * (iy * nx + ix),
+            Edge::Vertical(ix, iy) => 2 * (iy * nx + ix) + 1,
+        };
+        let mut crossed_edge = vec![false; 2 * nx * ny];
+        for edge in points.keys() {
+            crossed_edge[index(*edge)] = true;
+        }
+        // Segments between edges, cell by cell.
+        let mut segments: Vec<(Edge, Edge)> = Vec::new();
+        for iy in 0..ny - 1 {
+            for ix in 0..nx - 1 {
+                let bottom = Edge::Horizontal(ix, iy);
+                let top = Edge::Horizontal(ix, iy + 1);
+                let left = Edge::Vertical(ix, iy);
+                let right = Edge::Vertical(ix + 1, iy);
+                let mut crossed = [bottom; 4];
+                let mut count = 0;
+                for edge in [bottom, right, top, left] {
+                    if crossed_edge[index(edge)] {
+                        crossed[count] = edge;
+                        count += 1;
                     }
                 }
-                _ => {}
+                match count {
+                    2 => segments.push((crossed[0], crossed[1])),
+                    4 => {
+                        let mean = (at(ix, iy) + at(ix + 1, iy) + at(ix + 1, iy + 1) + at(ix, iy + 1)) / 4.0;
+                        if (mean >= 0.0) == (at(ix, iy) >= 0.0) {
+                            // The bottom-left and top-right corners are joined through the centre.
+                            segments.push((bottom, right));
+                            segments.push((left, top));
+                        } else {
+                            segments.push((bottom, left));
+                            segments.push((right, top));
+                        }
+                    }
+                    _ => {}
+                }
             }
         }
+        chain_segments(&segments, &points)
     }
-    chain_segments(&segments, &points)
 }
 
 /// Joins segments that share an edge into polylines: open ones from their free ends first,

@@ -11,7 +11,7 @@
 
 use super::KinematicsError;
 use super::chain::{Chain, Dof, JointKind};
-use super::contour::{EdgeRoot, Grid, zero_contours};
+use super::contour::{Crossings, EdgeRoot, Grid, crossings};
 use super::dexterity::{Measure, TaskEvaluator};
 use super::singularity::RowSet;
 
@@ -167,8 +167,9 @@ fn samples(range: (f64, f64), count: usize) -> Vec<f64> {
     values
 }
 
-/// A map computed a few lines at a time (the app computes one slice per frame so that no
-/// frame freezes). [`Chain::joint_map`] runs the same job to the end at once.
+/// A map computed a few lines at a time, then its curves' points a few at a time (the app
+/// computes one slice per frame so that no frame freezes). [`Chain::joint_map`] runs the same
+/// job to the end at once.
 #[derive(Debug, Clone)]
 pub struct MapJob {
     spec: MapSpec,
@@ -183,7 +184,18 @@ pub struct MapJob {
     next_line: usize,
     /// The chain's degrees of freedom (the task Jacobian's columns).
     dofs: usize,
+    /// Once every cell is computed (square task Jacobians): the sign changes of `det J` on the
+    /// grid's edges, and the points found so far on the first of them, in order.
+    curve_points: Option<(Crossings, Vec<[f64; 2]>)>,
 }
+
+/// The share of [`MapJob::progress`] given to the cells; the curves' points take the rest.
+const CELLS_SHARE: f64 = 0.9;
+
+/// About how many evaluations of `det J` it takes to find a root on a grid edge (the Illinois
+/// iterations): a slice of `lines` lines refines `lines × inner / ROOT_EVALUATIONS` roots, so a
+/// slice of points costs about as much as a slice of cells.
+const ROOT_EVALUATIONS: usize = 8;
 
 impl MapJob {
     /// Checks `spec` against `chain` and `q` and prepares the job.
@@ -227,6 +239,7 @@ impl MapJob {
             next_line: 0,
             dofs: count,
             spec,
+            curve_points: None,
         })
     }
 
@@ -235,14 +248,35 @@ impl MapJob {
         if self.outer_is_x { self.spec.width } else { self.spec.height }
     }
 
-    /// The fraction done, 0 to 1.
-    pub fn progress(&self) -> f64 {
-        self.next_line as f64 / self.lines() as f64
+    /// The cells of one outer line.
+    fn inner(&self) -> usize {
+        if self.outer_is_x { self.spec.height } else { self.spec.width }
     }
 
-    /// True when every cell is computed.
+    /// Whether the task Jacobian is square (the map has singular curves to trace).
+    fn square(&self) -> bool {
+        self.spec.rows.range().1 == self.dofs
+    }
+
+    /// The fraction done, 0 to 1: the cells up to [`CELLS_SHARE`], then the curves' points.
+    pub fn progress(&self) -> f64 {
+        if self.is_done() {
+            return 1.0;
+        }
+        let cells = self.next_line as f64 / self.lines() as f64;
+        let points = self
+            .curve_points
+            .as_ref()
+            .map_or(0.0, |(found, located)| located.len() as f64 / found.roots.len().max(1) as f64);
+        if self.square() { CELLS_SHARE * cells + (1.0 - CELLS_SHARE) * points } else { cells }
+    }
+
+    /// True when every cell is computed and, for a square task Jacobian, every point of the
+    /// singular curves found ([`MapJob::finish`] then only joins them).
     pub fn is_done(&self) -> bool {
         self.next_line >= self.lines()
+            && (!self.square()
+                || self.curve_points.as_ref().is_some_and(|(found, located)| located.len() == found.roots.len()))
     }
 
     /// The spec with its ranges resolved.
@@ -260,14 +294,38 @@ impl MapJob {
         &self.values
     }
 
-    /// Computes up to `lines` more outer lines; returns true when the map is complete.
+    /// Computes up to `lines` more outer lines, or once the cells are done, about as much work
+    /// of the curves' points; returns true when the map is complete ([`MapJob::is_done`]).
     pub fn advance(&mut self, lines: usize) -> Result<bool, MapError> {
+        if self.next_line < self.lines() {
+            self.compute_cells(lines)?;
+        } else {
+            self.locate_points(lines.saturating_mul(self.inner()) / ROOT_EVALUATIONS);
+        }
+        Ok(self.is_done())
+    }
+
+    /// Computes up to `lines` more outer lines of cells, here.
+    fn compute_cells(&mut self, lines: usize) -> Result<(), MapError> {
         let end = self.next_line.saturating_add(lines).min(self.lines());
         let results =
             compute_lines(&mut self.evaluator, &self.spec, &self.xs, &self.ys, self.outer_is_x, self.next_line..end)?;
         self.store(self.next_line, &results);
         self.next_line = end;
-        Ok(self.is_done())
+        Ok(())
+    }
+
+    /// Finds the next `count` points of the singular curves (at least one; the rest with
+    /// `usize::MAX`), once the cells are done; the sign changes are found first.
+    fn locate_points(&mut self, count: usize) {
+        if self.next_line < self.lines() || !self.square() {
+            return;
+        }
+        let (grid, tolerance) = (Grid { xs: &self.xs, ys: &self.ys, values: &self.determinants }, self.spec.tolerance);
+        let (found, located) = self.curve_points.get_or_insert_with(|| (crossings(grid, tolerance), Vec::new()));
+        let end = located.len().saturating_add(count.max(1)).min(found.roots.len());
+        let next = refine_roots(&self.evaluator, self.spec.x, self.spec.y, &found.roots[located.len()..end]);
+        located.extend(next);
     }
 
     fn store(&mut self, first_line: usize, results: &[(f64, f64)]) {
@@ -283,15 +341,14 @@ impl MapJob {
     /// Runs the rest (on every core natively) and traces the singular curves.
     pub fn finish(mut self) -> Result<JointMap, MapError> {
         self.run_parallel()?;
-        let rows = self.spec.rows.range().1;
-        let square = rows == self.dofs;
-        let (curves, singular_curves) = if square {
-            let grid = Grid { xs: &self.xs, ys: &self.ys, values: &self.determinants };
-            let (evaluator, x, y) = (&self.evaluator, self.spec.x, self.spec.y);
-            let mut locate = |roots: &[EdgeRoot]| refine_roots(evaluator, x, y, roots);
-            (CurveSource::Determinant, zero_contours(grid, self.spec.tolerance, &mut locate))
-        } else {
-            (CurveSource::NotSquare { rows, dofs: self.dofs }, Vec::new())
+        self.locate_points(usize::MAX);
+        let square = self.square();
+        let (curves, singular_curves) = match &self.curve_points {
+            Some((found, located)) => {
+                let grid = Grid { xs: &self.xs, ys: &self.ys, values: &self.determinants };
+                (CurveSource::Determinant, found.contours(grid, located))
+            }
+            None => (CurveSource::NotSquare { rows: self.spec.rows.range().1, dofs: self.dofs }, Vec::new()),
         };
         Ok(JointMap {
             determinants: square.then_some(self.determinants),
@@ -310,7 +367,7 @@ impl MapJob {
         let (start, lines) = (self.next_line, self.lines());
         let threads = worker_threads().min(lines - start);
         if threads <= 1 {
-            return self.advance(lines).map(|_| ());
+            return self.compute_cells(lines);
         }
         let chunk = (lines - start).div_ceil(threads);
         let (spec, xs, ys, outer_is_x) = (&self.spec, &self.xs, &self.ys, self.outer_is_x);
@@ -333,7 +390,7 @@ impl MapJob {
 
     #[cfg(target_arch = "wasm32")]
     fn run_parallel(&mut self) -> Result<(), MapError> {
-        self.advance(self.lines()).map(|_| ())
+        self.compute_cells(self.lines())
     }
 }
 
@@ -501,11 +558,29 @@ mod tests {
         let spec = MapSpec { width: 33, height: 17, ..MapSpec::new(4, 0, 2, Measure::SigmaMin) };
         let Ok(whole) = chain.joint_map(&q, &spec) else { panic!() };
         let Ok(mut job) = MapJob::new(&chain, &q, &spec) else { panic!() };
-        let mut steps = 0;
-        while !matches!(job.advance(3), Ok(true)) {
-            steps += 1;
-            assert!(job.progress() < 1.0 && steps < 100);
+        let (mut cell_slices, mut point_slices, mut before) = (0, 0, 0.0);
+        loop {
+            // (Once every cell is computed, the curves' points are found a slice at a time.)
+            let cells_done = job.values().iter().all(|v| v.is_finite());
+            let Ok(done) = job.advance(3) else { panic!() };
+            if cells_done {
+                point_slices += 1
+            } else {
+                cell_slices += 1
+            }
+            let progress = job.progress();
+            assert!(progress > before && cell_slices + point_slices < 100, "{before} → {progress}");
+            assert_eq!(progress == 1.0, done);
+            assert!(progress >= CELLS_SHARE || !cells_done);
+            if done {
+                break;
+            }
+            before = progress;
         }
+        // The outer loop runs over the 17 values of q1: 6 slices of 3 lines of 33 cells, then
+        // the points, 3 · 33 / 8 = 12 a slice.
+        assert_eq!(cell_slices, 6);
+        assert!(point_slices >= 3, "{point_slices} slices of points");
         assert!(job.values().iter().all(|v| v.is_finite()));
         let Ok(done) = job.finish() else { panic!() };
         assert_eq!(done.values, whole.values);
