@@ -88,11 +88,10 @@ pub const SETTLE_SECONDS: f64 = 0.3;
 /// Seconds a view stays still before its reduced picture is first drawn, unseen, into the
 /// target kept for it (`Viewport::warm`): the first drag then finds the target made and, in
 /// SwiftShader, the pipelines for one sample compiled, instead of paying for both in the frame
-/// that answers the press. On a software renderer that picture is drawn between frames, after
-/// `ready`; soon, because a page's script may change the view at once (a course page's
-/// `set({robot, q, map})`: the robot's meshes are read in reduced pictures, and at 0.5 s the
-/// first of them paid the compile, 200 ms in one task).
-pub const WARM_AFTER_SECONDS: f64 = 0.1;
+/// that answers the press. Late enough not to add to start-up's first frames, nor to the frames
+/// that answer a page's first changes (tried at 0.1 s: layout.mjs's resizes each waited behind a
+/// warm-up, 5–6 tasks over 100 ms on WebGL2 against 1–3; benches/README.md).
+pub const WARM_AFTER_SECONDS: f64 = 0.5;
 
 /// The view's quality state.
 #[derive(Debug, Clone, PartialEq, Default)]
