@@ -45,13 +45,14 @@ const withProgress = async (url, signal) => {
 };
 // Two bundles of the same app (web/build.sh): jaclab.js draws through wgpu on the browser's
 // WebGPU, jaclab_webgl.js through WebGL2 itself (egui by glow, the view by render::webgl).
-// The WebGL2 one is loaded where WebGPU gives no adapter (the test eframe's start-up made
-// when one bundle held both backends), where WebGPU's adapter draws on the CPU and WebGL2 is
-// there (below), or on ?backend=webgl2; ?backend=webgpu takes the WebGPU one wherever an adapter
-// comes, and ?backend=auto (or none) lets the page choose. Where the browser
-// has WebGPU at all, its bundle is fetched and compiled while the adapter is asked for (the
-// first request can take half a second while the browser starts its GPU process), and dropped
-// if none comes or it is not chosen. The wasm is compiled while it streams in.
+// The WebGL2 one is loaded where WebGL2 draws on the CPU (no adapter is then asked for), where
+// WebGPU gives no adapter (the test eframe's start-up made when one bundle held both backends),
+// where WebGPU's adapter draws on the CPU and WebGL2 is there (below), or on ?backend=webgl2;
+// ?backend=webgpu takes the WebGPU one wherever an adapter comes, and ?backend=auto (or none)
+// lets the page choose. Where the browser has WebGPU at all, its bundle is fetched and compiled
+// while the adapter is asked for (the first request can take half a second while the browser
+// starts its GPU process), and dropped if none comes or it is not chosen. The wasm is compiled
+// while it streams in.
 const fetchBundle = (name) => {
   const abort = new AbortController();
   const compiled = WebAssembly.compileStreaming(withProgress(new URL(`./${name}_bg.wasm`, import.meta.url), abort.signal));
@@ -62,30 +63,44 @@ const fetchBundle = (name) => {
   return { compiled, module, abort };
 };
 const asked = new URLSearchParams(location.search).get("backend")?.toLowerCase() ?? null;
+// The names of a software rasteriser (those of src/app/render_quality.rs, names_software_renderer).
+const softwareNames = /swiftshader|llvmpipe|lavapipe|softpipe|software|basic render driver/i;
+// WebGL2's renderer, from a throwaway context given back at once: its unmasked name, "" where
+// the browser hides it, null where WebGL2 cannot be had.
+const webgl2Renderer = () => {
+  try {
+    const gl = document.createElement("canvas").getContext("webgl2");
+    if (!gl) return null;
+    const info = gl.getExtension("WEBGL_debug_renderer_info");
+    const renderer = info ? `${gl.getParameter(info.UNMASKED_RENDERER_WEBGL) ?? ""}` : "";
+    gl.getExtension("WEBGL_lose_context")?.loseContext();
+    return renderer;
+  } catch { return null; }
+};
 const early = asked !== "webgl2" && navigator.gpu ? fetchBundle("jaclab") : null;
-const adapter = early === null ? null : await (async () => {
+// Where WebGL2 itself draws on the CPU (SwiftShader, llvmpipe: no GPU, or a blocklisted one),
+// WebGPU's adapter would too, and the WebGL2 bundle is taken (below) without asking for one:
+// the request waits until the browser's GPU process has started its software Vulkan (0.5-0.6 s
+// when the link starts the browser here), and the WebGPU bundle compiled meanwhile takes one of
+// the machine's cores from the WebGL2 one (web/tests/startup.mjs, benches/README.md). Unless
+// the address asks for WebGPU.
+const softwareWebgl2 = early !== null && asked !== "webgpu" && softwareNames.test(webgl2Renderer() ?? "");
+const adapter = early === null || softwareWebgl2 ? null : await (async () => {
   // (An adapter request that hangs counts as none after 3 s.)
   const timeout = new Promise((resolve) => setTimeout(() => resolve(null), 3000));
   try { return await Promise.race([navigator.gpu.requestAdapter(), timeout]); } catch { return null; }
 })();
 // A WebGPU adapter that draws on the CPU: the browser's fallback adapter (SwiftShader in
-// Chromium, where a GPU is missing or blocklisted), or one that names a software rasteriser
-// (the names of src/app/render_quality.rs, names_software_renderer).
+// Chromium, where a GPU is missing or blocklisted), or one that names a software rasteriser.
 const softwareAdapter = adapter !== null && (adapter.info?.isFallbackAdapter === true ||
-  /swiftshader|llvmpipe|lavapipe|softpipe|software|basic render driver/i.test(`${adapter.info?.vendor} ${adapter.info?.architecture} ${adapter.info?.device} ${adapter.info?.description}`));
+  softwareNames.test(`${adapter.info?.vendor} ${adapter.info?.architecture} ${adapter.info?.device} ${adapter.info?.description}`));
 // There the WebGL2 bundle is taken unless the address asks for WebGPU: measured on SwiftShader
 // (web/tests/smooth.mjs, benches/README.md) a slider drag's frames come every 72-83 ms through
 // the WebGPU bundle and every 50-67 ms through the WebGL2 one in the same browser, and where
 // WebGPU is blocklisted the browser's WebGL2 may still run on the GPU. (Only if a WebGL2
-// context can be had at all: a throwaway one is asked for and given back.)
-const webgl2Works = () => {
-  try {
-    const gl = document.createElement("canvas").getContext("webgl2");
-    gl?.getExtension("WEBGL_lose_context")?.loseContext();
-    return gl !== null;
-  } catch { return false; }
-};
-const webgpu = Boolean(adapter) && !(softwareAdapter && asked !== "webgpu" && webgl2Works());
+// context can be had at all.)
+const webgpu = Boolean(adapter) && !(softwareAdapter && asked !== "webgpu" && webgl2Renderer() !== null);
+if (softwareWebgl2) performance.mark("jaclab:webgl2-draws-in-software");
 if (adapter && !webgpu) performance.mark("jaclab:webgl2-for-software-webgpu");
 if (!webgpu) early?.abort.abort();
 const chosen = webgpu ? early : fetchBundle("jaclab_webgl");

@@ -79,14 +79,19 @@ async function run(mode, args, backend) {
     const software = state.display.quality.software_renderer;
     const paced = await markCount(page, "frames-paced");
     // (The page's own choice of WebGL2 on a software WebGPU adapter is not made here: the
-    // WebGPU browser's tests ask for WebGPU, the WebGL2 browser has no adapter.)
+    // WebGPU browser's tests ask for WebGPU, the WebGL2 browser has no adapter. Where no backend
+    // is asked for and WebGL2 draws in software, as in the WebGL2 browser, the page takes the
+    // WebGL2 bundle without asking for an adapter.)
     const instead = await markCount(page, "webgl2-for-software-webgpu");
     check(instead === 0, `${mode}: the page kept the backend asked for (webgl2-for-software-webgpu marked ${instead} times)`);
+    const noAdapter = await markCount(page, "webgl2-draws-in-software");
+    check(noAdapter === (backend === "webgl2" && software ? 1 : 0),
+      `${mode}: WebGL2 taken without asking for a WebGPU adapter ${noAdapter} time(s) (${backend === "webgl2" ? "once: WebGL2 draws in software here" : "never: WebGPU asked for"})`);
     check(paced === (backend === "webgpu" && software ? 1 : 0),
       `${mode}: frames paced to one in flight ${paced} time(s) (${backend === "webgpu" ? (software ? "once: a fallback adapter" : "never: a GPU's adapter") : "never: WebGL2"})`);
     // One bundle fetched: WebGPU's where the browser has an adapter, the WebGL2 one elsewhere.
-    // (Where the browser has navigator.gpu but no adapter, as Chromium here without the WebGPU
-    // flags, the WebGPU one is requested while the adapter is asked for, then dropped.)
+    // (Where the browser has navigator.gpu, as Chromium here without the WebGPU flags, the WebGPU
+    // one is requested first, then dropped when WebGL2 is found to draw in software.)
     // A dropped bundle counts only if its download could still be aborted: it had not all
     // arrived when the adapter's answer came (the bundle-chosen mark); from a local server it
     // sometimes has.
@@ -334,23 +339,43 @@ async function forcedWebgl2() {
 // frame against 72-83 ms through the WebGPU bundle on the same renderer (benches/README.md).
 // The other tests ask for ?backend=webgpu in this browser (harness.mjs, askForBundle).
 async function softwareWebgpuTakesWebgl2() {
-  await withFreshProfile(chromium, backends[0][1], { width: 1000, height: 700 }, async (context, page) => {
-    await page.goto(`${base}?backend=auto#robot=planar2r`);
-    await started(page);
-    const status = await page.evaluate(() => document.body.dataset.status);
-    const state = status === "ready" ? await page.evaluate(() => window.jaclab.state()) : {};
-    const marked = [];
-    for (const m of ["webgl2-for-software-webgpu", "frames-paced", "egui-shader-specialised"]) marked.push(await markCount(page, m));
-    // (The WebGPU bundle, fetched while the adapter was asked for, is dropped once the adapter
-    // is known to be software.)
-    const wasm = await wasmFetched(page);
-    const whole = fetchedWhole(wasm, "jaclab_webgl_bg.wasm");
-    check(status === "ready" && state.backend === "webgl2" && state.robot === "planar2r" && state.display.quality.software_renderer &&
-        JSON.stringify(marked) === "[1,0,0]" && whole.length === 1 && whole[0] === "jaclab_webgl_bg.wasm",
-      `a software WebGPU adapter and no backend asked for: the WebGL2 bundle (${status}, backend ${state.backend}, ` +
-      `software ${state.display?.quality?.software_renderer}, marks webgl2-for-software-webgpu/frames-paced/egui-shader-specialised ${marked.join("/")}, ` +
-      `wasm ${wasm.map(([n, b]) => `${n} ${b}`).join(", ")})`);
-  });
+  // Where WebGL2 draws in software (SwiftShader here), the page takes the WebGL2 bundle without
+  // asking for an adapter. Where WebGL2 says it has a GPU (its renderer's name made one here, for
+  // the page's own check only) and WebGPU's adapter is software, it asks, then takes WebGL2.
+  const cases = [
+    ["WebGL2 draws in software", null, "[1,0,0,0]"],
+    ["WebGL2 on a GPU, a software WebGPU adapter", "ANGLE (NVIDIA, NVIDIA GeForce RTX 3060 Direct3D11 vs_5_0 ps_5_0, D3D11)", "[0,1,0,0]"],
+  ];
+  for (const [what, renderer, marks] of cases) {
+    await withFreshProfile(chromium, backends[0][1], { width: 1000, height: 700 }, async (context, page) => {
+      if (renderer) {
+        // (Only the page's script sees this name: main.js's check, before the app starts.)
+        await context.addInitScript((name) => {
+          const original = WebGL2RenderingContext.prototype.getParameter;
+          let told = false;
+          WebGL2RenderingContext.prototype.getParameter = function (p) {
+            if (p === 0x9246 && !told) { told = true; return name; }
+            return original.call(this, p);
+          };
+        }, renderer);
+      }
+      await page.goto(`${base}?backend=auto#robot=planar2r`);
+      await started(page);
+      const status = await page.evaluate(() => document.body.dataset.status);
+      const state = status === "ready" ? await page.evaluate(() => window.jaclab.state()) : {};
+      const names = ["webgl2-draws-in-software", "webgl2-for-software-webgpu", "frames-paced", "egui-shader-specialised"];
+      const marked = [];
+      for (const m of names) marked.push(await markCount(page, m));
+      // (The WebGPU bundle, fetched from the start, is dropped once WebGL2 is chosen.)
+      const wasm = await wasmFetched(page);
+      const whole = fetchedWhole(wasm, "jaclab_webgl_bg.wasm");
+      check(status === "ready" && state.backend === "webgl2" && state.robot === "planar2r" && state.display.quality.software_renderer &&
+          JSON.stringify(marked) === marks && whole.length === 1 && whole[0] === "jaclab_webgl_bg.wasm",
+        `${what}, no backend asked for: the WebGL2 bundle (${status}, backend ${state.backend}, ` +
+        `software ${state.display?.quality?.software_renderer}, marks ${names.join("/")} ${marked.join("/")}, ` +
+        `wasm ${wasm.map(([n, b]) => `${n} ${b}`).join(", ")})`);
+    });
+  }
 }
 
 // The two renderers (wgpu on WebGPU, and render::webgl on WebGL2) draw the same picture: the
