@@ -2,8 +2,6 @@
 //! refined on its grid edge by the Illinois method on the function itself, so the points lie
 //! on the curve to the function's accuracy, not only to the grid spacing.
 
-use std::collections::HashMap;
-
 /// The grid: `values[iy * xs.len() + ix]` is the function at `(xs[ix], ys[iy])`.
 #[derive(Debug, Clone, Copy)]
 pub struct Grid<'a> {
@@ -137,28 +135,28 @@ impl Crossings {
             return Vec::new();
         }
         let at = |ix: usize, iy: usize| grid.values[iy * nx + ix];
-        let points: HashMap<Edge, [f64; 2]> = self.edges.iter().copied().zip(located.iter().copied()).collect();
-        // (Which edges are crossed, by index: a lookup per edge of every cell, without hashing.)
+        // (The point on each crossed edge, by the edge's index: a lookup per edge of every cell
+        // and of every segment joined, without hashing.)
         let index = |edge: Edge| match edge {
             Edge::Horizontal(ix, iy) => 2 * (iy * nx + ix),
             Edge::Vertical(ix, iy) => 2 * (iy * nx + ix) + 1,
         };
-        let mut crossed_edge = vec![false; 2 * nx * ny];
-        for edge in points.keys() {
-            crossed_edge[index(*edge)] = true;
+        let mut points: Vec<Option<[f64; 2]>> = vec![None; 2 * nx * ny];
+        for (edge, point) in self.edges.iter().zip(located) {
+            points[index(*edge)] = Some(*point);
         }
         // Segments between edges, cell by cell.
-        let mut segments: Vec<(Edge, Edge)> = Vec::new();
+        let mut segments: Vec<(usize, usize)> = Vec::new();
         for iy in 0..ny - 1 {
             for ix in 0..nx - 1 {
-                let bottom = Edge::Horizontal(ix, iy);
-                let top = Edge::Horizontal(ix, iy + 1);
-                let left = Edge::Vertical(ix, iy);
-                let right = Edge::Vertical(ix + 1, iy);
+                let bottom = index(Edge::Horizontal(ix, iy));
+                let top = index(Edge::Horizontal(ix, iy + 1));
+                let left = index(Edge::Vertical(ix, iy));
+                let right = index(Edge::Vertical(ix + 1, iy));
                 let mut crossed = [bottom; 4];
                 let mut count = 0;
                 for edge in [bottom, right, top, left] {
-                    if crossed_edge[index(edge)] {
+                    if points[edge].is_some() {
                         crossed[count] = edge;
                         count += 1;
                     }
@@ -184,38 +182,43 @@ impl Crossings {
     }
 }
 
-/// Joins segments that share an edge into polylines: open ones from their free ends first,
-/// then closed loops (whose first point is repeated at the end).
-fn chain_segments(segments: &[(Edge, Edge)], points: &HashMap<Edge, [f64; 2]>) -> Vec<Vec<[f64; 2]>> {
-    let mut by_edge: HashMap<Edge, Vec<usize>> = HashMap::new();
+/// Joins segments that share an edge (by the edges' indices into `points`) into polylines:
+/// open ones from their free ends first, then closed loops (whose first point is repeated at
+/// the end). An edge is in at most two segments: one in each cell beside it.
+fn chain_segments(segments: &[(usize, usize)], points: &[Option<[f64; 2]>]) -> Vec<Vec<[f64; 2]>> {
+    const NONE: usize = usize::MAX;
+    let mut by_edge = vec![[NONE; 2]; points.len()];
     for (i, (a, b)) in segments.iter().enumerate() {
-        by_edge.entry(*a).or_default().push(i);
-        by_edge.entry(*b).or_default().push(i);
+        for edge in [*a, *b] {
+            let slot = &mut by_edge[edge];
+            if slot[0] == NONE {
+                slot[0] = i;
+            } else {
+                slot[1] = i;
+            }
+        }
     }
+    let point = |edge: usize| points[edge].unwrap_or([f64::NAN; 2]);
     let mut used = vec![false; segments.len()];
     let mut lines = Vec::new();
-    let walk = |start_segment: usize, start_edge: Edge, used: &mut Vec<bool>| {
-        let mut line = vec![points[&start_edge]];
+    let walk = |start_segment: usize, start_edge: usize, used: &mut Vec<bool>| {
+        let mut line = vec![point(start_edge)];
         let (mut segment, mut edge) = (start_segment, start_edge);
         loop {
             used[segment] = true;
             let (a, b) = segments[segment];
             edge = if a == edge { b } else { a };
-            line.push(points[&edge]);
-            match by_edge[&edge].iter().find(|&&s| !used[s]) {
+            line.push(point(edge));
+            match by_edge[edge].iter().find(|&&s| s != NONE && !used[s]) {
                 Some(&next) => segment = next,
                 None => break,
             }
         }
         line
     };
-    let mut starts: Vec<(usize, Edge)> = segments
-        .iter()
-        .enumerate()
-        .flat_map(|(i, (a, b))| [(i, *a), (i, *b)])
-        .filter(|(_, e)| by_edge[e].len() == 1)
-        .collect();
-    starts.sort_by_key(|(i, _)| *i);
+    let ends = |edge: usize| by_edge[edge][1] == NONE;
+    let starts: Vec<(usize, usize)> =
+        segments.iter().enumerate().flat_map(|(i, (a, b))| [(i, *a), (i, *b)]).filter(|(_, e)| ends(*e)).collect();
     for (segment, edge) in starts {
         if !used[segment] {
             lines.push(walk(segment, edge, &mut used));

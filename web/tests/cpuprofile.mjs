@@ -66,7 +66,7 @@ function report(profile) {
     }
   };
   // Frames every stack has (the runner, egui's pass, closures' shims) say nothing.
-  const generic = /vtable\.shim|multivalue shim|externref shim|^\(root\)$|^\(anonymous\)$|closures?::|js-to-wasm|^real$|FnOnce|scope_dyn|run_pass|root_ui|run_ui|paint_if_needed|AppRunner::logic|eframe::epi::App/;
+  const generic = /vtable\.shim|multivalue shim|externref shim|^\(root\)$|^\(anonymous\)$|closures?::|__invoke__|js-to-wasm|^real$|FnOnce|scope_dyn|run_pass|root_ui|run_ui|paint_if_needed|AppRunner::logic|eframe::epi::App/;
   const top = (map, count) => [...map].filter(([n]) => !generic.test(n)).sort((a, b) => b[1] - a[1]).slice(0, count)
     .map(([n, ms]) => `  ${ms.toFixed(1).padStart(7)} ms  ${n.replace(/::h[0-9a-f]{16}/, "").slice(0, 130)}`).join("\n");
   const whole = new Map();
