@@ -123,8 +123,12 @@ pub struct JaclabApp {
     /// The fragment last written to the URL (web).
     #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     last_hash: String,
-    /// Whether a frame with the robot has been drawn (web: `data-status="ready"`).
+    /// Whether a frame with the robot has been drawn.
     drawn: bool,
+    /// The frame (egui's count) whose shown pass first drew the robot (not one egui laid out
+    /// again before showing it): `data-status="ready"` is said in a later frame, once that
+    /// one's picture has been painted and handed to the browser (web).
+    pictured: Option<u64>,
     /// How often the GPU was lost and the renderer started again (web).
     gpu_restarts: u32,
     /// The egui context, to repaint after a change from outside (`window.jaclab.set`).
@@ -218,6 +222,7 @@ impl JaclabApp {
         self.ctx = Some(cc.egui_ctx.clone());
         self.viewport = None;
         self.drawn = false;
+        self.pictured = None;
         if let Some((viewport, backend)) = Viewport::new(cc, samples) {
             self.quality.software = viewport.software;
             if viewport.loads_between_frames() {
@@ -277,6 +282,7 @@ impl JaclabApp {
             backend: "none".to_owned(),
             last_hash: String::new(),
             drawn: false,
+            pictured: None,
             gpu_restarts: 0,
             ctx: None,
             lesson: None,
@@ -490,9 +496,16 @@ impl eframe::App for JaclabApp {
                 web::write_hash(&hash);
                 self.last_hash = hash;
             }
-            // A robot by link is `ready` once its URDF is shown (or failed, and said why).
+            // A robot by link is `ready` once its URDF is shown (or failed, and said why), and
+            // only in a frame after the one that first drew it: the first frame lays out,
+            // tessellates and paints for a while after its `ui` (on SwiftShader 200-400 ms, most
+            // of it after the pass in which `ready` was said before; benches/README.md).
+            let frame_nr = ui.ctx().cumulative_frame_nr();
             if self.drawn && !self.waiting_for_urdf() && !self.waiting_for_lesson() {
-                web::set_status("ready");
+                match self.pictured {
+                    Some(first) if frame_nr > first => web::set_status("ready"),
+                    _ => ui.ctx().request_repaint(),
+                }
             }
             web::check_panics();
         }

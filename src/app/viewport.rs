@@ -199,6 +199,9 @@ impl JaclabApp {
                     show_progress(ui, text);
                 }
                 self.drawn = true;
+                if !ui.ctx().will_discard() {
+                    self.pictured.get_or_insert(ui.ctx().cumulative_frame_nr());
+                }
                 self.after_frame_drawn();
                 if let (Some(moved), Some(before), Some(g)) = (point, dragged_point, base_from_tool)
                     && moved != before
