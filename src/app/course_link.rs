@@ -76,10 +76,10 @@ impl JaclabApp {
         }
     }
 
-    /// Once a frame: `jaclab:ready` when the lesson is first drawn, the page's messages in,
-    /// the events out (web).
+    /// Once a frame: `jaclab:ready` when the lesson's first picture has been painted
+    /// (`picture_painted`, as `data-status`), the page's messages in, the events out (web).
     pub(super) fn exchange_course(&mut self) {
-        if self.drawn
+        if self.ctx.as_ref().is_some_and(|ctx| self.picture_painted(ctx))
             && let Some(run) = &self.lesson
             && !self.course.ready_told()
         {

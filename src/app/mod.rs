@@ -481,6 +481,10 @@ impl eframe::App for JaclabApp {
         self.global_keys(ui.ctx());
         self.lay_out(ui, frame);
         self.shortcuts_window(ui.ctx());
+        // (`ready`, for the page and a course page, waits for the frame after the first picture.)
+        if self.drawn && !self.waiting_for_urdf() && !self.waiting_for_lesson() && !self.picture_painted(ui.ctx()) {
+            ui.ctx().request_repaint();
+        }
         self.exchange_course();
         let now = ui.input(|i| i.time);
         if let Some(wait) = self.narrate(now) {
@@ -496,16 +500,9 @@ impl eframe::App for JaclabApp {
                 web::write_hash(&hash);
                 self.last_hash = hash;
             }
-            // A robot by link is `ready` once its URDF is shown (or failed, and said why), and
-            // only in a frame after the one that first drew it: the first frame lays out,
-            // tessellates and paints for a while after its `ui` (on SwiftShader 200-400 ms, most
-            // of it after the pass in which `ready` was said before; benches/README.md).
-            let frame_nr = ui.ctx().cumulative_frame_nr();
-            if self.drawn && !self.waiting_for_urdf() && !self.waiting_for_lesson() {
-                match self.pictured {
-                    Some(first) if frame_nr > first => web::set_status("ready"),
-                    _ => ui.ctx().request_repaint(),
-                }
+            // A robot by link is `ready` once its URDF is shown (or failed, and said why).
+            if self.picture_painted(ui.ctx()) {
+                web::set_status("ready");
             }
             web::check_panics();
         }
@@ -533,6 +530,17 @@ pub fn run_native() -> Result<(), eframe::Error> {
         ..Default::default()
     };
     eframe::run_native("Jacobian Lab", options, Box::new(|cc| Ok(Box::new(JaclabApp::new(cc)?))))
+}
+
+impl JaclabApp {
+    /// Whether the app is ready to be said so (`data-status="ready"`, a course page's
+    /// `jaclab:ready`): a frame after the first whose shown pass drew the robot (`pictured`,
+    /// nothing by link still on its way) has begun, so that picture has been painted and handed
+    /// to the browser. The first frame lays out, tessellates and paints for a while after its
+    /// `ui` (200-400 ms on SwiftShader; benches/README.md), and `ready` was said inside it before.
+    fn picture_painted(&self, ctx: &egui::Context) -> bool {
+        self.pictured.is_some_and(|first| ctx.cumulative_frame_nr() > first)
+    }
 }
 
 #[cfg(test)]

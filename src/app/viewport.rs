@@ -199,7 +199,10 @@ impl JaclabApp {
                     show_progress(ui, text);
                 }
                 self.drawn = true;
-                if !ui.ctx().will_discard() {
+                // (A robot or lesson by link still on its way is not the picture `ready` waits
+                // for: the one before it is drawn meanwhile. Both arrive before the panels are
+                // laid out, so the frame kept is the first to draw the robot shown at `ready`.)
+                if !ui.ctx().will_discard() && !self.waiting_for_urdf() && !self.waiting_for_lesson() {
                     self.pictured.get_or_insert(ui.ctx().cumulative_frame_nr());
                 }
                 self.after_frame_drawn();

@@ -135,29 +135,33 @@ impl Crossings {
             return Vec::new();
         }
         let at = |ix: usize, iy: usize| grid.values[iy * nx + ix];
-        // (The point on each crossed edge, by the edge's index: a lookup per edge of every cell
-        // and of every segment joined, without hashing.)
+        // (The root on each crossed edge, by the edge's index: a lookup per edge of every cell
+        // without hashing, in 4 bytes per edge, 32 MB for the largest map's 2 × 2048² edges.
+        // Only roots with a point; a grid of over 4 × 10⁹ crossings is not one a map makes.)
         let index = |edge: Edge| match edge {
             Edge::Horizontal(ix, iy) => 2 * (iy * nx + ix),
             Edge::Vertical(ix, iy) => 2 * (iy * nx + ix) + 1,
         };
-        let mut points: Vec<Option<[f64; 2]>> = vec![None; 2 * nx * ny];
-        for (edge, point) in self.edges.iter().zip(located) {
-            points[index(*edge)] = Some(*point);
+        const NO_ROOT: u32 = u32::MAX;
+        let mut root_at = vec![NO_ROOT; 2 * nx * ny];
+        for (root, edge) in self.edges.iter().enumerate().take(located.len()) {
+            if let Ok(root) = u32::try_from(root) {
+                root_at[index(*edge)] = root;
+            }
         }
         // Segments between edges, cell by cell.
-        let mut segments: Vec<(usize, usize)> = Vec::new();
+        let mut segments: Vec<(u32, u32)> = Vec::new();
         for iy in 0..ny - 1 {
             for ix in 0..nx - 1 {
-                let bottom = index(Edge::Horizontal(ix, iy));
-                let top = index(Edge::Horizontal(ix, iy + 1));
-                let left = index(Edge::Vertical(ix, iy));
-                let right = index(Edge::Vertical(ix + 1, iy));
+                let bottom = root_at[index(Edge::Horizontal(ix, iy))];
+                let top = root_at[index(Edge::Horizontal(ix, iy + 1))];
+                let left = root_at[index(Edge::Vertical(ix, iy))];
+                let right = root_at[index(Edge::Vertical(ix + 1, iy))];
                 let mut crossed = [bottom; 4];
                 let mut count = 0;
-                for edge in [bottom, right, top, left] {
-                    if points[edge].is_some() {
-                        crossed[count] = edge;
+                for root in [bottom, right, top, left] {
+                    if root != NO_ROOT {
+                        crossed[count] = root;
                         count += 1;
                     }
                 }
@@ -178,19 +182,19 @@ impl Crossings {
                 }
             }
         }
-        chain_segments(&segments, &points)
+        chain_segments(&segments, located)
     }
 }
 
-/// Joins segments that share an edge (by the edges' indices into `points`) into polylines:
+/// Joins segments that share an edge (each end a root's index into `points`) into polylines:
 /// open ones from their free ends first, then closed loops (whose first point is repeated at
 /// the end). An edge is in at most two segments: one in each cell beside it.
-fn chain_segments(segments: &[(usize, usize)], points: &[Option<[f64; 2]>]) -> Vec<Vec<[f64; 2]>> {
+fn chain_segments(segments: &[(u32, u32)], points: &[[f64; 2]]) -> Vec<Vec<[f64; 2]>> {
     const NONE: usize = usize::MAX;
-    let mut by_edge = vec![[NONE; 2]; points.len()];
+    let mut by_root = vec![[NONE; 2]; points.len()];
     for (i, (a, b)) in segments.iter().enumerate() {
-        for edge in [*a, *b] {
-            let slot = &mut by_edge[edge];
+        for root in [*a, *b] {
+            let slot = &mut by_root[root as usize];
             if slot[0] == NONE {
                 slot[0] = i;
             } else {
@@ -198,30 +202,30 @@ fn chain_segments(segments: &[(usize, usize)], points: &[Option<[f64; 2]>]) -> V
             }
         }
     }
-    let point = |edge: usize| points[edge].unwrap_or([f64::NAN; 2]);
+    let point = |root: u32| points[root as usize];
     let mut used = vec![false; segments.len()];
     let mut lines = Vec::new();
-    let walk = |start_segment: usize, start_edge: usize, used: &mut Vec<bool>| {
-        let mut line = vec![point(start_edge)];
-        let (mut segment, mut edge) = (start_segment, start_edge);
+    let walk = |start_segment: usize, start: u32, used: &mut Vec<bool>| {
+        let mut line = vec![point(start)];
+        let (mut segment, mut root) = (start_segment, start);
         loop {
             used[segment] = true;
             let (a, b) = segments[segment];
-            edge = if a == edge { b } else { a };
-            line.push(point(edge));
-            match by_edge[edge].iter().find(|&&s| s != NONE && !used[s]) {
+            root = if a == root { b } else { a };
+            line.push(point(root));
+            match by_root[root as usize].iter().find(|&&s| s != NONE && !used[s]) {
                 Some(&next) => segment = next,
                 None => break,
             }
         }
         line
     };
-    let ends = |edge: usize| by_edge[edge][1] == NONE;
-    let starts: Vec<(usize, usize)> =
-        segments.iter().enumerate().flat_map(|(i, (a, b))| [(i, *a), (i, *b)]).filter(|(_, e)| ends(*e)).collect();
-    for (segment, edge) in starts {
+    let ends = |root: u32| by_root[root as usize][1] == NONE;
+    let starts: Vec<(usize, u32)> =
+        segments.iter().enumerate().flat_map(|(i, (a, b))| [(i, *a), (i, *b)]).filter(|(_, r)| ends(*r)).collect();
+    for (segment, root) in starts {
         if !used[segment] {
-            lines.push(walk(segment, edge, &mut used));
+            lines.push(walk(segment, root, &mut used));
         }
     }
     for segment in 0..segments.len() {

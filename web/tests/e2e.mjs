@@ -85,7 +85,8 @@ async function run(mode, args, backend) {
     const instead = await markCount(page, "webgl2-for-software-webgpu");
     check(instead === 0, `${mode}: the page kept the backend asked for (webgl2-for-software-webgpu marked ${instead} times)`);
     const noAdapter = await markCount(page, "webgl2-draws-in-software");
-    check(noAdapter === (backend === "webgl2" && software ? 1 : 0),
+    const hasWebgpu = await page.evaluate(() => "gpu" in navigator);
+    check(noAdapter === (backend === "webgl2" && software && hasWebgpu ? 1 : 0),
       `${mode}: WebGL2 taken without asking for a WebGPU adapter ${noAdapter} time(s) (${backend === "webgl2" ? "once: WebGL2 draws in software here" : "never: WebGPU asked for"})`);
     check(paced === (backend === "webgpu" && software ? 1 : 0),
       `${mode}: frames paced to one in flight ${paced} time(s) (${backend === "webgpu" ? (software ? "once: a fallback adapter" : "never: a GPU's adapter") : "never: WebGL2"})`);
