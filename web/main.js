@@ -84,7 +84,9 @@ const early = asked !== "webgl2" && navigator.gpu ? fetchBundle("jaclab") : null
 // when the link starts the browser here), and the WebGPU bundle compiled meanwhile takes one of
 // the machine's cores from the WebGL2 one (web/tests/startup.mjs, benches/README.md). Unless
 // the address asks for WebGPU.
-const softwareWebgl2 = early !== null && asked !== "webgpu" && softwareNames.test(webgl2Renderer() ?? "");
+// (Read once: also where the adapter turns out software, below, as whether WebGL2 is there.)
+const renderer = early !== null && asked !== "webgpu" ? webgl2Renderer() : null;
+const softwareWebgl2 = softwareNames.test(renderer ?? "");
 const adapter = early === null || softwareWebgl2 ? null : await (async () => {
   // (An adapter request that hangs counts as none after 3 s.)
   const timeout = new Promise((resolve) => setTimeout(() => resolve(null), 3000));
@@ -99,7 +101,7 @@ const softwareAdapter = adapter !== null && (adapter.info?.isFallbackAdapter ===
 // the WebGPU bundle and every 50-67 ms through the WebGL2 one in the same browser, and where
 // WebGPU is blocklisted the browser's WebGL2 may still run on the GPU. (Only if a WebGL2
 // context can be had at all.)
-const webgpu = Boolean(adapter) && !(softwareAdapter && asked !== "webgpu" && webgl2Renderer() !== null);
+const webgpu = Boolean(adapter) && !(softwareAdapter && asked !== "webgpu" && renderer !== null);
 if (softwareWebgl2) performance.mark("jaclab:webgl2-draws-in-software");
 if (adapter && !webgpu) performance.mark("jaclab:webgl2-for-software-webgpu");
 if (!webgpu) early?.abort.abort();

@@ -482,7 +482,7 @@ impl eframe::App for JaclabApp {
         self.lay_out(ui, frame);
         self.shortcuts_window(ui.ctx());
         // (`ready`, for the page and a course page, waits for the frame after the first picture.)
-        if self.drawn && !self.waiting_for_urdf() && !self.waiting_for_lesson() && !self.picture_painted(ui.ctx()) {
+        if self.pictured.is_some() && !self.picture_painted(ui.ctx()) {
             ui.ctx().request_repaint();
         }
         self.exchange_course();

@@ -13,6 +13,15 @@ pub struct Grid<'a> {
     pub values: &'a [f64],
 }
 
+impl Grid<'_> {
+    /// `(nx, ny)`, the samples along x and y, where the grid has at least 2 × 2 of them and
+    /// `values` holds them all; `None` otherwise (nothing to trace).
+    fn size(&self) -> Option<(usize, usize)> {
+        let (nx, ny) = (self.xs.len(), self.ys.len());
+        (nx >= 2 && ny >= 2 && self.values.len() == nx * ny).then_some((nx, ny))
+    }
+}
+
 /// An edge of the grid: horizontal from node `(ix, iy)` to `(ix + 1, iy)`, or vertical from
 /// `(ix, iy)` to `(ix, iy + 1)`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -94,10 +103,9 @@ pub struct Crossings {
 /// `threshold` in magnitude (see [`zero_contours`]); none where the grid is not
 /// `xs.len() × ys.len()` samples of at least 2 × 2.
 pub fn crossings(grid: Grid<'_>, threshold: f64) -> Crossings {
-    let (nx, ny) = (grid.xs.len(), grid.ys.len());
-    if nx < 2 || ny < 2 || grid.values.len() != nx * ny {
+    let Some((nx, ny)) = grid.size() else {
         return Crossings::default();
-    }
+    };
     let at = |ix: usize, iy: usize| grid.values[iy * nx + ix];
     let root = |edge: Edge| -> Option<EdgeRoot> {
         let (a, b) = match edge {
@@ -130,10 +138,9 @@ impl Crossings {
     /// order, on `grid` (the one they were found on). A root without a point (`located` too
     /// short) is left out with the segments through it.
     pub fn contours(&self, grid: Grid<'_>, located: &[[f64; 2]]) -> Vec<Vec<[f64; 2]>> {
-        let (nx, ny) = (grid.xs.len(), grid.ys.len());
-        if nx < 2 || ny < 2 || grid.values.len() != nx * ny {
+        let Some((nx, ny)) = grid.size() else {
             return Vec::new();
-        }
+        };
         let at = |ix: usize, iy: usize| grid.values[iy * nx + ix];
         // (The root on each crossed edge, by the edge's index: a lookup per edge of every cell
         // without hashing, in 4 bytes per edge, 32 MB for the largest map's 2 × 2048² edges.

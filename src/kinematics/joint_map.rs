@@ -253,6 +253,11 @@ impl MapJob {
         if self.outer_is_x { self.spec.height } else { self.spec.width }
     }
 
+    /// Whether every cell is computed.
+    fn cells_done(&self) -> bool {
+        self.next_line >= self.lines()
+    }
+
     /// Whether the task Jacobian is square (the map has singular curves to trace).
     fn square(&self) -> bool {
         self.spec.rows.range().1 == self.dofs
@@ -274,7 +279,7 @@ impl MapJob {
     /// True when every cell is computed and, for a square task Jacobian, every point of the
     /// singular curves found ([`MapJob::finish`] then only joins them).
     pub fn is_done(&self) -> bool {
-        self.next_line >= self.lines()
+        self.cells_done()
             && (!self.square()
                 || self.curve_points.as_ref().is_some_and(|(found, located)| located.len() == found.roots.len()))
     }
@@ -297,7 +302,7 @@ impl MapJob {
     /// Computes up to `lines` more outer lines, or once the cells are done, about as much work
     /// of the curves' points; returns true when the map is complete ([`MapJob::is_done`]).
     pub fn advance(&mut self, lines: usize) -> Result<bool, MapError> {
-        if self.next_line < self.lines() {
+        if !self.cells_done() {
             self.compute_cells(lines)?;
         } else {
             self.locate_points(lines.saturating_mul(self.inner()) / ROOT_EVALUATIONS);
@@ -318,7 +323,7 @@ impl MapJob {
     /// Finds the next `count` points of the singular curves (at least one; the rest with
     /// `usize::MAX`), once the cells are done; the sign changes are found first.
     fn locate_points(&mut self, count: usize) {
-        if self.next_line < self.lines() || !self.square() {
+        if !self.cells_done() || !self.square() {
             return;
         }
         let (grid, tolerance) = (Grid { xs: &self.xs, ys: &self.ys, values: &self.determinants }, self.spec.tolerance);
