@@ -266,15 +266,24 @@ pub fn start() {
 /// browser's WebGPU; the WebGL2 one (the `webgl` feature alone, which web/main.js loads where
 /// WebGPU gives no adapter or only a software one, or on `?backend=webgl2`) paints egui with
 /// glow and the view through WebGL2 itself (`render::webgl`).
-fn web_options() -> eframe::WebOptions {
+///
+/// Where that WebGL2 draws in `software`, egui's dithering (a noise of under one 8-bit step
+/// added to every pixel against banding, invisible in the app's flat colours) is off: egui_glow's
+/// fragment shader then costs SwiftShader less for every pixel of the canvas, and a slider
+/// drag's frames came about 15 % more often (`web/tests/smooth.mjs`, benches/README.md).
+fn web_options(software: bool) -> eframe::WebOptions {
     #[cfg(not(feature = "webgpu"))]
     let options = eframe::WebOptions {
         renderer: eframe::Renderer::Glow,
         webgl_context_option: eframe::WebGlContextOption::WebGl2,
+        dithering: !software,
         ..Default::default()
     };
     #[cfg(feature = "webgpu")]
-    let options = eframe::WebOptions::default();
+    let options = {
+        let _ = software;
+        eframe::WebOptions::default()
+    };
     options
 }
 
@@ -282,7 +291,8 @@ fn web_options() -> eframe::WebOptions {
 /// gets this one): no multisampling, depth or stencil in the canvas's own framebuffer (egui
 /// smooths its shapes itself, and the 3-D view has its own multisampled target), and opaque.
 /// The browser's default (antialias: true) multisampled every egui triangle and resolved the
-/// whole canvas each frame, a cost a software renderer feels (benches/README.md).
+/// whole canvas each frame, a cost a software renderer feels (benches/README.md). Returns
+/// whether the browser's WebGL2 draws on the CPU.
 ///
 /// Where the browser's WebGL2 draws on the CPU (SwiftShader: a throwaway context is asked
 /// first), the canvas is also `desynchronized`: measured in Chromium there, the browser tests'
@@ -292,7 +302,7 @@ fn web_options() -> eframe::WebOptions {
 /// the page's other content (a desynchronized canvas may be drawn straight to the screen
 /// there, and tear).
 #[cfg(not(feature = "webgpu"))]
-fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) {
+fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) -> bool {
     let desynchronized = software_webgl2();
     let options = js_sys::Object::new();
     for (key, value) in [
@@ -310,6 +320,7 @@ fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) {
     if desynchronized {
         mark("jaclab:canvas-desynchronized");
     }
+    desynchronized
 }
 
 /// Whether the browser's WebGL2 draws on the CPU, asked of a throwaway canvas's context (given
@@ -341,13 +352,15 @@ pub(super) fn run_on(canvas: web_sys::HtmlCanvasElement, carried: Carried) {
     web_recovery::install_panic_hook();
     RUNNER.with(|r| *r.borrow_mut() = Some(runner.clone()));
     #[cfg(not(feature = "webgpu"))]
-    make_webgl2_context(&canvas);
+    let software = make_webgl2_context(&canvas);
+    #[cfg(feature = "webgpu")]
+    let software = false;
     wasm_bindgen_futures::spawn_local(async move {
         let watched = canvas.clone();
         let result = runner
             .start(
                 canvas,
-                web_options(),
+                web_options(software),
                 Box::new(move |cc| {
                     mark("jaclab:gpu-ready");
                     Ok(Box::new(carried.into_app(cc, &watched)?))

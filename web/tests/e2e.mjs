@@ -24,17 +24,25 @@ const maxDiff = (a, b) => a.reduce((m, row, r) => row.reduce((n, x, c) => Math.m
 const markCount = (page, name) => page.evaluate((n) => performance.getEntriesByName(`jaclab:${n}`).length, name);
 /** The wasm files the page fetched: [file name, bytes, whether the download ended after the
  * adapter's answer (the bundle-chosen mark)]. */
+/** Each wasm file the page fetched: [name, bytes, ms its last byte came after the bundle was
+ * chosen (negative: before)]. */
 const wasmFetched = (page) => page.evaluate(() => {
   const chosen = performance.getEntriesByName("jaclab:bundle-chosen")[0]?.startTime ?? Infinity;
   return performance.getEntriesByType("resource")
-    .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize, e.responseEnd > chosen])
+    .map((e) => [new URL(e.name).pathname.split("/").pop(), e.encodedBodySize, Math.round(e.responseEnd - chosen)])
     .filter(([name]) => name.endsWith(".wasm"));
 });
+/** How long after the abort bytes already on their way may still arrive (ms). From a local
+ * server the WebGPU bundle's download often ends about when the adapter answers (its last byte
+ * 61 ms before to 1 ms after the choice in eight loads, and once later, whole: a failure), while
+ * a whole bundle takes 50-130 ms to arrive after it. */
+const IN_FLIGHT_MS = 50;
 /** The wasm files of `wasm` (wasmFetched) fetched whole that count: the chosen `bundle`, and any
- * other one that arrived after the adapter's answer, when its download could have been aborted
- * (from a local server a dropped bundle has sometimes all arrived before). Only `bundle` is right. */
+ * other one that arrived well after the adapter's answer, when its download could have been
+ * aborted (from a local server a dropped bundle has sometimes all arrived before, or while the
+ * abort was sent). Only `bundle` is right. */
 const fetchedWhole = (wasm, bundle) => wasm
-  .filter(([name, bytes, late]) => bytes === statSync(path.join(dist, name)).size && (name === bundle || late))
+  .filter(([name, bytes, after]) => bytes === statSync(path.join(dist, name)).size && (name === bundle || after > IN_FLIGHT_MS))
   .map(([name]) => name);
 
 const q = [0.1, 0.5, -0.3, 0.2, 0.4, 0.1];
@@ -46,6 +54,16 @@ async function run(mode, args, backend) {
   await withFreshProfile(chromium, args, { width: 1400, height: 900 }, async (context, page) => {
     page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
     page.on("pageerror", (e) => errors.push(String(e)));
+    // egui_glow's shaders say whether they dither (`#define DITHERING 0|1`): seen as they are compiled.
+    await context.addInitScript(() => {
+      window.__jaclabDithering = [];
+      const source = WebGL2RenderingContext.prototype.shaderSource;
+      WebGL2RenderingContext.prototype.shaderSource = function (shader, text) {
+        const m = /#define DITHERING (\d)/.exec(text);
+        if (m) window.__jaclabDithering.push(m[1]);
+        return source.call(this, shader, text);
+      };
+    });
     const start = Date.now();
     await page.goto(`${base}#robot=puma560&q=${q.join(",")}&kind=geometric`);
     await started(page);
@@ -88,6 +106,12 @@ async function run(mode, args, backend) {
     const hasWebgpu = await page.evaluate(() => "gpu" in navigator);
     check(noAdapter === (backend === "webgl2" && software && hasWebgpu ? 1 : 0),
       `${mode}: WebGL2 taken without asking for a WebGPU adapter ${noAdapter} time(s) (${backend === "webgl2" ? "once: WebGL2 draws in software here" : "never: WebGPU asked for"})`);
+    // Where WebGL2 draws in software, egui's dithering is off (src/app/web.rs, web_options).
+    if (backend === "webgl2") {
+      const dithering = await page.evaluate(() => window.__jaclabDithering);
+      check(dithering.length > 0 && dithering.every((d) => d === (software ? "0" : "1")),
+        `${mode}: egui's shaders dither ${software ? "never: WebGL2 draws in software" : "always: a GPU"} (${dithering.join(", ") || "no egui shader seen"})`);
+    }
     check(paced === (backend === "webgpu" && software ? 1 : 0),
       `${mode}: frames paced to one in flight ${paced} time(s) (${backend === "webgpu" ? (software ? "once: a fallback adapter" : "never: a GPU's adapter") : "never: WebGL2"})`);
     // One bundle fetched: WebGPU's where the browser has an adapter, the WebGL2 one elsewhere.
@@ -100,7 +124,7 @@ async function run(mode, args, backend) {
     const bundle = backend === "webgpu" ? "jaclab_bg.wasm" : "jaclab_webgl_bg.wasm";
     const whole = fetchedWhole(wasm, bundle);
     check(whole.length === 1 && whole[0] === bundle,
-      `${mode}: fetched all of ${bundle} and of no other wasm after the adapter's answer (${wasm.map(([name, bytes, late]) => `${name} ${bytes} bytes${late ? "" : ", all in before the answer"}`).join(", ")})`);
+      `${mode}: fetched all of ${bundle} and of no other wasm after the adapter's answer (${wasm.map(([name, bytes, after]) => `${name} ${bytes} bytes, the last ${after} ms after the answer`).join(", ")})`);
     check(state.robot === "puma560" && JSON.stringify(state.q) === JSON.stringify(q), `${mode}: URL fragment applied`);
     let worst = 0;
     for (let r = 0; r < 6; r += 1) {
@@ -374,7 +398,7 @@ async function softwareWebgpuTakesWebgl2() {
           JSON.stringify(marked) === marks && whole.length === 1 && whole[0] === "jaclab_webgl_bg.wasm",
         `${what}, no backend asked for: the WebGL2 bundle (${status}, backend ${state.backend}, ` +
         `software ${state.display?.quality?.software_renderer}, marks ${names.join("/")} ${marked.join("/")}, ` +
-        `wasm ${wasm.map(([n, b]) => `${n} ${b}`).join(", ")})`);
+        `wasm ${wasm.map(([n, b, after]) => `${n} ${b} (the last ${after} ms after the choice)`).join(", ")})`);
     });
   }
 }

@@ -8,9 +8,13 @@
 // - the busiest threads of every process from the adapter's answer to ready (CPU ms).
 // With --tier-up, a second load with V8's --trace-wasm-compilation-times lists the functions
 // tiered up, slowest first, by index (names where web/dist's wasm has a name section: build it
-// with wasm-opt -g). benches/README.md, twelfth session, has what this found.
+// with wasm-opt -g, or an unoptimised wasm-bindgen build). benches/README.md, twelfth session,
+// has what this found.
 //
-//   node web/tests/startup_trace.mjs [--tier-up] [--out trace.json]   (serves web/dist)
+//   node web/tests/startup_trace.mjs [--tier-up] [--out trace.json]   (serves web/dist, or JACLAB_DIST)
+//
+// JACLAB_WASM names the wasm file whose names the tier-up list reads (jaclab_bg.wasm unless
+// set: jaclab_webgl_bg.wasm where the page takes the WebGL2 bundle, as on this software adapter).
 import { chromium } from "playwright-core";
 import { spawnSync } from "node:child_process";
 import { readFileSync, writeFileSync } from "node:fs";
@@ -126,7 +130,7 @@ async function tierUpLoad() {
     { env: { ...process.env, DEBUG: "pw:browser" }, encoding: "utf8", maxBuffer: 1 << 28 });
   if (child.status !== 0) throw new Error(`the --tier-up load failed: ${child.stderr.slice(-2000)}`);
   const lines = child.stderr.split("\n");
-  const names = wasmNames(path.join(dist, "jaclab_bg.wasm"));
+  const names = wasmNames(path.join(dist, process.env.JACLAB_WASM ?? "jaclab_bg.wasm"));
   const tierUps = lines.flatMap((line) => {
     const m = /#(\d+) using TurboFan, took (\d+) μs.*bodysize (\d+)/.exec(line);
     return m ? [{ index: Number(m[1]), us: Number(m[2]), body: Number(m[3]) }] : [];
