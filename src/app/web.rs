@@ -323,10 +323,19 @@ fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) -> bool {
     desynchronized
 }
 
-/// Whether the browser's WebGL2 draws on the CPU, asked of a throwaway canvas's context (given
-/// back at once): the page's canvas takes its attributes from its first context.
+/// Whether the browser's WebGL2 draws on the CPU. Where `web/main.js` found so before it chose
+/// this bundle (its mark `jaclab:webgl2-draws-in-software`), that is the answer; else it is
+/// asked of a throwaway canvas's context (given back at once): the page's canvas takes its
+/// attributes from its first context. (That second throwaway context cost the start about 20 ms
+/// of the page's thread where the browser draws in software: benches/README.md.)
 #[cfg(not(feature = "webgpu"))]
 fn software_webgl2() -> bool {
+    let marked = web_sys::window()
+        .and_then(|w| w.performance())
+        .is_some_and(|p| p.get_entries_by_name("jaclab:webgl2-draws-in-software").length() > 0);
+    if marked {
+        return true;
+    }
     let Some(document) = web_sys::window().and_then(|w| w.document()) else { return false };
     let Some(canvas) =
         document.create_element("canvas").ok().and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())

@@ -22,8 +22,6 @@ const maxDiff = (a, b) => a.reduce((m, row, r) => row.reduce((n, x, c) => Math.m
 
 /** How many times the page set the performance mark `jaclab:${name}`. */
 const markCount = (page, name) => page.evaluate((n) => performance.getEntriesByName(`jaclab:${n}`).length, name);
-/** The wasm files the page fetched: [file name, bytes, whether the download ended after the
- * adapter's answer (the bundle-chosen mark)]. */
 /** Each wasm file the page fetched: [name, bytes, ms its last byte came after the bundle was
  * chosen (negative: before)]. */
 const wasmFetched = (page) => page.evaluate(() => {
