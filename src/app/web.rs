@@ -270,19 +270,15 @@ pub fn start() {
 /// Where that WebGL2 draws in `software`, egui's dithering (a noise of under one 8-bit step
 /// added to every pixel against banding, invisible in the app's flat colours) is off: egui_glow's
 /// fragment shader then costs SwiftShader less for every pixel of the canvas, and a slider
-/// drag's frames came about 15 % more often (`web/tests/smooth.mjs`, benches/README.md).
+/// drag's frames came about 15 % more often (`web/tests/smooth.mjs`, benches/README.md). (The
+/// WebGPU bundle is never told `software`: it dithers, as eframe does by default.)
 fn web_options(software: bool) -> eframe::WebOptions {
+    let options = eframe::WebOptions { dithering: !software, ..Default::default() };
     #[cfg(not(feature = "webgpu"))]
     let options = eframe::WebOptions {
         renderer: eframe::Renderer::Glow,
         webgl_context_option: eframe::WebGlContextOption::WebGl2,
-        dithering: !software,
-        ..Default::default()
-    };
-    #[cfg(feature = "webgpu")]
-    let options = {
-        let _ = software;
-        eframe::WebOptions::default()
+        ..options
     };
     options
 }
@@ -330,13 +326,11 @@ fn make_webgl2_context(canvas: &web_sys::HtmlCanvasElement) -> bool {
 /// of the page's thread where the browser draws in software: benches/README.md.)
 #[cfg(not(feature = "webgpu"))]
 fn software_webgl2() -> bool {
-    let marked = web_sys::window()
-        .and_then(|w| w.performance())
-        .is_some_and(|p| p.get_entries_by_name("jaclab:webgl2-draws-in-software").length() > 0);
-    if marked {
+    let Some(window) = web_sys::window() else { return false };
+    if window.performance().is_some_and(|p| p.get_entries_by_name("jaclab:webgl2-draws-in-software").length() > 0) {
         return true;
     }
-    let Some(document) = web_sys::window().and_then(|w| w.document()) else { return false };
+    let Some(document) = window.document() else { return false };
     let Some(canvas) =
         document.create_element("canvas").ok().and_then(|c| c.dyn_into::<web_sys::HtmlCanvasElement>().ok())
     else {
