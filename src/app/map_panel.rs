@@ -146,6 +146,12 @@ impl MapView {
                     self.error = Some(e.to_string());
                 }
             }
+            // A map not shown before (its window opens in this frame, with all its text and
+            // controls, often beside a new robot) computes its first slice in the next frame:
+            // one frame doing both was a task of 165 ms on a software renderer (explore.mjs).
+            if !shown {
+                return self.job.is_some();
+            }
         }
         if self.job.is_none() {
             return false;
@@ -447,6 +453,9 @@ mod tests {
         view.size = 128;
         let q = [0.3, -1.2, 1.4, -1.6, -1.4, 0.2];
         let rows = crate::kinematics::RowSet::All;
+        // The frame that opens the map computes nothing yet.
+        assert!(view.update(&ur5, &q, rows, false));
+        assert_eq!(view.progress(), 0.0);
         let mut frames = 0;
         while view.update(&ur5, &q, rows, false) {
             frames += 1;

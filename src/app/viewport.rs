@@ -198,6 +198,11 @@ impl JaclabApp {
                 if let Some(text) = reading {
                     show_progress(ui, text);
                 }
+                // (The frame of the first picture leaves the accessibility mirror for the next.)
+                #[cfg(target_arch = "wasm32")]
+                if !self.drawn {
+                    super::access::web_mirror::wait_a_frame();
+                }
                 self.drawn = true;
                 // (A robot or lesson by link still on its way is not the picture `ready` waits
                 // for: the one before it is drawn meanwhile. Both arrive before the panels are

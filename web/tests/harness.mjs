@@ -28,13 +28,24 @@ let passed = 0;
 let failed = 0;
 
 /** Long tasks on an app page's thread after it was ready (`jaclab:ready` mark), over 100 ms, by
- * backend: [ms, page URL]. A report printed by `finish`, not a check: issue 34 asks that no
- * interaction of a browser test block the page's thread for longer (Long Tasks API). */
+ * backend: [ms, page URL, from, to (epoch ms), the page's document id]. A report printed by
+ * `finish`, not a check: issue 34 asks that no interaction of a browser test block the page's
+ * thread for longer (Long Tasks API). */
 const longTasks = new Map();
+/** Each app page's start-up by backend, document id → [navigation start, ready] (epoch ms): a
+ * long task of one page while another starts (two cores shared with its compiling and first
+ * frames) is reported apart. */
+const startUps = new Map();
 /** In every page of `context`: a Long Tasks observer that logs each long task after `ready`. */
 async function probeLongTasks(context, mode) {
   await context.addInitScript(() => {
     try {
+      const id = Math.random().toString(36).slice(2);
+      new PerformanceObserver((list) => {
+        if (list.getEntriesByName("jaclab:ready").length > 0) {
+          console.debug(`jaclab:startup ${id} ${performance.timeOrigin} ${performance.timeOrigin + list.getEntriesByName("jaclab:ready")[0].startTime}`);
+        }
+      }).observe({ type: "mark" });
       new PerformanceObserver((list) => {
         const ready = performance.getEntriesByName("jaclab:ready")[0]?.startTime;
         if (ready === undefined) return;
@@ -51,19 +62,26 @@ async function probeLongTasks(context, mode) {
               .map((m) => m.name.replace(/^jaclab:/, ""));
             // (The frame's own address: an app in an iframe of a page made by setContent would
             // otherwise be reported as that page's about:blank.)
-            console.debug(`jaclab:longtask ${Math.round(e.duration)} ${Math.round(e.startTime - ready)} ${marks.join(",")} @${location.href}`);
+            const from = performance.timeOrigin + e.startTime;
+            console.debug(`jaclab:longtask ${Math.round(e.duration)} ${Math.round(e.startTime - ready)} ${id} ${from} ${from + e.duration} ${marks.join(",")} @${location.href}`);
           }
         }
       }).observe({ type: "longtask" });
     } catch { /* no Long Tasks API */ }
   });
   context.on("console", (m) => {
-    const found = m.type() === "debug" && /^jaclab:longtask (\d+) (-?\d+) ?(.*?) @(.*)$/.exec(m.text());
+    if (m.type() !== "debug") return;
+    const startUp = /^jaclab:startup (\S+) ([\d.]+) ([\d.]+)$/.exec(m.text());
+    if (startUp) {
+      if (!startUps.has(mode)) startUps.set(mode, new Map());
+      startUps.get(mode).set(startUp[1], [Number(startUp[2]), Number(startUp[3])]);
+    }
+    const found = /^jaclab:longtask (\d+) (-?\d+) (\S+) ([\d.]+) ([\d.]+) ?(.*?) @(.*)$/.exec(m.text());
     if (found) {
       if (!longTasks.has(mode)) longTasks.set(mode, []);
-      longTasks.get(mode).push([Number(found[1]), found[4]]);
+      longTasks.get(mode).push([Number(found[1]), found[7], Number(found[4]), Number(found[5]), found[3]]);
       // (JACLAB_LONGTASKS=1: each one as it happens, among the checks, to see what made it.)
-      if (process.env.JACLAB_LONGTASKS) console.log(`  long task ${found[1]} ms at ${found[2]} ms after ready${found[3] ? ` (marks ${found[3]})` : ""}, ${mode} (${found[4]})`);
+      if (process.env.JACLAB_LONGTASKS) console.log(`  long task ${found[1]} ms at ${found[2]} ms after ready${found[6] ? ` (marks ${found[6]})` : ""}, ${mode} (${found[7]})`);
     }
   });
   return context;
@@ -94,12 +112,18 @@ export function watchLongTasks(browser, args) {
   browser.newPage = async (options) => (await browser.newContext(options)).newPage();
   return browser;
 }
-/** Prints the long tasks seen after ready. */
+/** Prints the long tasks seen after ready: those while another app page of the same browser
+ * was starting (from its navigation to its `ready`) apart from the others. */
 function reportLongTasks() {
+  const show = (list) => [...list].sort((a, b) => b[0] - a[0]).slice(0, 4)
+    .map(([ms, url]) => `${ms} ms (${url.replace(/^https?:\/\/[^/]+\//, "").slice(0, 70) || "/"})`).join(", ");
   for (const [mode, tasks] of longTasks) {
-    const sorted = [...tasks].sort((a, b) => b[0] - a[0]);
-    const where = sorted.slice(0, 4).map(([ms, url]) => `${ms} ms (${url.replace(/^https?:\/\/[^/]+\//, "").slice(0, 70) || "/"})`);
-    console.log(`long tasks after ready over 100 ms, ${mode}: ${tasks.length}; longest ${where.join(", ")}`);
+    const others = [...(startUps.get(mode) ?? new Map())];
+    const whileStarting = (t) => others.some(([id, [start, ready]]) => id !== t[4] && t[2] < ready && t[3] > start);
+    const alone = tasks.filter((t) => !whileStarting(t));
+    const shared = tasks.filter(whileStarting);
+    console.log(`long tasks after ready over 100 ms, ${mode}: ${alone.length}${alone.length ? `; longest ${show(alone)}` : ""}`
+      + (shared.length ? `; and ${shared.length} while another app page started (${show(shared)})` : ""));
   }
   if (longTasks.size === 0) console.log("long tasks after ready over 100 ms: none");
 }

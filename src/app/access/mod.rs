@@ -162,9 +162,20 @@ impl egui::Plugin for AccessPlugin {
     }
 
     fn output_hook(&mut self, _ctx: &egui::Context, output: &mut egui::FullOutput) {
+        // (egui calls this at the end of every pass, also of one it discards and runs again
+        // (a panel that changed size): only the pass it shows is mirrored. The condition is
+        // egui's own for another pass; where it misjudges, the repaint asked for mirrors the
+        // tree in the next frame.)
         #[cfg(target_arch = "wasm32")]
-        if let Some(update) = output.platform_output.accesskit_update.as_ref() {
-            web_mirror::apply(update, _ctx);
+        {
+            let platform = &output.platform_output;
+            let another_pass =
+                platform.requested_discard() && platform.num_completed_passes < _ctx.options(|o| o.max_passes.get());
+            if another_pass {
+                _ctx.request_repaint();
+            } else if let Some(update) = platform.accesskit_update.as_ref() {
+                web_mirror::apply(update, _ctx);
+            }
         }
         #[cfg(not(target_arch = "wasm32"))]
         let _ = output;

@@ -8,7 +8,7 @@
 //! Every string goes in with `textContent`, `setAttribute` or the `value` property: text from a
 //! lesson or a URDF is never parsed as markup.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 use eframe::egui;
 use egui::accesskit::{Action, ActionData, ActionRequest, NodeId, TreeId, TreeUpdate};
@@ -47,6 +47,16 @@ struct DomMirror {
 
 thread_local! {
     static MIRROR: RefCell<Option<DomMirror>> = const { RefCell::new(None) };
+    /// Whether this frame's tree waits for the next frame's ([`wait_a_frame`]).
+    static WAIT: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Leaves the page's mirror as it is in this frame, and asks for another frame whose tree it
+/// shows: the app's first picture (a long frame on a software renderer: new text everywhere,
+/// SwiftShader's first draws) is drawn without also making the mirror's elements (50–85 ms in
+/// a profile of a cold start under SwiftShader), which come one frame later (benches/README.md).
+pub fn wait_a_frame() {
+    WAIT.with(|w| w.set(true));
 }
 
 fn document() -> Option<web_sys::Document> {
@@ -285,6 +295,10 @@ fn hide_canvas(document: &web_sys::Document) {
 
 /// Puts this pass's tree into the page.
 pub fn apply(update: &TreeUpdate, ctx: &egui::Context) {
+    if WAIT.with(|w| w.replace(false)) {
+        ctx.request_repaint();
+        return;
+    }
     let focus = MIRROR.with(|m| {
         let mut slot = m.try_borrow_mut().ok()?;
         if slot.is_none() {
