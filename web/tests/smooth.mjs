@@ -9,8 +9,10 @@
 // - the longest task on the page's thread during the drag (Long Tasks API, ms);
 // - the three.js page's rAF interval median (its window.__frames) on the same screen.
 // With --events, every pointer event over 16 ms and every long task is listed with its time.
-// With --trace FILE, the first desktop drag of each backend is traced (CDP; Perfetto or
-// chrome://tracing opens it) and the busiest threads of every process are listed.
+// With --trace PREFIX, the first desktop drag of each backend and the three.js page beside it are
+// traced (CDP; PREFIX-<backend>.json and PREFIX-three.json, which Perfetto or chrome://tracing
+// opens) and the busiest threads of every process are listed, with the display compositor's
+// swaps where it draws on the GPU.
 // benches/README.md keeps what it found.
 //
 //   node web/tests/smooth.mjs [--rounds N=1] [--only desktop|phone] [--trace PREFIX] [--threads] [--events] [--backend webgpu|webgl2]   (serves web/dist: bash web/build.sh)
@@ -207,14 +209,18 @@ function printThreads(before, after) {
   console.log(`  CPU during the drag: ${total} ms in all; ${used.slice(0, 10).map(([k, ms]) => `${k} ${ms}`).join(", ")}`);
 }
 
-/** The three.js page on the same screen: its rAF intervals over DRAG_MS after a second's warm-up. */
-async function threeFrames(page) {
+/** The three.js page on the same screen: its rAF intervals over DRAG_MS after a second's warm-up
+ * (traced like the app's drag when `trace`). */
+async function threeFrames(page, trace) {
   await page.goto(`${three.origin}/page.html`);
   await page.waitForFunction(() => (window.__frames?.length ?? 0) > 2, null, { timeout: 60000 });
   await page.waitForTimeout(1000);
   const n0 = await page.evaluate(() => window.__frames.length);
   const cpu0 = threads ? threadTimes() : null;
+  page.__backend = "three";
+  const tracer = trace ? await traceDrag(page.context(), page) : null;
   await page.waitForTimeout(DRAG_MS);
+  if (tracer) await tracer.stop();
   if (cpu0) printThreads(cpu0, threadTimes());
   return intervals(await page.evaluate((n) => window.__frames.slice(n), n0));
 }
@@ -252,6 +258,13 @@ function busiest(events, name) {
   const top = [...cpu].sort((a, b) => b[1] - a[1]).slice(0, 8)
     .map(([k, us]) => `${names.get(k.split("/")[0]) ?? k.split("/")[0]}:${names.get(k) ?? k} ${(us / 1000).toFixed(0)} ms`);
   console.log(`  trace ${name}: busiest threads (CPU over the drag): ${top.join(", ")}`);
+  // Where the display compositor draws on the GPU (the WebGPU browser's flags: Vulkan on
+  // SwiftShader), its swap waits for everything the GPU process was sent before it, the page's
+  // WebGL frame included: how long it takes is what SwiftShader spends on a frame.
+  const swaps = events.filter((e) => e.ph === "X" && e.name === "SkiaOutputSurfaceImplOnGpu::SwapBuffers").map((e) => e.dur / 1000);
+  if (swaps.length) {
+    console.log(`  trace ${name}: the display's swaps ${swaps.length}, median ${f0(median(swaps))} ms, p90 ${f0(quantile(swaps, 0.9))} ms`);
+  }
 }
 
 try {
@@ -267,7 +280,7 @@ try {
           const app = await appDrag(appContext, appPage, options, tracePrefix !== null && round === 0 && screen.startsWith("1366"));
           await appContext.close();
           const threeContext = await launched.newContext(options);
-          const threeRaf = await threeFrames(await threeContext.newPage());
+          const threeRaf = await threeFrames(await threeContext.newPage(), tracePrefix !== null && round === 0 && screen.startsWith("1366"));
           await threeContext.close();
           const m = median(app.raf);
           const t = median(threeRaf);
