@@ -41,11 +41,15 @@ async function probeLongTasks(context, mode) {
   await context.addInitScript(() => {
     try {
       const id = Math.random().toString(36).slice(2);
-      new PerformanceObserver((list) => {
-        if (list.getEntriesByName("jaclab:ready").length > 0) {
-          console.debug(`jaclab:startup ${id} ${performance.timeOrigin} ${performance.timeOrigin + list.getEntriesByName("jaclab:ready")[0].startTime}`);
+      // (Said once, at `ready`: the page's later marks are not looked at.)
+      const startUp = new PerformanceObserver((list) => {
+        const ready = list.getEntriesByName("jaclab:ready")[0];
+        if (ready) {
+          console.debug(`jaclab:startup ${id} ${performance.timeOrigin} ${performance.timeOrigin + ready.startTime}`);
+          startUp.disconnect();
         }
-      }).observe({ type: "mark" });
+      });
+      startUp.observe({ type: "mark" });
       new PerformanceObserver((list) => {
         const ready = performance.getEntriesByName("jaclab:ready")[0]?.startTime;
         if (ready === undefined) return;

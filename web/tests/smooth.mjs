@@ -277,10 +277,12 @@ try {
           const appContext = await launched.newContext(options);
           const appPage = await appContext.newPage();
           appPage.__backend = id;
-          const app = await appDrag(appContext, appPage, options, tracePrefix !== null && round === 0 && screen.startsWith("1366"));
+          // (Traced: the first desktop round, the app's drag and the three.js page beside it.)
+          const traced = tracePrefix !== null && round === 0 && screen.startsWith("1366");
+          const app = await appDrag(appContext, appPage, options, traced);
           await appContext.close();
           const threeContext = await launched.newContext(options);
-          const threeRaf = await threeFrames(await threeContext.newPage(), tracePrefix !== null && round === 0 && screen.startsWith("1366"));
+          const threeRaf = await threeFrames(await threeContext.newPage(), traced);
           await threeContext.close();
           const m = median(app.raf);
           const t = median(threeRaf);
